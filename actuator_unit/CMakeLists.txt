@@ -1,0 +1,7 @@
+add_library(vil_actuator_core STATIC core/src/command_monitor.cpp)
+target_include_directories(vil_actuator_core PUBLIC core/include)
+vil_target_defaults(vil_actuator_core)
+
+add_executable(vil-actuator node/src/main.cpp)
+target_link_libraries(vil-actuator PRIVATE vil_actuator_core vil_node)
+vil_target_defaults(vil-actuator)

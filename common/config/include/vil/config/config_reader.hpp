@@ -1,0 +1,68 @@
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "vil/core/result.hpp"
+
+namespace vil::config {
+
+// Reads one YAML mapping with validation. Every key a component reads must
+// be present (defaults live in the YAML files under deploy/config, not in
+// code), have the right type and lie in its range; keys nobody read are
+// reported as unknown. Problems are collected, not thrown, so a user sees
+// every bad key at once; each message names the key path and the value.
+class ConfigReader {
+ public:
+  static core::Result<ConfigReader> from_file(const std::string& path);
+  static ConfigReader from_string(const std::string& yaml_text, const std::string& origin);
+
+  ConfigReader section(const std::string& key);
+  double number(const std::string& key, double min, double max);
+  std::int64_t integer(const std::string& key, std::int64_t min, std::int64_t max);
+  bool flag(const std::string& key);
+  std::string text(const std::string& key);
+  std::string choice(const std::string& key, const std::set<std::string>& allowed);
+  std::vector<std::string> text_list(const std::string& key);
+  // A list of mappings, each read like a section ("key[i].field" in messages).
+  std::vector<ConfigReader> section_list(const std::string& key);
+  bool has(const std::string& key) const;
+  // An optional key (for example a section present only in some deployments).
+  std::optional<ConfigReader> optional_section(const std::string& key);
+
+  // Call after the last read: reports unread (unknown) keys, then every error.
+  core::Status finish();
+
+  const std::string& path() const { return state_->path; }
+
+ private:
+  struct Shared {
+    std::string origin;
+    std::vector<std::string> errors;
+  };
+  // Copies of a reader share this state, so a section returned by value still
+  // records which keys were read.
+  struct State {
+    YAML::Node node;
+    std::string path;
+    std::set<std::string> read_keys;
+    std::vector<std::shared_ptr<State>> children;
+  };
+  ConfigReader(YAML::Node node, std::string path, std::shared_ptr<Shared> shared);
+  static void collect_unknown_keys(const State& state, Shared& shared);
+
+  std::optional<YAML::Node> fetch(const std::string& key, const char* expected);
+  std::string key_path(const std::string& key) const;
+  void fail(const std::string& message);
+
+  std::shared_ptr<State> state_;
+  std::shared_ptr<Shared> shared_;
+};
+
+}  // namespace vil::config

@@ -1,0 +1,271 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vil/core/clock.hpp"
+#include "vil/core/result.hpp"
+#include "vil/dds/message_registry.hpp"
+#include "vil/dds/topics.hpp"
+#include "vil/metrics/latency_histogram.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Publisher;
+class Subscriber;
+class DataWriter;
+class DataReader;
+class Topic;
+class WaitSet;
+class GuardCondition;
+}  // namespace eprosima::fastdds::dds
+
+namespace vil::dds {
+
+constexpr std::size_t kTopicCount = sizeof(kTopics) / sizeof(kTopics[0]);
+
+// The last sample this process wrote on each topic since the log was last
+// cleared: what a lockstep acknowledgement reports. Fixed size, no allocation.
+class PublicationLog {
+ public:
+  void record(std::size_t topic_index, std::uint64_t sequence_number);
+  void clear();
+  template <class Fn>
+  void for_each(Fn&& fn) const {
+    for (std::size_t i = 0; i < kTopicCount; ++i) {
+      if (written_[i]) {
+        fn(kTopics[i], last_sequence_[i]);
+      }
+    }
+  }
+
+ private:
+  std::array<bool, kTopicCount> written_{};
+  std::array<std::uint64_t, kTopicCount> last_sequence_{};
+};
+
+struct SampleMeta {
+  std::int64_t receive_ns = 0;
+};
+
+// One DataReader of any registered message type. Samples are taken into one
+// preallocated buffer; on_sample sees each of them in arrival order.
+class ReaderBase {
+ public:
+  ReaderBase(const TopicSpec& spec, const MessageTypeInfo& info, eprosima::fastdds::dds::TopicDataType* type,
+             eprosima::fastdds::dds::DataReader* reader, const core::Clock& clock);
+  ~ReaderBase();
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+
+  // Takes every available sample; returns how many were taken.
+  std::size_t drain();
+  const TopicSpec& spec() const { return spec_; }
+  const MessageTypeInfo& info() const { return info_; }
+  std::uint64_t samples_received() const { return received_; }
+  // Highest sequence number received from the writer in process `source` (0: none yet).
+  std::uint64_t last_sequence_from(std::string_view source) const;
+  const metrics::LatencyHistogram& latency() const { return latency_; }
+  std::uint64_t sequence_gaps() const { return gaps_; }
+  int matched_writers() const;
+  // Serializes the sample currently in the buffer (valid inside on_sample).
+  bool serialize_current(std::vector<std::uint8_t>& out) const;
+
+  // Lockstep: a gated reader holds samples back until a tick manifest lists
+  // them, so a process sees exactly the samples published before the tick,
+  // whatever order the network delivered them in.
+  void set_gated(bool gated) { gated_ = gated; }
+  bool gated() const { return gated_; }
+  // Delivers held samples up to the sequence numbers the manifest lists for this topic.
+  template <class Refs>
+  void release(const Refs& manifest) {
+    for (const auto& ref : manifest) {
+      if (ref.topic() == spec_.name) {
+        raise_release_mark(ref.source(), ref.sequence_number());
+      }
+    }
+    deliver_released();
+  }
+  std::size_t held() const { return held_.size(); }
+
+  std::function<void(const void* sample, const SampleMeta& meta)> on_sample;
+
+ private:
+  struct HeldSample {
+    std::string source;
+    std::uint64_t sequence_number;
+    SampleMeta meta;
+    std::vector<std::uint8_t> bytes;
+  };
+  void note_sequence(const msg::Header& header);
+  void raise_release_mark(const std::string& source, std::uint64_t sequence_number);
+  void deliver_released();
+
+  const TopicSpec& spec_;
+  const MessageTypeInfo& info_;
+  eprosima::fastdds::dds::TopicDataType* type_;
+  eprosima::fastdds::dds::DataReader* reader_;
+  const core::Clock& clock_;
+  void* sample_;
+  std::uint64_t received_ = 0;
+  std::uint64_t gaps_ = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> last_sequence_by_source_;
+  metrics::LatencyHistogram latency_;
+  bool gated_ = false;
+  std::deque<HeldSample> held_;
+  std::vector<std::pair<std::string, std::uint64_t>> release_mark_by_source_;
+};
+
+// Typed handle on a ReaderBase owned by the Participant.
+template <class T>
+class Reader {
+ public:
+  explicit Reader(ReaderBase* base) : base_(base) {}
+  void on_message(std::function<void(const T&, const SampleMeta&)> fn) {
+    base_->on_sample = [fn = std::move(fn)](const void* s, const SampleMeta& m) { fn(*static_cast<const T*>(s), m); };
+  }
+  ReaderBase& base() const { return *base_; }
+
+ private:
+  ReaderBase* base_;
+};
+
+class WriterBase {
+ public:
+  WriterBase(const TopicSpec& spec, std::size_t topic_index, eprosima::fastdds::dds::DataWriter* writer,
+             PublicationLog& log)
+      : spec_(spec), topic_index_(topic_index), writer_(writer), log_(log) {}
+  const TopicSpec& spec() const { return spec_; }
+  int matched_readers() const;
+  std::uint64_t last_sequence() const { return sequence_; }
+
+ protected:
+  bool write_raw(void* sample, std::uint64_t sequence_number);
+  std::uint64_t next_sequence() { return ++sequence_; }
+
+ private:
+  const TopicSpec& spec_;
+  std::size_t topic_index_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+  PublicationLog& log_;
+  std::uint64_t sequence_ = 0;
+};
+
+template <class T>
+class Writer : public WriterBase {
+ public:
+  Writer(const TopicSpec& spec, std::size_t topic_index, eprosima::fastdds::dds::DataWriter* writer,
+         PublicationLog& log, std::string source, const core::Clock& clock)
+      : WriterBase(spec, topic_index, writer, log), source_(std::move(source)), clock_(clock) {}
+
+  // Stamps the header (source, next sequence number, Clock time) and writes.
+  bool publish(T& sample) {
+    auto& h = sample.header();
+    if (h.source() != source_) {
+      h.source(source_);
+    }
+    const std::uint64_t seq = next_sequence();
+    h.sequence_number(seq);
+    h.source_stamp_ns(clock_.now_ns());
+    return write_raw(&sample, seq);
+  }
+
+ private:
+  std::string source_;
+  const core::Clock& clock_;
+};
+
+struct ParticipantOptions {
+  std::string process;
+  int domain_id = 0;
+  std::string qos_file;
+  std::string participant_profile = "participant";
+};
+
+// Owns the Fast DDS creation chain (participant, types, publisher,
+// subscriber, topics, writers, readers) and deletes it in reverse order.
+// Readers are waited on with one WaitSet (data-available status conditions
+// plus a guard condition): the node's own thread does all the work, so no
+// middleware thread ever runs project code (see STYLE.md on listeners).
+class Participant {
+ public:
+  static core::Result<std::unique_ptr<Participant>> create(const ParticipantOptions& options,
+                                                           const core::Clock& clock);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class T>
+  core::Result<Writer<T>*> writer(std::string_view topic_name) {
+    auto base = create_writer_entity(topic_name, std::string(msg_reflect::MessageTraits<T>::type_name));
+    if (!base) {
+      return base.error();
+    }
+    auto w = std::make_unique<Writer<T>>(*base.value().spec, base.value().index, base.value().writer, publications_,
+                                         options_.process, clock_);
+    auto* raw = w.get();
+    writers_.push_back(std::move(w));
+    return raw;
+  }
+
+  template <class T>
+  core::Result<Reader<T>> reader(std::string_view topic_name) {
+    auto r = create_reader(topic_name, std::string(msg_reflect::MessageTraits<T>::type_name));
+    if (!r) {
+      return r.error();
+    }
+    return Reader<T>(r.value());
+  }
+
+  // A reader of whatever type the topic table names, with the QoS of
+  // `reader_profile` (the recorder uses its own KEEP_ALL profile).
+  core::Result<ReaderBase*> generic_reader(std::string_view topic_name, const std::string& reader_profile);
+
+  // Blocks until a reader has data, wake() is called, or timeout_ns passes.
+  void wait(std::int64_t timeout_ns);
+  void wake();
+  // Takes every available sample on every reader; returns how many.
+  std::size_t drain_readers();
+
+  // True when every writer has matched all readers that `run_processes`
+  // should have (topic table); `missing` names the first that has not.
+  bool writers_matched(const std::vector<std::string>& run_processes, std::string* missing) const;
+  ReaderBase* find_reader(std::string_view topic_name) const;
+  const std::vector<std::unique_ptr<ReaderBase>>& readers() const { return readers_; }
+
+  PublicationLog& publications() { return publications_; }
+  const std::string& process() const { return options_.process; }
+  const core::Clock& clock() const { return clock_; }
+
+ private:
+  Participant(ParticipantOptions options, const core::Clock& clock);
+  struct WriterEntity {
+    const TopicSpec* spec;
+    std::size_t index;
+    eprosima::fastdds::dds::DataWriter* writer;
+  };
+  core::Result<WriterEntity> create_writer_entity(std::string_view topic_name, const std::string& type_name);
+  core::Result<ReaderBase*> create_reader(std::string_view topic_name, const std::string& type_name,
+                                         const std::string& reader_profile = "");
+  core::Result<eprosima::fastdds::dds::Topic*> topic_for(const TopicSpec& spec, const MessageTypeInfo& info);
+
+  ParticipantOptions options_;
+  const core::Clock& clock_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::unique_ptr<eprosima::fastdds::dds::WaitSet> waitset_;
+  std::unique_ptr<eprosima::fastdds::dds::GuardCondition> guard_;
+  std::vector<std::pair<std::string, eprosima::fastdds::dds::Topic*>> topics_;
+  std::vector<std::unique_ptr<WriterBase>> writers_;
+  std::vector<std::unique_ptr<ReaderBase>> readers_;
+  PublicationLog publications_;
+};
+
+}  // namespace vil::dds

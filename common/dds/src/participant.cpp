@@ -1,0 +1,354 @@
+#include "vil/dds/participant.hpp"
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <algorithm>
+#include <mutex>
+
+namespace vil::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+std::size_t topic_index(const TopicSpec* spec) { return static_cast<std::size_t>(spec - &kTopics[0]); }
+
+// The XML profiles are process-wide in Fast DDS; load each file once.
+core::Status load_profiles_once(const std::string& path) {
+  static std::mutex mutex;
+  static std::vector<std::string> loaded;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (std::find(loaded.begin(), loaded.end(), path) != loaded.end()) {
+    return core::Ok{};
+  }
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+    return core::make_error("cannot load the QoS profiles file '" + path + "' (missing or invalid XML)");
+  }
+  loaded.push_back(path);
+  return core::Ok{};
+}
+
+}  // namespace
+
+void PublicationLog::record(std::size_t topic_index, std::uint64_t sequence_number) {
+  written_[topic_index] = true;
+  last_sequence_[topic_index] = sequence_number;
+}
+
+void PublicationLog::clear() { written_.fill(false); }
+
+ReaderBase::ReaderBase(const TopicSpec& spec, const MessageTypeInfo& info, fdds::TopicDataType* type,
+                       fdds::DataReader* reader, const core::Clock& clock)
+    : spec_(spec), info_(info), type_(type), reader_(reader), clock_(clock), sample_(type->createData()) {
+  last_sequence_by_source_.reserve(8);
+}
+
+ReaderBase::~ReaderBase() { type_->deleteData(sample_); }
+
+std::size_t ReaderBase::drain() {
+  std::size_t taken = 0;
+  fdds::SampleInfo sample_info;
+  while (reader_->take_next_sample(sample_, &sample_info) == ReturnCode_t::RETCODE_OK) {
+    if (!sample_info.valid_data) {
+      continue;
+    }
+    SampleMeta meta;
+    meta.receive_ns = clock_.now_ns();
+    const msg::Header& header = info_.header_of(sample_);
+    latency_.record(meta.receive_ns - header.source_stamp_ns());
+    note_sequence(header);
+    ++received_;
+    ++taken;
+    if (gated_) {
+      HeldSample held{header.source(), header.sequence_number(), meta, {}};
+      serialize_current(held.bytes);
+      held_.push_back(std::move(held));
+    } else if (on_sample) {
+      on_sample(sample_, meta);
+    }
+  }
+  return taken;
+}
+
+void ReaderBase::raise_release_mark(const std::string& source, std::uint64_t sequence_number) {
+  for (auto& [name, mark] : release_mark_by_source_) {
+    if (name == source) {
+      mark = std::max(mark, sequence_number);
+      return;
+    }
+  }
+  release_mark_by_source_.emplace_back(source, sequence_number);
+}
+
+void ReaderBase::deliver_released() {
+  const auto releasable = [this](const HeldSample& s) {
+    for (const auto& [name, mark] : release_mark_by_source_) {
+      if (name == s.source) {
+        return s.sequence_number <= mark;
+      }
+    }
+    return false;
+  };
+  for (auto it = held_.begin(); it != held_.end();) {
+    if (!releasable(*it)) {
+      ++it;
+      continue;
+    }
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(it->bytes.size()));
+    std::copy(it->bytes.begin(), it->bytes.end(), payload.data);
+    payload.length = static_cast<std::uint32_t>(it->bytes.size());
+    // Delivery time, not arrival time, is the receive stamp: in lockstep that is the tick's time.
+    it->meta.receive_ns = clock_.now_ns();
+    if (type_->deserialize(&payload, sample_) && on_sample) {
+      on_sample(sample_, it->meta);
+    }
+    it = held_.erase(it);
+  }
+}
+
+void ReaderBase::note_sequence(const msg::Header& header) {
+  for (auto& [source, last] : last_sequence_by_source_) {
+    if (source == header.source()) {
+      if (header.sequence_number() > last + 1) {
+        gaps_ += header.sequence_number() - last - 1;
+      }
+      last = std::max(last, header.sequence_number());
+      return;
+    }
+  }
+  // First sample from this writer: the only allocation, at start-up.
+  last_sequence_by_source_.emplace_back(header.source(), header.sequence_number());
+}
+
+std::uint64_t ReaderBase::last_sequence_from(std::string_view source) const {
+  for (const auto& [name, last] : last_sequence_by_source_) {
+    if (name == source) {
+      return last;
+    }
+  }
+  return 0;
+}
+
+int ReaderBase::matched_writers() const {
+  fdds::SubscriptionMatchedStatus status;
+  reader_->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+bool ReaderBase::serialize_current(std::vector<std::uint8_t>& out) const {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type_->getSerializedSizeProvider(sample_)());
+  if (!type_->serialize(sample_, &payload)) {
+    return false;
+  }
+  out.assign(payload.data, payload.data + payload.length);
+  return true;
+}
+
+int WriterBase::matched_readers() const {
+  fdds::PublicationMatchedStatus status;
+  writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+bool WriterBase::write_raw(void* sample, std::uint64_t sequence_number) {
+  log_.record(topic_index_, sequence_number);
+  return writer_->write(sample);
+}
+
+Participant::Participant(ParticipantOptions options, const core::Clock& clock)
+    : options_(std::move(options)), clock_(clock) {}
+
+core::Result<std::unique_ptr<Participant>> Participant::create(const ParticipantOptions& options,
+                                                               const core::Clock& clock) {
+  if (auto loaded = load_profiles_once(options.qos_file); !loaded) {
+    return loaded.error();
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return core::make_error(options.qos_file + ": no participant profile named '" + options.participant_profile +
+                            "'");
+  }
+  qos.name(options.process);
+  std::unique_ptr<Participant> self(new Participant(options, clock));
+  self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
+  if (self->participant_ == nullptr) {
+    return core::make_error("cannot create the DDS participant on domain " + std::to_string(options.domain_id));
+  }
+  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
+    return core::make_error("cannot create the DDS publisher or subscriber");
+  }
+  self->waitset_ = std::make_unique<fdds::WaitSet>();
+  self->guard_ = std::make_unique<fdds::GuardCondition>();
+  self->waitset_->attach_condition(*self->guard_);
+  return self;
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) {
+    return;
+  }
+  waitset_.reset();  // detaches every condition before the entities go
+  readers_.clear();
+  writers_.clear();
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+core::Result<fdds::Topic*> Participant::topic_for(const TopicSpec& spec, const MessageTypeInfo& info) {
+  for (const auto& [name, topic] : topics_) {
+    if (name == spec.name) {
+      return topic;
+    }
+  }
+  if (participant_->find_type(info.type_name).empty()) {
+    auto type = info.make_type_support();
+    fdds::TypeSupport support(type.release());
+    if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      return core::make_error("cannot register DDS type " + info.type_name);
+    }
+  }
+  auto* topic = participant_->create_topic(std::string(spec.name), info.type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    return core::make_error("cannot create DDS topic '" + std::string(spec.name) + "'");
+  }
+  topics_.emplace_back(std::string(spec.name), topic);
+  return topic;
+}
+
+namespace {
+
+core::Result<std::pair<const TopicSpec*, const MessageTypeInfo*>> resolve(std::string_view topic_name,
+                                                                          const std::string& type_name) {
+  const TopicSpec* spec = find_topic(topic_name);
+  if (spec == nullptr) {
+    return core::make_error("unknown topic '" + std::string(topic_name) + "' (not in the topic table)");
+  }
+  if (!type_name.empty() && spec->type_name != type_name) {
+    return core::make_error("topic '" + std::string(topic_name) + "' carries " + std::string(spec->type_name) +
+                            ", not " + type_name);
+  }
+  const MessageTypeInfo* info = find_message_type(std::string(spec->type_name));
+  if (info == nullptr) {
+    return core::make_error("no generated type " + std::string(spec->type_name));
+  }
+  return std::make_pair(spec, info);
+}
+
+}  // namespace
+
+core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::string_view topic_name,
+                                                                          const std::string& type_name) {
+  auto resolved = resolve(topic_name, type_name);
+  if (!resolved) {
+    return resolved.error();
+  }
+  const auto [spec, info] = resolved.value();
+  auto topic = topic_for(*spec, *info);
+  if (!topic) {
+    return topic.error();
+  }
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(std::string(spec->name), qos) != ReturnCode_t::RETCODE_OK) {
+    return core::make_error(options_.qos_file + ": no data_writer profile for topic '" + std::string(spec->name) +
+                            "'");
+  }
+  auto* writer = publisher_->create_datawriter(topic.value(), qos);
+  if (writer == nullptr) {
+    return core::make_error("cannot create the DDS writer for '" + std::string(spec->name) + "'");
+  }
+  return WriterEntity{spec, topic_index(spec), writer};
+}
+
+core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name, const std::string& type_name,
+                                                     const std::string& reader_profile) {
+  auto resolved = resolve(topic_name, type_name);
+  if (!resolved) {
+    return resolved.error();
+  }
+  const auto [spec, info] = resolved.value();
+  auto topic = topic_for(*spec, *info);
+  if (!topic) {
+    return topic.error();
+  }
+  fdds::DataReaderQos qos;
+  const std::string profile = reader_profile.empty() ? std::string(spec->name) : reader_profile;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return core::make_error(options_.qos_file + ": no data_reader profile '" + profile + "'");
+  }
+  auto* reader = subscriber_->create_datareader(topic.value(), qos);
+  if (reader == nullptr) {
+    return core::make_error("cannot create the DDS reader for '" + std::string(spec->name) + "'");
+  }
+  reader->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+  waitset_->attach_condition(reader->get_statuscondition());
+  auto* type = participant_->find_type(info->type_name).get();
+  readers_.push_back(std::make_unique<ReaderBase>(*spec, *info, type, reader, clock_));
+  return readers_.back().get();
+}
+
+core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_name,
+                                                      const std::string& reader_profile) {
+  return create_reader(topic_name, "", reader_profile);
+}
+
+void Participant::wait(std::int64_t timeout_ns) {
+  fdds::ConditionSeq active;
+  const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
+                                                      static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
+  waitset_->wait(active, timeout);
+  guard_->set_trigger_value(false);
+}
+
+void Participant::wake() { guard_->set_trigger_value(true); }
+
+std::size_t Participant::drain_readers() {
+  std::size_t taken = 0;
+  for (auto& reader : readers_) {
+    taken += reader->drain();
+  }
+  return taken;
+}
+
+bool Participant::writers_matched(const std::vector<std::string>& run_processes, std::string* missing) const {
+  for (const auto& writer : writers_) {
+    int expected = 0;
+    for (const auto& process : run_processes) {
+      expected += reads_topic(writer->spec(), process) ? 1 : 0;
+    }
+    if (writer->matched_readers() < expected) {
+      if (missing != nullptr) {
+        *missing = std::string(writer->spec().name) + " has matched " + std::to_string(writer->matched_readers()) +
+                   " of " + std::to_string(expected) + " readers";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+ReaderBase* Participant::find_reader(std::string_view topic_name) const {
+  for (const auto& reader : readers_) {
+    if (reader->spec().name == topic_name) {
+      return reader.get();
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace vil::dds

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+#include <string>
+#include <vector>
+
+#include "vil/node/node_runtime.hpp"
+
+namespace vil::node {
+
+// Command-line options every process shares.
+struct ProcessCli {
+  std::string config_path;
+  int domain_id = 0;
+  std::string mode = "realtime";
+  std::vector<std::string> peers;
+  double duration_s = 0.0;
+  std::string log_level = "info";
+};
+
+// Adds --config, --domain, --mode, --peers, --duration-s and --log-level.
+// default_config is relative to deploy/.
+void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config);
+
+// Turns the parsed command line into runtime options (process, domain, mode,
+// the processes of the run); the YAML `runtime` section fills the rest.
+RuntimeOptions runtime_options_from_cli(const ProcessCli& cli, const std::string& process);
+
+// Loads the process's YAML file: the `runtime` section into the returned
+// options, the process's own section through read_section; unknown keys and
+// bad values make it fail with every problem named.
+core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const std::string& process,
+                                                 const std::string& section,
+                                                 const std::function<void(config::ConfigReader&)>& read_section);
+
+// Logs the error and returns the exit code for "refused to start".
+int refuse_to_start(const core::Error& error);
+
+// The processes of a default run, used when --peers is not given.
+std::vector<std::string> default_run_processes();
+
+}  // namespace vil::node

@@ -1,0 +1,115 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "clock.h"
+#include "health.h"
+#include "vil/config/config_reader.hpp"
+#include "vil/core/clock.hpp"
+#include "vil/core/periodic_schedule.hpp"
+#include "vil/core/result.hpp"
+#include "vil/dds/participant.hpp"
+#include "vil/metrics/loop_timing.hpp"
+
+namespace vil::node {
+
+enum class TimeMode { kRealtime, kLockstep };
+
+std::optional<TimeMode> parse_time_mode(const std::string& text);
+const char* to_string(TimeMode mode);
+
+// Settings every process shares: the `runtime` section of its YAML file plus
+// the command line (domain, mode, peers, duration).
+struct RuntimeOptions {
+  std::string process;
+  int domain_id = 0;
+  TimeMode mode = TimeMode::kRealtime;
+  std::string qos_file;
+  // Every process in the run (including this one): who must be matched.
+  std::vector<std::string> run_processes;
+  double heartbeat_rate_hz = 1.0;
+  double lockstep_timeout_s = 10.0;
+  double discovery_timeout_s = 10.0;
+  // Time master only: lockstep step and run length; 0 duration = until stopped.
+  bool time_master = false;
+  double step_s = 0.01;
+  double duration_s = 0.0;
+};
+
+// Reads the `runtime` section (heartbeat rate, timeouts, QoS file).
+void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options);
+
+// Wires one process to DDS and to time. Real-time mode: periodic tasks run on
+// the steady clock. Lockstep mode: the time master (vil-twin) publishes
+// clock/tick, every other process runs its due tasks for that tick once it
+// holds every sample the tick's manifest lists, then acknowledges with what
+// it published; the master advances only when all acknowledged.
+class NodeRuntime {
+ public:
+  static core::Result<std::unique_ptr<NodeRuntime>> create(RuntimeOptions options);
+  ~NodeRuntime();
+
+  dds::Participant& participant() { return *participant_; }
+  const core::Clock& clock() const { return *clock_; }
+  const RuntimeOptions& options() const { return options_; }
+
+  // Registers a periodic task (configure time only; never from inside run()).
+  void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn);
+  // Reported in the heartbeat; a node sets it from its core's state.
+  void set_health(msg::HealthState state, std::string detail);
+
+  // Runs until SIGINT/SIGTERM, the duration, or the final lockstep tick. Returns the exit code.
+  int run();
+
+  std::uint64_t ticks_completed() const { return ticks_completed_; }
+
+ private:
+  explicit NodeRuntime(RuntimeOptions options);
+  core::Status wire();
+  void publish_heartbeat(std::int64_t now_ns);
+  void run_due_tasks(std::int64_t now_ns);
+  void release(const std::vector<msg::SampleRef>& manifest);
+  bool manifest_satisfied(const std::vector<msg::SampleRef>& manifest, std::string* waiting_for) const;
+  int run_realtime();
+  int run_lockstep_master();
+  int run_lockstep_follower();
+  bool wait_until(const std::function<bool()>& done, double timeout_s, const std::function<std::string()>& what);
+  void print_summary() const;
+
+  struct Task {
+    std::string name;
+    core::PeriodicSchedule schedule;
+    metrics::LoopTiming timing;
+    std::function<void(std::int64_t)> fn;
+  };
+
+  RuntimeOptions options_;
+  std::unique_ptr<core::Clock> clock_;
+  core::LockstepClock* lockstep_clock_ = nullptr;
+  std::unique_ptr<dds::Participant> participant_;
+  std::vector<Task> tasks_;
+  dds::Writer<msg::Heartbeat>* heartbeat_writer_ = nullptr;
+  msg::Heartbeat heartbeat_;
+  dds::Writer<msg::ClockTick>* tick_writer_ = nullptr;
+  dds::Writer<msg::ClockAck>* ack_writer_ = nullptr;
+  const dds::ReaderBase* protocol_reader_ = nullptr;  // the master's clock/ack reader: never gated
+  msg::ClockTick tick_;
+  msg::ClockAck ack_;
+  std::optional<msg::ClockTick> pending_tick_;
+  std::vector<std::string> acked_by_;
+  std::vector<msg::SampleRef> peer_refs_;
+  std::uint64_t awaited_ack_tick_ = 0;
+  std::uint64_t ticks_completed_ = 0;
+  bool acked_any_ = false;
+};
+
+// Installs SIGINT/SIGTERM handlers that ask every run() loop to stop.
+void install_stop_signal_handlers();
+bool stop_requested();
+
+}  // namespace vil::node

@@ -1,0 +1,66 @@
+#include "vil/node/node_cli.hpp"
+
+#include <algorithm>
+
+#include "vil/dds/topics.hpp"
+#include "vil/log/log.hpp"
+
+namespace vil::node {
+
+void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config) {
+  cli.config_path = std::string(VIL_DEPLOY_DIR) + "/" + default_config;
+  app.add_option("--config", cli.config_path, "YAML configuration file")->capture_default_str();
+  app.add_option("--domain", cli.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--mode", cli.mode, "time mode")->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--peers", cli.peers,
+                 "the other processes of this run, comma separated (default: vil-twin,vil-planner,vil-actuator)")
+      ->delimiter(',');
+  app.add_option("--duration-s", cli.duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+}
+
+std::vector<std::string> default_run_processes() {
+  return {std::string(dds::process::kTwin), std::string(dds::process::kPlanner), std::string(dds::process::kActuator)};
+}
+
+core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const std::string& process,
+                                                 const std::string& section,
+                                                 const std::function<void(config::ConfigReader&)>& read_section) {
+  auto file = config::ConfigReader::from_file(cli.config_path);
+  if (!file) {
+    return file.error();
+  }
+  RuntimeOptions options = runtime_options_from_cli(cli, process);
+  auto runtime = file.value().section("runtime");
+  read_runtime_section(runtime, options);
+  auto own = file.value().section(section);
+  read_section(own);
+  if (auto ok = file.value().finish(); !ok) {
+    return ok.error();
+  }
+  return options;
+}
+
+int refuse_to_start(const core::Error& error) {
+  spdlog::error("{}", error.message);
+  return 2;
+}
+
+RuntimeOptions runtime_options_from_cli(const ProcessCli& cli, const std::string& process) {
+  RuntimeOptions options;
+  options.process = process;
+  options.domain_id = cli.domain_id;
+  options.mode = parse_time_mode(cli.mode).value_or(TimeMode::kRealtime);
+  options.duration_s = cli.duration_s;
+  options.run_processes = cli.peers.empty() ? default_run_processes() : cli.peers;
+  if (std::find(options.run_processes.begin(), options.run_processes.end(), process) == options.run_processes.end()) {
+    options.run_processes.push_back(process);
+  }
+  return options;
+}
+
+}  // namespace vil::node

@@ -1,0 +1,430 @@
+#include "vil/node/node_runtime.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <tuple>
+
+#include "vil/log/log.hpp"
+
+namespace vil::node {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int /*signal*/) { g_stop.store(true); }
+
+constexpr std::int64_t kWaitSliceNs = 20'000'000;  // bounds the reaction to a stop request
+
+std::int64_t period_ns_from_rate(double rate_hz) { return static_cast<std::int64_t>(std::llround(1e9 / rate_hz)); }
+
+}  // namespace
+
+void install_stop_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+bool stop_requested() { return g_stop.load(); }
+
+std::optional<TimeMode> parse_time_mode(const std::string& text) {
+  if (text == "realtime") {
+    return TimeMode::kRealtime;
+  }
+  if (text == "lockstep") {
+    return TimeMode::kLockstep;
+  }
+  return std::nullopt;
+}
+
+const char* to_string(TimeMode mode) { return mode == TimeMode::kRealtime ? "realtime" : "lockstep"; }
+
+void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options) {
+  options.heartbeat_rate_hz = runtime.number("heartbeat_rate_hz", 0.1, 100.0);
+  options.lockstep_timeout_s = runtime.number("lockstep_timeout_s", 0.1, 600.0);
+  options.discovery_timeout_s = runtime.number("discovery_timeout_s", 0.1, 600.0);
+  const std::string qos = runtime.text("qos_file");
+  options.qos_file = qos.empty() || qos.front() == '/' ? qos : std::string(VIL_DEPLOY_DIR) + "/" + qos;
+}
+
+NodeRuntime::NodeRuntime(RuntimeOptions options) : options_(std::move(options)) {}
+
+NodeRuntime::~NodeRuntime() = default;
+
+core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions options) {
+  std::unique_ptr<NodeRuntime> self(new NodeRuntime(std::move(options)));
+  if (self->options_.mode == TimeMode::kLockstep) {
+    auto lockstep = std::make_unique<core::LockstepClock>();
+    self->lockstep_clock_ = lockstep.get();
+    self->clock_ = std::move(lockstep);
+  } else {
+    self->clock_ = std::make_unique<core::SteadyClock>();
+  }
+  dds::ParticipantOptions participant_options;
+  participant_options.process = self->options_.process;
+  participant_options.domain_id = self->options_.domain_id;
+  participant_options.qos_file = self->options_.qos_file;
+  auto participant = dds::Participant::create(participant_options, *self->clock_);
+  if (!participant) {
+    return participant.error();
+  }
+  self->participant_ = std::move(participant.value());
+  if (auto wired = self->wire(); !wired) {
+    return wired.error();
+  }
+  return self;
+}
+
+core::Status NodeRuntime::wire() {
+  auto hb_writer = participant_->writer<msg::Heartbeat>(dds::topic::kHeartbeat);
+  if (!hb_writer) {
+    return hb_writer.error();
+  }
+  heartbeat_writer_ = hb_writer.value();
+  heartbeat_.process(options_.process);
+  heartbeat_.state(msg::HEALTH_STARTING);
+  auto hb_reader = participant_->reader<msg::Heartbeat>(dds::topic::kHeartbeat);
+  if (!hb_reader) {
+    return hb_reader.error();
+  }
+  add_periodic("heartbeat", options_.heartbeat_rate_hz, [this](std::int64_t now_ns) { publish_heartbeat(now_ns); });
+  if (options_.mode != TimeMode::kLockstep) {
+    return core::Ok{};
+  }
+  if (options_.time_master) {
+    auto tick_writer = participant_->writer<msg::ClockTick>(dds::topic::kClockTick);
+    auto ack_reader = participant_->reader<msg::ClockAck>(dds::topic::kClockAck);
+    if (!tick_writer || !ack_reader) {
+      return core::make_error(!tick_writer ? tick_writer.error().message : ack_reader.error().message);
+    }
+    tick_writer_ = tick_writer.value();
+    protocol_reader_ = &ack_reader.value().base();
+    ack_reader.value().on_message([this](const msg::ClockAck& ack, const dds::SampleMeta&) {
+      if (ack.tick() != awaited_ack_tick_ ||
+          std::find(acked_by_.begin(), acked_by_.end(), ack.header().source()) != acked_by_.end()) {
+        return;
+      }
+      acked_by_.push_back(ack.header().source());
+      peer_refs_.insert(peer_refs_.end(), ack.published().begin(), ack.published().end());
+      // The ack itself is listed too, so a recorder holds every ack but those of the closing tick.
+      msg::SampleRef self_ref;
+      self_ref.topic(std::string(dds::topic::kClockAck));
+      self_ref.source(ack.header().source());
+      self_ref.sequence_number(ack.header().sequence_number());
+      peer_refs_.push_back(std::move(self_ref));
+    });
+    return core::Ok{};
+  }
+  auto tick_reader = participant_->reader<msg::ClockTick>(dds::topic::kClockTick);
+  auto ack_writer = participant_->writer<msg::ClockAck>(dds::topic::kClockAck);
+  if (!tick_reader || !ack_writer) {
+    return core::make_error(!tick_reader ? tick_reader.error().message : ack_writer.error().message);
+  }
+  ack_writer_ = ack_writer.value();
+  tick_reader.value().on_message([this](const msg::ClockTick& tick, const dds::SampleMeta&) {
+    const bool already_done = acked_any_ && tick.tick() <= ticks_completed_;
+    if (!already_done && (!pending_tick_ || tick.tick() > pending_tick_->tick())) {
+      pending_tick_ = tick;
+    }
+  });
+  return core::Ok{};
+}
+
+void NodeRuntime::add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t)> fn) {
+  const std::int64_t period = period_ns_from_rate(rate_hz);
+  tasks_.push_back(Task{std::move(name), core::PeriodicSchedule(period, 0), metrics::LoopTiming(period), std::move(fn)});
+}
+
+void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
+  heartbeat_.state(state);
+  if (heartbeat_.detail() != detail) {
+    heartbeat_.detail(std::move(detail));
+  }
+}
+
+void NodeRuntime::publish_heartbeat(std::int64_t /*now_ns*/) {
+  heartbeat_.peers_matched(participant_->writers_matched(options_.run_processes, nullptr));
+  heartbeat_writer_->publish(heartbeat_);
+}
+
+void NodeRuntime::run_due_tasks(std::int64_t now_ns) {
+  for (auto& task : tasks_) {
+    if (!task.schedule.is_due(now_ns)) {
+      continue;
+    }
+    task.timing.on_iteration(task.schedule.next_due_ns(), now_ns);
+    task.fn(now_ns);
+    task.schedule.mark_run(now_ns);
+  }
+}
+
+bool NodeRuntime::manifest_satisfied(const std::vector<msg::SampleRef>& manifest, std::string* waiting_for) const {
+  for (const auto& ref : manifest) {
+    if (ref.source() == options_.process) {
+      continue;
+    }
+    // Every reader of the topic must hold the sample (the recorder has two on some topics).
+    for (const auto& reader : participant_->readers()) {
+      if (reader->spec().name == ref.topic() && reader->last_sequence_from(ref.source()) < ref.sequence_number()) {
+        if (waiting_for != nullptr) {
+          *waiting_for = ref.topic() + " #" + std::to_string(ref.sequence_number()) + " from " + ref.source();
+        }
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s,
+                             const std::function<std::string()>& what) {
+  const core::SteadyClock wall;
+  const std::int64_t deadline = wall.now_ns() + core::s_to_ns(timeout_s);
+  while (!done()) {
+    if (stop_requested()) {
+      return false;
+    }
+    if (wall.now_ns() > deadline) {
+      spdlog::error("lockstep: gave up after {:.1f} s: {}", timeout_s, what());
+      return false;
+    }
+    participant_->wait(kWaitSliceNs / 4);
+    participant_->drain_readers();
+  }
+  return true;
+}
+
+void NodeRuntime::release(const std::vector<msg::SampleRef>& manifest) {
+  for (const auto& reader : participant_->readers()) {
+    if (reader->gated()) {
+      reader->release(manifest);
+    }
+  }
+}
+
+int NodeRuntime::run() {
+  spdlog::info("running in {} mode on domain {}", to_string(options_.mode), options_.domain_id);
+  if (options_.mode == TimeMode::kLockstep) {
+    for (const auto& reader : participant_->readers()) {
+      reader->set_gated(reader->spec().name != dds::topic::kClockTick && reader.get() != protocol_reader_);
+    }
+  }
+  int code = 0;
+  if (options_.mode == TimeMode::kRealtime) {
+    code = run_realtime();
+  } else {
+    code = options_.time_master ? run_lockstep_master() : run_lockstep_follower();
+  }
+  print_summary();
+  return code;
+}
+
+int NodeRuntime::run_realtime() {
+  const std::int64_t start = clock_->now_ns();
+  for (auto& task : tasks_) {
+    task.schedule = core::PeriodicSchedule(task.schedule.period_ns(), start);
+  }
+  set_health(msg::HEALTH_OK, "");
+  const std::int64_t duration = core::s_to_ns(options_.duration_s);
+  while (!stop_requested()) {
+    const std::int64_t now = clock_->now_ns();
+    if (duration > 0 && now - start >= duration) {
+      break;
+    }
+    run_due_tasks(now);
+    std::int64_t next = now + kWaitSliceNs;
+    for (const auto& task : tasks_) {
+      next = std::min(next, task.schedule.next_due_ns());
+    }
+    const std::int64_t timeout = next - clock_->now_ns();
+    if (timeout > 0) {
+      participant_->wait(timeout);
+    }
+    participant_->drain_readers();
+  }
+  return 0;
+}
+
+int NodeRuntime::run_lockstep_master() {
+  std::vector<std::string> peers;
+  for (const auto& p : options_.run_processes) {
+    if (p != options_.process) {
+      peers.push_back(p);
+    }
+  }
+  const auto all_acked = [&] {
+    return std::all_of(peers.begin(), peers.end(), [&](const std::string& p) {
+      return std::find(acked_by_.begin(), acked_by_.end(), p) != acked_by_.end();
+    });
+  };
+  const auto missing_acks = [&] {
+    std::string list;
+    for (const auto& p : peers) {
+      if (std::find(acked_by_.begin(), acked_by_.end(), p) == acked_by_.end()) {
+        list += (list.empty() ? "" : ", ") + p;
+      }
+    }
+    return "tick " + std::to_string(awaited_ack_tick_) + " not acknowledged by " + list;
+  };
+  // Tick 0 is the start-up handshake: a process acknowledges it once all its
+  // writers have matched their readers, so no sample of the run is lost.
+  awaited_ack_tick_ = 0;
+  tick_.tick(0);
+  tick_writer_->publish(tick_);
+  std::string unmatched;
+  const bool ready = wait_until([&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
+                                options_.discovery_timeout_s,
+                                [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); });
+  if (!ready) {
+    return stop_requested() ? 0 : 2;
+  }
+  set_health(msg::HEALTH_OK, "");
+  participant_->publications().clear();
+  peer_refs_.clear();
+  const std::int64_t step = core::s_to_ns(options_.step_s);
+  // After the last working tick comes one closing tick: no work, but its
+  // manifest lists what was published during the last working tick, so every
+  // process (and the recorder) receives it before exiting.
+  std::uint64_t last_working_tick = options_.duration_s > 0
+                                        ? static_cast<std::uint64_t>(std::llround(options_.duration_s / options_.step_s))
+                                        : UINT64_MAX - 1;
+  std::uint64_t last_tick = last_working_tick + 1;
+  std::vector<msg::SampleRef> manifest;
+  std::string waiting;
+  for (std::uint64_t k = 1; k <= last_tick; ++k) {
+    const auto t = static_cast<std::int64_t>(k) * step;
+    lockstep_clock_->set_ns(t);
+    if (!wait_until([&] { return manifest_satisfied(peer_refs_, &waiting); }, options_.lockstep_timeout_s,
+                    [&] { return "tick " + std::to_string(k) + ": waiting for " + waiting; })) {
+      return stop_requested() ? 0 : 3;
+    }
+    release(peer_refs_);
+    if (k <= last_working_tick) {
+      run_due_tasks(t);
+    }
+    manifest.swap(peer_refs_);
+    peer_refs_.clear();
+    participant_->publications().for_each([&](const dds::TopicSpec& spec, std::uint64_t seq) {
+      msg::SampleRef ref;
+      ref.topic(std::string(spec.name));
+      ref.source(options_.process);
+      ref.sequence_number(seq);
+      manifest.push_back(std::move(ref));
+    });
+    participant_->publications().clear();
+    // Acknowledgements arrive in any order; a sorted manifest keeps runs bit-identical.
+    std::sort(manifest.begin(), manifest.end(), [](const msg::SampleRef& a, const msg::SampleRef& b) {
+      return std::tie(a.source(), a.topic()) < std::tie(b.source(), b.topic());
+    });
+    if (stop_requested() && k < last_working_tick) {
+      last_working_tick = k;
+      last_tick = k + 1;
+    }
+    const bool final_tick = k == last_tick;
+    tick_.tick(k);
+    tick_.sim_time_ns(t);
+    tick_.step_ns(step);
+    tick_.final_tick(final_tick);
+    tick_.manifest().swap(manifest);
+    manifest.clear();
+    awaited_ack_tick_ = k;
+    acked_by_.clear();
+    tick_writer_->publish(tick_);
+    participant_->publications().clear();
+    if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks)) {
+      return 3;
+    }
+    ticks_completed_ = k;
+    if (final_tick) {
+      break;
+    }
+  }
+  spdlog::info("lockstep: {} ticks completed, simulated {:.3f} s", ticks_completed_,
+               core::ns_to_s(static_cast<std::int64_t>(std::min(ticks_completed_, last_working_tick)) * step));
+  return 0;
+}
+
+int NodeRuntime::run_lockstep_follower() {
+  const core::SteadyClock wall;
+  std::int64_t last_progress = wall.now_ns();
+  std::string waiting;
+  while (!stop_requested()) {
+    participant_->wait(kWaitSliceNs);
+    participant_->drain_readers();
+    const double idle_s = core::ns_to_s(wall.now_ns() - last_progress);
+    if (!pending_tick_) {
+      if (idle_s > options_.lockstep_timeout_s + options_.discovery_timeout_s) {
+        spdlog::error("lockstep: no clock tick from the time master for {:.1f} s", idle_s);
+        return 3;
+      }
+      continue;
+    }
+    const msg::ClockTick& tick = *pending_tick_;
+    const bool handshake = tick.tick() == 0;
+    const bool ready = handshake ? participant_->writers_matched(options_.run_processes, &waiting)
+                                 : manifest_satisfied(tick.manifest(), &waiting);
+    if (!ready) {
+      if (idle_s > (handshake ? options_.discovery_timeout_s : options_.lockstep_timeout_s)) {
+        spdlog::error("lockstep: tick {}: gave up waiting for {}", tick.tick(), waiting);
+        return 3;
+      }
+      continue;
+    }
+    if (!handshake) {
+      lockstep_clock_->set_ns(tick.sim_time_ns());
+      release(tick.manifest());
+      if (!tick.final_tick()) {
+        set_health(msg::HEALTH_OK, heartbeat_.detail());
+        run_due_tasks(tick.sim_time_ns());
+      }
+    }
+    ack_.tick(tick.tick());
+    ack_.published().clear();
+    participant_->publications().for_each([&](const dds::TopicSpec& spec, std::uint64_t seq) {
+      msg::SampleRef ref;
+      ref.topic(std::string(spec.name));
+      ref.source(options_.process);
+      ref.sequence_number(seq);
+      ack_.published().push_back(std::move(ref));
+    });
+    participant_->publications().clear();
+    ack_writer_->publish(ack_);
+    participant_->publications().clear();
+    const bool final_tick = tick.final_tick();
+    ticks_completed_ = tick.tick();
+    acked_any_ = true;
+    pending_tick_.reset();
+    last_progress = wall.now_ns();
+    if (final_tick) {
+      spdlog::info("lockstep: final tick {} acknowledged", ticks_completed_);
+      return 0;
+    }
+  }
+  return 0;
+}
+
+namespace {
+double us(std::int64_t ns) { return static_cast<double>(ns) / 1e3; }
+}  // namespace
+
+void NodeRuntime::print_summary() const {
+  for (const auto& reader : participant_->readers()) {
+    const auto s = reader->latency().summary();
+    spdlog::info("topic {:<20} received {:>7}  gaps {:>4}  latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
+                 reader->spec().name, reader->samples_received(), reader->sequence_gaps(), us(s.p50_ns),
+                 us(s.p99_ns), us(s.max_ns));
+  }
+  for (const auto& task : tasks_) {
+    const auto j = task.timing.period_jitter().summary();
+    spdlog::info("loop  {:<20} iterations {:>7}  deadline misses {:>4}  period jitter p99 {:.1f} us max {:.1f} us",
+                 task.name, task.timing.iterations(), task.timing.deadline_misses(), us(j.p99_ns),
+                 us(j.max_ns));
+  }
+}
+
+}  // namespace vil::node

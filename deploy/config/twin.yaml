@@ -1,0 +1,13 @@
+# vil-twin configuration. Every key is required; paths are relative to deploy/.
+runtime:
+  qos_file: qos/vil_qos.xml
+  heartbeat_rate_hz: 1
+  lockstep_timeout_s: 10
+  discovery_timeout_s: 20
+twin:
+  scenario: scenarios/default.yaml
+  seed: 1
+  lockstep_step_s: 0.01     # lockstep tick; the finest loop rate of the run (actuator 100 Hz)
+  world_rate_hz: 10         # world step and localization / world/vehicles publication
+  spat_rate_hz: 10
+  vehicle_range_m: 150      # surrounding vehicles published within this distance of the ego

@@ -1,0 +1,261 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  QoS of every topic of the VIL runtime, loaded by each process at start.
+  Each topic has a data_writer and a data_reader profile named after the topic;
+  a process refuses to start if a profile it needs is missing.
+  All topics are RELIABLE: the stack runs on one host or a vehicle LAN, and
+  lockstep runs must lose nothing. Deadlines are the nominal period plus
+  margin; they are wall-clock bounds, meaningful in real-time mode.
+  The "recorder" reader profile (KEEP_ALL, VOLATILE, no deadline) matches
+  every writer, so a recording keeps every sample.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="participant">
+      <rtps>
+        <name>vil</name>
+      </rtps>
+    </participant>
+    <!-- clock/tick: lockstep tick: late joiners must still see the start-up tick 0 -->
+    <data_writer profile_name="clock/tick">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="clock/tick">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+    <!-- clock/ack: one ack per process per tick; depth covers every process of a run -->
+    <data_writer profile_name="clock/ack">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="clock/ack">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    </data_reader>
+    <!-- localization: dGPS pose at 10 Hz; a 250 ms deadline flags a stalled twin -->
+    <data_writer profile_name="localization">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="localization">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_reader>
+    <!-- world/vehicles: surrounding vehicles at 10 Hz; only the newest matters -->
+    <data_writer profile_name="world/vehicles">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="world/vehicles">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+    </data_reader>
+    <!-- spat: SPaT at 10 Hz -->
+    <data_writer profile_name="spat">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="spat">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+    </data_reader>
+    <!-- spat/actual: DSRC feed; a 1 s deadline is the stale-feed bound -->
+    <data_writer profile_name="spat/actual">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="spat/actual">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_reader>
+    <!-- plan/trajectory: 1 Hz plan; a late joiner gets the current plan -->
+    <data_writer profile_name="plan/trajectory">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+          <deadline><period><sec>2</sec><nanosec>500000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="plan/trajectory">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+          <deadline><period><sec>2</sec><nanosec>500000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+    <!-- plan/lane_decision: published on change and with every plan -->
+    <data_writer profile_name="plan/lane_decision">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="plan/lane_decision">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+    <!-- control/command: 20 Hz MPC output; deadline and liveliness feed the fail-safe -->
+    <data_writer profile_name="control/command">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>150000000</nanosec></period></deadline>
+          <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>125000000</nanosec></announcement_period></liveliness>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="control/command">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>150000000</nanosec></period></deadline>
+          <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_reader>
+    <!-- vehicle/state: 100 Hz sensor state from CAN -->
+    <data_writer profile_name="vehicle/state">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="vehicle/state">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    </data_reader>
+    <!-- energy/measurement: 10 Hz energy; every sample counts for the totals -->
+    <data_writer profile_name="energy/measurement">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="energy/measurement">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    </data_reader>
+    <!-- actuator/status: state machine status; a late joiner sees the current state -->
+    <data_writer profile_name="actuator/status">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+          <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="actuator/status">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+          <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+    <!-- health/heartbeat: 1 Hz per process; depth covers every process of a run -->
+    <data_writer profile_name="health/heartbeat">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>3</sec><nanosec>0</nanosec></period></deadline>
+          <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>750000000</nanosec></announcement_period></liveliness>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="health/heartbeat">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+          <deadline><period><sec>3</sec><nanosec>0</nanosec></period></deadline>
+          <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    </data_reader>
+    <!-- fault/injection: drill requests; rare, none may be lost -->
+    <data_writer profile_name="fault/injection">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="fault/injection">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+    </data_reader>
+    <data_reader profile_name="recorder">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+    </data_reader>
+  </profiles>
+</dds>

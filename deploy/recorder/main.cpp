@@ -1,0 +1,57 @@
+// vil-recorder: records every sample of every topic of a domain into SQLite.
+// In lockstep mode it is a lockstep participant, so a recording is complete
+// and the same seed gives the same recording.
+#include "vil/dds/topics.hpp"
+#include "vil/log/log.hpp"
+#include "vil/node/node_cli.hpp"
+#include "vil/recording/recording.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vil-recorder: record every topic of a domain into an SQLite file"};
+  vil::node::ProcessCli cli;
+  vil::node::add_process_options(app, cli, "config/recorder.yaml");
+  std::string output;
+  app.add_option("--output,-o", output, "recording file to create")->required();
+  CLI11_PARSE(app, argc, argv);
+  vil::log::init("vil-recorder", cli.log_level);
+  auto options = vil::node::load_process_config(cli, "vil-recorder", "recorder", [](vil::config::ConfigReader&) {});
+  if (!options) {
+    return vil::node::refuse_to_start(options.error());
+  }
+  auto recording = vil::recording::RecordingWriter::create(output);
+  if (!recording) {
+    return vil::node::refuse_to_start(recording.error());
+  }
+  auto& rec = *recording.value();
+  (void)rec.set_metadata("mode", cli.mode);
+  (void)rec.set_metadata("domain", std::to_string(cli.domain_id));
+
+  vil::node::install_stop_signal_handlers();
+  auto runtime = vil::node::NodeRuntime::create(options.value());
+  if (!runtime) {
+    return vil::node::refuse_to_start(runtime.error());
+  }
+  std::uint64_t failed = 0;
+  std::vector<std::uint8_t> bytes;
+  for (const auto& spec : vil::dds::kTopics) {
+    auto reader = runtime.value()->participant().generic_reader(spec.name, "recorder");
+    auto topic_id = rec.add_topic(std::string(spec.name), std::string(spec.type_name));
+    if (!reader || !topic_id) {
+      return vil::node::refuse_to_start(!reader ? reader.error() : topic_id.error());
+    }
+    vil::dds::ReaderBase* base = reader.value();
+    const int id = topic_id.value();
+    base->on_sample = [&, base, id](const void* sample, const vil::dds::SampleMeta& meta) {
+      const auto& header = base->info().header_of(sample);
+      if (!base->serialize_current(bytes) ||
+          !rec.write(id, header.source(), header.sequence_number(), header.source_stamp_ns(), meta.receive_ns, bytes)) {
+        ++failed;
+      }
+    };
+  }
+  const int code = runtime.value()->run();
+  runtime.value()->participant().drain_readers();
+  (void)rec.commit();
+  spdlog::info("recorded {} samples into {} ({} failed)", rec.written(), output, failed);
+  return code != 0 ? code : (failed > 0 ? 5 : 0);
+}

@@ -1,0 +1,290 @@
+// vil: the operator's front door. Launches and supervises the processes of a
+// run, records, and reads recordings; it holds none of their logic.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+#include "health.h"
+#include "supervisor.hpp"
+#include "vil/dds/participant.hpp"
+#include "vil/log/log.hpp"
+#include "vil/node/node_runtime.hpp"
+#include "vil/recording/recording.hpp"
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+namespace {
+
+using vil::front::ChildSpec;
+using vil::front::Supervisor;
+
+struct RunArgs {
+  std::string scenario;
+  double duration_s = 60.0;
+  std::string mode = "lockstep";
+  std::string record;
+  std::int64_t seed = -1;
+  int domain = -1;
+  double discovery_timeout_s = 20.0;
+};
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) {
+    out += (out.empty() ? "" : ",") + i;
+  }
+  return out;
+}
+
+int private_domain() { return 100 + static_cast<int>(getpid() % 100); }
+
+std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
+  std::vector<std::string> processes = {"vil-twin", "vil-planner", "vil-actuator"};
+  if (!a.record.empty()) {
+    processes.emplace_back("vil-recorder");
+  }
+  const std::vector<std::string> common = {"--domain", std::to_string(domain), "--mode", a.mode, "--peers",
+                                           join(processes)};
+  std::vector<ChildSpec> specs;
+  for (const auto& p : processes) {
+    ChildSpec s{p, common};
+    if (p == "vil-twin") {
+      if (a.mode == "lockstep") {
+        s.args.insert(s.args.end(), {"--duration-s", std::to_string(a.duration_s)});
+      }
+      if (!a.scenario.empty()) {
+        s.args.insert(s.args.end(), {"--scenario", a.scenario});
+      }
+      if (a.seed >= 0) {
+        s.args.insert(s.args.end(), {"--seed", std::to_string(a.seed)});
+      }
+    }
+    if (p == "vil-recorder") {
+      s.args.insert(s.args.end(), {"--output", a.record});
+    }
+    specs.push_back(std::move(s));
+  }
+  return specs;
+}
+
+// Watches health/heartbeat: a process counts as having found its peers once
+// it reports peers_matched.
+class HeartbeatWatch {
+ public:
+  bool open(int domain) {
+    vil::dds::ParticipantOptions o;
+    o.process = "vil";
+    o.domain_id = domain;
+    o.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
+    auto p = vil::dds::Participant::create(o, clock_);
+    if (!p) {
+      spdlog::error("{}", p.error().message);
+      return false;
+    }
+    participant_ = std::move(p.value());
+    auto reader = participant_->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+    if (!reader) {
+      spdlog::error("{}", reader.error().message);
+      return false;
+    }
+    reader.value().on_message([this](const vil::msg::Heartbeat& hb, const vil::dds::SampleMeta&) {
+      matched_[hb.process()] = matched_[hb.process()] || hb.peers_matched();
+    });
+    return true;
+  }
+  void spin(std::int64_t timeout_ns) {
+    participant_->wait(timeout_ns);
+    participant_->drain_readers();
+  }
+  bool matched(const std::string& process) const {
+    auto it = matched_.find(process);
+    return it != matched_.end() && it->second;
+  }
+
+ private:
+  vil::core::SteadyClock clock_;
+  std::unique_ptr<vil::dds::Participant> participant_;
+  std::map<std::string, bool> matched_;
+};
+
+int cmd_run(const RunArgs& a) {
+  const int domain = a.domain >= 0 ? a.domain : private_domain();
+  HeartbeatWatch watch;
+  if (!watch.open(domain)) {
+    return 2;
+  }
+  Supervisor sup(vil::front::executable_dir());
+  const auto specs = run_children(a, domain);
+  for (const auto& s : specs) {
+    if (!sup.start(s)) {
+      spdlog::error("cannot start {}", s.name);
+      return 2;
+    }
+  }
+  spdlog::info("run: {} mode, domain {}, {} s{}", a.mode, domain, a.duration_s,
+               a.record.empty() ? "" : ", recording to " + a.record);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  bool failed = false;
+  while (!vil::node::stop_requested()) {
+    watch.spin(50'000'000);
+    sup.poll();
+    if (sup.any_failed()) {
+      failed = true;
+      break;
+    }
+    if (sup.all_exited() || (a.mode == "realtime" && elapsed_s() >= a.duration_s)) {
+      break;
+    }
+  }
+  sup.stop_all(2.0);
+  watch.spin(10'000'000);
+  int code = 0;
+  for (const auto& c : sup.children()) {
+    const bool ok = c.exit_code == 0;
+    const bool found = watch.matched(c.spec.name);
+    spdlog::info("  {:<13} {:<22} {}", c.spec.name, c.how, found ? "peers matched" : "NEVER MATCHED ITS PEERS");
+    if (!ok || !found) {
+      code = 1;
+    }
+  }
+  spdlog::info("run: {} after {:.1f} s wall time", code == 0 && !failed ? "completed" : "FAILED", elapsed_s());
+  return failed ? 1 : code;
+}
+
+int cmd_record(int domain, const std::string& output, const std::string& mode, double duration_s) {
+  Supervisor sup(vil::front::executable_dir());
+  ChildSpec s{"vil-recorder",
+              {"--domain", std::to_string(domain), "--mode", mode, "--output", output, "--duration-s",
+               std::to_string(duration_s)}};
+  if (!sup.start(s)) {
+    return 2;
+  }
+  while (!sup.all_exited()) {
+    if (vil::node::stop_requested()) {
+      sup.stop_all(2.0);
+    }
+    sup.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return sup.children().front().exit_code;
+}
+
+int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
+  auto reader = vil::recording::RecordingReader::open(file);
+  if (!reader) {
+    spdlog::error("{}", reader.error().message);
+    return 2;
+  }
+  if (digest) {
+    auto digests = reader.value()->payload_digests();
+    if (!digests) {
+      spdlog::error("{}", digests.error().message);
+      return 2;
+    }
+    for (const auto& [name, hex] : digests.value()) {
+      std::printf("{\"topic\":\"%s\",\"digest\":\"%s\"}\n", name.c_str(), hex.c_str());
+    }
+    return 0;
+  }
+  std::map<std::string, std::unique_ptr<eprosima::fastdds::dds::TopicDataType>> types;
+  std::uint64_t undecodable = 0;
+  vil::dds::JsonWriter w;
+  auto status = reader.value()->for_each(topic, [&](const vil::recording::RecordedSample& s) {
+    const auto* info = vil::dds::find_message_type(s.type);
+    auto& type = types[s.type];
+    if (info != nullptr && !type) {
+      type = info->make_type_support();
+    }
+    w.clear();
+    w.begin_object();
+    w.key("topic");
+    w.string(s.topic);
+    w.key("source");
+    w.string(s.source);
+    w.key("sequence_number");
+    w.integer(s.sequence_number);
+    w.key("source_stamp_ns");
+    w.integer(static_cast<std::int64_t>(s.source_stamp_ns));
+    w.key("receive_stamp_ns");
+    w.integer(static_cast<std::int64_t>(s.receive_stamp_ns));
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
+    std::copy(s.data.begin(), s.data.end(), payload.data);
+    payload.length = static_cast<std::uint32_t>(s.data.size());
+    void* sample = type ? type->createData() : nullptr;
+    if (sample != nullptr && type->deserialize(&payload, sample)) {
+      w.key("data");
+      info->to_json(sample, w);
+    } else {
+      ++undecodable;
+    }
+    if (sample != nullptr) {
+      type->deleteData(sample);
+    }
+    w.end_object();
+    std::printf("%s\n", w.str().c_str());
+    return true;
+  });
+  if (!status) {
+    spdlog::error("{}", status.error().message);
+    return 2;
+  }
+  if (undecodable > 0) {
+    spdlog::warn("{} samples could not be decoded", undecodable);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vil: run, record and inspect the VIL runtime"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
+
+  RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "start twin, planner and actuator unit and supervise them");
+  run_cmd->add_option("--scenario", run.scenario, "scenario YAML (default: the twin's configured scenario)");
+  run_cmd->add_option("--duration-s", run.duration_s, "simulated (lockstep) or wall (realtime) seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  run_cmd->add_option("--mode", run.mode, "realtime|lockstep")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->capture_default_str();
+  run_cmd->add_option("--record", run.record, "record every topic into this SQLite file");
+  run_cmd->add_option("--seed", run.seed, "traffic seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--domain", run.domain, "DDS domain (default: a private one)")->check(CLI::Range(0, 232));
+
+  int rec_domain = 0;
+  std::string rec_output;
+  std::string rec_mode = "realtime";
+  double rec_duration = 0.0;
+  auto* rec_cmd = app.add_subcommand("record", "record every topic of a domain into an SQLite file");
+  rec_cmd->add_option("--domain", rec_domain, "DDS domain")->required()->check(CLI::Range(0, 232));
+  rec_cmd->add_option("--output,-o", rec_output, "recording file")->required();
+  rec_cmd->add_option("--mode", rec_mode, "realtime|lockstep")->check(CLI::IsMember({"realtime", "lockstep"}));
+  rec_cmd->add_option("--duration-s", rec_duration, "stop after this long (0: until Ctrl-C)");
+
+  std::string dump_file;
+  std::string dump_topic;
+  bool dump_digest = false;
+  auto* dump_cmd = app.add_subcommand("dump", "print a recording as JSON lines");
+  dump_cmd->add_option("file", dump_file, "recording")->required()->check(CLI::ExistingFile);
+  dump_cmd->add_option("--topic", dump_topic, "only this topic");
+  dump_cmd->add_flag("--digest", dump_digest, "print one payload digest per topic instead");
+
+  CLI11_PARSE(app, argc, argv);
+  vil::log::init("vil", log_level);
+  vil::node::install_stop_signal_handlers();
+  if (*run_cmd) {
+    return cmd_run(run);
+  }
+  if (*rec_cmd) {
+    return cmd_record(rec_domain, rec_output, rec_mode, rec_duration);
+  }
+  return cmd_dump(dump_file, dump_topic, dump_digest);
+}

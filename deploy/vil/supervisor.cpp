@@ -1,0 +1,112 @@
+#include "supervisor.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+namespace vil::front {
+
+std::string executable_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) {
+    return ".";
+  }
+  buf[n] = '\0';
+  std::string path(buf);
+  return path.substr(0, path.find_last_of('/'));
+}
+
+Supervisor::~Supervisor() { stop_all(2.0); }
+
+bool Supervisor::start(const ChildSpec& spec) {
+  const std::string path = bin_dir_ + "/" + spec.name;
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(path.c_str()));
+  for (const auto& a : spec.args) {
+    argv.push_back(const_cast<char*>(a.c_str()));
+  }
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    return false;
+  }
+  if (pid == 0) {
+    execv(path.c_str(), argv.data());
+    std::fprintf(stderr, "vil: cannot execute %s: %s\n", path.c_str(), std::strerror(errno));
+    _exit(127);
+  }
+  Child child;
+  child.spec = spec;
+  child.pid = pid;
+  children_.push_back(std::move(child));
+  return true;
+}
+
+bool Supervisor::poll() {
+  bool changed = false;
+  for (auto& c : children_) {
+    if (c.exited) {
+      continue;
+    }
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      c.exited = true;
+      changed = true;
+      if (WIFEXITED(status)) {
+        c.exit_code = WEXITSTATUS(status);
+        c.how = "exit " + std::to_string(c.exit_code);
+      } else {
+        c.exit_code = 128 + WTERMSIG(status);
+        c.how = "killed by signal " + std::to_string(WTERMSIG(status));
+      }
+    }
+  }
+  return changed;
+}
+
+bool Supervisor::all_exited() const {
+  for (const auto& c : children_) {
+    if (!c.exited) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Supervisor::any_failed() const {
+  for (const auto& c : children_) {
+    if (c.exited && c.exit_code != 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void Supervisor::stop_all(double grace_s) {
+  for (const auto& c : children_) {
+    if (!c.exited) {
+      kill(c.pid, SIGTERM);
+    }
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  while (!all_exited() && std::chrono::steady_clock::now() < deadline) {
+    poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto& c : children_) {
+    if (!c.exited) {
+      kill(c.pid, SIGKILL);
+    }
+  }
+  while (!all_exited()) {
+    poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+}  // namespace vil::front

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace vil::front {
+
+struct ChildSpec {
+  std::string name;  // process name, e.g. vil-planner
+  std::vector<std::string> args;
+};
+
+struct Child {
+  ChildSpec spec;
+  pid_t pid = -1;
+  bool exited = false;
+  int exit_code = 0;
+  std::string how;  // "exit 0", "signal 9", ...
+};
+
+// Starts and watches the processes of a run. Only launching and supervision
+// live here; what each process does is in its own folder.
+class Supervisor {
+ public:
+  explicit Supervisor(std::string bin_dir) : bin_dir_(std::move(bin_dir)) {}
+  ~Supervisor();
+
+  bool start(const ChildSpec& spec);
+  // Reaps children that exited; returns true when one exited since the last call.
+  bool poll();
+  bool all_exited() const;
+  bool any_failed() const;
+  // SIGTERM to every live child, then SIGKILL after grace_s.
+  void stop_all(double grace_s);
+  const std::vector<Child>& children() const { return children_; }
+
+ private:
+  std::string bin_dir_;
+  std::vector<Child> children_;
+};
+
+// Directory of the running executable (where the other binaries are).
+std::string executable_dir();
+
+}  // namespace vil::front
