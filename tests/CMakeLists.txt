@@ -1,0 +1,40 @@
+# Test tiers by ctest label: unit (pure cores, no middleware) and
+# integration (real processes over real DDS). Later tiers: hardware, drill,
+# fuzz, bench (bench is excluded from the default test command).
+include(GoogleTest)
+
+function(vil_unit_test name)
+  add_executable(${name} unit/${name}.cpp)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARGN})
+  vil_target_defaults(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vil_unit_test(test_latency_histogram vil_core)
+vil_unit_test(test_loop_timing vil_core)
+vil_unit_test(test_config_reader vil_config)
+vil_unit_test(test_signal_plan vil_twin_core)
+vil_unit_test(test_corridor_world vil_twin_core)
+vil_unit_test(test_command_monitor vil_actuator_core)
+vil_unit_test(test_cruise_plan vil_planner_core)
+vil_unit_test(test_json_reflect vil_dds)
+vil_unit_test(test_recording vil_recording)
+target_compile_definitions(test_corridor_world PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
+
+add_library(vil_test_process STATIC integration/process_helpers.cpp)
+target_include_directories(vil_test_process PUBLIC integration)
+target_compile_definitions(vil_test_process PUBLIC VIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                  VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
+target_link_libraries(vil_test_process PUBLIC vil_recording vil_dds GTest::gtest)
+vil_target_defaults(vil_test_process)
+
+function(vil_integration_test name)
+  add_executable(${name} integration/${name}.cpp)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main vil_test_process)
+  add_dependencies(${name} vil vil-twin vil-planner vil-actuator vil-recorder)
+  vil_target_defaults(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS integration TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vil_integration_test(test_lockstep_run)
+vil_integration_test(test_process_lifecycle)

@@ -7,7 +7,9 @@
   lockstep runs must lose nothing. Deadlines are the nominal period plus
   margin; they are wall-clock bounds, meaningful in real-time mode.
   The "recorder" reader profile (KEEP_ALL, VOLATILE, no deadline) matches
-  every writer, so a recording keeps every sample.
+  every writer, so a recording keeps every sample; "recorder/<topic>"
+  profiles (TRANSIENT_LOCAL) take precedence for the topics whose writers keep
+  history, so a recorder that joins late still gets it.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -254,6 +256,34 @@
         <qos>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+    </data_reader>
+    <data_reader profile_name="recorder/clock/tick">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+    </data_reader>
+    <data_reader profile_name="recorder/plan/trajectory">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+    </data_reader>
+    <data_reader profile_name="recorder/plan/lane_decision">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+    </data_reader>
+    <data_reader profile_name="recorder/actuator/status">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
     </data_reader>

@@ -34,14 +34,22 @@ int main(int argc, char** argv) {
   std::uint64_t failed = 0;
   std::vector<std::uint8_t> bytes;
   for (const auto& spec : vil::dds::kTopics) {
-    auto reader = runtime.value()->participant().generic_reader(spec.name, "recorder");
+    auto& participant = runtime.value()->participant();
+    // Topics the runtime already reads (heartbeat, clock/tick) are tapped, not read twice.
+    vil::core::Result<vil::dds::ReaderBase*> reader = participant.find_reader(spec.name);
+    if (reader.value() == nullptr) {
+      reader = participant.generic_reader(spec.name, "recorder/" + std::string(spec.name));
+    }
+    if (!reader) {
+      reader = participant.generic_reader(spec.name, "recorder");
+    }
     auto topic_id = rec.add_topic(std::string(spec.name), std::string(spec.type_name));
     if (!reader || !topic_id) {
       return vil::node::refuse_to_start(!reader ? reader.error() : topic_id.error());
     }
     vil::dds::ReaderBase* base = reader.value();
     const int id = topic_id.value();
-    base->on_sample = [&, base, id](const void* sample, const vil::dds::SampleMeta& meta) {
+    base->tap = [&, base, id](const void* sample, const vil::dds::SampleMeta& meta) {
       const auto& header = base->info().header_of(sample);
       if (!base->serialize_current(bytes) ||
           !rec.write(id, header.source(), header.sequence_number(), header.source_stamp_ns(), meta.receive_ns, bytes)) {

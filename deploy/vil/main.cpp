@@ -1,5 +1,6 @@
 // vil: the operator's front door. Launches and supervises the processes of a
 // run, records, and reads recordings; it holds none of their logic.
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -8,13 +9,11 @@
 #include <map>
 #include <thread>
 
-#include "health.h"
 #include "supervisor.hpp"
-#include "vil/dds/participant.hpp"
+#include "vil/dds/message_registry.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
 #include "vil/recording/recording.hpp"
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 namespace {
 
@@ -39,15 +38,17 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
-int private_domain() { return 100 + static_cast<int>(getpid() % 100); }
+int private_domain() {
+  return 100 + static_cast<int>(getpid() % 100);
+}
 
 std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   std::vector<std::string> processes = {"vil-twin", "vil-planner", "vil-actuator"};
   if (!a.record.empty()) {
     processes.emplace_back("vil-recorder");
   }
-  const std::vector<std::string> common = {"--domain", std::to_string(domain), "--mode", a.mode, "--peers",
-                                           join(processes)};
+  const std::vector<std::string> common = {"--domain", std::to_string(domain), "--mode", a.mode,
+                                           "--peers",  join(processes)};
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
     ChildSpec s{p, common};
@@ -70,52 +71,8 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   return specs;
 }
 
-// Watches health/heartbeat: a process counts as having found its peers once
-// it reports peers_matched.
-class HeartbeatWatch {
- public:
-  bool open(int domain) {
-    vil::dds::ParticipantOptions o;
-    o.process = "vil";
-    o.domain_id = domain;
-    o.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
-    auto p = vil::dds::Participant::create(o, clock_);
-    if (!p) {
-      spdlog::error("{}", p.error().message);
-      return false;
-    }
-    participant_ = std::move(p.value());
-    auto reader = participant_->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
-    if (!reader) {
-      spdlog::error("{}", reader.error().message);
-      return false;
-    }
-    reader.value().on_message([this](const vil::msg::Heartbeat& hb, const vil::dds::SampleMeta&) {
-      matched_[hb.process()] = matched_[hb.process()] || hb.peers_matched();
-    });
-    return true;
-  }
-  void spin(std::int64_t timeout_ns) {
-    participant_->wait(timeout_ns);
-    participant_->drain_readers();
-  }
-  bool matched(const std::string& process) const {
-    auto it = matched_.find(process);
-    return it != matched_.end() && it->second;
-  }
-
- private:
-  vil::core::SteadyClock clock_;
-  std::unique_ptr<vil::dds::Participant> participant_;
-  std::map<std::string, bool> matched_;
-};
-
 int cmd_run(const RunArgs& a) {
   const int domain = a.domain >= 0 ? a.domain : private_domain();
-  HeartbeatWatch watch;
-  if (!watch.open(domain)) {
-    return 2;
-  }
   Supervisor sup(vil::front::executable_dir());
   const auto specs = run_children(a, domain);
   for (const auto& s : specs) {
@@ -127,10 +84,12 @@ int cmd_run(const RunArgs& a) {
   spdlog::info("run: {} mode, domain {}, {} s{}", a.mode, domain, a.duration_s,
                a.record.empty() ? "" : ", recording to " + a.record);
   const auto start = std::chrono::steady_clock::now();
-  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   bool failed = false;
   while (!vil::node::stop_requested()) {
-    watch.spin(50'000'000);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     sup.poll();
     if (sup.any_failed()) {
       failed = true;
@@ -141,15 +100,15 @@ int cmd_run(const RunArgs& a) {
     }
   }
   sup.stop_all(2.0);
-  watch.spin(10'000'000);
   int code = 0;
   for (const auto& c : sup.children()) {
-    const bool ok = c.exit_code == 0;
-    const bool found = watch.matched(c.spec.name);
-    spdlog::info("  {:<13} {:<22} {}", c.spec.name, c.how, found ? "peers matched" : "NEVER MATCHED ITS PEERS");
-    if (!ok || !found) {
-      code = 1;
-    }
+    const char* verdict = c.exit_code == 0                                   ? "ok"
+                          : c.exit_code == vil::node::kExitPeersNeverMatched ? "NEVER MATCHED ITS PEERS"
+                          : c.exit_code == vil::node::kExitLockstepFailed    ? "LOCKSTEP FAILED"
+                          : c.exit_code == vil::node::kExitRefusedToStart    ? "REFUSED TO START"
+                                                                             : "FAILED";
+    spdlog::info("  {:<13} {:<22} {}", c.spec.name, c.how, verdict);
+    code = c.exit_code == 0 ? code : 1;
   }
   spdlog::info("run: {} after {:.1f} s wall time", code == 0 && !failed ? "completed" : "FAILED", elapsed_s());
   return failed ? 1 : code;

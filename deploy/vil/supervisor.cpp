@@ -21,7 +21,9 @@ std::string executable_dir() {
   return path.substr(0, path.find_last_of('/'));
 }
 
-Supervisor::~Supervisor() { stop_all(2.0); }
+Supervisor::~Supervisor() {
+  stop_all(2.0);
+}
 
 bool Supervisor::start(const ChildSpec& spec) {
   const std::string path = bin_dir_ + "/" + spec.name;

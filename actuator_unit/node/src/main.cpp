@@ -41,8 +41,8 @@ class ActuatorNode {
                                             : status.error().message);
     }
     command.value().on_message([this](const vil::msg::ControlCommand& m, const vil::dds::SampleMeta& meta) {
-      const auto verdict = monitor_.on_command({m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()},
-                                               meta.receive_ns);
+      const auto verdict =
+          monitor_.on_command({m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()}, meta.receive_ns);
       rejected_ += verdict == vil::actuator::CommandVerdict::kAccepted ? 0 : 1;
     });
     status_writer_ = status.value();
@@ -56,7 +56,7 @@ class ActuatorNode {
   void step(std::int64_t now_ns) {
     if (monitor_.update(now_ns)) {
       status_.state(monitor_.state() == vil::actuator::MonitorState::kReady ? vil::msg::ACTUATOR_READY
-                                                                             : vil::msg::ACTUATOR_INIT);
+                                                                            : vil::msg::ACTUATOR_INIT);
       status_.reason(monitor_.reason());
       status_.transitions(status_.transitions() + 1);
     }
@@ -87,9 +87,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-actuator", cli.log_level);
   ActuatorConfig config;
-  auto options = vil::node::load_process_config(cli, "vil-actuator", "actuator", [&](vil::config::ConfigReader& r) {
-    config = read_actuator_config(r);
-  });
+  auto options = vil::node::load_process_config(
+      cli, "vil-actuator", "actuator", [&](vil::config::ConfigReader& r) { config = read_actuator_config(r); });
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }

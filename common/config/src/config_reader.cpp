@@ -64,9 +64,13 @@ std::string ConfigReader::key_path(const std::string& key) const {
   return state_->path.empty() ? key : state_->path + "." + key;
 }
 
-void ConfigReader::fail(const std::string& message) { shared_->errors.push_back(message); }
+void ConfigReader::fail(const std::string& message) {
+  shared_->errors.push_back(message);
+}
 
-bool ConfigReader::has(const std::string& key) const { return state_->node.IsMap() && state_->node[key]; }
+bool ConfigReader::has(const std::string& key) const {
+  return state_->node.IsMap() && state_->node[key];
+}
 
 std::optional<YAML::Node> ConfigReader::fetch(const std::string& key, const char* expected) {
   state_->read_keys.insert(key);

@@ -1,5 +1,8 @@
 #include "vil/dds/participant.hpp"
 
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <algorithm>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -11,9 +14,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/common/SerializedPayload.h>
-
-#include <algorithm>
 #include <mutex>
 
 namespace vil::dds {
@@ -23,7 +23,9 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-std::size_t topic_index(const TopicSpec* spec) { return static_cast<std::size_t>(spec - &kTopics[0]); }
+std::size_t topic_index(const TopicSpec* spec) {
+  return static_cast<std::size_t>(spec - &kTopics[0]);
+}
 
 // The XML profiles are process-wide in Fast DDS; load each file once.
 core::Status load_profiles_once(const std::string& path) {
@@ -47,7 +49,9 @@ void PublicationLog::record(std::size_t topic_index, std::uint64_t sequence_numb
   last_sequence_[topic_index] = sequence_number;
 }
 
-void PublicationLog::clear() { written_.fill(false); }
+void PublicationLog::clear() {
+  written_.fill(false);
+}
 
 ReaderBase::ReaderBase(const TopicSpec& spec, const MessageTypeInfo& info, fdds::TopicDataType* type,
                        fdds::DataReader* reader, const core::Clock& clock)
@@ -55,7 +59,9 @@ ReaderBase::ReaderBase(const TopicSpec& spec, const MessageTypeInfo& info, fdds:
   last_sequence_by_source_.reserve(8);
 }
 
-ReaderBase::~ReaderBase() { type_->deleteData(sample_); }
+ReaderBase::~ReaderBase() {
+  type_->deleteData(sample_);
+}
 
 std::size_t ReaderBase::drain() {
   std::size_t taken = 0;
@@ -75,11 +81,20 @@ std::size_t ReaderBase::drain() {
       HeldSample held{header.source(), header.sequence_number(), meta, {}};
       serialize_current(held.bytes);
       held_.push_back(std::move(held));
-    } else if (on_sample) {
-      on_sample(sample_, meta);
+    } else {
+      deliver(meta);
     }
   }
   return taken;
+}
+
+void ReaderBase::deliver(const SampleMeta& meta) {
+  if (on_sample) {
+    on_sample(sample_, meta);
+  }
+  if (tap) {
+    tap(sample_, meta);
+  }
 }
 
 void ReaderBase::raise_release_mark(const std::string& source, std::uint64_t sequence_number) {
@@ -111,8 +126,8 @@ void ReaderBase::deliver_released() {
     payload.length = static_cast<std::uint32_t>(it->bytes.size());
     // Delivery time, not arrival time, is the receive stamp: in lockstep that is the tick's time.
     it->meta.receive_ns = clock_.now_ns();
-    if (type_->deserialize(&payload, sample_) && on_sample) {
-      on_sample(sample_, it->meta);
+    if (type_->deserialize(&payload, sample_)) {
+      deliver(it->meta);
     }
     it = held_.erase(it);
   }
@@ -162,6 +177,12 @@ int WriterBase::matched_readers() const {
   return status.current_count;
 }
 
+bool WriterBase::wait_for_acknowledgments(std::int64_t timeout_ns) {
+  const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
+                                                      static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
+  return writer_->wait_for_acknowledgments(timeout) == ReturnCode_t::RETCODE_OK;
+}
+
 bool WriterBase::write_raw(void* sample, std::uint64_t sequence_number) {
   log_.record(topic_index_, sequence_number);
   return writer_->write(sample);
@@ -178,8 +199,7 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
-    return core::make_error(options.qos_file + ": no participant profile named '" + options.participant_profile +
-                            "'");
+    return core::make_error(options.qos_file + ": no participant profile named '" + options.participant_profile + "'");
   }
   qos.name(options.process);
   std::unique_ptr<Participant> self(new Participant(options, clock));
@@ -201,6 +221,10 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
 Participant::~Participant() {
   if (participant_ == nullptr) {
     return;
+  }
+  constexpr std::int64_t kFlushTimeoutNs = 500'000'000;
+  for (const auto& writer : writers_) {
+    (void)writer->wait_for_acknowledgments(kFlushTimeoutNs);
   }
   waitset_.reset();  // detaches every condition before the entities go
   readers_.clear();
@@ -265,8 +289,7 @@ core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::s
   }
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(std::string(spec->name), qos) != ReturnCode_t::RETCODE_OK) {
-    return core::make_error(options_.qos_file + ": no data_writer profile for topic '" + std::string(spec->name) +
-                            "'");
+    return core::make_error(options_.qos_file + ": no data_writer profile for topic '" + std::string(spec->name) + "'");
   }
   auto* writer = publisher_->create_datawriter(topic.value(), qos);
   if (writer == nullptr) {
@@ -302,8 +325,7 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
   return readers_.back().get();
 }
 
-core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_name,
-                                                      const std::string& reader_profile) {
+core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_name, const std::string& reader_profile) {
   return create_reader(topic_name, "", reader_profile);
 }
 
@@ -315,7 +337,9 @@ void Participant::wait(std::int64_t timeout_ns) {
   guard_->set_trigger_value(false);
 }
 
-void Participant::wake() { guard_->set_trigger_value(true); }
+void Participant::wake() {
+  guard_->set_trigger_value(true);
+}
 
 std::size_t Participant::drain_readers() {
   std::size_t taken = 0;

@@ -38,7 +38,9 @@ void LatencyHistogram::record(std::int64_t value_ns) {
   ++count_;
 }
 
-void LatencyHistogram::reset() { *this = LatencyHistogram{}; }
+void LatencyHistogram::reset() {
+  *this = LatencyHistogram{};
+}
 
 void LatencyHistogram::merge(const LatencyHistogram& other) {
   for (std::size_t i = 0; i < kBucketCount; ++i) {
@@ -92,8 +94,7 @@ std::string to_json(const LatencySummary& s) {
                 static_cast<unsigned long long>(s.count), static_cast<double>(s.min_ns) / 1e3,
                 static_cast<double>(s.p50_ns) / 1e3, static_cast<double>(s.p90_ns) / 1e3,
                 static_cast<double>(s.p99_ns) / 1e3, static_cast<double>(s.p999_ns) / 1e3,
-                static_cast<double>(s.max_ns) / 1e3, s.mean_ns / 1e3,
-                static_cast<unsigned long long>(s.negative));
+                static_cast<double>(s.max_ns) / 1e3, s.mean_ns / 1e3, static_cast<unsigned long long>(s.negative));
   return buf;
 }
 

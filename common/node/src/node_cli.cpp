@@ -11,7 +11,9 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
   cli.config_path = std::string(VIL_DEPLOY_DIR) + "/" + default_config;
   app.add_option("--config", cli.config_path, "YAML configuration file")->capture_default_str();
   app.add_option("--domain", cli.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  app.add_option("--mode", cli.mode, "time mode")->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--mode", cli.mode, "time mode")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->capture_default_str();
   app.add_option("--peers", cli.peers,
                  "the other processes of this run, comma separated (default: vil-twin,vil-planner,vil-actuator)")
       ->delimiter(',');
@@ -47,7 +49,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
 
 int refuse_to_start(const core::Error& error) {
   spdlog::error("{}", error.message);
-  return 2;
+  return kExitRefusedToStart;
 }
 
 RuntimeOptions runtime_options_from_cli(const ProcessCli& cli, const std::string& process) {

@@ -14,11 +14,15 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_stop_signal(int /*signal*/) { g_stop.store(true); }
+extern "C" void on_stop_signal(int /*signal*/) {
+  g_stop.store(true);
+}
 
 constexpr std::int64_t kWaitSliceNs = 20'000'000;  // bounds the reaction to a stop request
 
-std::int64_t period_ns_from_rate(double rate_hz) { return static_cast<std::int64_t>(std::llround(1e9 / rate_hz)); }
+std::int64_t period_ns_from_rate(double rate_hz) {
+  return static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+}
 
 }  // namespace
 
@@ -30,7 +34,9 @@ void install_stop_signal_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-bool stop_requested() { return g_stop.load(); }
+bool stop_requested() {
+  return g_stop.load();
+}
 
 std::optional<TimeMode> parse_time_mode(const std::string& text) {
   if (text == "realtime") {
@@ -42,7 +48,9 @@ std::optional<TimeMode> parse_time_mode(const std::string& text) {
   return std::nullopt;
 }
 
-const char* to_string(TimeMode mode) { return mode == TimeMode::kRealtime ? "realtime" : "lockstep"; }
+const char* to_string(TimeMode mode) {
+  return mode == TimeMode::kRealtime ? "realtime" : "lockstep";
+}
 
 void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options) {
   options.heartbeat_rate_hz = runtime.number("heartbeat_rate_hz", 0.1, 100.0);
@@ -137,7 +145,8 @@ core::Status NodeRuntime::wire() {
 
 void NodeRuntime::add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t)> fn) {
   const std::int64_t period = period_ns_from_rate(rate_hz);
-  tasks_.push_back(Task{std::move(name), core::PeriodicSchedule(period, 0), metrics::LoopTiming(period), std::move(fn)});
+  tasks_.push_back(
+      Task{std::move(name), core::PeriodicSchedule(period, 0), metrics::LoopTiming(period), std::move(fn)});
 }
 
 void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
@@ -149,6 +158,7 @@ void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
 
 void NodeRuntime::publish_heartbeat(std::int64_t /*now_ns*/) {
   heartbeat_.peers_matched(participant_->writers_matched(options_.run_processes, nullptr));
+  peers_ever_matched_ = peers_ever_matched_ || heartbeat_.peers_matched();
   heartbeat_writer_->publish(heartbeat_);
 }
 
@@ -221,7 +231,21 @@ int NodeRuntime::run() {
     code = options_.time_master ? run_lockstep_master() : run_lockstep_follower();
   }
   print_summary();
+  if (code == 0 && !peers_ever_matched_ && !participant_->writers_matched(options_.run_processes, nullptr)) {
+    std::string missing;
+    (void)participant_->writers_matched(options_.run_processes, &missing);
+    spdlog::error("never matched the peers of this run ({}): {}", join_names(options_.run_processes), missing);
+    return kExitPeersNeverMatched;
+  }
   return code;
+}
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) {
+    out += (out.empty() ? "" : ",") + n;
+  }
+  return out;
 }
 
 int NodeRuntime::run_realtime() {
@@ -277,11 +301,11 @@ int NodeRuntime::run_lockstep_master() {
   tick_.tick(0);
   tick_writer_->publish(tick_);
   std::string unmatched;
-  const bool ready = wait_until([&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
-                                options_.discovery_timeout_s,
-                                [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); });
+  const bool ready = wait_until(
+      [&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
+      options_.discovery_timeout_s, [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); });
   if (!ready) {
-    return stop_requested() ? 0 : 2;
+    return stop_requested() ? 0 : kExitPeersNeverMatched;
   }
   set_health(msg::HEALTH_OK, "");
   participant_->publications().clear();
@@ -290,9 +314,9 @@ int NodeRuntime::run_lockstep_master() {
   // After the last working tick comes one closing tick: no work, but its
   // manifest lists what was published during the last working tick, so every
   // process (and the recorder) receives it before exiting.
-  std::uint64_t last_working_tick = options_.duration_s > 0
-                                        ? static_cast<std::uint64_t>(std::llround(options_.duration_s / options_.step_s))
-                                        : UINT64_MAX - 1;
+  std::uint64_t last_working_tick =
+      options_.duration_s > 0 ? static_cast<std::uint64_t>(std::llround(options_.duration_s / options_.step_s))
+                              : UINT64_MAX - 1;
   std::uint64_t last_tick = last_working_tick + 1;
   std::vector<msg::SampleRef> manifest;
   std::string waiting;
@@ -301,7 +325,7 @@ int NodeRuntime::run_lockstep_master() {
     lockstep_clock_->set_ns(t);
     if (!wait_until([&] { return manifest_satisfied(peer_refs_, &waiting); }, options_.lockstep_timeout_s,
                     [&] { return "tick " + std::to_string(k) + ": waiting for " + waiting; })) {
-      return stop_requested() ? 0 : 3;
+      return stop_requested() ? 0 : kExitLockstepFailed;
     }
     release(peer_refs_);
     if (k <= last_working_tick) {
@@ -337,7 +361,7 @@ int NodeRuntime::run_lockstep_master() {
     tick_writer_->publish(tick_);
     participant_->publications().clear();
     if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks)) {
-      return 3;
+      return kExitLockstepFailed;
     }
     ticks_completed_ = k;
     if (final_tick) {
@@ -360,7 +384,7 @@ int NodeRuntime::run_lockstep_follower() {
     if (!pending_tick_) {
       if (idle_s > options_.lockstep_timeout_s + options_.discovery_timeout_s) {
         spdlog::error("lockstep: no clock tick from the time master for {:.1f} s", idle_s);
-        return 3;
+        return kExitLockstepFailed;
       }
       continue;
     }
@@ -371,7 +395,7 @@ int NodeRuntime::run_lockstep_follower() {
     if (!ready) {
       if (idle_s > (handshake ? options_.discovery_timeout_s : options_.lockstep_timeout_s)) {
         spdlog::error("lockstep: tick {}: gave up waiting for {}", tick.tick(), waiting);
-        return 3;
+        return kExitLockstepFailed;
       }
       continue;
     }
@@ -409,21 +433,22 @@ int NodeRuntime::run_lockstep_follower() {
 }
 
 namespace {
-double us(std::int64_t ns) { return static_cast<double>(ns) / 1e3; }
+double us(std::int64_t ns) {
+  return static_cast<double>(ns) / 1e3;
+}
 }  // namespace
 
 void NodeRuntime::print_summary() const {
   for (const auto& reader : participant_->readers()) {
     const auto s = reader->latency().summary();
     spdlog::info("topic {:<20} received {:>7}  gaps {:>4}  latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
-                 reader->spec().name, reader->samples_received(), reader->sequence_gaps(), us(s.p50_ns),
-                 us(s.p99_ns), us(s.max_ns));
+                 reader->spec().name, reader->samples_received(), reader->sequence_gaps(), us(s.p50_ns), us(s.p99_ns),
+                 us(s.max_ns));
   }
   for (const auto& task : tasks_) {
     const auto j = task.timing.period_jitter().summary();
     spdlog::info("loop  {:<20} iterations {:>7}  deadline misses {:>4}  period jitter p99 {:.1f} us max {:.1f} us",
-                 task.name, task.timing.iterations(), task.timing.deadline_misses(), us(j.p99_ns),
-                 us(j.max_ns));
+                 task.name, task.timing.iterations(), task.timing.deadline_misses(), us(j.p99_ns), us(j.max_ns));
   }
 }
 

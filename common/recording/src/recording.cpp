@@ -70,8 +70,8 @@ core::Status RecordingWriter::exec(const char* sql) {
 
 core::Result<int> RecordingWriter::add_topic(const std::string& name, const std::string& type) {
   sqlite3_stmt* stmt = nullptr;
-  sqlite3_prepare_v2(db_, "INSERT OR IGNORE INTO topics(name, type, serialization_format) VALUES(?,?,'cdr')", -1,
-                     &stmt, nullptr);
+  sqlite3_prepare_v2(db_, "INSERT OR IGNORE INTO topics(name, type, serialization_format) VALUES(?,?,'cdr')", -1, &stmt,
+                     nullptr);
   sqlite3_bind_text(stmt, 1, name.c_str(), -1, SQLITE_TRANSIENT);
   sqlite3_bind_text(stmt, 2, type.c_str(), -1, SQLITE_TRANSIENT);
   const int rc = sqlite3_step(stmt);
@@ -173,8 +173,7 @@ core::Result<std::vector<RecordedTopic>> RecordingReader::topics() {
   return out;
 }
 
-core::Status RecordingReader::for_each(const std::string& topic,
-                                       const std::function<bool(const RecordedSample&)>& fn) {
+core::Status RecordingReader::for_each(const std::string& topic, const std::function<bool(const RecordedSample&)>& fn) {
   sqlite3_stmt* stmt = nullptr;
   const char* sql =
       "SELECT t.name, t.type, m.source, m.sequence_number, m.source_stamp_ns, m.receive_stamp_ns, m.data"

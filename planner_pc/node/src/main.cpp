@@ -45,10 +45,10 @@ class PlannerNode {
     auto traj = p.writer<vil::msg::Trajectory>(vil::dds::topic::kTrajectory);
     auto decision = p.writer<vil::msg::LaneDecision>(vil::dds::topic::kLaneDecision);
     auto command = p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
-    for (const vil::core::Error* e : {loc ? nullptr : &loc.error(), world ? nullptr : &world.error(),
-                                      spat ? nullptr : &spat.error(), status ? nullptr : &status.error(),
-                                      traj ? nullptr : &traj.error(), decision ? nullptr : &decision.error(),
-                                      command ? nullptr : &command.error()}) {
+    for (const vil::core::Error* e :
+         {loc ? nullptr : &loc.error(), world ? nullptr : &world.error(), spat ? nullptr : &spat.error(),
+          status ? nullptr : &status.error(), traj ? nullptr : &traj.error(), decision ? nullptr : &decision.error(),
+          command ? nullptr : &command.error()}) {
       if (e != nullptr) {
         return *e;
       }
@@ -129,9 +129,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-planner", cli.log_level);
   PlannerConfig config;
-  auto options = vil::node::load_process_config(cli, "vil-planner", "planner", [&](vil::config::ConfigReader& r) {
-    config = read_planner_config(r);
-  });
+  auto options = vil::node::load_process_config(cli, "vil-planner", "planner",
+                                                [&](vil::config::ConfigReader& r) { config = read_planner_config(r); });
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }

@@ -24,7 +24,8 @@ struct TwinConfig {
 TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   TwinConfig c;
   const std::string scenario = twin.text("scenario");
-  c.scenario_path = scenario.empty() || scenario.front() == '/' ? scenario : std::string(VIL_DEPLOY_DIR) + "/" + scenario;
+  c.scenario_path =
+      scenario.empty() || scenario.front() == '/' ? scenario : std::string(VIL_DEPLOY_DIR) + "/" + scenario;
   c.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
   c.lockstep_step_s = twin.number("lockstep_step_s", 0.001, 0.1);
   c.world_rate_hz = twin.number("world_rate_hz", 1.0, 1000.0);
@@ -150,9 +151,8 @@ int main(int argc, char** argv) {
   vil::log::init("vil-twin", cli.log_level);
 
   TwinConfig config;
-  auto options = vil::node::load_process_config(cli, "vil-twin", "twin", [&](vil::config::ConfigReader& twin) {
-    config = read_twin_config(twin);
-  });
+  auto options = vil::node::load_process_config(
+      cli, "vil-twin", "twin", [&](vil::config::ConfigReader& twin) { config = read_twin_config(twin); });
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }

@@ -7,8 +7,12 @@ namespace vil::core {
 
 constexpr std::int64_t kNanosPerSecond = 1'000'000'000;
 
-constexpr double ns_to_s(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
-constexpr std::int64_t s_to_ns(double s) { return static_cast<std::int64_t>(s * 1e9); }
+constexpr double ns_to_s(std::int64_t ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+constexpr std::int64_t s_to_ns(double s) {
+  return static_cast<std::int64_t>(s * 1e9);
+}
 
 // The one source of time for every algorithm and node. Nothing else reads a system clock.
 class Clock {

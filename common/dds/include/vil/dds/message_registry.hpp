@@ -1,7 +1,6 @@
 #pragma once
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
-
 #include <functional>
 #include <memory>
 #include <string>

@@ -95,8 +95,13 @@ class ReaderBase {
   std::size_t held() const { return held_.size(); }
 
   std::function<void(const void* sample, const SampleMeta& meta)> on_sample;
+  // A second consumer of every delivered sample (the recorder), so that a
+  // process never needs two readers on one topic: the lockstep start-up
+  // handshake counts matched readers and assumes one per process and topic.
+  std::function<void(const void* sample, const SampleMeta& meta)> tap;
 
  private:
+  void deliver(const SampleMeta& meta);
   struct HeldSample {
     std::string source;
     std::uint64_t sequence_number;
@@ -144,6 +149,8 @@ class WriterBase {
   const TopicSpec& spec() const { return spec_; }
   int matched_readers() const;
   std::uint64_t last_sequence() const { return sequence_; }
+  // Blocks until every matched reliable reader acknowledged every sample, or timeout.
+  bool wait_for_acknowledgments(std::int64_t timeout_ns);
 
  protected:
   bool write_raw(void* sample, std::uint64_t sequence_number);
@@ -195,8 +202,9 @@ struct ParticipantOptions {
 // middleware thread ever runs project code (see STYLE.md on listeners).
 class Participant {
  public:
-  static core::Result<std::unique_ptr<Participant>> create(const ParticipantOptions& options,
-                                                           const core::Clock& clock);
+  static core::Result<std::unique_ptr<Participant>> create(const ParticipantOptions& options, const core::Clock& clock);
+  // Waits (bounded) until readers acknowledged what was written, so that a
+  // process exiting right after its last write loses nothing.
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -252,7 +260,7 @@ class Participant {
   };
   core::Result<WriterEntity> create_writer_entity(std::string_view topic_name, const std::string& type_name);
   core::Result<ReaderBase*> create_reader(std::string_view topic_name, const std::string& type_name,
-                                         const std::string& reader_profile = "");
+                                          const std::string& reader_profile = "");
   core::Result<eprosima::fastdds::dds::Topic*> topic_for(const TopicSpec& spec, const MessageTypeInfo& info);
 
   ParticipantOptions options_;

@@ -1,9 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
-
 #include <string>
 #include <vector>
 

@@ -20,6 +20,14 @@ namespace vil::node {
 
 enum class TimeMode { kRealtime, kLockstep };
 
+// Exit codes of every process: 0 ok, 2 refused to start (bad configuration),
+// 3 lockstep protocol gave up (peer late or gone), 4 never matched its peers.
+constexpr int kExitRefusedToStart = 2;
+constexpr int kExitLockstepFailed = 3;
+constexpr int kExitPeersNeverMatched = 4;
+
+std::string join_names(const std::vector<std::string>& names);
+
 std::optional<TimeMode> parse_time_mode(const std::string& text);
 const char* to_string(TimeMode mode);
 
@@ -106,6 +114,7 @@ class NodeRuntime {
   std::uint64_t awaited_ack_tick_ = 0;
   std::uint64_t ticks_completed_ = 0;
   bool acked_any_ = false;
+  bool peers_ever_matched_ = false;
 };
 
 // Installs SIGINT/SIGTERM handlers that ask every run() loop to stop.

@@ -42,7 +42,8 @@ class RecordingWriter {
 
   core::Result<int> add_topic(const std::string& name, const std::string& type);
   core::Status write(int topic_id, const std::string& source, std::uint64_t sequence_number,
-                     std::int64_t source_stamp_ns, std::int64_t receive_stamp_ns, const std::vector<std::uint8_t>& data);
+                     std::int64_t source_stamp_ns, std::int64_t receive_stamp_ns,
+                     const std::vector<std::uint8_t>& data);
   core::Status set_metadata(const std::string& key, const std::string& value);
   core::Status commit();
   std::uint64_t written() const { return written_; }

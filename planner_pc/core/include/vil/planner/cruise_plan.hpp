@@ -4,7 +4,7 @@
 
 namespace vil::planner {
 
-constexpr int kHorizonSteps = 50;   // paper: 50 waypoints
+constexpr int kHorizonSteps = 50;     // paper: 50 waypoints
 constexpr double kHorizonDt_s = 0.1;  // paper: 0.1 s apart
 
 struct EgoState {

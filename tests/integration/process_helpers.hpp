@@ -1,0 +1,30 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vil::test {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs a shell command line to completion (bounded by `timeout`), capturing its output.
+CommandResult run_command(const std::string& command_line, int timeout_s = 240);
+
+std::string bin(const std::string& name);
+std::string temp_file(const std::string& tag, const std::string& extension);
+void remove_recording(const std::string& path);
+
+// Starts argv[0] (a path) with its output sent to log_path; returns its pid.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path);
+// Waits up to timeout_s for the child; returns its exit status code, or -1 on timeout.
+int wait_exit(pid_t pid, double timeout_s);
+
+std::string read_file(const std::string& path);
+
+}  // namespace vil::test

@@ -1,0 +1,121 @@
+// Integration: the three real processes (and the recorder) over real DDS in lockstep.
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "clock.h"
+#include "process_helpers.hpp"
+#include "vil/dds/message_registry.hpp"
+#include "vil/recording/recording.hpp"
+
+using vil::test::bin;
+using vil::test::run_command;
+
+namespace {
+
+std::string record_run(const std::string& tag, int domain, int seed, double duration_s) {
+  const auto path = vil::test::temp_file(tag, ".db");
+  vil::test::remove_recording(path);
+  const auto r = run_command(bin("vil") + " run --mode lockstep --scenario " + VIL_DEPLOY_DIR +
+                             "/scenarios/short.yaml --duration-s " + std::to_string(duration_s) + " --seed " +
+                             std::to_string(seed) + " --domain " + std::to_string(domain) + " --record " + path);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return path;
+}
+
+std::map<std::string, std::string> digests(const std::string& path) {
+  auto reader = vil::recording::RecordingReader::open(path);
+  EXPECT_TRUE(reader.ok());
+  std::map<std::string, std::string> out;
+  auto all = reader.value()->payload_digests();
+  EXPECT_TRUE(all.ok());
+  for (const auto& [topic, hex] : all.value()) {
+    out[topic] = hex;
+  }
+  return out;
+}
+
+vil::msg::ClockAck decode_ack(const vil::recording::RecordedSample& s) {
+  vil::msg::ClockAckPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
+  std::copy(s.data.begin(), s.data.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(s.data.size());
+  vil::msg::ClockAck ack;
+  EXPECT_TRUE(type.deserialize(&payload, &ack));
+  return ack;
+}
+
+}  // namespace
+
+TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessAndEveryTopicFlows) {
+  const auto path = record_run("ticks", 31, 1, 10.0);  // 10 s at the 10 ms step: 1000 ticks
+  auto reader = vil::recording::RecordingReader::open(path);
+  ASSERT_TRUE(reader.ok());
+
+  std::map<std::string, std::set<std::uint64_t>> acked;  // process -> ticks
+  ASSERT_TRUE(reader.value()
+                  ->for_each("clock/ack",
+                             [&](const vil::recording::RecordedSample& s) {
+                               acked[s.source].insert(decode_ack(s).tick());
+                               return true;
+                             })
+                  .ok());
+  for (const char* process : {"vil-planner", "vil-actuator", "vil-recorder"}) {
+    const auto& ticks = acked[process];
+    for (std::uint64_t k = 0; k <= 1000; ++k) {
+      ASSERT_TRUE(ticks.count(k)) << process << " did not acknowledge tick " << k;
+    }
+  }
+
+  // Every topic that has a writer in this run carried samples, each writer's
+  // sequence numbers strictly increasing with no gap.
+  const std::set<std::string> expected = {
+      "clock/tick",      "clock/ack",          "localization",    "world/vehicles",  "spat",
+      "plan/trajectory", "plan/lane_decision", "control/command", "actuator/status", "health/heartbeat"};
+  std::map<std::pair<std::string, std::string>, std::uint64_t> last;
+  std::map<std::string, std::uint64_t> count;
+  ASSERT_TRUE(reader.value()
+                  ->for_each("",
+                             [&](const vil::recording::RecordedSample& s) {
+                               auto& prev = last[{s.topic, s.source}];
+                               EXPECT_EQ(s.sequence_number, prev + 1) << s.topic << " from " << s.source;
+                               prev = s.sequence_number;
+                               ++count[s.topic];
+                               return true;
+                             })
+                  .ok());
+  for (const auto& topic : expected) {
+    EXPECT_GT(count[topic], 0u) << topic << " carried no samples";
+  }
+  EXPECT_EQ(count["clock/tick"], 1002u);  // handshake 0, ticks 1..1000, closing tick
+  // 20 Hz: the first at tick 1 (0.01 s), then every 50 ms from 0.05 s to 10.0 s.
+  EXPECT_EQ(count["control/command"], 201u);
+  vil::test::remove_recording(path);
+}
+
+TEST(LockstepRun, SameSeedGivesIdenticalPayloadsAndAnotherSeedDoesNot) {
+  const auto a = record_run("det_a", 32, 5, 3.0);
+  const auto b = record_run("det_b", 33, 5, 3.0);
+  const auto c = record_run("det_c", 34, 6, 3.0);
+  const auto da = digests(a);
+  const auto db = digests(b);
+  const auto dc = digests(c);
+  EXPECT_FALSE(da.empty());
+  EXPECT_EQ(da, db);
+  EXPECT_NE(da.at("world/vehicles"), dc.at("world/vehicles"));
+  for (const auto& p : {a, b, c}) {
+    vil::test::remove_recording(p);
+  }
+}
+
+TEST(LockstepRun, DumpPrintsDecodedSamplesAsJsonLines) {
+  const auto path = record_run("dump", 35, 1, 2.0);
+  const auto r = run_command(bin("vil") + " dump " + path + " --topic plan/trajectory");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"topic\":\"plan/trajectory\""), std::string::npos);
+  EXPECT_NE(r.output.find("\"planner\":\"PLANNER_LANE_KEEPING\""), std::string::npos) << r.output.substr(0, 500);
+  EXPECT_NE(r.output.find("\"points\":[{"), std::string::npos);
+  vil::test::remove_recording(path);
+}

@@ -1,0 +1,131 @@
+// Integration: start-up validation, shutdown and supervision of the real processes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "process_helpers.hpp"
+
+using vil::test::bin;
+using vil::test::run_command;
+
+namespace {
+
+std::string write_config(const std::string& tag, const std::string& from, const std::string& pattern,
+                         const std::string& replacement) {
+  const std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/" + from);
+  const std::string changed = std::regex_replace(text, std::regex(pattern), replacement);
+  EXPECT_NE(text, changed) << "pattern did not match: " << pattern;
+  const auto path = vil::test::temp_file(tag, ".yaml");
+  std::ofstream(path) << changed;
+  return path;
+}
+
+}  // namespace
+
+TEST(ProcessLifecycle, EveryProcessPrintsHelp) {
+  for (const char* p : {"vil", "vil-twin", "vil-planner", "vil-actuator", "vil-recorder"}) {
+    const auto r = run_command(bin(p) + " --help", 20);
+    EXPECT_EQ(r.exit_code, 0) << p << r.output;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << p;
+  }
+}
+
+TEST(ProcessLifecycle, UnknownKeyRefusesToStartAndNamesTheKey) {
+  const auto cfg =
+      write_config("unknown", "planner.yaml", "planner_rate_hz: 1", "planner_rate_hz: 1\n  plannner_gain: 3");
+  const auto r = run_command(bin("vil-planner") + " --domain 41 --config " + cfg, 30);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown key 'planner.plannner_gain'"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, WrongTypeRefusesToStartAndNamesKeyAndValue) {
+  const auto cfg = write_config("type", "actuator.yaml", "loop_rate_hz: 100", "loop_rate_hz: fast");
+  const auto r = run_command(bin("vil-actuator") + " --domain 42 --config " + cfg, 30);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'actuator.loop_rate_hz': expected a number, got 'fast'"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, OutOfRangeRefusesToStartAndNamesKeyAndValue) {
+  const auto cfg = write_config("range", "twin.yaml", "world_rate_hz: 10", "world_rate_hz: -5");
+  const auto r = run_command(bin("vil-twin") + " --domain 43 --config " + cfg, 30);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'twin.world_rate_hz': value -5 is out of range"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, BadScenarioRefusesToStart) {
+  const auto scenario = vil::test::temp_file("scenario", ".yaml");
+  std::ofstream(scenario) << "name: broken\nroute_length_m: 10\n";
+  const auto r = run_command(bin("vil-twin") + " --domain 44 --scenario " + scenario, 30);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'route_length_m': value 10 is out of range"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing key 'lane_count'"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, EachProcessShutsDownCleanlyWithinOneSecondOfSigterm) {
+  for (const char* p : {"vil-twin", "vil-planner", "vil-actuator"}) {
+    const auto log = vil::test::temp_file(std::string("sigterm_") + p, ".log");
+    const pid_t pid = vil::test::spawn({bin(p), "--domain", "45", "--mode", "realtime", "--peers", p}, log);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    const auto sent = std::chrono::steady_clock::now();
+    kill(pid, SIGTERM);
+    const int code = vil::test::wait_exit(pid, 5.0);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+    EXPECT_EQ(code, 0) << p << "\n" << vil::test::read_file(log);
+    EXPECT_LT(took, 1.0) << p << " took " << took << " s to stop";
+    if (code < 0) {
+      kill(pid, SIGKILL);
+      vil::test::wait_exit(pid, 2.0);
+    }
+  }
+}
+
+TEST(ProcessLifecycle, RealtimeRunCompletesWithEveryPeerMatched) {
+  const auto r = run_command(bin("vil") + " run --mode realtime --duration-s 4 --domain 46", 60);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("NEVER MATCHED"), std::string::npos) << r.output;
+  for (const char* p : {"vil-twin", "vil-planner", "vil-actuator"}) {
+    EXPECT_NE(r.output.find(std::string(p) + std::string(13 - std::string(p).size() + 1, ' ') + "exit 0"),
+              std::string::npos)
+        << p << r.output;
+  }
+  EXPECT_NE(r.output.find("run: completed"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, RunFailsWhenAProcessDies) {
+  const auto log = vil::test::temp_file("dies", ".log");
+  const pid_t run =
+      vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "20", "--domain", "47"}, log);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const auto killed = run_command("pkill -9 -f '[v]il-planner --domain 47'", 10);
+  EXPECT_EQ(killed.exit_code, 0) << "no vil-planner found to kill";
+  const int code = vil::test::wait_exit(run, 15.0);
+  const std::string out = vil::test::read_file(log);
+  EXPECT_NE(code, 0) << out;
+  EXPECT_NE(out.find("vil-planner   killed by signal 9"), std::string::npos) << out;
+  if (code < 0) {
+    kill(run, SIGKILL);
+  }
+}
+
+TEST(ProcessLifecycle, ProcessWithoutPeersReportsNeverMatched) {
+  // A planner alone in real time runs, but says at exit that its peers never appeared.
+  const auto r = run_command(bin("vil-planner") + " --domain 49 --duration-s 2", 30);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("never matched the peers of this run"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, LockstepFollowerReportsAMissingTimeMaster) {
+  // A planner in lockstep with no twin gives up with a clear message instead of hanging.
+  const auto cfg = write_config("nomaster", "planner.yaml", "discovery_timeout_s: 20", "discovery_timeout_s: 1");
+  const auto cfg2 = cfg + ".2.yaml";
+  std::ofstream(cfg2) << std::regex_replace(vil::test::read_file(cfg), std::regex("lockstep_timeout_s: 10"),
+                                            "lockstep_timeout_s: 1");
+  const auto r = run_command(bin("vil-planner") + " --domain 48 --mode lockstep --config " + cfg2, 30);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("no clock tick from the time master"), std::string::npos) << r.output;
+}
