@@ -92,14 +92,5 @@ int main(int argc, char** argv) {
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }
-  vil::node::install_stop_signal_handlers();
-  auto runtime = NodeRuntime::create(options.value());
-  if (!runtime) {
-    return vil::node::refuse_to_start(runtime.error());
-  }
-  ActuatorNode node(*runtime.value(), config);
-  if (auto wired = node.wire(); !wired) {
-    return vil::node::refuse_to_start(wired.error());
-  }
-  return runtime.value()->run();
+  return vil::node::run_node<ActuatorNode>(options.value(), config);
 }

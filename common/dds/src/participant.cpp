@@ -276,8 +276,8 @@ core::Result<std::pair<const TopicSpec*, const MessageTypeInfo*>> resolve(std::s
 
 }  // namespace
 
-core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::string_view topic_name,
-                                                                          const std::string& type_name) {
+core::Result<Participant::ResolvedTopic> Participant::resolve_topic(std::string_view topic_name,
+                                                                    const std::string& type_name) {
   auto resolved = resolve(topic_name, type_name);
   if (!resolved) {
     return resolved.error();
@@ -287,11 +287,21 @@ core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::s
   if (!topic) {
     return topic.error();
   }
+  return ResolvedTopic{spec, info, topic.value()};
+}
+
+core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::string_view topic_name,
+                                                                          const std::string& type_name) {
+  auto topic = resolve_topic(topic_name, type_name);
+  if (!topic) {
+    return topic.error();
+  }
+  const TopicSpec* spec = topic.value().spec;
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(std::string(spec->name), qos) != ReturnCode_t::RETCODE_OK) {
     return core::make_error(options_.qos_file + ": no data_writer profile for topic '" + std::string(spec->name) + "'");
   }
-  auto* writer = publisher_->create_datawriter(topic.value(), qos);
+  auto* writer = publisher_->create_datawriter(topic.value().topic, qos);
   if (writer == nullptr) {
     return core::make_error("cannot create the DDS writer for '" + std::string(spec->name) + "'");
   }
@@ -300,26 +310,23 @@ core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::s
 
 core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name, const std::string& type_name,
                                                      const std::string& reader_profile) {
-  auto resolved = resolve(topic_name, type_name);
-  if (!resolved) {
-    return resolved.error();
-  }
-  const auto [spec, info] = resolved.value();
-  auto topic = topic_for(*spec, *info);
+  auto topic = resolve_topic(topic_name, type_name);
   if (!topic) {
     return topic.error();
   }
+  const TopicSpec* spec = topic.value().spec;
   fdds::DataReaderQos qos;
   const std::string profile = reader_profile.empty() ? std::string(spec->name) : reader_profile;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     return core::make_error(options_.qos_file + ": no data_reader profile '" + profile + "'");
   }
-  auto* reader = subscriber_->create_datareader(topic.value(), qos);
+  auto* reader = subscriber_->create_datareader(topic.value().topic, qos);
   if (reader == nullptr) {
     return core::make_error("cannot create the DDS reader for '" + std::string(spec->name) + "'");
   }
   reader->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   waitset_->attach_condition(reader->get_statuscondition());
+  const MessageTypeInfo* info = topic.value().info;
   auto* type = participant_->find_type(info->type_name).get();
   readers_.push_back(std::make_unique<ReaderBase>(*spec, *info, type, reader, clock_));
   return readers_.back().get();

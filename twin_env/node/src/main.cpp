@@ -173,15 +173,6 @@ int main(int argc, char** argv) {
   options.value().time_master = true;
   options.value().step_s = config.lockstep_step_s;
 
-  vil::node::install_stop_signal_handlers();
-  auto runtime = NodeRuntime::create(options.value());
-  if (!runtime) {
-    return vil::node::refuse_to_start(runtime.error());
-  }
-  TwinNode node(*runtime.value(), config, std::move(scenario));
-  if (auto wired = node.wire(); !wired) {
-    return vil::node::refuse_to_start(wired.error());
-  }
   spdlog::info("scenario '{}' seed {}", config.scenario_path, config.seed);
-  return runtime.value()->run();
+  return vil::node::run_node<TwinNode>(options.value(), config, std::move(scenario));
 }

@@ -258,6 +258,12 @@ class Participant {
     std::size_t index;
     eprosima::fastdds::dds::DataWriter* writer;
   };
+  struct ResolvedTopic {
+    const TopicSpec* spec;
+    const MessageTypeInfo* info;
+    eprosima::fastdds::dds::Topic* topic;
+  };
+  core::Result<ResolvedTopic> resolve_topic(std::string_view topic_name, const std::string& type_name);
   core::Result<WriterEntity> create_writer_entity(std::string_view topic_name, const std::string& type_name);
   core::Result<ReaderBase*> create_reader(std::string_view topic_name, const std::string& type_name,
                                           const std::string& reader_profile = "");

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vil/node/node_runtime.hpp"
@@ -36,6 +37,22 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
 
 // Logs the error and returns the exit code for "refused to start".
 int refuse_to_start(const core::Error& error);
+
+// The common tail of every process's main(): create the runtime, wire the
+// node (constructed from the runtime and `args`), run until stopped.
+template <class Node, class... Args>
+int run_node(const RuntimeOptions& options, Args&&... args) {
+  install_stop_signal_handlers();
+  auto runtime = NodeRuntime::create(options);
+  if (!runtime) {
+    return refuse_to_start(runtime.error());
+  }
+  Node node(*runtime.value(), std::forward<Args>(args)...);
+  if (auto wired = node.wire(); !wired) {
+    return refuse_to_start(wired.error());
+  }
+  return runtime.value()->run();
+}
 
 // The processes of a default run, used when --peers is not given.
 std::vector<std::string> default_run_processes();
