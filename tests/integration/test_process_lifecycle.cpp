@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <regex>
@@ -128,4 +129,23 @@ TEST(ProcessLifecycle, LockstepFollowerReportsAMissingTimeMaster) {
   const auto r = run_command(bin("vil-planner") + " --domain 48 --mode lockstep --config " + cfg2, 30);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("no clock tick from the time master"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, StandaloneRecorderRecordsALiveRealtimeDomain) {
+  const auto log = vil::test::temp_file("live", ".log");
+  const auto db = vil::test::temp_file("live", ".db");
+  vil::test::remove_recording(db);
+  const pid_t run =
+      vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50"}, log);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const auto r = run_command(bin("vil") + " record --domain 50 -o " + db + " --duration-s 3", 30);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(vil::test::wait_exit(run, 20.0), 0) << vil::test::read_file(log);
+  const auto dump = run_command(bin("vil") + " dump " + db + " --topic control/command", 30);
+  ASSERT_EQ(dump.exit_code, 0) << dump.output;
+  // 20 Hz for about 3 s.
+  const auto lines = std::count(dump.output.begin(), dump.output.end(), '\n');
+  EXPECT_GT(lines, 40) << dump.output.substr(0, 400);
+  EXPECT_NE(dump.output.find("\"accel_mps2\""), std::string::npos);
+  vil::test::remove_recording(db);
 }
