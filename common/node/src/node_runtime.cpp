@@ -403,7 +403,7 @@ int NodeRuntime::run_lockstep_follower() {
       lockstep_clock_->set_ns(tick.sim_time_ns());
       release(tick.manifest());
       if (!tick.final_tick()) {
-        set_health(msg::HEALTH_OK, heartbeat_.detail());
+        heartbeat_.state(msg::HEALTH_OK);
         run_due_tasks(tick.sim_time_ns());
       }
     }
