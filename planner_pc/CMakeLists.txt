@@ -1,4 +1,4 @@
-add_library(vil_planner_core STATIC core/src/cruise_plan.cpp)
+add_library(vil_planner_core STATIC core/src/cruise_plan.cpp core/src/lane_selector.cpp)
 target_include_directories(vil_planner_core PUBLIC core/include)
 vil_target_defaults(vil_planner_core)
 

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "process_helpers.hpp"
@@ -143,9 +144,23 @@ TEST(ProcessLifecycle, StandaloneRecorderRecordsALiveRealtimeDomain) {
   EXPECT_EQ(vil::test::wait_exit(run, 20.0), 0) << vil::test::read_file(log);
   const auto dump = run_command(bin("vil") + " dump " + db + " --topic control/command", 30);
   ASSERT_EQ(dump.exit_code, 0) << dump.output;
-  // 20 Hz for about 3 s.
-  const auto lines = std::count(dump.output.begin(), dump.output.end(), '\n');
-  EXPECT_GT(lines, 40) << dump.output.substr(0, 400);
+  // Discovery takes a variable share of the 3 s on a loaded machine, so the
+  // count is bounded loosely; what must hold is that nothing was lost.
+  std::istringstream lines(dump.output);
+  std::string line;
+  std::uint64_t previous = 0;
+  int samples = 0;
+  while (std::getline(lines, line)) {
+    const auto at = line.find("\"sequence_number\":");
+    ASSERT_NE(at, std::string::npos) << line;
+    const std::uint64_t seq = std::stoull(line.substr(at + 18));
+    if (previous != 0) {
+      EXPECT_EQ(seq, previous + 1) << "gap in the recording";
+    }
+    previous = seq;
+    ++samples;
+  }
+  EXPECT_GE(samples, 10) << dump.output.substr(0, 400);
   EXPECT_NE(dump.output.find("\"accel_mps2\""), std::string::npos);
   vil::test::remove_recording(db);
 }

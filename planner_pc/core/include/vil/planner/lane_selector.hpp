@@ -1,0 +1,83 @@
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vil::planner {
+
+// Lane selector of the paper (Sec. III): per lane, C_pass in {PASS, NONPASS}
+// for the next traffic light, then the target lane.
+enum class CPass { kNonPass, kPass };
+enum class LightPhase { kRed, kYellow, kGreen, kUnknown };
+
+struct FrontVehicle {
+  double s_m = 0.0;
+  double speed_mps = 0.0;
+};
+
+struct LaneObservation {
+  int lane_index = 0;
+  LightPhase phase = LightPhase::kUnknown;
+  double remaining_s = 0.0;           // T_tl: time left in the current phase
+  double stop_line_s_m = 0.0;         // s of the stop line along the route
+  std::optional<FrontVehicle> front;  // nearest vehicle ahead in this lane, before the stop line
+};
+
+struct LaneSelectorInput {
+  double ego_s_m = 0.0;
+  double ego_speed_mps = 0.0;
+  int current_lane = 0;
+  std::vector<LaneObservation> lanes;
+};
+
+struct LaneSelectorParams {
+  // A front vehicle slower than this is standing: the head or tail of a queue.
+  double standstill_speed_mps = 0.5;
+  // Queue discharge after the green onset (Greenshields-style saturation flow):
+  // the first vehicle moves after the start-up lost time, each next one a
+  // saturation headway later; a queued vehicle occupies jam_spacing_m.
+  double start_up_lost_time_s = 2.0;
+  double saturation_headway_s = 2.0;
+  double jam_spacing_m = 7.5;
+  // Below this ego speed the constant-speed arrival estimate is undefined.
+  double min_ego_speed_mps = 0.5;
+};
+
+enum class ArrivalCase { kFreeRoad, kFrontNotSlower, kReachesLightFirst, kCatchesUp, kQueue, kEgoStanding };
+
+struct LaneAssessment {
+  int lane_index = 0;
+  CPass c_pass = CPass::kNonPass;
+  double arrival_time_s = std::numeric_limits<double>::infinity();
+  ArrivalCase arrival_case = ArrivalCase::kFreeRoad;
+};
+
+enum class TargetRule { kOnlyOnePass, kNonePassKeep, kAllPassLeastArrival, kSomePassLeastArrival, kNoLanes };
+
+struct LaneDecision {
+  int target_lane = 0;
+  bool lane_change = false;
+  CPass c_pass = CPass::kNonPass;  // for the target lane
+  TargetRule rule = TargetRule::kNoLanes;
+  std::vector<LaneAssessment> lanes;
+};
+
+// Estimated time for the ego to reach the stop line (paper, Sec. III-A-2):
+// constant ego speed; a slower front vehicle is caught up and then followed at
+// its speed. `distance_to_light_m` is the paper's s_tl taken relative to the
+// ego (its catch-up formula reads so). Infinite when the ego is standing.
+double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
+                               const std::optional<FrontVehicle>& front_relative, const LaneSelectorParams& params,
+                               ArrivalCase* which);
+
+LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation& lane,
+                           const LaneSelectorParams& params);
+
+LaneDecision select_lane(const LaneSelectorInput& input, const LaneSelectorParams& params);
+
+const char* to_string(TargetRule rule);
+const char* to_string(ArrivalCase c);
+
+}  // namespace vil::planner

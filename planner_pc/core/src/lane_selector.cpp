@@ -1,0 +1,158 @@
+#include "vil/planner/lane_selector.hpp"
+
+#include <cmath>
+
+namespace vil::planner {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
+                               const std::optional<FrontVehicle>& front, const LaneSelectorParams& params,
+                               ArrivalCase* which) {
+  const double v = ego_speed_mps;
+  const auto set = [which](ArrivalCase c) {
+    if (which != nullptr) {
+      *which = c;
+    }
+  };
+  if (v < params.min_ego_speed_mps) {
+    set(ArrivalCase::kEgoStanding);
+    return kInf;
+  }
+  const double free_time = distance_to_light_m / v;
+  if (!front) {
+    set(ArrivalCase::kFreeRoad);
+    return free_time;
+  }
+  const double gap = front->s_m;  // relative to the ego
+  const double vf = front->speed_mps;
+  if (vf >= v) {
+    set(ArrivalCase::kFrontNotSlower);
+    return free_time;
+  }
+  const double t_catch = gap / (v - vf);
+  if (v * t_catch >= distance_to_light_m) {
+    set(ArrivalCase::kReachesLightFirst);
+    return free_time;
+  }
+  set(ArrivalCase::kCatchesUp);
+  // Paper: t_catch + (s_tl (v - v_f) - v (s_f - s)) / ((v - v_f) v_f).
+  return t_catch + (distance_to_light_m * (v - vf) - v * gap) / ((v - vf) * vf);
+}
+
+LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation& lane,
+                           const LaneSelectorParams& params) {
+  LaneAssessment a;
+  a.lane_index = lane.lane_index;
+  const double d_light = lane.stop_line_s_m - input.ego_s_m;
+  std::optional<FrontVehicle> front;
+  if (lane.front && lane.front->s_m - input.ego_s_m < d_light) {
+    front = FrontVehicle{lane.front->s_m - input.ego_s_m, lane.front->speed_mps};
+  }
+  const bool queue = front && front->speed_mps < params.standstill_speed_mps;
+  if (queue && input.ego_speed_mps >= params.min_ego_speed_mps) {
+    // A standing vehicle makes the constant-speed estimate infinite and the
+    // paper's RED rule would then say PASS into the queue. Instead: the queue
+    // starts to move (from its tail) after the green onset, the lost time and
+    // one saturation headway per queued vehicle; if the ego reaches the tail
+    // earlier it has to stop.
+    const double queued = std::floor((d_light - front->s_m) / params.jam_spacing_m) + 1.0;
+    const double green_in_s = lane.phase == LightPhase::kRed ? lane.remaining_s : 0.0;
+    const double tail_moves_s = green_in_s + params.start_up_lost_time_s + queued * params.saturation_headway_s;
+    const double reach_tail_s = front->s_m / input.ego_speed_mps;
+    a.arrival_case = ArrivalCase::kQueue;
+    a.arrival_time_s = std::max(d_light / input.ego_speed_mps, tail_moves_s + front->s_m / input.ego_speed_mps);
+    const bool stops = reach_tail_s < tail_moves_s;
+    const bool passes_in_green =
+        lane.phase == LightPhase::kGreen ? a.arrival_time_s < lane.remaining_s : lane.phase == LightPhase::kRed;
+    a.c_pass = !stops && passes_in_green ? CPass::kPass : CPass::kNonPass;
+    return a;
+  }
+  a.arrival_time_s = estimate_arrival_time_s(d_light, input.ego_speed_mps, front, params, &a.arrival_case);
+  const bool arrival_known = std::isfinite(a.arrival_time_s);
+  switch (lane.phase) {
+    case LightPhase::kGreen:
+      a.c_pass = arrival_known && lane.remaining_s > a.arrival_time_s ? CPass::kPass : CPass::kNonPass;
+      break;
+    case LightPhase::kRed:
+      // Red ends before the ego arrives: it passes at the next green. Unknown
+      // arrival (ego standing) is NONPASS, never PASS by default.
+      a.c_pass = arrival_known && lane.remaining_s <= a.arrival_time_s ? CPass::kPass : CPass::kNonPass;
+      break;
+    case LightPhase::kYellow:
+    case LightPhase::kUnknown:
+      a.c_pass = CPass::kNonPass;  // conservative, as the paper does for YELLOW
+      break;
+  }
+  return a;
+}
+
+LaneDecision select_lane(const LaneSelectorInput& input, const LaneSelectorParams& params) {
+  LaneDecision d;
+  d.target_lane = input.current_lane;
+  if (input.lanes.empty()) {
+    return d;
+  }
+  int passing = 0;
+  const LaneAssessment* best = nullptr;
+  const LaneAssessment* current = nullptr;
+  for (const auto& lane : input.lanes) {
+    d.lanes.push_back(assess_lane(input, lane, params));
+  }
+  for (const auto& a : d.lanes) {
+    if (a.lane_index == input.current_lane) {
+      current = &a;
+    }
+    if (a.c_pass != CPass::kPass) {
+      continue;
+    }
+    ++passing;
+    // Least arrival time; a tie keeps the current lane.
+    if (best == nullptr || a.arrival_time_s < best->arrival_time_s ||
+        (a.arrival_time_s == best->arrival_time_s && a.lane_index == input.current_lane)) {
+      best = &a;
+    }
+  }
+  const int lanes = static_cast<int>(d.lanes.size());
+  if (passing == 0) {
+    d.rule = TargetRule::kNonePassKeep;
+    d.c_pass = current != nullptr ? current->c_pass : CPass::kNonPass;
+    return d;
+  }
+  // The paper states the cases "only one", "none" and "all"; with three or
+  // more lanes and several (not all) passing, the same least-arrival choice
+  // is applied among the passing lanes.
+  d.rule = passing == 1 ? TargetRule::kOnlyOnePass
+                        : (passing == lanes ? TargetRule::kAllPassLeastArrival : TargetRule::kSomePassLeastArrival);
+  d.target_lane = best->lane_index;
+  d.c_pass = CPass::kPass;
+  d.lane_change = d.target_lane != input.current_lane;
+  return d;
+}
+
+const char* to_string(TargetRule rule) {
+  switch (rule) {
+    case TargetRule::kOnlyOnePass: return "only one lane PASS: take it";
+    case TargetRule::kNonePassKeep: return "no lane PASS: keep the current lane";
+    case TargetRule::kAllPassLeastArrival: return "all lanes PASS: least arrival time";
+    case TargetRule::kSomePassLeastArrival: return "several lanes PASS: least arrival time among them";
+    case TargetRule::kNoLanes: return "no lanes observed: keep";
+  }
+  return "?";
+}
+
+const char* to_string(ArrivalCase c) {
+  switch (c) {
+    case ArrivalCase::kFreeRoad: return "free road";
+    case ArrivalCase::kFrontNotSlower: return "front vehicle not slower";
+    case ArrivalCase::kReachesLightFirst: return "reaches the light before the front vehicle";
+    case ArrivalCase::kCatchesUp: return "catches up the slower front vehicle";
+    case ArrivalCase::kQueue: return "standing queue ahead";
+    case ArrivalCase::kEgoStanding: return "ego standing";
+  }
+  return "?";
+}
+
+}  // namespace vil::planner

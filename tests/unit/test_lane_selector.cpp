@@ -1,0 +1,225 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vil/planner/lane_selector.hpp"
+
+using namespace vil::planner;
+
+namespace {
+
+const LaneSelectorParams kParams{};
+
+// The paper's closed form, written independently of the implementation.
+double paper_arrival(double s_tl, double v, double s_front, double v_front) {
+  const double t_catch = s_front / (v - v_front);
+  return t_catch + (s_tl * (v - v_front) - v * s_front) / ((v - v_front) * v_front);
+}
+
+LaneObservation lane(int index, LightPhase phase, double remaining_s, double stop_line_s_m,
+                     std::optional<FrontVehicle> front = std::nullopt) {
+  LaneObservation l;
+  l.lane_index = index;
+  l.phase = phase;
+  l.remaining_s = remaining_s;
+  l.stop_line_s_m = stop_line_s_m;
+  l.front = front;
+  return l;
+}
+
+LaneSelectorInput ego_at(double s, double v, int current_lane, std::vector<LaneObservation> lanes) {
+  return LaneSelectorInput{s, v, current_lane, std::move(lanes)};
+}
+
+}  // namespace
+
+TEST(ArrivalTime, FreeRoadIsDistanceOverSpeed) {
+  ArrivalCase c;
+  EXPECT_DOUBLE_EQ(estimate_arrival_time_s(200, 10, std::nullopt, kParams, &c), 20.0);
+  EXPECT_EQ(c, ArrivalCase::kFreeRoad);
+}
+
+TEST(ArrivalTime, FasterFrontVehicleDoesNotDelayTheEgo) {
+  ArrivalCase c;
+  EXPECT_DOUBLE_EQ(estimate_arrival_time_s(200, 10, FrontVehicle{30, 12}, kParams, &c), 20.0);
+  EXPECT_EQ(c, ArrivalCase::kFrontNotSlower);
+}
+
+TEST(ArrivalTime, SlowerFrontVehicleFarAheadIsNotCaughtBeforeTheLight) {
+  ArrivalCase c;
+  // Catch-up after 150/(10-8) = 75 s, far beyond the light at 20 s.
+  EXPECT_DOUBLE_EQ(estimate_arrival_time_s(200, 10, FrontVehicle{150, 8}, kParams, &c), 20.0);
+  EXPECT_EQ(c, ArrivalCase::kReachesLightFirst);
+}
+
+TEST(ArrivalTime, CatchUpMatchesThePapersClosedForm) {
+  for (double s_tl : {120.0, 250.0, 400.0}) {
+    for (double v : {8.0, 12.0, 15.0}) {
+      for (double gap : {10.0, 30.0}) {
+        for (double vf : {2.0, 5.0, 7.0}) {
+          ArrivalCase c;
+          const double t = estimate_arrival_time_s(s_tl, v, FrontVehicle{gap, vf}, kParams, &c);
+          if (v * gap / (v - vf) >= s_tl) {
+            continue;
+          }
+          EXPECT_EQ(c, ArrivalCase::kCatchesUp);
+          EXPECT_NEAR(t, paper_arrival(s_tl, v, gap, vf), 1e-9);
+          // Cross-check by kinematics: catch-up point, then the front vehicle's speed.
+          const double t_c = gap / (v - vf);
+          EXPECT_NEAR(t, t_c + (s_tl - v * t_c) / vf, 1e-9);
+        }
+      }
+    }
+  }
+}
+
+TEST(ArrivalTime, StandingEgoHasNoFiniteArrival) {
+  ArrivalCase c;
+  EXPECT_TRUE(std::isinf(estimate_arrival_time_s(100, 0.0, std::nullopt, kParams, &c)));
+  EXPECT_EQ(c, ArrivalCase::kEgoStanding);
+}
+
+struct PhaseCase {
+  LightPhase phase;
+  double remaining_s;
+  CPass expected;  // ego arrives in 20 s (200 m at 10 m/s)
+};
+
+class CPassRule : public ::testing::TestWithParam<PhaseCase> {};
+
+TEST_P(CPassRule, FollowsThePhaseRemainingTimeAndArrival) {
+  const auto p = GetParam();
+  const auto in = ego_at(0, 10, 0, {lane(0, p.phase, p.remaining_s, 200)});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, p.expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperRules, CPassRule,
+                         ::testing::Values(PhaseCase{LightPhase::kGreen, 25, CPass::kPass},  // green outlasts arrival
+                                           PhaseCase{LightPhase::kGreen, 15, CPass::kNonPass},  // turns before arrival
+                                           PhaseCase{LightPhase::kRed, 25, CPass::kNonPass},    // still red on arrival
+                                           PhaseCase{LightPhase::kRed, 15, CPass::kPass},       // green before arrival
+                                           PhaseCase{LightPhase::kRed, 20, CPass::kPass},       // T_tl == arrival
+                                           PhaseCase{LightPhase::kYellow, 100, CPass::kNonPass},  // conservative
+                                           PhaseCase{LightPhase::kYellow, 1, CPass::kNonPass},
+                                           PhaseCase{LightPhase::kUnknown, 100, CPass::kNonPass}));
+
+TEST(CPassRule, SlowFrontVehicleTurnsAGreenPassIntoNonPass) {
+  // Free road: 20 s < 25 s green -> PASS. Behind a 5 m/s car 20 m ahead: catches
+  // up at 4 s, then 160 m at 5 m/s -> 36 s > 25 s -> NONPASS.
+  auto in = ego_at(0, 10, 0, {lane(0, LightPhase::kGreen, 25, 200, FrontVehicle{20, 5})});
+  const auto a = assess_lane(in, in.lanes[0], kParams);
+  EXPECT_EQ(a.arrival_case, ArrivalCase::kCatchesUp);
+  EXPECT_NEAR(a.arrival_time_s, 36.0, 1e-9);
+  EXPECT_EQ(a.c_pass, CPass::kNonPass);
+}
+
+TEST(CPassRule, FrontVehicleBeyondTheStopLineIsIgnored) {
+  auto in = ego_at(0, 10, 0, {lane(0, LightPhase::kGreen, 25, 200, FrontVehicle{230, 1})});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).arrival_case, ArrivalCase::kFreeRoad);
+}
+
+TEST(CPassRule, StandingEgoAtRedIsNeverPass) {
+  auto in = ego_at(0, 0, 0, {lane(0, LightPhase::kRed, 5, 30)});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, CPass::kNonPass);
+}
+
+TEST(QueueRule, StandingQueueAtRedIsNonPassWhenTheEgoReachesItBeforeItMoves) {
+  // Red for 10 s more; a car stands 100 m ahead, 20 m before the stop line
+  // (3 queued). The queue tail moves at 10 + 2 + 3 * 2 = 18 s; the ego reaches
+  // it at 10 s: it would have to stop. A literal reading of the paper (infinite
+  // arrival behind a standing car, RED -> PASS) would say PASS here.
+  auto in = ego_at(0, 10, 0, {lane(0, LightPhase::kRed, 10, 120, FrontVehicle{100, 0})});
+  const auto a = assess_lane(in, in.lanes[0], kParams);
+  EXPECT_EQ(a.arrival_case, ArrivalCase::kQueue);
+  EXPECT_EQ(a.c_pass, CPass::kNonPass);
+}
+
+TEST(QueueRule, QueueThatDischargesBeforeTheEgoArrivesIsPass) {
+  // Red for 2 s; one car standing 5 m before the stop line, 295 m ahead: tail
+  // moves at 2 + 2 + 1 * 2 = 6 s, the ego reaches it at 29.5 s.
+  auto in = ego_at(0, 10, 0, {lane(0, LightPhase::kRed, 2, 300, FrontVehicle{295, 0})});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, CPass::kPass);
+}
+
+TEST(QueueRule, QueueAtGreenThatCannotClearInTimeIsNonPass) {
+  auto in = ego_at(0, 10, 0, {lane(0, LightPhase::kGreen, 8, 60, FrontVehicle{30, 0})});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, CPass::kNonPass);
+}
+
+TEST(TargetLane, OnlyOnePassingLaneIsChosen) {
+  auto in = ego_at(0, 10, 0,
+                   {lane(0, LightPhase::kGreen, 25, 200, FrontVehicle{20, 5}), lane(1, LightPhase::kGreen, 25, 200)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.rule, TargetRule::kOnlyOnePass);
+  EXPECT_EQ(d.target_lane, 1);
+  EXPECT_TRUE(d.lane_change);
+  EXPECT_EQ(d.c_pass, CPass::kPass);
+  ASSERT_EQ(d.lanes.size(), 2u);
+}
+
+TEST(TargetLane, NoPassingLaneKeepsTheCurrentLane) {
+  auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kRed, 30, 200), lane(1, LightPhase::kYellow, 2, 200)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.rule, TargetRule::kNonePassKeep);
+  EXPECT_EQ(d.target_lane, 1);
+  EXPECT_FALSE(d.lane_change);
+  EXPECT_EQ(d.c_pass, CPass::kNonPass);
+}
+
+TEST(TargetLane, AllPassingTakesTheLeastArrivalTime) {
+  auto in = ego_at(0, 10, 0,
+                   {lane(0, LightPhase::kGreen, 60, 200, FrontVehicle{20, 8}), lane(1, LightPhase::kGreen, 60, 200)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.rule, TargetRule::kAllPassLeastArrival);
+  EXPECT_EQ(d.target_lane, 1);
+  EXPECT_LT(d.lanes[1].arrival_time_s, d.lanes[0].arrival_time_s);
+}
+
+TEST(TargetLane, AllPassingWithEqualArrivalKeepsTheCurrentLane) {
+  auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 200), lane(1, LightPhase::kGreen, 60, 200)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.target_lane, 1);
+  EXPECT_FALSE(d.lane_change);
+}
+
+TEST(TargetLane, ThreeLanesOnePassing) {
+  auto in = ego_at(0, 10, 0,
+                   {lane(0, LightPhase::kGreen, 25, 200, FrontVehicle{20, 5}),
+                    lane(1, LightPhase::kGreen, 25, 200, FrontVehicle{40, 4}), lane(2, LightPhase::kGreen, 25, 200)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.rule, TargetRule::kOnlyOnePass);
+  EXPECT_EQ(d.target_lane, 2);
+}
+
+TEST(TargetLane, ThreeLanesTwoPassingTakesTheFasterOfThem) {
+  auto in = ego_at(0, 10, 0,
+                   {lane(0, LightPhase::kGreen, 25, 200, FrontVehicle{20, 5}),
+                    lane(1, LightPhase::kGreen, 25, 200, FrontVehicle{10, 9}), lane(2, LightPhase::kGreen, 25, 200)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.rule, TargetRule::kSomePassLeastArrival);
+  EXPECT_EQ(d.target_lane, 2);
+  EXPECT_EQ(d.lanes[1].c_pass, CPass::kPass);
+}
+
+TEST(TargetLane, ThreeLanesAllPassAndNonePass) {
+  auto all = ego_at(0, 10, 1,
+                    {lane(0, LightPhase::kRed, 5, 200), lane(1, LightPhase::kRed, 5, 200),
+                     lane(2, LightPhase::kRed, 5, 200, FrontVehicle{50, 12})});
+  EXPECT_EQ(select_lane(all, kParams).rule, TargetRule::kAllPassLeastArrival);
+  EXPECT_EQ(select_lane(all, kParams).target_lane, 1);
+  auto none = ego_at(
+      0, 10, 2,
+      {lane(0, LightPhase::kRed, 50, 200), lane(1, LightPhase::kYellow, 2, 200), lane(2, LightPhase::kGreen, 5, 200)});
+  EXPECT_EQ(select_lane(none, kParams).rule, TargetRule::kNonePassKeep);
+  EXPECT_EQ(select_lane(none, kParams).target_lane, 2);
+}
+
+TEST(TargetLane, RedQueueInTheCurrentLaneSendsTheEgoToTheFreeLane) {
+  // The case the paper leaves open: a queue ahead in the current lane at red.
+  auto in =
+      ego_at(0, 10, 0, {lane(0, LightPhase::kRed, 12, 150, FrontVehicle{120, 0}), lane(1, LightPhase::kRed, 12, 150)});
+  const auto d = select_lane(in, kParams);
+  EXPECT_EQ(d.lanes[0].c_pass, CPass::kNonPass);
+  EXPECT_EQ(d.lanes[1].c_pass, CPass::kPass);
+  EXPECT_EQ(d.target_lane, 1);
+}
