@@ -1,5 +1,12 @@
-add_library(vil_planner_core STATIC core/src/cruise_plan.cpp core/src/lane_selector.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_library(vil_planner_core STATIC core/src/cruise_plan.cpp core/src/lane_selector.cpp core/src/nlp_ipopt.cpp
+                                    core/src/lane_keeping.cpp)
 target_include_directories(vil_planner_core PUBLIC core/include)
+target_link_libraries(vil_planner_core PUBLIC PkgConfig::IPOPT)
+# Ipopt headers are not warning-clean under our flags.
+target_include_directories(vil_planner_core SYSTEM PUBLIC ${IPOPT_INCLUDE_DIRS})
 vil_target_defaults(vil_planner_core)
 
 add_executable(vil-planner node/src/main.cpp)

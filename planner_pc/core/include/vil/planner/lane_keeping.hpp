@@ -1,0 +1,94 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vil/planner/cruise_plan.hpp"
+#include "vil/planner/nlp.hpp"
+#include "vil/planner/vehicle_params.hpp"
+
+namespace vil::planner {
+
+// The lane-keeping OCP of the paper (eq. 5-9): states s, v; input T_whl;
+// forward Euler at 0.1 s over N = 50 steps; cost = energy + smoothness +
+// tracking of the flow speed; 0 <= v <= v_max, T_brake <= T <= T_motor and
+// the front-vehicle gap constraint with a constant-speed front vehicle.
+//
+// The clipped energy max(l_e, 0) is written exactly and smoothly with an
+// epigraph slack per stage: e_i >= 0, e_i >= c1 T_i v_i + c2 v_i, minimise
+// sum e_i. Derivatives are hand-derived: the cost is quadratic in v and
+// linear in e, the only nonlinear constraint is the bilinear epigraph, so
+// exact Hessians are a handful of constant entries (AutoDiff would add cost
+// and nothing in accuracy).
+struct LaneKeepingWeights {
+  double energy_per_kj = 1.0;  // weight on each kJ of clipped energy
+  double smooth = 10.0;        // first and second differences of v
+  double track = 1.0;          // (v - v_ref)^2
+};
+
+struct FrontVehiclePrediction {
+  double s_m = 0.0;  // at the start of the horizon
+  double speed_mps = 0.0;
+};
+
+struct LaneKeepingProblem {
+  double s0_m = 0.0;
+  double v0_mps = 0.0;
+  double torque0_nm = 0.0;  // u_{0|k} = u_k: the input already being applied
+  bool fix_first_input = true;
+  double v_max_mps = 13.9;
+  std::vector<double> v_ref_mps;  // N values; empty = v_max
+  std::optional<FrontVehiclePrediction> front;
+  double d_safe_m = 10.0;  // paper
+  double t_gap_s = 1.5;
+  bool energy_term = true;  // false: the paper's baseline
+  LaneKeepingWeights weights;
+  PointMassParams vehicle;
+  EnergyModel energy;
+};
+
+struct LaneKeepingSolution {
+  NlpResult nlp;
+  std::vector<double> s_m;        // N + 1
+  std::vector<double> v_mps;      // N + 1
+  std::vector<double> torque_nm;  // N
+  bool ok() const { return nlp.ok(); }
+};
+
+// Upper speed bound at step i: v_max, relaxed (when the ego starts above it,
+// e.g. after the legal speed drops) to what full braking can reach, so the
+// problem stays feasible.
+double speed_upper_bound(const LaneKeepingProblem& p, int i);
+
+// A NONPASS red light as a standing virtual front vehicle placed so that the
+// gap constraint holds the ego at the stop line: s_front - d_safe = stop line.
+FrontVehiclePrediction stop_line_as_front_vehicle(double stop_line_s_m, double d_safe_m);
+
+// Flow-speed reference (paper eq. 7): the legal speed, or the front vehicle's
+// speed when it is slower and within `follow_range_m`.
+std::vector<double> flow_speed_reference(double v_legal_mps, const std::optional<FrontVehiclePrediction>& front,
+                                         double ego_s_m, double follow_range_m);
+
+class LaneKeepingPlanner {
+ public:
+  explicit LaneKeepingPlanner(NlpSettings settings = {}) : settings_(settings) {}
+  // Warm-starts from the previous solution shifted by `elapsed_steps` when there is one.
+  LaneKeepingSolution solve(const LaneKeepingProblem& problem, int elapsed_steps);
+  LaneKeepingSolution solve_cold(const LaneKeepingProblem& problem);
+  void reset() { previous_.reset(); }
+
+ private:
+  NlpSettings settings_;
+  std::optional<LaneKeepingSolution> previous_;
+};
+
+// Independent check of a plan against the problem, written apart from the
+// NLP: dynamics, bounds and gap. Returns a description of each violation.
+std::vector<std::string> check_lane_keeping_plan(const LaneKeepingProblem& problem, const LaneKeepingSolution& plan,
+                                                 double tolerance);
+
+// True clipped energy of a plan, J (sum of max(l_e, 0) dt).
+double plan_energy_j(const EnergyModel& energy, const std::vector<double>& v_mps, const std::vector<double>& torque_nm);
+
+}  // namespace vil::planner

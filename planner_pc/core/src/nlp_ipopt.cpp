@@ -1,0 +1,155 @@
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+
+#include "vil/planner/nlp.hpp"
+
+namespace vil::planner {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class TnlpAdapter final : public Ipopt::TNLP {
+ public:
+  explicit TnlpAdapter(const NlpProblem& p) : p_(p) {
+    p_.jacobian_structure(jac_rows_, jac_cols_);
+    p_.hessian_structure(hess_rows_, hess_cols_);
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.num_variables();
+    m = p_.num_constraints();
+    nnz_jac = static_cast<Index>(jac_rows_.size());
+    nnz_h = static_cast<Index>(hess_rows_.size());
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index, Number* xl, Number* xu, Index, Number* gl, Number* gu) override {
+    p_.bounds(xl, xu, gl, gu);
+    return true;
+  }
+  bool get_starting_point(Index, bool, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    p_.starting_point(x);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = p_.objective(x);
+    return true;
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
+    p_.objective_gradient(x, g);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    p_.constraints(x, g);
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {
+      std::copy(jac_rows_.begin(), jac_rows_.end(), rows);
+      std::copy(jac_cols_.begin(), jac_cols_.end(), cols);
+    } else {
+      p_.jacobian_values(x, values);
+    }
+    return true;
+  }
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
+              Index* cols, Number* values) override {
+    if (values == nullptr) {
+      std::copy(hess_rows_.begin(), hess_rows_.end(), rows);
+      std::copy(hess_cols_.begin(), hess_cols_.end(), cols);
+    } else {
+      p_.hessian_values(x, obj_factor, lambda, values);
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_.assign(x, x + n);
+    objective_ = obj;
+  }
+
+  std::vector<double> x_;
+  double objective_ = 0.0;
+
+ private:
+  const NlpProblem& p_;
+  std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
+};
+
+NlpStatus classify(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return NlpStatus::kSolved;
+    case Ipopt::Solved_To_Acceptable_Level: return NlpStatus::kAcceptable;
+    case Ipopt::Infeasible_Problem_Detected: return NlpStatus::kInfeasible;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded: return NlpStatus::kIterationLimit;
+    default: return NlpStatus::kFailed;
+  }
+}
+
+const char* ipopt_words(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return "Ipopt_Internal_Error";
+  }
+}
+
+}  // namespace
+
+NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  app->Options()->SetNumericValue("mu_init", settings.mu_init);
+  app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
+  app->Options()->SetStringValue("hessian_approximation", "exact");
+  NlpResult result;
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    result.solver_status = "Ipopt initialization failed";
+    return result;
+  }
+  Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(problem);
+  const auto status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+  result.status = classify(status);
+  result.solver_status = ipopt_words(status);
+  result.x = tnlp->x_;
+  result.objective = tnlp->objective_;
+  if (Ipopt::IsValid(app->Statistics())) {
+    result.iterations = app->Statistics()->IterationCount();
+  }
+  return result;
+}
+
+const char* to_string(NlpStatus status) {
+  switch (status) {
+    case NlpStatus::kSolved: return "solved";
+    case NlpStatus::kAcceptable: return "acceptable";
+    case NlpStatus::kInfeasible: return "infeasible";
+    case NlpStatus::kIterationLimit: return "iteration limit";
+    case NlpStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+}  // namespace vil::planner
