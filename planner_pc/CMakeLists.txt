@@ -2,7 +2,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(vil_planner_core STATIC core/src/cruise_plan.cpp core/src/lane_selector.cpp core/src/nlp_ipopt.cpp
-                                    core/src/lane_keeping.cpp)
+                                    core/src/lane_keeping.cpp core/src/energy_fit.cpp)
 target_include_directories(vil_planner_core PUBLIC core/include)
 target_link_libraries(vil_planner_core PUBLIC PkgConfig::IPOPT)
 # Ipopt headers are not warning-clean under our flags.
@@ -12,3 +12,7 @@ vil_target_defaults(vil_planner_core)
 add_executable(vil-planner node/src/main.cpp)
 target_link_libraries(vil-planner PRIVATE vil_planner_core vil_node)
 vil_target_defaults(vil-planner)
+
+add_executable(vil-energy-fit tools/vil_energy_fit.cpp)
+target_link_libraries(vil-energy-fit PRIVATE vil_planner_core CLI11::CLI11)
+vil_target_defaults(vil-energy-fit)
