@@ -1,0 +1,92 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vil/planner/cruise_plan.hpp"
+#include "vil/planner/nlp.hpp"
+#include "vil/planner/vehicle_params.hpp"
+
+namespace vil::planner {
+
+// The lane-change OCP of the paper (eq. 10-16): nonlinear point-mass model
+// x = [s, v, e_y, e_psi], u = [T_whl, kappa], forward Euler at 0.1 s, N = 50;
+// smoothness of v and kappa plus a terminal cost to the target lane; bounds on
+// v, T, e_y (road), e_psi, kappa and v^2 kappa; OBCA collision avoidance of the
+// ego point against each surrounding vehicle's enlarged rectangle with one dual
+// vector per vehicle and step; the terminal set, including s_N inside the
+// selected free space. All coordinates are route (Frenet) coordinates with
+// e_y measured from the centre of the ego's current lane.
+struct SurroundingVehicleState {
+  double s_m = 0.0;
+  double e_y_m = 0.0;  // lateral position of its centre, same frame as the ego's e_y
+  double speed_mps = 0.0;
+  double length_m = 4.6;
+  double width_m = 1.8;
+};
+
+struct LaneChangeWeights {
+  double smooth_v = 1.0;
+  double smooth_kappa1 = 1e3;  // rho_kappa1
+  double smooth_kappa2 = 1e3;  // rho_kappa2
+  double terminal_y = 10.0;    // rho_y
+  double terminal_psi = 10.0;  // rho_psi
+};
+
+struct FreeSpace {
+  double s_min_m = -1e9;
+  double s_max_m = 1e9;
+  int rear_vehicle = -1;  // index into vehicles, -1: none
+  int front_vehicle = -1;
+};
+
+struct LaneChangeProblem {
+  double s0_m = 0.0, v0_mps = 0.0, e_y0_m = 0.0, e_psi0_rad = 0.0;
+  double torque0_nm = 0.0, kappa0_1pm = 0.0;  // u_{0|k} = u_k
+  double y_target_m = 3.5;
+  double e_y_min_m = -1.75, e_y_max_m = 5.25;  // road bounds
+  double v_max_mps = 13.9;
+  double kappa_road_1pm = 0.0;
+  double e_psi_bound_rad = 1.5707963267948966;                // paper: pi/2
+  double kappa_bound_1pm = 0.1;                               // paper
+  double lateral_accel_bound_mps2 = 3.0;                      // paper
+  double d_min_m = 1.0;                                       // OBCA safety distance
+  double enlarge_m = 0.5;                                     // margin added to each half-extent
+  double terminal_y_tol_m = 0.1, terminal_psi_tol_rad = 0.1;  // paper
+  // Comfort limits that bound where the ego can be at the end of the horizon (free-space selection).
+  double gap_accel_max_mps2 = 2.0, gap_decel_max_mps2 = 3.0;
+  std::vector<SurroundingVehicleState> vehicles;              // constant-speed prediction
+  FreeSpace free_space;
+  LaneChangeWeights weights;
+  PointMassParams vehicle;
+};
+
+struct LaneChangeSolution {
+  NlpResult nlp;
+  std::vector<double> s_m, v_mps, e_y_m, e_psi_rad;  // N + 1
+  std::vector<double> torque_nm, kappa_1pm;          // N
+  bool ok() const { return nlp.ok(); }
+};
+
+// Free-space selection (a documented heuristic in place of the paper's
+// ref. [spaceselection]): among the gaps between consecutive target-lane
+// vehicles predicted at the end of the horizon, keep those long enough for
+// the ego plus margins and reachable within the comfort acceleration limits,
+// and choose the one whose admissible interval lies closest to where the ego
+// would be at constant speed; ties go to the gap behind (slowing down is
+// preferred to speeding up). Empty if no gap fits: the target lane is blocked.
+std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double target_lane_half_width_m,
+                                           double ego_length_m);
+
+LaneChangeSolution solve_lane_change(const LaneChangeProblem& problem, const NlpSettings& settings);
+
+// Independent check: dynamics, bounds, terminal set, and the distance of every
+// planned point to every vehicle's enlarged rectangle (>= d_min).
+std::vector<std::string> check_lane_change_plan(const LaneChangeProblem& p, const LaneChangeSolution& plan,
+                                                double tolerance);
+
+// Distance from point (s, y) to vehicle m's enlarged rectangle at step i (0 inside).
+double distance_to_vehicle_m(const LaneChangeProblem& p, int m, int i, double s_m, double e_y_m);
+
+}  // namespace vil::planner

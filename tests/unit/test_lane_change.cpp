@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vil/planner/lane_change.hpp"
+
+using namespace vil::planner;
+
+namespace {
+
+constexpr double kLaneWidth = 3.5;
+
+LaneChangeProblem base_problem(double v0) {
+  LaneChangeProblem p;
+  p.s0_m = 0.0;
+  p.v0_mps = v0;
+  p.y_target_m = kLaneWidth;  // one lane to the left
+  p.e_y_min_m = -0.5 * kLaneWidth;
+  p.e_y_max_m = 1.5 * kLaneWidth;
+  p.torque0_nm = 0.0;
+  return p;
+}
+
+SurroundingVehicleState car(double s, double lane, double v) {
+  SurroundingVehicleState c;
+  c.s_m = s;
+  c.e_y_m = lane * kLaneWidth;
+  c.speed_mps = v;
+  return c;
+}
+
+LaneChangeSolution plan(LaneChangeProblem& p) {
+  const auto fs = select_free_space(p, 0.5 * kLaneWidth, 4.6);
+  EXPECT_TRUE(fs.has_value());
+  if (fs) {
+    p.free_space = *fs;
+  }
+  return solve_lane_change(p, NlpSettings{});
+}
+
+void expect_valid(const LaneChangeProblem& p, const LaneChangeSolution& sol) {
+  ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
+  for (const auto& v : check_lane_change_plan(p, sol, 1e-4)) {
+    ADD_FAILURE() << v;
+  }
+  EXPECT_NEAR(sol.e_y_m.back(), p.y_target_m, p.terminal_y_tol_m + 1e-6);
+  EXPECT_LE(std::fabs(sol.e_psi_rad.back()), p.terminal_psi_tol_rad + 1e-6);
+}
+
+}  // namespace
+
+TEST(LaneChange, EmptyRoadReachesTheTargetLaneWithinTheTerminalTolerances) {
+  auto p = base_problem(10.0);
+  const auto sol = plan(p);
+  expect_valid(p, sol);
+}
+
+TEST(LaneChange, TwoVehiclesKeepAtLeastDminFromEveryPolytope) {
+  auto p = base_problem(10.0);
+  p.vehicles = {car(15.0, 0, 8.0), car(-25.0, 1, 10.0)};  // slow car ahead in our lane, car behind in the target lane
+  const auto sol = plan(p);
+  expect_valid(p, sol);
+}
+
+TEST(LaneChange, SixVehiclesInBothLanes) {
+  auto p = base_problem(11.0);
+  p.vehicles = {car(20.0, 0, 8.0),   car(60.0, 0, 9.0),  car(-30.0, 0, 10.0),
+                car(-40.0, 1, 11.0), car(70.0, 1, 12.0), car(130.0, 1, 12.0)};
+  const auto sol = plan(p);
+  expect_valid(p, sol);
+  // Every planned point keeps d_min from every vehicle (checked point by point, independently).
+  for (std::size_t i = 1; i < sol.s_m.size(); ++i) {
+    for (int m = 0; m < 6; ++m) {
+      EXPECT_GE(distance_to_vehicle_m(p, m, static_cast<int>(i), sol.s_m[i], sol.e_y_m[i]), p.d_min_m - 1e-4);
+    }
+  }
+}
+
+TEST(LaneChange, FreeSpaceSelectionPicksTheGapNearTheConstantSpeedEndPoint) {
+  auto p = base_problem(10.0);  // ends near s = 50 m at constant speed
+  // At the end of the horizon these are at 30, 70 and 140 m: the gap 30..70 holds 50 m.
+  p.vehicles = {car(-20.0, 1, 10.0), car(20.0, 1, 10.0), car(90.0, 1, 10.0)};
+  const auto fs = select_free_space(p, 0.5 * kLaneWidth, 4.6);
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->rear_vehicle, 0);
+  EXPECT_EQ(fs->front_vehicle, 1);
+  EXPECT_LT(fs->s_min_m, 50.0);
+  EXPECT_GT(fs->s_max_m, 50.0);
+}
+
+TEST(LaneChange, BlockedTargetLaneHasNoFreeSpaceOrFailsToSolve) {
+  auto p = base_problem(10.0);
+  // A platoon filling the target lane bumper to bumper beside and around the ego.
+  for (int k = -8; k <= 12; ++k) {
+    p.vehicles.push_back(car(5.5 * k, 1, 10.0));
+  }
+  EXPECT_FALSE(select_free_space(p, 0.5 * kLaneWidth, 4.6).has_value());
+  // Forcing a free space inside the platoon: the solver must report failure.
+  p.free_space = FreeSpace{40.0, 45.0, -1, -1};
+  const auto sol = solve_lane_change(p, NlpSettings{});
+  EXPECT_FALSE(sol.ok());
+  EXPECT_FALSE(sol.nlp.solver_status.empty());
+}
