@@ -45,3 +45,11 @@ vil_integration_test(test_lockstep_run)
 vil_integration_test(test_process_lifecycle)
 vil_integration_test(test_energy_fit_cli)
 add_dependencies(test_energy_fit_cli vil-energy-fit)
+
+# bench: prints figures, asserts nothing about time; excluded from the default test command.
+find_package(benchmark REQUIRED)
+add_executable(bench_planner bench/bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE vil_planner_core benchmark::benchmark)
+vil_target_defaults(bench_planner)
+add_test(NAME bench_planner COMMAND bench_planner)
+set_tests_properties(bench_planner PROPERTIES LABELS bench)
