@@ -139,6 +139,8 @@ const char* to_string(TargetRule rule) {
     case TargetRule::kAllPassLeastArrival: return "all lanes PASS: least arrival time";
     case TargetRule::kSomePassLeastArrival: return "several lanes PASS: least arrival time among them";
     case TargetRule::kNoLanes: return "no lanes observed: keep";
+    case TargetRule::kSelectorDisabled: return "lane selector off (strategy): keep";
+    case TargetRule::kNoSignalAhead: return "no signal ahead: keep";
   }
   return "?";
 }

@@ -56,7 +56,7 @@ struct LaneChangeProblem {
   double terminal_y_tol_m = 0.1, terminal_psi_tol_rad = 0.1;  // paper
   // Comfort limits that bound where the ego can be at the end of the horizon (free-space selection).
   double gap_accel_max_mps2 = 2.0, gap_decel_max_mps2 = 3.0;
-  std::vector<SurroundingVehicleState> vehicles;              // constant-speed prediction
+  std::vector<SurroundingVehicleState> vehicles;  // constant-speed prediction
   FreeSpace free_space;
   LaneChangeWeights weights;
   PointMassParams vehicle;

@@ -54,7 +54,15 @@ struct LaneAssessment {
   ArrivalCase arrival_case = ArrivalCase::kFreeRoad;
 };
 
-enum class TargetRule { kOnlyOnePass, kNonePassKeep, kAllPassLeastArrival, kSomePassLeastArrival, kNoLanes };
+enum class TargetRule {
+  kOnlyOnePass,
+  kNonePassKeep,
+  kAllPassLeastArrival,
+  kSomePassLeastArrival,
+  kNoLanes,
+  kSelectorDisabled,
+  kNoSignalAhead
+};
 
 struct LaneDecision {
   int target_lane = 0;

@@ -1,0 +1,126 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vil/planner/lane_change.hpp"
+#include "vil/planner/lane_keeping.hpp"
+#include "vil/planner/lane_selector.hpp"
+#include "vil/planner/tracking_mpc.hpp"
+
+namespace vil::planner {
+
+// What the paper compares, and its two halves (for the ablation).
+enum class Strategy {
+  kProposed,      // lane selector + energy-aware lane keeping + lane changes
+  kBaseline,      // lane keeping without the energy term, no lane selector
+  kSelectorOnly,  // lane selector + baseline speed planner
+  kEnergyOnly,    // energy-aware lane keeping, no lane changes
+};
+std::optional<Strategy> parse_strategy(const std::string& text);
+const char* to_string(Strategy s);
+
+struct RoadGeometry {
+  int lane_count = 2;
+  double lane_width_m = 3.5;
+  double speed_limit_mps = 13.9;
+};
+
+struct EgoObservation {
+  double s_m = 0.0, speed_mps = 0.0, e_y_m = 0.0, e_psi_rad = 0.0;  // e_y from the current lane's centre
+  int lane_index = 0;
+  double torque_nm = 0.0;  // current wheel-torque request, u_k
+  double curvature_1pm = 0.0;
+};
+
+struct ObservedVehicle {
+  int lane_index = 0;
+  double s_m = 0.0, lateral_offset_m = 0.0, speed_mps = 0.0, length_m = 4.6, width_m = 1.8;
+};
+
+struct ObservedSignal {
+  double stop_line_s_m = 0.0;
+  std::vector<int> lane_indices;
+  LightPhase phase = LightPhase::kUnknown;  // kUnknown also when the SPaT is unavailable
+  double remaining_s = 0.0;
+};
+
+struct PlannerInputs {
+  double time_s = 0.0;
+  EgoObservation ego;
+  std::vector<ObservedVehicle> vehicles;
+  std::vector<ObservedSignal> signals;
+};
+
+enum class PlannerUsed { kLaneKeeping, kLaneChange, kLaneKeepingBackup, kNone };
+
+struct PlanPoint2 {
+  double t_s, s_m, e_y_m, heading_rad, curvature_1pm, speed_mps, accel_mps2;
+};
+
+struct PlannerOutput {
+  LaneDecision decision;
+  PlannerUsed planner = PlannerUsed::kNone;
+  int target_lane = 0;
+  std::string solver_status;
+  int solver_iterations = 0;
+  bool lane_change_failed = false;
+  std::vector<PlanPoint2> trajectory;  // 50 points, t from the plan's start
+};
+
+struct PlannerCoreParams {
+  Strategy strategy = Strategy::kProposed;
+  RoadGeometry road;
+  LaneSelectorParams selector;
+  LaneKeepingWeights lk_weights;
+  double t_gap_s = 1.5;
+  double d_safe_m = 10.0;
+  double follow_range_m = 150.0;
+  double lc_vehicle_range_m = 80.0;
+  double lc_d_min_m = 1.0;
+  double lane_change_done_tol_m = 0.3;
+  PointMassParams vehicle;
+  EnergyModel energy;
+  NlpSettings nlp;
+};
+
+// The planner PC's logic without any middleware: lane selector -> lane change
+// (once per manoeuvre, followed until done) or lane keeping (receding horizon,
+// warm-started), with lane keeping as the backup when a lane change fails.
+class PlannerCore {
+ public:
+  explicit PlannerCore(const PlannerCoreParams& params);
+  PlannerOutput plan(const PlannerInputs& in);
+  bool lane_change_active() const { return active_lc_.has_value(); }
+  const PlannerCoreParams& params() const { return params_; }
+
+ private:
+  std::optional<ObservedSignal> next_signal(const PlannerInputs& in) const;
+  LaneSelectorInput selector_input(const PlannerInputs& in, const ObservedSignal& signal) const;
+  LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
+                                          const std::optional<ObservedSignal>& signal) const;
+  LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane) const;
+  void fill_from_lane_keeping(const LaneKeepingSolution& sol, double s0, PlannerOutput& out) const;
+  void fill_from_lane_change(const LaneChangeSolution& sol, double elapsed_s, double s_offset,
+                             PlannerOutput& out) const;
+
+  PlannerCoreParams params_;
+  LaneKeepingPlanner lane_keeping_;
+  struct ActiveLaneChange {
+    LaneChangeSolution solution;
+    int from_lane;
+    int target_lane;
+    double start_time_s;
+  };
+  std::optional<ActiveLaneChange> active_lc_;
+  double last_lane_keeping_s_ = 0.0;
+};
+
+// Samples a 50-point plan (t from its start) for the tracking MPC starting
+// `elapsed_s` into it.
+TrackingReference sample_for_mpc(const std::vector<PlanPoint2>& plan, double elapsed_s, const TrackingMpcParams& p);
+
+const char* to_string(PlannerUsed p);
+
+}  // namespace vil::planner

@@ -1,0 +1,284 @@
+#include "vil/planner/planner_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vil::planner {
+
+namespace {
+
+constexpr int N = kHorizonSteps;
+constexpr double kDt = kHorizonDt_s;
+
+bool uses_selector(Strategy s) {
+  return s == Strategy::kProposed || s == Strategy::kSelectorOnly;
+}
+bool uses_energy(Strategy s) {
+  return s == Strategy::kProposed || s == Strategy::kEnergyOnly;
+}
+
+bool controls_lane(const ObservedSignal& s, int lane) {
+  return s.lane_indices.empty() ||
+         std::find(s.lane_indices.begin(), s.lane_indices.end(), lane) != s.lane_indices.end();
+}
+
+std::optional<FrontVehicle> nearest_ahead(const PlannerInputs& in, int lane) {
+  std::optional<FrontVehicle> best;
+  for (const auto& v : in.vehicles) {
+    if (v.lane_index == lane && v.s_m > in.ego.s_m && (!best || v.s_m < best->s_m)) {
+      best = FrontVehicle{v.s_m, v.speed_mps};
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<Strategy> parse_strategy(const std::string& text) {
+  if (text == "proposed") return Strategy::kProposed;
+  if (text == "baseline") return Strategy::kBaseline;
+  if (text == "selector_only") return Strategy::kSelectorOnly;
+  if (text == "energy_only") return Strategy::kEnergyOnly;
+  return std::nullopt;
+}
+
+const char* to_string(Strategy s) {
+  switch (s) {
+    case Strategy::kProposed: return "proposed";
+    case Strategy::kBaseline: return "baseline";
+    case Strategy::kSelectorOnly: return "selector_only";
+    case Strategy::kEnergyOnly: return "energy_only";
+  }
+  return "?";
+}
+
+const char* to_string(PlannerUsed p) {
+  switch (p) {
+    case PlannerUsed::kLaneKeeping: return "lane_keeping";
+    case PlannerUsed::kLaneChange: return "lane_change";
+    case PlannerUsed::kLaneKeepingBackup: return "lane_keeping_backup";
+    case PlannerUsed::kNone: return "none";
+  }
+  return "?";
+}
+
+PlannerCore::PlannerCore(const PlannerCoreParams& params) : params_(params), lane_keeping_(params.nlp) {}
+
+std::optional<ObservedSignal> PlannerCore::next_signal(const PlannerInputs& in) const {
+  std::optional<ObservedSignal> best;
+  for (const auto& s : in.signals) {
+    if (s.stop_line_s_m > in.ego.s_m && (!best || s.stop_line_s_m < best->stop_line_s_m)) {
+      best = s;
+    }
+  }
+  return best;
+}
+
+LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const ObservedSignal& signal) const {
+  LaneSelectorInput sel;
+  sel.ego_s_m = in.ego.s_m;
+  sel.ego_speed_mps = in.ego.speed_mps;
+  sel.current_lane = in.ego.lane_index;
+  for (int lane = 0; lane < params_.road.lane_count; ++lane) {
+    LaneObservation obs;
+    obs.lane_index = lane;
+    obs.stop_line_s_m = signal.stop_line_s_m;
+    obs.phase = controls_lane(signal, lane) ? signal.phase : LightPhase::kUnknown;
+    obs.remaining_s = signal.remaining_s;
+    obs.front = nearest_ahead(in, lane);
+    sel.lanes.push_back(obs);
+  }
+  return sel;
+}
+
+LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
+                                                     const std::optional<ObservedSignal>& signal) const {
+  LaneKeepingProblem p;
+  p.s0_m = in.ego.s_m;
+  p.v0_mps = in.ego.speed_mps;
+  p.torque0_nm = in.ego.torque_nm;
+  p.v_max_mps = params_.road.speed_limit_mps;
+  p.d_safe_m = params_.d_safe_m;
+  p.t_gap_s = params_.t_gap_s;
+  p.energy_term = uses_energy(params_.strategy);
+  p.weights = params_.lk_weights;
+  p.vehicle = params_.vehicle;
+  p.energy = params_.energy;
+  if (const auto f = nearest_ahead(in, in.ego.lane_index)) {
+    p.front = FrontVehiclePrediction{f->s_m, f->speed_mps};
+  }
+  // NONPASS: hold at the stop line with a standing virtual vehicle, unless the
+  // ego can no longer stop comfortably before it (then it clears the junction).
+  if (signal && d.c_pass == CPass::kNonPass) {
+    const double distance = signal->stop_line_s_m - in.ego.s_m;
+    const double comfortable_stop_m = in.ego.speed_mps * in.ego.speed_mps / (2.0 * 3.0);
+    const bool can_stop = distance > comfortable_stop_m || signal->phase == LightPhase::kRed;
+    const auto virtual_front = stop_line_as_front_vehicle(signal->stop_line_s_m, params_.d_safe_m);
+    if (can_stop && (!p.front || virtual_front.s_m - params_.d_safe_m < p.front->s_m)) {
+      p.front = virtual_front;
+    }
+  }
+  p.v_ref_mps = flow_speed_reference(p.v_max_mps, p.front, p.s0_m, params_.follow_range_m);
+  return p;
+}
+
+LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int target_lane) const {
+  const double w = params_.road.lane_width_m;
+  const int current = in.ego.lane_index;
+  LaneChangeProblem p;
+  p.s0_m = in.ego.s_m;
+  p.v0_mps = in.ego.speed_mps;
+  p.e_y0_m = in.ego.e_y_m;
+  p.e_psi0_rad = in.ego.e_psi_rad;
+  p.torque0_nm = in.ego.torque_nm;
+  p.kappa0_1pm = in.ego.curvature_1pm;
+  p.y_target_m = (target_lane - current) * w;
+  p.e_y_min_m = -(current + 0.5) * w;
+  p.e_y_max_m = (params_.road.lane_count - current - 0.5) * w;
+  p.v_max_mps = params_.road.speed_limit_mps;
+  p.d_min_m = params_.lc_d_min_m;
+  p.vehicle = params_.vehicle;
+  for (const auto& v : in.vehicles) {
+    if ((v.lane_index == current || v.lane_index == target_lane) &&
+        std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
+      p.vehicles.push_back(
+          {v.s_m, (v.lane_index - current) * w + v.lateral_offset_m, v.speed_mps, v.length_m, v.width_m});
+    }
+  }
+  return p;
+}
+
+void PlannerCore::fill_from_lane_keeping(const LaneKeepingSolution& sol, double /*s0*/, PlannerOutput& out) const {
+  out.trajectory.clear();
+  for (int i = 0; i < N; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    out.trajectory.push_back(
+        {i * kDt, sol.s_m[u], 0.0, 0.0, 0.0, sol.v_mps[u], (sol.v_mps[u + 1] - sol.v_mps[u]) / kDt});
+  }
+}
+
+void PlannerCore::fill_from_lane_change(const LaneChangeSolution& sol, double elapsed_s, double s_offset,
+                                        PlannerOutput& out) const {
+  out.trajectory.clear();
+  const int first = static_cast<int>(std::lround(elapsed_s / kDt));
+  for (int i = 0; i < N; ++i) {
+    const int k = std::min(first + i, N - 1);
+    const auto u = static_cast<std::size_t>(k);
+    const bool beyond = first + i > N - 1;
+    const double extra_t = beyond ? (first + i - (N - 1)) * kDt : 0.0;
+    out.trajectory.push_back({i * kDt, sol.s_m[u] + sol.v_mps[u] * extra_t, sol.e_y_m[u] - s_offset,
+                              beyond ? 0.0 : sol.e_psi_rad[u], beyond ? 0.0 : sol.kappa_1pm[u], sol.v_mps[u],
+                              beyond ? 0.0 : (sol.v_mps[u + 1] - sol.v_mps[u]) / kDt});
+  }
+}
+
+PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
+  PlannerOutput out;
+  const auto signal = next_signal(in);
+  if (!signal) {
+    out.decision.rule = TargetRule::kNoSignalAhead;
+    out.decision.target_lane = in.ego.lane_index;
+    out.decision.c_pass = CPass::kPass;
+  } else {
+    const auto sel = selector_input(in, *signal);
+    if (uses_selector(params_.strategy)) {
+      out.decision = select_lane(sel, params_.selector);
+    } else {
+      out.decision.target_lane = in.ego.lane_index;
+      out.decision.rule = TargetRule::kSelectorDisabled;
+      out.decision.lanes.push_back(
+          assess_lane(sel, sel.lanes[static_cast<std::size_t>(in.ego.lane_index)], params_.selector));
+      out.decision.c_pass = out.decision.lanes.back().c_pass;
+    }
+  }
+  out.target_lane = out.decision.target_lane;
+
+  if (active_lc_) {
+    const double elapsed = in.time_s - active_lc_->start_time_s;
+    const bool arrived =
+        in.ego.lane_index == active_lc_->target_lane && std::fabs(in.ego.e_y_m) < params_.lane_change_done_tol_m;
+    const bool expired = elapsed >= N * kDt;
+    if (!arrived && !expired) {
+      out.planner = PlannerUsed::kLaneChange;
+      out.target_lane = active_lc_->target_lane;
+      out.solver_status = active_lc_->solution.nlp.solver_status;
+      const double lateral_done = (in.ego.lane_index - active_lc_->from_lane) * params_.road.lane_width_m;
+      fill_from_lane_change(active_lc_->solution, elapsed, lateral_done, out);
+      return out;
+    }
+    active_lc_.reset();
+  }
+
+  if (uses_selector(params_.strategy) && out.decision.lane_change) {
+    const int step = out.decision.target_lane > in.ego.lane_index ? 1 : -1;
+    const int target = in.ego.lane_index + step;
+    auto problem = lane_change_problem(in, target);
+    const auto fs = select_free_space(problem, 0.5 * params_.road.lane_width_m, 4.6);
+    if (fs) {
+      problem.free_space = *fs;
+      auto sol = solve_lane_change(problem, params_.nlp);
+      out.solver_status = sol.nlp.solver_status;
+      out.solver_iterations = sol.nlp.iterations;
+      if (sol.ok()) {
+        out.planner = PlannerUsed::kLaneChange;
+        out.target_lane = target;
+        fill_from_lane_change(sol, 0.0, 0.0, out);
+        active_lc_ = ActiveLaneChange{std::move(sol), in.ego.lane_index, target, in.time_s};
+        return out;
+      }
+    } else {
+      out.solver_status = "no free space in the target lane";
+    }
+    out.lane_change_failed = true;
+  }
+
+  // Lane keeping: the normal planner and the backup of a failed lane change.
+  LaneDecision keep = out.decision;
+  if (out.lane_change_failed || !uses_selector(params_.strategy)) {
+    keep.c_pass = out.decision.lanes.empty() ? out.decision.c_pass : CPass::kNonPass;
+    for (const auto& a : out.decision.lanes) {
+      if (a.lane_index == in.ego.lane_index) keep.c_pass = a.c_pass;
+    }
+  }
+  const auto problem = lane_keeping_problem(in, keep, signal);
+  const int elapsed_steps = std::clamp(static_cast<int>(std::lround((in.time_s - last_lane_keeping_s_) / kDt)), 0, N);
+  last_lane_keeping_s_ = in.time_s;
+  const auto sol = lane_keeping_.solve(problem, elapsed_steps);
+  out.planner = out.lane_change_failed ? PlannerUsed::kLaneKeepingBackup : PlannerUsed::kLaneKeeping;
+  out.target_lane = in.ego.lane_index;
+  if (!out.lane_change_failed) {
+    out.solver_status = sol.nlp.solver_status;
+  } else {
+    out.solver_status += "; backup: " + sol.nlp.solver_status;
+  }
+  out.solver_iterations = sol.nlp.iterations;
+  if (sol.ok()) {
+    fill_from_lane_keeping(sol, in.ego.s_m, out);
+  } else {
+    out.planner = PlannerUsed::kNone;
+  }
+  return out;
+}
+
+TrackingReference sample_for_mpc(const std::vector<PlanPoint2>& plan, double elapsed_s, const TrackingMpcParams& p) {
+  TrackingReference r;
+  if (plan.empty()) {
+    return r;
+  }
+  for (int k = 0; k <= p.horizon; ++k) {
+    const double t = elapsed_s + k * p.dt_s;
+    const double idx = std::clamp(t / kDt, 0.0, static_cast<double>(plan.size() - 1));
+    const auto i0 = static_cast<std::size_t>(std::floor(idx));
+    const auto i1 = std::min(i0 + 1, plan.size() - 1);
+    const double w = idx - static_cast<double>(i0);
+    const auto lerp = [&](double a, double b) { return (1.0 - w) * a + w * b; };
+    const double beyond = std::max(0.0, t - plan.back().t_s);
+    r.s_m.push_back(lerp(plan[i0].s_m, plan[i1].s_m) + beyond * plan.back().speed_mps);
+    r.v_mps.push_back(lerp(plan[i0].speed_mps, plan[i1].speed_mps));
+    r.a_mps2.push_back(plan[i0].accel_mps2);
+    r.kappa_1pm.push_back(plan[i0].curvature_1pm);
+  }
+  return r;
+}
+
+}  // namespace vil::planner

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include "vil/planner/planner_core.hpp"
+
+using namespace vil::planner;
+
+namespace {
+
+PlannerInputs approaching_red(double queue_gap_m) {
+  PlannerInputs in;
+  in.time_s = 10.0;
+  in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
+  in.signals.push_back(ObservedSignal{120.0, {0, 1}, LightPhase::kRed, 12.0});
+  if (queue_gap_m > 0.0) {
+    in.vehicles.push_back(ObservedVehicle{0, queue_gap_m, 0.0, 0.0, 4.6, 1.8});  // standing queue tail
+  }
+  return in;
+}
+
+PlannerCoreParams params(Strategy s) {
+  PlannerCoreParams p;
+  p.strategy = s;
+  return p;
+}
+
+}  // namespace
+
+TEST(PlannerCore, BaselineStopsAtARedLightItCannotPass) {
+  PlannerCore core(params(Strategy::kBaseline));
+  auto in = approaching_red(0.0);
+  in.signals[0].remaining_s = 40.0;  // still red when the ego arrives: NONPASS
+  const auto out = core.plan(in);
+  ASSERT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
+  EXPECT_EQ(out.decision.rule, TargetRule::kSelectorDisabled);
+  EXPECT_EQ(out.decision.c_pass, CPass::kNonPass);
+  ASSERT_EQ(out.trajectory.size(), 50u);
+  for (const auto& p : out.trajectory) {
+    EXPECT_LE(p.s_m, 120.0 + 1e-4);
+  }
+}
+
+TEST(PlannerCore, ProposedChangesLaneAwayFromAQueueAtRed) {
+  PlannerCore core(params(Strategy::kProposed));
+  const auto out = core.plan(approaching_red(95.0));
+  EXPECT_EQ(out.decision.target_lane, 1);
+  EXPECT_TRUE(out.decision.lane_change);
+  ASSERT_EQ(out.planner, PlannerUsed::kLaneChange) << out.solver_status;
+  EXPECT_EQ(out.target_lane, 1);
+  EXPECT_TRUE(core.lane_change_active());
+  EXPECT_GT(out.trajectory.back().e_y_m, 3.0);
+  // Followed, not re-solved, on the next plan: the same manoeuvre continues.
+  auto next = approaching_red(95.0);
+  next.time_s += 1.0;
+  next.ego.s_m = out.trajectory[10].s_m;
+  next.ego.e_y_m = out.trajectory[10].e_y_m;
+  const auto later = core.plan(next);
+  EXPECT_EQ(later.planner, PlannerUsed::kLaneChange);
+  EXPECT_NEAR(later.trajectory.front().e_y_m, out.trajectory[10].e_y_m, 1e-6);
+}
+
+TEST(PlannerCore, BlockedTargetLaneFallsBackToLaneKeepingAndReportsIt) {
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = approaching_red(95.0);
+  for (int k = -8; k <= 14; ++k) {
+    in.vehicles.push_back(ObservedVehicle{1, 5.5 * k, 0.0, 10.0, 4.6, 1.8});
+  }
+  in.vehicles.push_back(ObservedVehicle{1, 100.0, 0.0, 10.0, 4.6, 1.8});
+  const auto out = core.plan(in);
+  if (out.decision.lane_change) {
+    EXPECT_TRUE(out.lane_change_failed);
+    EXPECT_EQ(out.planner, PlannerUsed::kLaneKeepingBackup) << out.solver_status;
+    EXPECT_NE(out.solver_status.find("no free space"), std::string::npos) << out.solver_status;
+  } else {
+    ADD_FAILURE() << "expected the selector to ask for the blocked lane";
+  }
+  EXPECT_EQ(out.target_lane, 0);
+}
+
+TEST(PlannerCore, StrategiesParseByName) {
+  EXPECT_EQ(parse_strategy("proposed"), Strategy::kProposed);
+  EXPECT_EQ(parse_strategy("baseline"), Strategy::kBaseline);
+  EXPECT_EQ(parse_strategy("selector_only"), Strategy::kSelectorOnly);
+  EXPECT_EQ(parse_strategy("energy_only"), Strategy::kEnergyOnly);
+  EXPECT_FALSE(parse_strategy("greedy"));
+}
+
+TEST(PlannerCore, MpcReferenceIsSampledFromThePlan) {
+  std::vector<PlanPoint2> plan;
+  for (int i = 0; i < 50; ++i) {
+    plan.push_back({0.1 * i, 10.0 * 0.1 * i, 0.0, 0.0, 0.01, 10.0, 0.0});
+  }
+  TrackingMpcParams mp;
+  const auto r = sample_for_mpc(plan, 1.0, mp);
+  ASSERT_EQ(r.s_m.size(), static_cast<std::size_t>(mp.horizon + 1));
+  EXPECT_NEAR(r.s_m[0], 10.0, 1e-9);
+  EXPECT_NEAR(r.s_m[2], 11.0, 1e-9);
+  EXPECT_NEAR(r.kappa_1pm[0], 0.01, 1e-12);
+}
