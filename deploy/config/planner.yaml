@@ -6,8 +6,18 @@ runtime:
   discovery_timeout_s: 20
 planner:
   planner_rate_hz: 1        # paper: trajectory planner at 1 Hz
-  control_rate_hz: 20       # tracking controller
+  control_rate_hz: 20       # tracking MPC
+  strategy: proposed        # proposed | baseline | selector_only | energy_only
+  lane_count: 2             # road geometry of the corridor
+  lane_width_m: 3.5
   speed_limit_mps: 13.9
-  speed_gain_1ps: 0.5
-  accel_max_mps2: 1.5
-  decel_max_mps2: 2.0
+  energy_c1: 4.47           # paper eq. 2/3 identified values (vil-energy-fit)
+  energy_c2: 1522.23
+  weight_energy_per_kj: 1.0 # lane-keeping cost weights (energy term off in baseline)
+  weight_smooth: 10
+  weight_track: 1
+  t_gap_s: 1.5              # front-vehicle time gap
+  d_safe_m: 10              # paper
+  lane_change_d_min_m: 1.0  # OBCA safety distance
+  accel_min_mps2: -4.0      # tracking MPC input bounds
+  accel_max_mps2: 2.0

@@ -6,35 +6,72 @@
 #include "spat.h"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
-#include "vil/planner/cruise_plan.hpp"
+#include "vil/planner/planner_core.hpp"
 #include "world.h"
 
 namespace {
 
 using vil::node::NodeRuntime;
+namespace vp = vil::planner;
 
 struct PlannerConfig {
   double planner_rate_hz = 1.0;
   double control_rate_hz = 20.0;
-  double speed_limit_mps = 13.9;
-  double speed_gain_1ps = 0.5;
-  vil::planner::CruiseLimits limits;
+  vp::PlannerCoreParams core;
+  vp::TrackingMpcParams mpc;
 };
 
 PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   PlannerConfig c;
   c.planner_rate_hz = r.number("planner_rate_hz", 0.1, 20.0);
   c.control_rate_hz = r.number("control_rate_hz", 1.0, 200.0);
-  c.speed_limit_mps = r.number("speed_limit_mps", 1.0, 40.0);
-  c.speed_gain_1ps = r.number("speed_gain_1ps", 0.0, 10.0);
-  c.limits.accel_max_mps2 = r.number("accel_max_mps2", 0.1, 5.0);
-  c.limits.decel_max_mps2 = r.number("decel_max_mps2", 0.1, 10.0);
+  const std::string strategy = r.choice("strategy", {"proposed", "baseline", "selector_only", "energy_only"});
+  c.core.strategy = vp::parse_strategy(strategy).value_or(vp::Strategy::kProposed);
+  c.core.road.lane_count = static_cast<int>(r.integer("lane_count", 1, 6));
+  c.core.road.lane_width_m = r.number("lane_width_m", 2.5, 5.0);
+  c.core.road.speed_limit_mps = r.number("speed_limit_mps", 1.0, 40.0);
+  c.core.energy.c1 = r.number("energy_c1", 0.0, 100.0);
+  c.core.energy.c2 = r.number("energy_c2", 0.0, 1e5);
+  c.core.lk_weights.energy_per_kj = r.number("weight_energy_per_kj", 0.0, 1e3);
+  c.core.lk_weights.smooth = r.number("weight_smooth", 0.0, 1e4);
+  c.core.lk_weights.track = r.number("weight_track", 0.0, 1e4);
+  c.core.t_gap_s = r.number("t_gap_s", 0.0, 5.0);
+  c.core.d_safe_m = r.number("d_safe_m", 0.0, 50.0);
+  c.core.lc_d_min_m = r.number("lane_change_d_min_m", 0.0, 10.0);
+  c.mpc.dt_s = 1.0 / c.control_rate_hz;
+  c.mpc.accel_min_mps2 = r.number("accel_min_mps2", -10.0, 0.0);
+  c.mpc.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 5.0);
   return c;
+}
+
+vp::LightPhase to_phase(const vil::msg::SignalState& s) {
+  if (!s.available()) return vp::LightPhase::kUnknown;
+  switch (s.phase()) {
+    case vil::msg::PHASE_RED: return vp::LightPhase::kRed;
+    case vil::msg::PHASE_YELLOW: return vp::LightPhase::kYellow;
+    case vil::msg::PHASE_GREEN: return vp::LightPhase::kGreen;
+    default: return vp::LightPhase::kUnknown;
+  }
+}
+
+vil::msg::PlannerKind to_msg(vp::PlannerUsed p) {
+  switch (p) {
+    case vp::PlannerUsed::kLaneKeeping: return vil::msg::PLANNER_LANE_KEEPING;
+    case vp::PlannerUsed::kLaneChange: return vil::msg::PLANNER_LANE_CHANGE;
+    case vp::PlannerUsed::kLaneKeepingBackup: return vil::msg::PLANNER_LANE_KEEPING_BACKUP;
+    case vp::PlannerUsed::kNone: return vil::msg::PLANNER_NONE;
+  }
+  return vil::msg::PLANNER_NONE;
+}
+
+vil::msg::PassDecision to_msg(vp::CPass c) {
+  return c == vp::CPass::kPass ? vil::msg::PASS : vil::msg::NONPASS;
 }
 
 class PlannerNode {
  public:
-  PlannerNode(NodeRuntime& runtime, const PlannerConfig& config) : runtime_(runtime), config_(config) {}
+  PlannerNode(NodeRuntime& runtime, const PlannerConfig& config)
+      : runtime_(runtime), config_(config), core_(config.core), mpc_(config.mpc) {}
 
   vil::core::Status wire() {
     auto& p = runtime_.participant();
@@ -54,8 +91,29 @@ class PlannerNode {
       }
     }
     loc.value().on_message([this](const vil::msg::Localization& m, const vil::dds::SampleMeta&) {
-      ego_ = {m.s_m(), m.speed_mps(), m.lane_index()};
+      inputs_.ego.s_m = m.s_m();
+      inputs_.ego.speed_mps = m.speed_mps();
+      inputs_.ego.e_y_m = m.e_y_m();
+      inputs_.ego.e_psi_rad = m.e_psi_rad();
+      inputs_.ego.lane_index = m.lane_index();
       have_ego_ = true;
+    });
+    world.value().on_message([this](const vil::msg::WorldVehicles& m, const vil::dds::SampleMeta&) {
+      inputs_.vehicles.resize(m.vehicles().size());
+      for (std::size_t i = 0; i < m.vehicles().size(); ++i) {
+        const auto& v = m.vehicles()[i];
+        inputs_.vehicles[i] = {v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m()};
+      }
+    });
+    spat.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) {
+      inputs_.signals.resize(m.signals().size());
+      for (std::size_t i = 0; i < m.signals().size(); ++i) {
+        const auto& s = m.signals()[i];
+        inputs_.signals[i] = {s.stop_line_s_m(), s.lane_indices(), to_phase(s), s.remaining_s()};
+      }
+    });
+    status.value().on_message([this](const vil::msg::ActuatorStatus& m, const vil::dds::SampleMeta&) {
+      inputs_.ego.torque_nm = m.wheel_torque_request_nm();
     });
     trajectory_writer_ = traj.value();
     decision_writer_ = decision.value();
@@ -70,48 +128,91 @@ class PlannerNode {
     if (!have_ego_) {
       return;
     }
-    plan_ = vil::planner::plan_cruise(ego_, config_.speed_limit_mps, config_.limits);
-    plan_start_ns_ = now_ns;
-    have_plan_ = true;
-    trajectory_.planner(vil::msg::PLANNER_LANE_KEEPING);
-    trajectory_.target_lane(ego_.lane_index);
+    inputs_.time_s = vil::core::ns_to_s(now_ns);
+    const auto out = core_.plan(inputs_);
+    if (out.planner == vp::PlannerUsed::kNone) {
+      ++plan_failures_;
+      spdlog::warn("planner: no plan ({}); keeping the previous one", out.solver_status);
+    } else {
+      plan_ = out.trajectory;
+      plan_start_ns_ = now_ns;
+      plan_lane_ = inputs_.ego.lane_index;
+    }
+    lane_change_failures_ += out.lane_change_failed ? 1 : 0;
+    publish_trajectory(out);
+    publish_decision(out);
+  }
+
+  void publish_trajectory(const vp::PlannerOutput& out) {
+    const double w = config_.core.road.lane_width_m;
+    trajectory_.planner(to_msg(out.planner));
+    trajectory_.target_lane(out.target_lane);
     trajectory_.points().resize(plan_.size());
     for (std::size_t k = 0; k < plan_.size(); ++k) {
       auto& p = trajectory_.points()[k];
       p.t_s(plan_[k].t_s);
       p.s_m(plan_[k].s_m);
       p.x_m(plan_[k].s_m);
+      p.y_m((plan_lane_ + 0.5) * w + plan_[k].e_y_m);
+      p.heading_rad(plan_[k].heading_rad);
+      p.curvature_1pm(plan_[k].curvature_1pm);
       p.speed_mps(plan_[k].speed_mps);
       p.accel_mps2(plan_[k].accel_mps2);
     }
     trajectory_writer_->publish(trajectory_);
-    decision_.current_lane(ego_.lane_index);
-    decision_.target_lane(ego_.lane_index);
-    decision_.lane_change(false);
-    decision_.c_pass(vil::msg::NONPASS);
-    decision_.rule("keep: lane selector not implemented yet");
+  }
+
+  void publish_decision(const vp::PlannerOutput& out) {
+    decision_.current_lane(inputs_.ego.lane_index);
+    decision_.target_lane(out.decision.target_lane);
+    decision_.lane_change(out.decision.lane_change);
+    decision_.c_pass(to_msg(out.decision.c_pass));
+    decision_.rule(std::string(vp::to_string(out.decision.rule)) + "; planner " + vp::to_string(out.planner) +
+                   (out.solver_status.empty() ? "" : " (" + out.solver_status + ")"));
+    decision_.lanes().resize(out.decision.lanes.size());
+    for (std::size_t i = 0; i < out.decision.lanes.size(); ++i) {
+      const auto& a = out.decision.lanes[i];
+      decision_.lanes()[i].lane_index(a.lane_index);
+      decision_.lanes()[i].c_pass(to_msg(a.c_pass));
+      decision_.lanes()[i].arrival_time_s(std::isfinite(a.arrival_time_s) ? a.arrival_time_s : -1.0);
+    }
     decision_writer_->publish(decision_);
   }
 
   void control(std::int64_t now_ns) {
-    if (!have_plan_) {
+    if (plan_.empty()) {
       return;
     }
-    const double t_s = vil::core::ns_to_s(now_ns - plan_start_ns_);
-    command_.accel_mps2(vil::planner::track_plan_accel(plan_, t_s, ego_.speed_mps, config_.speed_gain_1ps));
-    command_.curvature_1pm(0.0);
-    command_.yaw_rate_radps(0.0);
+    const double elapsed = vil::core::ns_to_s(now_ns - plan_start_ns_);
+    const auto ref = vp::sample_for_mpc(plan_, elapsed, config_.mpc);
+    const double w = config_.core.road.lane_width_m;
+    const double index = std::min(elapsed / vp::kHorizonDt_s, static_cast<double>(plan_.size() - 1));
+    const auto& here = plan_[static_cast<std::size_t>(index)];
+    vp::TrackingState state;
+    state.s_m = inputs_.ego.s_m;
+    state.v_mps = inputs_.ego.speed_mps;
+    state.e_y_m = (inputs_.ego.lane_index - plan_lane_) * w + inputs_.ego.e_y_m - here.e_y_m;
+    state.e_psi_rad = inputs_.ego.e_psi_rad - here.heading_rad;
+    const auto cmd = mpc_.step(state, ref);
+    inputs_.ego.curvature_1pm = cmd.curvature_1pm;
+    command_.accel_mps2(cmd.accel_mps2);
+    command_.curvature_1pm(cmd.curvature_1pm);
+    command_.yaw_rate_radps(cmd.yaw_rate_radps);
     command_.trajectory_sequence(trajectory_writer_->last_sequence());
     command_writer_->publish(command_);
   }
 
   NodeRuntime& runtime_;
   PlannerConfig config_;
-  vil::planner::EgoState ego_;
+  vp::PlannerCore core_;
+  vp::TrackingMpc mpc_;
+  vp::PlannerInputs inputs_;
   bool have_ego_ = false;
-  vil::planner::SpeedPlan plan_{};
+  std::vector<vp::PlanPoint2> plan_;
   std::int64_t plan_start_ns_ = 0;
-  bool have_plan_ = false;
+  int plan_lane_ = 0;
+  std::uint64_t plan_failures_ = 0;
+  std::uint64_t lane_change_failures_ = 0;
   vil::dds::Writer<vil::msg::Trajectory>* trajectory_writer_ = nullptr;
   vil::dds::Writer<vil::msg::LaneDecision>* decision_writer_ = nullptr;
   vil::dds::Writer<vil::msg::ControlCommand>* command_writer_ = nullptr;
@@ -126,6 +227,9 @@ int main(int argc, char** argv) {
   CLI::App app{"vil-planner: lane selector, trajectory planners and tracking MPC"};
   vil::node::ProcessCli cli;
   vil::node::add_process_options(app, cli, "config/planner.yaml");
+  std::string strategy_override;
+  app.add_option("--strategy", strategy_override, "proposed|baseline|selector_only|energy_only (overrides the file)")
+      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-planner", cli.log_level);
   PlannerConfig config;
@@ -134,5 +238,9 @@ int main(int argc, char** argv) {
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }
+  if (!strategy_override.empty()) {
+    config.core.strategy = *vp::parse_strategy(strategy_override);
+  }
+  spdlog::info("strategy {}", vp::to_string(config.core.strategy));
   return vil::node::run_node<PlannerNode>(options.value(), config);
 }

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "vil/planner/cruise_plan.hpp"
+#include "vil/planner/horizon.hpp"
 #include "vil/planner/nlp.hpp"
 #include "vil/planner/vehicle_params.hpp"
 
