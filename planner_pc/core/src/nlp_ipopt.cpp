@@ -124,6 +124,11 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
   app->Options()->SetNumericValue("mu_init", settings.mu_init);
   app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
   app->Options()->SetStringValue("hessian_approximation", "exact");
+  // Measured on the planners' problems (bench_planner): the adaptive barrier
+  // update needs about a third fewer iterations than the monotone default, and
+  // MUMPS' default 1000 % workspace reserve costs time on these small systems.
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetIntegerValue("mumps_mem_percent", 10);
   NlpResult result;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.solver_status = "Ipopt initialization failed";
