@@ -10,10 +10,21 @@ target_link_libraries(vil_planner_core PUBLIC PkgConfig::IPOPT Eigen3::Eigen)
 target_include_directories(vil_planner_core SYSTEM PUBLIC ${IPOPT_INCLUDE_DIRS})
 vil_target_defaults(vil_planner_core)
 
+# Configuration shared by the node and the offline tools.
+add_library(vil_planner_config STATIC node/src/planner_config.cpp)
+target_include_directories(vil_planner_config PUBLIC node/include)
+target_link_libraries(vil_planner_config PUBLIC vil_planner_core vil_config)
+vil_target_defaults(vil_planner_config)
+
 add_executable(vil-planner node/src/main.cpp)
-target_link_libraries(vil-planner PRIVATE vil_planner_core vil_node)
+target_link_libraries(vil-planner PRIVATE vil_planner_config vil_node)
 vil_target_defaults(vil-planner)
 
 add_executable(vil-energy-fit tools/vil_energy_fit.cpp)
 target_link_libraries(vil-energy-fit PRIVATE vil_planner_core CLI11::CLI11)
 vil_target_defaults(vil-energy-fit)
+
+add_executable(vil-plan tools/vil_plan.cpp)
+target_link_libraries(vil-plan PRIVATE vil_planner_config vil_dds CLI11::CLI11)
+target_compile_definitions(vil-plan PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
+vil_target_defaults(vil-plan)

@@ -9,11 +9,15 @@
 #include <map>
 #include <thread>
 
+#include "actuator.h"
+#include "localization.h"
+#include "spat.h"
 #include "supervisor.hpp"
 #include "vil/dds/message_registry.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
 #include "vil/recording/recording.hpp"
+#include "world.h"
 
 namespace {
 
@@ -132,6 +136,76 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
   return sup.children().front().exit_code;
 }
 
+template <class T>
+bool decode(const vil::recording::RecordedSample& s, T& out) {
+  typename vil::msg_reflect::MessageTraits<T>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
+  std::copy(s.data.begin(), s.data.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(s.data.size());
+  return type.deserialize(&payload, &out);
+}
+
+const char* phase_name(const vil::msg::SignalState& s) {
+  if (!s.available()) return "UNKNOWN";
+  switch (s.phase()) {
+    case vil::msg::PHASE_RED: return "RED";
+    case vil::msg::PHASE_YELLOW: return "YELLOW";
+    case vil::msg::PHASE_GREEN: return "GREEN";
+    default: return "UNKNOWN";
+  }
+}
+
+// Writes the planner's inputs as they stood at time t (the newest sample of
+// each input topic stamped at or before t) in the `vil plan` snapshot format.
+int cmd_snapshot(const std::string& file, double t_s, const std::string& strategy) {
+  auto reader = vil::recording::RecordingReader::open(file);
+  if (!reader) {
+    spdlog::error("{}", reader.error().message);
+    return 2;
+  }
+  const auto t_ns = static_cast<std::int64_t>(t_s * 1e9);
+  vil::msg::Localization loc;
+  vil::msg::WorldVehicles world;
+  vil::msg::Spat spat;
+  vil::msg::ActuatorStatus status;
+  bool have_loc = false;
+  auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
+    if (s.source_stamp_ns > t_ns) return true;
+    if (s.topic == vil::dds::topic::kLocalization) have_loc = decode(s, loc) || have_loc;
+    if (s.topic == vil::dds::topic::kWorldVehicles) (void)decode(s, world);
+    if (s.topic == vil::dds::topic::kSpat) (void)decode(s, spat);
+    if (s.topic == vil::dds::topic::kActuatorStatus) (void)decode(s, status);
+    return true;
+  });
+  if (!ok || !have_loc) {
+    spdlog::error("{}: no localization at or before t = {} s", file, t_s);
+    return 2;
+  }
+  std::printf("# snapshot of %s at t = %.3f s\n", file.c_str(), t_s);
+  std::printf("time_s: %.6f\nstrategy: %s\n", t_s, strategy.c_str());
+  // The recording carries no road geometry yet: the planner defaults are written.
+  std::printf("road: {lane_count: 2, lane_width_m: 3.5, speed_limit_mps: 13.9}  # planner defaults\n");
+  std::printf(
+      "ego: {s_m: %.6f, speed_mps: %.6f, e_y_m: %.6f, e_psi_rad: %.6f, lane_index: %d, torque_nm: %.6f, "
+      "curvature_1pm: 0.0}\n",
+      loc.s_m(), loc.speed_mps(), loc.e_y_m(), loc.e_psi_rad(), loc.lane_index(), status.wheel_torque_request_nm());
+  std::printf("vehicles:%s\n", world.vehicles().empty() ? " []" : "");
+  for (const auto& v : world.vehicles()) {
+    std::printf(
+        "  - {lane_index: %d, s_m: %.6f, lateral_offset_m: %.6f, speed_mps: %.6f, length_m: %.3f, "
+        "width_m: %.3f}\n",
+        v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m());
+  }
+  std::printf("signals:%s\n", spat.signals().empty() ? " []" : "");
+  for (const auto& s : spat.signals()) {
+    std::string lanes;
+    for (const auto l : s.lane_indices()) lanes += (lanes.empty() ? "\"" : ", \"") + std::to_string(l) + "\"";
+    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f}\n", s.stop_line_s_m(),
+                lanes.c_str(), phase_name(s), s.remaining_s());
+  }
+  return 0;
+}
+
 int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
   auto reader = vil::recording::RecordingReader::open(file);
   if (!reader) {
@@ -235,6 +309,16 @@ int main(int argc, char** argv) {
   dump_cmd->add_option("file", dump_file, "recording")->required()->check(CLI::ExistingFile);
   dump_cmd->add_option("--topic", dump_topic, "only this topic");
   dump_cmd->add_flag("--digest", dump_digest, "print one payload digest per topic instead");
+  double snapshot_at = -1.0;
+  std::string snapshot_strategy = "proposed";
+  dump_cmd->add_option("--snapshot-at", snapshot_at, "write the planner snapshot at this simulated time [s] instead");
+  dump_cmd->add_option("--strategy", snapshot_strategy, "strategy written into the snapshot")
+      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
+
+  std::vector<std::string> plan_args;
+  auto* plan_cmd = app.add_subcommand("plan", "plan one snapshot offline (runs vil-plan)");
+  plan_cmd->add_option("args", plan_args, "SNAPSHOT [--config FILE]")->required();
+  plan_cmd->allow_extras();
 
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
@@ -244,6 +328,20 @@ int main(int argc, char** argv) {
   }
   if (*rec_cmd) {
     return cmd_record(rec_domain, rec_output, rec_mode, rec_duration);
+  }
+  if (*plan_cmd) {
+    const std::string path = vil::front::executable_dir() + "/vil-plan";
+    std::vector<std::string> all = plan_args;
+    for (const auto& extra : plan_cmd->remaining()) all.push_back(extra);
+    std::vector<char*> argv_plan{const_cast<char*>(path.c_str())};
+    for (auto& a : all) argv_plan.push_back(const_cast<char*>(a.c_str()));
+    argv_plan.push_back(nullptr);
+    execv(path.c_str(), argv_plan.data());
+    spdlog::error("cannot execute {}", path);
+    return 2;
+  }
+  if (snapshot_at >= 0.0) {
+    return cmd_snapshot(dump_file, snapshot_at, snapshot_strategy);
   }
   return cmd_dump(dump_file, dump_topic, dump_digest);
 }

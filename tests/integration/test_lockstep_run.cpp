@@ -2,6 +2,8 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -118,4 +120,37 @@ TEST(LockstepRun, DumpPrintsDecodedSamplesAsJsonLines) {
   EXPECT_NE(r.output.find("\"planner\":\"PLANNER_LANE_KEEPING\""), std::string::npos) << r.output.substr(0, 500);
   EXPECT_NE(r.output.find("\"points\":[{"), std::string::npos);
   vil::test::remove_recording(path);
+}
+
+TEST(LockstepRun, SnapshotExportedFromARecordingPlansOffline) {
+  const auto path = record_run("snapshot", 36, 1, 3.0);
+  const auto snapshot = vil::test::temp_file("snapshot", ".yaml");
+  const auto exported = run_command(bin("vil") + " dump " + path + " --snapshot-at 2.0 > " + snapshot);
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const auto planned = run_command(bin("vil") + " plan " + snapshot);
+  ASSERT_EQ(planned.exit_code, 0) << planned.output << vil::test::read_file(snapshot);
+  EXPECT_NE(planned.output.find("\"lane_decision\":{"), std::string::npos) << planned.output;
+  EXPECT_NE(planned.output.find("\"solver_status\":\"Solve_Succeeded\""), std::string::npos) << planned.output;
+  vil::test::remove_recording(path);
+}
+
+TEST(LockstepRun, ExampleSnapshotChangesLaneAwayFromTheQueue) {
+  const auto r = run_command(bin("vil") + " plan " + VIL_DEPLOY_DIR + "/scenarios/snapshot_example.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"planner\":\"lane_change\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"rule\":\"only one lane PASS: take it\""), std::string::npos) << r.output;
+  std::size_t points = 0;
+  for (auto at = r.output.find("\"t_s\":"); at != std::string::npos; at = r.output.find("\"t_s\":", at + 1)) {
+    ++points;
+  }
+  EXPECT_EQ(points, 50u) << "expected 50 trajectory points";
+}
+
+TEST(LockstepRun, BadSnapshotIsRefusedWithTheKey) {
+  const auto snapshot = vil::test::temp_file("badsnap", ".yaml");
+  std::ofstream(snapshot) << "time_s: 1\nstrategy: greedy\n";
+  const auto r = run_command(bin("vil") + " plan " + snapshot);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'strategy': value 'greedy' is not one of"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing key 'ego'"), std::string::npos) << r.output;
 }

@@ -36,6 +36,9 @@ class ConfigReader {
   // An optional key (for example a section present only in some deployments).
   std::optional<ConfigReader> optional_section(const std::string& key);
 
+  // Marks a key as known without reading it (a section another component owns).
+  void skip(const std::string& key) { state_->read_keys.insert(key); }
+
   // Call after the last read: reports unread (unknown) keys, then every error.
   core::Status finish();
 

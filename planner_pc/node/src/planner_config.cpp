@@ -1,0 +1,28 @@
+#include "planner_config.hpp"
+
+namespace vil::planner_node {
+
+PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
+  PlannerConfig c;
+  c.planner_rate_hz = r.number("planner_rate_hz", 0.1, 20.0);
+  c.control_rate_hz = r.number("control_rate_hz", 1.0, 200.0);
+  const std::string strategy = r.choice("strategy", {"proposed", "baseline", "selector_only", "energy_only"});
+  c.core.strategy = vp::parse_strategy(strategy).value_or(vp::Strategy::kProposed);
+  c.core.road.lane_count = static_cast<int>(r.integer("lane_count", 1, 6));
+  c.core.road.lane_width_m = r.number("lane_width_m", 2.5, 5.0);
+  c.core.road.speed_limit_mps = r.number("speed_limit_mps", 1.0, 40.0);
+  c.core.energy.c1 = r.number("energy_c1", 0.0, 100.0);
+  c.core.energy.c2 = r.number("energy_c2", 0.0, 1e5);
+  c.core.lk_weights.energy_per_kj = r.number("weight_energy_per_kj", 0.0, 1e3);
+  c.core.lk_weights.smooth = r.number("weight_smooth", 0.0, 1e4);
+  c.core.lk_weights.track = r.number("weight_track", 0.0, 1e4);
+  c.core.t_gap_s = r.number("t_gap_s", 0.0, 5.0);
+  c.core.d_safe_m = r.number("d_safe_m", 0.0, 50.0);
+  c.core.lc_d_min_m = r.number("lane_change_d_min_m", 0.0, 10.0);
+  c.mpc.dt_s = 1.0 / c.control_rate_hz;
+  c.mpc.accel_min_mps2 = r.number("accel_min_mps2", -10.0, 0.0);
+  c.mpc.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 5.0);
+  return c;
+}
+
+}  // namespace vil::planner_node
