@@ -48,7 +48,9 @@ namespace {
 
 class LaneKeepingNlp final : public NlpProblem {
  public:
-  LaneKeepingNlp(const LaneKeepingProblem& p, const std::vector<double>& start) : p_(p), start_(start) {
+  LaneKeepingNlp(const LaneKeepingProblem& p, const std::vector<double>& start, const NlpResult* warm = nullptr,
+                 int shift = 0)
+      : p_(p), start_(start), warm_(warm), shift_(shift) {
     k_torque_ = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
     n_gap_ = p.front ? N : 0;
     n_epi_ = p.energy_term ? N : 0;
@@ -112,6 +114,29 @@ class LaneKeepingNlp final : public NlpProblem {
   }
 
   void starting_point(double* x) const override { std::copy(start_.begin(), start_.end(), x); }
+
+  // The previous solution's multipliers, shifted in time like the primal start.
+  bool starting_multipliers(double* zl, double* zu, double* lambda) const override {
+    if (warm_ == nullptr || static_cast<int>(warm_->z_lower.size()) != num_variables() ||
+        static_cast<int>(warm_->lambda.size()) != num_constraints()) {
+      return false;
+    }
+    const auto shift_block = [this](const std::vector<double>& from, double* to, int offset, int length) {
+      for (int i = 0; i < length; ++i) {
+        to[offset + i] = from[static_cast<std::size_t>(offset + std::min(i + shift_, length - 1))];
+      }
+    };
+    const int blocks[][2] = {{iS(0), N + 1}, {iV(0), N + 1}, {iT(0), N}, {iE(0), n_epi_}};
+    for (const auto& b : blocks) {
+      shift_block(warm_->z_lower, zl, b[0], b[1]);
+      shift_block(warm_->z_upper, zu, b[0], b[1]);
+    }
+    const int rows[][2] = {{0, N}, {N, N}, {2 * N, n_gap_}, {2 * N + n_gap_, n_epi_}};
+    for (const auto& r : rows) {
+      shift_block(warm_->lambda, lambda, r[0], r[1]);
+    }
+    return true;
+  }
 
   double objective(const double* x) const override {
     const double* v = x + iV(0);
@@ -239,6 +264,8 @@ class LaneKeepingNlp final : public NlpProblem {
 
   const LaneKeepingProblem& p_;
   const std::vector<double>& start_;
+  const NlpResult* warm_;
+  int shift_;
   double k_torque_ = 0.0;
   int n_gap_ = 0;
   int n_epi_ = 0;
@@ -279,8 +306,9 @@ std::vector<double> shifted_start(const LaneKeepingProblem& p, const LaneKeeping
   return x;
 }
 
-LaneKeepingSolution run(const LaneKeepingProblem& p, const std::vector<double>& start, const NlpSettings& settings) {
-  const LaneKeepingNlp nlp(p, start);
+LaneKeepingSolution run(const LaneKeepingProblem& p, const std::vector<double>& start, const NlpSettings& settings,
+                        const NlpResult* warm = nullptr, int shift = 0) {
+  const LaneKeepingNlp nlp(p, start, warm, shift);
   LaneKeepingSolution sol;
   sol.nlp = solve_nlp(nlp, settings);
   if (sol.nlp.x.empty()) {
@@ -304,8 +332,9 @@ LaneKeepingSolution LaneKeepingPlanner::solve(const LaneKeepingProblem& problem,
     return solve_cold(problem);
   }
   NlpSettings warm = settings_;
-  warm.mu_init = 1e-3;
-  auto sol = run(problem, shifted_start(problem, *previous_, elapsed_steps), warm);
+  warm.mu_init = 1e-4;
+  warm.warm_start = true;
+  auto sol = run(problem, shifted_start(problem, *previous_, elapsed_steps), warm, &previous_->nlp, elapsed_steps);
   if (!sol.ok()) {
     sol = run(problem, cold_start(problem), settings_);
   }

@@ -31,8 +31,12 @@ class TnlpAdapter final : public Ipopt::TNLP {
     p_.bounds(xl, xu, gl, gu);
     return true;
   }
-  bool get_starting_point(Index, bool, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+  bool get_starting_point(Index, bool, Number* x, bool init_z, Number* z_l, Number* z_u, Index, bool init_lambda,
+                          Number* lambda) override {
     p_.starting_point(x);
+    if (init_z || init_lambda) {
+      return p_.starting_multipliers(z_l, z_u, lambda);
+    }
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
@@ -66,14 +70,17 @@ class TnlpAdapter final : public Ipopt::TNLP {
     }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m,
+                         const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     x_.assign(x, x + n);
+    z_l_.assign(z_l, z_l + n);
+    z_u_.assign(z_u, z_u + n);
+    lambda_.assign(lambda, lambda + m);
     objective_ = obj;
   }
 
-  std::vector<double> x_;
+  std::vector<double> x_, z_l_, z_u_, lambda_;
   double objective_ = 0.0;
 
  private:
@@ -129,6 +136,12 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
   // MUMPS' default 1000 % workspace reserve costs time on these small systems.
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetIntegerValue("mumps_mem_percent", 10);
+  if (settings.warm_start) {
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+    app->Options()->SetStringValue("mu_strategy", "monotone");
+  }
   NlpResult result;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.solver_status = "Ipopt initialization failed";
@@ -139,6 +152,9 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
   result.status = classify(status);
   result.solver_status = ipopt_words(status);
   result.x = tnlp->x_;
+  result.z_lower = tnlp->z_l_;
+  result.z_upper = tnlp->z_u_;
+  result.lambda = tnlp->lambda_;
   result.objective = tnlp->objective_;
   if (Ipopt::IsValid(app->Statistics())) {
     result.iterations = app->Statistics()->IterationCount();

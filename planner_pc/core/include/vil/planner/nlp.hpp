@@ -15,6 +15,10 @@ class NlpProblem {
   virtual int num_constraints() const = 0;
   virtual void bounds(double* x_lower, double* x_upper, double* g_lower, double* g_upper) const = 0;
   virtual void starting_point(double* x) const = 0;
+  // Warm start of the multipliers (bound z_L, z_U and constraint lambda); false: none.
+  virtual bool starting_multipliers(double* /*z_lower*/, double* /*z_upper*/, double* /*lambda*/) const {
+    return false;
+  }
   virtual double objective(const double* x) const = 0;
   virtual void objective_gradient(const double* x, double* grad) const = 0;
   virtual void constraints(const double* x, double* g) const = 0;
@@ -33,6 +37,7 @@ struct NlpSettings {
   int max_iterations = 300;
   double mu_init = 0.1;  // smaller for a warm start close to the solution
   double max_cpu_time_s = 1.0;
+  bool warm_start = false;  // use the problem's starting multipliers (warm_start_init_point)
 };
 
 struct NlpResult {
@@ -41,6 +46,7 @@ struct NlpResult {
   int iterations = 0;
   double objective = 0.0;
   std::vector<double> x;
+  std::vector<double> z_lower, z_upper, lambda;  // for warm-starting the next solve
   bool ok() const { return status == NlpStatus::kSolved || status == NlpStatus::kAcceptable; }
 };
 
