@@ -21,7 +21,7 @@ target_link_libraries(vil-planner PRIVATE vil_planner_config vil_node)
 vil_target_defaults(vil-planner)
 
 add_executable(vil-energy-fit tools/vil_energy_fit.cpp)
-target_link_libraries(vil-energy-fit PRIVATE vil_planner_core CLI11::CLI11)
+target_link_libraries(vil-energy-fit PRIVATE vil_planner_core vil_dds vil_recording CLI11::CLI11)
 vil_target_defaults(vil-energy-fit)
 
 add_executable(vil-plan tools/vil_plan.cpp)

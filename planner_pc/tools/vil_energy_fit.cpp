@@ -1,15 +1,75 @@
 // vil-energy-fit: identifies c1, c2 of the energy stage cost (paper eq. 3) from
 // logged (T_whl, v, P_tot), and validates the fit on a second file.
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "actuator.h"
+#include "vehicle.h"
+#include "vil/dds/message_registry.hpp"
+#include "vil/dds/topics.hpp"
 #include "vil/planner/energy_fit.hpp"
+#include "vil/recording/recording.hpp"
 
 namespace {
 
+template <class T>
+bool decode(const vil::recording::RecordedSample& s, T& out) {
+  typename vil::msg_reflect::MessageTraits<T>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
+  std::copy(s.data.begin(), s.data.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(s.data.size());
+  return type.deserialize(&payload, &out);
+}
+
+// From a recording: each energy/measurement sample (P_tot = fuel power +
+// battery V*I) paired with the newest wheel-torque request (actuator/status)
+// and speed (vehicle/state) recorded before it.
+std::optional<std::vector<vil::planner::PowerSample>> load_recording(const std::string& path) {
+  auto reader = vil::recording::RecordingReader::open(path);
+  if (!reader) {
+    std::fprintf(stderr, "vil-energy-fit: %s\n", reader.error().message.c_str());
+    return std::nullopt;
+  }
+  std::vector<vil::planner::PowerSample> out;
+  double torque = 0.0, speed = 0.0;
+  bool have_torque = false, have_speed = false;
+  vil::msg::ActuatorStatus status;
+  vil::msg::VehicleState state;
+  vil::msg::EnergyMeasurement energy;
+  auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
+    if (s.topic == vil::dds::topic::kActuatorStatus && decode(s, status)) {
+      torque = status.wheel_torque_request_nm();
+      have_torque = true;
+    } else if (s.topic == vil::dds::topic::kVehicleState && decode(s, state)) {
+      speed = state.speed_mps();
+      have_speed = true;
+    } else if (s.topic == vil::dds::topic::kEnergyMeasurement && decode(s, energy) && have_torque && have_speed) {
+      out.push_back({torque, speed, energy.fuel_power_w() + energy.battery_power_w()});
+    }
+    return true;
+  });
+  if (!ok) {
+    std::fprintf(stderr, "vil-energy-fit: %s: %s\n", path.c_str(), ok.error().message.c_str());
+    return std::nullopt;
+  }
+  return out;
+}
+
+bool is_recording(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[16] = {};
+  in.read(magic, sizeof magic);
+  return std::string(magic, 15) == "SQLite format 3";
+}
+
 std::optional<std::vector<vil::planner::PowerSample>> load(const std::string& path) {
+  if (is_recording(path)) {
+    return load_recording(path);
+  }
   std::ifstream in(path);
   if (!in) {
     std::fprintf(stderr, "vil-energy-fit: cannot open '%s'\n", path.c_str());
@@ -31,7 +91,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vil-energy-fit: non-negative least squares for the energy model l_e = c1 T_whl v + c2 v"};
   std::string fit_path;
   std::string validate_path;
-  app.add_option("data", fit_path, "CSV with columns T_whl [N m], v [m/s], P_tot [W]")->required();
+  app.add_option("data", fit_path, "a vil recording (SQLite) or CSV with columns T_whl [N m], v [m/s], P_tot [W]")
+      ->required();
   app.add_option("--validate", validate_path, "second CSV to validate the fit on");
   CLI11_PARSE(app, argc, argv);
   const auto samples = load(fit_path);

@@ -1,14 +1,27 @@
 // vil-energy-fit end to end: CSV in, coefficients and validation figures out.
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "actuator.h"
 #include "process_helpers.hpp"
+#include "vehicle.h"
+#include "vil/dds/message_registry.hpp"
+#include "vil/recording/recording.hpp"
 
 using vil::test::bin;
 using vil::test::run_command;
 
 namespace {
+template <class T>
+std::vector<std::uint8_t> serialize(T& sample) {
+  typename vil::msg_reflect::MessageTraits<T>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  EXPECT_TRUE(type.serialize(&sample, &payload));
+  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
 std::string write_csv(const std::string& tag, double c1, double c2) {
   const auto path = vil::test::temp_file(tag, ".csv");
   std::ofstream out(path);
@@ -38,4 +51,37 @@ TEST(EnergyFitCli, BadCsvIsRefusedWithTheLine) {
   const auto r = run_command(bin("vil-energy-fit") + " " + path, 30);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("line 3: field P_tot is not a number: 'oops'"), std::string::npos) << r.output;
+}
+
+TEST(EnergyFitCli, FitsFromARecordingOfStateTorqueAndEnergyTopics) {
+  const auto db = vil::test::temp_file("energy", ".db");
+  vil::test::remove_recording(db);
+  {
+    auto w = vil::recording::RecordingWriter::create(db);
+    ASSERT_TRUE(w.ok()) << w.error().message;
+    const int status_id = w.value()->add_topic("actuator/status", "vil::msg::ActuatorStatus").value();
+    const int state_id = w.value()->add_topic("vehicle/state", "vil::msg::VehicleState").value();
+    const int energy_id = w.value()->add_topic("energy/measurement", "vil::msg::EnergyMeasurement").value();
+    for (std::uint64_t i = 1; i <= 300; ++i) {
+      const double torque = -900.0 + 6.0 * static_cast<double>(i);
+      const double speed = 1.0 + static_cast<double>(i % 29) * 0.5;
+      vil::msg::ActuatorStatus status;
+      status.wheel_torque_request_nm(torque);
+      vil::msg::VehicleState state;
+      state.speed_mps(speed);
+      vil::msg::EnergyMeasurement energy;
+      energy.fuel_power_w(0.7 * (4.47 * torque * speed + 1522.23 * speed));
+      energy.battery_power_w(0.3 * (4.47 * torque * speed + 1522.23 * speed));
+      const auto stamp = static_cast<std::int64_t>(i) * 100'000'000;
+      ASSERT_TRUE(w.value()->write(status_id, "vil-actuator", i, stamp, stamp, serialize(status)).ok());
+      ASSERT_TRUE(w.value()->write(state_id, "vil-actuator", i, stamp, stamp, serialize(state)).ok());
+      ASSERT_TRUE(w.value()->write(energy_id, "vil-actuator", i, stamp, stamp, serialize(energy)).ok());
+    }
+  }
+  const auto r = run_command(bin("vil-energy-fit") + " " + db, 30);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"c1\":4.47"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"c2\":1522.23"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"samples\":300"), std::string::npos) << r.output;
+  vil::test::remove_recording(db);
 }
