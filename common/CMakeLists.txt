@@ -32,3 +32,18 @@ add_library(vil_recording STATIC recording/src/recording.cpp)
 target_include_directories(vil_recording PUBLIC recording/include)
 target_link_libraries(vil_recording PUBLIC vil_core SQLite::SQLite3)
 vil_target_defaults(vil_recording)
+
+# CAN: bus frames, the table-driven signal packer, and the codec generated at
+# build time from the one DBC of the vehicle interface.
+set(VIL_DBC ${CMAKE_CURRENT_SOURCE_DIR}/can/vehicle.dbc)
+set(VIL_DBC_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/can_gen)
+add_custom_command(
+  OUTPUT ${VIL_DBC_GEN_DIR}/vil_dbc.hpp ${VIL_DBC_GEN_DIR}/vil_dbc.cpp
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/can/codegen/dbc_codegen.py ${VIL_DBC} ${VIL_DBC_GEN_DIR}
+  DEPENDS ${VIL_DBC} ${CMAKE_CURRENT_SOURCE_DIR}/can/codegen/dbc_codegen.py
+  COMMENT "dbc_codegen: vehicle.dbc"
+  VERBATIM)
+add_library(vil_can STATIC can/src/signal_codec.cpp ${VIL_DBC_GEN_DIR}/vil_dbc.cpp)
+target_include_directories(vil_can PUBLIC can/include ${VIL_DBC_GEN_DIR})
+target_compile_definitions(vil_can PUBLIC VIL_DBC_FILE="${VIL_DBC}")
+vil_target_defaults(vil_can)

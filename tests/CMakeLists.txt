@@ -24,6 +24,7 @@ vil_unit_test(test_lane_change vil_planner_core)
 vil_unit_test(test_planner_core vil_planner_core)
 vil_unit_test(test_json_reflect vil_dds)
 vil_unit_test(test_recording vil_recording)
+vil_unit_test(test_dbc_codec vil_can)
 target_compile_definitions(test_corridor_world PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 
 add_library(vil_test_process STATIC integration/process_helpers.cpp)
