@@ -1,3 +1,7 @@
+add_library(vil_safety STATIC safety/src/fail_safe.cpp)
+target_include_directories(vil_safety PUBLIC safety/include)
+vil_target_defaults(vil_safety)
+
 add_library(vil_actuator_core STATIC core/src/command_monitor.cpp)
 target_include_directories(vil_actuator_core PUBLIC core/include)
 vil_target_defaults(vil_actuator_core)

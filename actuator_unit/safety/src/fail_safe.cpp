@@ -1,0 +1,157 @@
+#include "vil/safety/fail_safe.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vil::safety {
+
+bool is_fault(Reason r) {
+  return r != Reason::kNone && static_cast<int>(r) <= static_cast<int>(Reason::kVehicleActuatorFault);
+}
+
+Reason check_command(const SafetyInputs& in, const SafetyLimits& lim, std::int64_t previous_stamp_ns) {
+  if (!in.command) {
+    return Reason::kNone;
+  }
+  const auto& c = *in.command;
+  if (!std::isfinite(c.accel_mps2) || !std::isfinite(c.curvature_1pm)) return Reason::kNonFiniteCommand;
+  if (c.accel_mps2 < lim.accel_min_mps2 || c.accel_mps2 > lim.accel_max_mps2 ||
+      std::fabs(c.curvature_1pm) > lim.curvature_abs_max_1pm)
+    return Reason::kCommandOutOfEnvelope;
+  if (in.now_ns - c.source_stamp_ns > lim.stale_stamp_ns) return Reason::kStaleTimestamp;
+  if (previous_stamp_ns >= 0 && c.source_stamp_ns <= previous_stamp_ns) return Reason::kNonMonotonicTimestamp;
+  return Reason::kNone;
+}
+
+Reason check_command_stream(const SafetyInputs& in, const SafetyLimits& lim) {
+  if (in.dds_deadline_missed) return Reason::kDeadlineMissed;
+  if (in.last_command_ns < 0 || in.now_ns - in.last_command_ns > lim.command_timeout_ns) return Reason::kCommandTimeout;
+  return Reason::kNone;
+}
+
+Reason check_planner(const SafetyInputs& in, const SafetyLimits& lim) {
+  const bool lost = in.last_heartbeat_ns < 0 || in.now_ns - in.last_heartbeat_ns > lim.heartbeat_timeout_ns;
+  return lost ? Reason::kPlannerHeartbeatLost : Reason::kNone;
+}
+
+Reason check_can(const SafetyInputs& in, const SafetyLimits& lim) {
+  if (in.vehicle_actuator_fault) return Reason::kVehicleActuatorFault;
+  if (in.can_bad_checksum) return Reason::kCanBadChecksum;
+  if (in.can_bad_counter) return Reason::kCanBadCounter;
+  if (in.last_vehicle_frame_ns < 0 || in.now_ns - in.last_vehicle_frame_ns > lim.can_rx_timeout_ns)
+    return Reason::kCanReceiveTimeout;
+  return Reason::kNone;
+}
+
+Reason FailSafe::first_fault(const SafetyInputs& in) {
+  const Reason command = check_command(in, limits_, previous_stamp_ns_);
+  if (in.command && command == Reason::kNone) {
+    previous_stamp_ns_ = in.command->source_stamp_ns;
+  }
+  for (const Reason r :
+       {command, check_command_stream(in, limits_), check_planner(in, limits_), check_can(in, limits_)}) {
+    if (r != Reason::kNone) return r;
+  }
+  return Reason::kNone;
+}
+
+void FailSafe::go(SafetyState next, Reason why) {
+  status_.changed = next != status_.state;
+  if (status_.changed) {
+    status_.state = next;
+    status_.reason = why;
+    ++status_.transitions;
+  }
+}
+
+const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
+  status_.changed = false;
+  const Reason fault = first_fault(in);
+  const bool frame_error = fault == Reason::kCanBadCounter || fault == Reason::kCanBadChecksum;
+  switch (status_.state) {
+    case SafetyState::kInit:
+      // No authority: faults are not latched, the unit just waits for healthy streams.
+      if (fault == Reason::kNone) go(SafetyState::kReady, Reason::kStreamsHealthy);
+      break;
+    case SafetyState::kReady:
+      if (fault != Reason::kNone) {
+        go(SafetyState::kInit, fault);
+      } else if (in.engage_request && !in.brake_pedal) {
+        go(SafetyState::kEngaged, Reason::kEngageRequest);
+      }
+      break;
+    case SafetyState::kEngaged:
+    case SafetyState::kDegraded:
+      if (in.brake_pedal) {
+        go(SafetyState::kManual, Reason::kDriverBrake);
+      } else if (frame_error && status_.state == SafetyState::kEngaged) {
+        // One corrupt frame is tolerated (last valid values held); a second within the window is not.
+        degraded_since_ns_ = in.now_ns;
+        go(SafetyState::kDegraded, Reason::kCanFrameErrorTolerated);
+      } else if (fault != Reason::kNone) {
+        go(SafetyState::kFailsafe, fault);
+      } else if (status_.state == SafetyState::kDegraded &&
+                 in.now_ns - degraded_since_ns_ > limits_.degraded_window_ns) {
+        go(SafetyState::kEngaged, Reason::kStreamsHealthy);
+      }
+      break;
+    case SafetyState::kFailsafe:
+      // Latched until an operator reset at standstill.
+      if (in.reset_request && in.vehicle_speed_mps < limits_.standstill_speed_mps) {
+        go(SafetyState::kInit, Reason::kOperatorReset);
+      }
+      break;
+    case SafetyState::kManual:
+      if (in.reset_request && !in.brake_pedal) go(SafetyState::kInit, Reason::kOperatorReset);
+      break;
+  }
+  return status_;
+}
+
+double MinimalRiskManeuver::step(double dt_s, double speed_mps) {
+  const double target = speed_mps > 0.05 ? -limits_.decel_mps2 : -limits_.hold_decel_mps2;
+  // Near standstill, ease off so the stop itself stays within the jerk bound.
+  const double ease =
+      speed_mps > 0.05 ? std::max(-limits_.decel_mps2, -std::sqrt(2.0 * limits_.jerk_mps3 * speed_mps)) : target;
+  const double wanted = std::max(target, ease);
+  const double max_step = limits_.jerk_mps3 * dt_s;
+  accel_mps2_ += std::clamp(wanted - accel_mps2_, -max_step, max_step);
+  return accel_mps2_;
+}
+
+const char* to_string(SafetyState s) {
+  switch (s) {
+    case SafetyState::kInit: return "INIT";
+    case SafetyState::kReady: return "READY";
+    case SafetyState::kEngaged: return "ENGAGED";
+    case SafetyState::kDegraded: return "DEGRADED";
+    case SafetyState::kFailsafe: return "FAILSAFE";
+    case SafetyState::kManual: return "MANUAL";
+  }
+  return "?";
+}
+
+const char* to_string(Reason r) {
+  switch (r) {
+    case Reason::kNone: return "none";
+    case Reason::kCommandTimeout: return "control command timeout";
+    case Reason::kDeadlineMissed: return "control command DDS deadline missed";
+    case Reason::kPlannerHeartbeatLost: return "planner heartbeat lost";
+    case Reason::kStaleTimestamp: return "stale command timestamp";
+    case Reason::kNonMonotonicTimestamp: return "non-monotonic command timestamp";
+    case Reason::kNonFiniteCommand: return "NaN or infinite command";
+    case Reason::kCommandOutOfEnvelope: return "command out of envelope";
+    case Reason::kCanReceiveTimeout: return "CAN receive timeout";
+    case Reason::kCanBadCounter: return "CAN bad alive counter";
+    case Reason::kCanBadChecksum: return "CAN bad checksum";
+    case Reason::kVehicleActuatorFault: return "vehicle actuator fault";
+    case Reason::kDriverBrake: return "driver brake override";
+    case Reason::kStreamsHealthy: return "all streams healthy";
+    case Reason::kEngageRequest: return "engage request";
+    case Reason::kOperatorReset: return "operator reset";
+    case Reason::kCanFrameErrorTolerated: return "one corrupt CAN frame tolerated";
+  }
+  return "?";
+}
+
+}  // namespace vil::safety
