@@ -26,6 +26,7 @@ vil_unit_test(test_planner_core vil_planner_core)
 vil_unit_test(test_json_reflect vil_dds)
 vil_unit_test(test_recording vil_recording)
 vil_unit_test(test_dbc_codec vil_can)
+vil_unit_test(test_cannelloni vil_can)
 target_compile_definitions(test_corridor_world PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 
 add_library(vil_test_process STATIC integration/process_helpers.cpp)
@@ -46,6 +47,8 @@ endfunction()
 vil_integration_test(test_lockstep_run)
 vil_integration_test(test_process_lifecycle)
 vil_integration_test(test_energy_fit_cli)
+vil_integration_test(test_can_bus_udp)
+target_link_libraries(test_can_bus_udp PRIVATE vil_can)
 add_dependencies(test_energy_fit_cli vil-energy-fit)
 
 # bench: prints figures, asserts nothing about time; excluded from the default test command.
