@@ -1,3 +1,7 @@
+add_library(vil_actuator_control STATIC control/src/actuator_controller.cpp)
+target_include_directories(vil_actuator_control PUBLIC control/include)
+vil_target_defaults(vil_actuator_control)
+
 add_library(vil_safety STATIC safety/src/fail_safe.cpp)
 target_include_directories(vil_safety PUBLIC safety/include)
 vil_target_defaults(vil_safety)
