@@ -1,6 +1,5 @@
 // vil: the operator's front door. Launches and supervises the processes of a
 // run, records, and reads recordings; it holds none of their logic.
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +12,7 @@
 #include "localization.h"
 #include "spat.h"
 #include "supervisor.hpp"
+#include "vil/dds/cdr.hpp"
 #include "vil/dds/message_registry.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
@@ -136,15 +136,6 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
   return sup.children().front().exit_code;
 }
 
-template <class T>
-bool decode(const vil::recording::RecordedSample& s, T& out) {
-  typename vil::msg_reflect::MessageTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
-  std::copy(s.data.begin(), s.data.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(s.data.size());
-  return type.deserialize(&payload, &out);
-}
-
 const char* phase_name(const vil::msg::SignalState& s) {
   if (!s.available()) return "UNKNOWN";
   switch (s.phase()) {
@@ -171,10 +162,10 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
   bool have_loc = false;
   auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
     if (s.source_stamp_ns > t_ns) return true;
-    if (s.topic == vil::dds::topic::kLocalization) have_loc = decode(s, loc) || have_loc;
-    if (s.topic == vil::dds::topic::kWorldVehicles) (void)decode(s, world);
-    if (s.topic == vil::dds::topic::kSpat) (void)decode(s, spat);
-    if (s.topic == vil::dds::topic::kActuatorStatus) (void)decode(s, status);
+    if (s.topic == vil::dds::topic::kLocalization) have_loc = vil::dds::from_cdr(s.data, loc) || have_loc;
+    if (s.topic == vil::dds::topic::kWorldVehicles) (void)vil::dds::from_cdr(s.data, world);
+    if (s.topic == vil::dds::topic::kSpat) (void)vil::dds::from_cdr(s.data, spat);
+    if (s.topic == vil::dds::topic::kActuatorStatus) (void)vil::dds::from_cdr(s.data, status);
     return true;
   });
   if (!ok || !have_loc) {
@@ -244,11 +235,8 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
     w.integer(static_cast<std::int64_t>(s.source_stamp_ns));
     w.key("receive_stamp_ns");
     w.integer(static_cast<std::int64_t>(s.receive_stamp_ns));
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
-    std::copy(s.data.begin(), s.data.end(), payload.data);
-    payload.length = static_cast<std::uint32_t>(s.data.size());
     void* sample = type ? type->createData() : nullptr;
-    if (sample != nullptr && type->deserialize(&payload, sample)) {
+    if (sample != nullptr && vil::dds::from_cdr(*type, s.data, sample)) {
       w.key("data");
       info->to_json(sample, w);
     } else {

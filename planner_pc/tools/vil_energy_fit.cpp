@@ -1,7 +1,5 @@
 // vil-energy-fit: identifies c1, c2 of the energy stage cost (paper eq. 3) from
 // logged (T_whl, v, P_tot), and validates the fit on a second file.
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
@@ -9,21 +7,12 @@
 
 #include "actuator.h"
 #include "vehicle.h"
-#include "vil/dds/message_registry.hpp"
+#include "vil/dds/cdr.hpp"
 #include "vil/dds/topics.hpp"
 #include "vil/planner/energy_fit.hpp"
 #include "vil/recording/recording.hpp"
 
 namespace {
-
-template <class T>
-bool decode(const vil::recording::RecordedSample& s, T& out) {
-  typename vil::msg_reflect::MessageTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
-  std::copy(s.data.begin(), s.data.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(s.data.size());
-  return type.deserialize(&payload, &out);
-}
 
 // From a recording: each energy/measurement sample (P_tot = fuel power +
 // battery V*I) paired with the newest wheel-torque request (actuator/status)
@@ -41,13 +30,14 @@ std::optional<std::vector<vil::planner::PowerSample>> load_recording(const std::
   vil::msg::VehicleState state;
   vil::msg::EnergyMeasurement energy;
   auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
-    if (s.topic == vil::dds::topic::kActuatorStatus && decode(s, status)) {
+    if (s.topic == vil::dds::topic::kActuatorStatus && vil::dds::from_cdr(s.data, status)) {
       torque = status.wheel_torque_request_nm();
       have_torque = true;
-    } else if (s.topic == vil::dds::topic::kVehicleState && decode(s, state)) {
+    } else if (s.topic == vil::dds::topic::kVehicleState && vil::dds::from_cdr(s.data, state)) {
       speed = state.speed_mps();
       have_speed = true;
-    } else if (s.topic == vil::dds::topic::kEnergyMeasurement && decode(s, energy) && have_torque && have_speed) {
+    } else if (s.topic == vil::dds::topic::kEnergyMeasurement && vil::dds::from_cdr(s.data, energy) && have_torque &&
+               have_speed) {
       out.push_back({torque, speed, energy.fuel_power_w() + energy.battery_power_w()});
     }
     return true;

@@ -1,5 +1,4 @@
 // vil-energy-fit end to end: CSV in, coefficients and validation figures out.
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,21 +6,13 @@
 #include "actuator.h"
 #include "process_helpers.hpp"
 #include "vehicle.h"
-#include "vil/dds/message_registry.hpp"
+#include "vil/dds/cdr.hpp"
 #include "vil/recording/recording.hpp"
 
 using vil::test::bin;
 using vil::test::run_command;
 
 namespace {
-template <class T>
-std::vector<std::uint8_t> serialize(T& sample) {
-  typename vil::msg_reflect::MessageTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
-  EXPECT_TRUE(type.serialize(&sample, &payload));
-  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
-}
-
 std::string write_csv(const std::string& tag, double c1, double c2) {
   const auto path = vil::test::temp_file(tag, ".csv");
   std::ofstream out(path);
@@ -73,9 +64,9 @@ TEST(EnergyFitCli, FitsFromARecordingOfStateTorqueAndEnergyTopics) {
       energy.fuel_power_w(0.7 * (4.47 * torque * speed + 1522.23 * speed));
       energy.battery_power_w(0.3 * (4.47 * torque * speed + 1522.23 * speed));
       const auto stamp = static_cast<std::int64_t>(i) * 100'000'000;
-      ASSERT_TRUE(w.value()->write(status_id, "vil-actuator", i, stamp, stamp, serialize(status)).ok());
-      ASSERT_TRUE(w.value()->write(state_id, "vil-actuator", i, stamp, stamp, serialize(state)).ok());
-      ASSERT_TRUE(w.value()->write(energy_id, "vil-actuator", i, stamp, stamp, serialize(energy)).ok());
+      ASSERT_TRUE(w.value()->write(status_id, "vil-actuator", i, stamp, stamp, vil::dds::to_cdr(status)).ok());
+      ASSERT_TRUE(w.value()->write(state_id, "vil-actuator", i, stamp, stamp, vil::dds::to_cdr(state)).ok());
+      ASSERT_TRUE(w.value()->write(energy_id, "vil-actuator", i, stamp, stamp, vil::dds::to_cdr(energy)).ok());
     }
   }
   const auto r = run_command(bin("vil-energy-fit") + " " + db, 30);

@@ -1,5 +1,4 @@
 // Integration: the three real processes (and the recorder) over real DDS in lockstep.
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +8,7 @@
 
 #include "clock.h"
 #include "process_helpers.hpp"
-#include "vil/dds/message_registry.hpp"
+#include "vil/dds/cdr.hpp"
 #include "vil/recording/recording.hpp"
 
 using vil::test::bin;
@@ -40,12 +39,8 @@ std::map<std::string, std::string> digests(const std::string& path) {
 }
 
 vil::msg::ClockAck decode_ack(const vil::recording::RecordedSample& s) {
-  vil::msg::ClockAckPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(s.data.size()));
-  std::copy(s.data.begin(), s.data.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(s.data.size());
   vil::msg::ClockAck ack;
-  EXPECT_TRUE(type.deserialize(&payload, &ack));
+  EXPECT_TRUE(vil::dds::from_cdr(s.data, ack));
   return ack;
 }
 

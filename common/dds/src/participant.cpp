@@ -16,6 +16,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <mutex>
 
+#include "vil/dds/cdr.hpp"
+
 namespace vil::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -121,12 +123,9 @@ void ReaderBase::deliver_released() {
       ++it;
       continue;
     }
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(it->bytes.size()));
-    std::copy(it->bytes.begin(), it->bytes.end(), payload.data);
-    payload.length = static_cast<std::uint32_t>(it->bytes.size());
     // Delivery time, not arrival time, is the receive stamp: in lockstep that is the tick's time.
     it->meta.receive_ns = clock_.now_ns();
-    if (type_->deserialize(&payload, sample_)) {
+    if (from_cdr(*type_, it->bytes, sample_)) {
       deliver(it->meta);
     }
     it = held_.erase(it);
