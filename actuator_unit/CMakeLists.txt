@@ -6,10 +6,7 @@ add_library(vil_safety STATIC safety/src/fail_safe.cpp)
 target_include_directories(vil_safety PUBLIC safety/include)
 vil_target_defaults(vil_safety)
 
-add_library(vil_actuator_core STATIC core/src/command_monitor.cpp)
-target_include_directories(vil_actuator_core PUBLIC core/include)
-vil_target_defaults(vil_actuator_core)
 
 add_executable(vil-actuator node/src/main.cpp)
-target_link_libraries(vil-actuator PRIVATE vil_actuator_core vil_node)
+target_link_libraries(vil-actuator PRIVATE vil_safety vil_actuator_control vil_node)
 vil_target_defaults(vil-actuator)

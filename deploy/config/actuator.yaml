@@ -5,8 +5,14 @@ runtime:
   lockstep_timeout_s: 10
   discovery_timeout_s: 20
 actuator:
-  loop_rate_hz: 100         # MicroAutoBox-like actuator loop
-  command_timeout_s: 0.2
+  loop_rate_hz: 100           # MicroAutoBox-like actuator loop
+  can_bus: auto               # none | auto (CAN over UDP on loopback, ports from the domain) | socketcan:<if> | udp:...
+  auto_engage: true           # engage as soon as READY (simulation); false: wait for an operator engage
+  command_timeout_s: 0.2      # fail-safe limits
+  heartbeat_timeout_s: 1.5
+  can_rx_timeout_s: 0.05
   accel_min_mps2: -8.0
   accel_max_mps2: 4.0
   curvature_abs_max_1pm: 0.2
+  failsafe_decel_mps2: 3.0    # minimal-risk stop
+  failsafe_jerk_mps3: 5.0

@@ -11,3 +11,6 @@ twin:
   world_rate_hz: 10         # world step and localization / world/vehicles publication
   spat_rate_hz: 10
   vehicle_range_m: 150      # surrounding vehicles published within this distance of the ego
+  vehicle_link: can         # can: virtual vehicle driven by the actuator unit over CAN; none: ego at constant speed
+  can_bus: auto             # auto: CAN over UDP on loopback, ports from the domain; or socketcan:vcan0, udp:...
+  vehicle_rate_hz: 100      # CAN frame rate; the vehicle integrates at 1 ms inside each period

@@ -32,6 +32,8 @@ struct RunArgs {
   std::int64_t seed = -1;
   int domain = -1;
   double discovery_timeout_s = 20.0;
+  std::string vehicle;  // empty: as configured
+  std::string strategy;
 };
 
 std::string join(const std::vector<std::string>& items) {
@@ -66,6 +68,15 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
       if (a.seed >= 0) {
         s.args.insert(s.args.end(), {"--seed", std::to_string(a.seed)});
       }
+    }
+    if (p == "vil-twin" && !a.vehicle.empty()) {
+      s.args.insert(s.args.end(), {"--vehicle-link", a.vehicle});
+    }
+    if (p == "vil-actuator" && !a.vehicle.empty()) {
+      s.args.insert(s.args.end(), {"--can-bus", a.vehicle == "can" ? "auto" : "none"});
+    }
+    if (p == "vil-planner" && !a.strategy.empty()) {
+      s.args.insert(s.args.end(), {"--strategy", a.strategy});
     }
     if (p == "vil-recorder") {
       s.args.insert(s.args.end(), {"--output", a.record});
@@ -279,6 +290,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--record", run.record, "record every topic into this SQLite file");
   run_cmd->add_option("--seed", run.seed, "traffic seed")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--domain", run.domain, "DDS domain (default: a private one)")->check(CLI::Range(0, 232));
+  run_cmd->add_option("--vehicle", run.vehicle,
+                      "can: virtual vehicle driven over CAN (the configured default); none: constant-speed ego")
+      ->check(CLI::IsMember({"none", "can"}));
+  run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
+      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
 
   int rec_domain = 0;
   std::string rec_output;

@@ -1,34 +1,70 @@
-// vil-actuator: the MicroAutoBox II (paper Sec. V-A): actuator controller and fail-safe logic.
+// vil-actuator: the MicroAutoBox II (paper Sec. V-A): actuator controller and
+// fail-safe logic, and the only process that talks CAN to the vehicle.
+#include <cmath>
+#include <optional>
+
 #include "actuator.h"
 #include "control.h"
+#include "health.h"
 #include "plan.h"
-#include "vil/actuator/command_monitor.hpp"
+#include "vehicle.h"
+#include "vil/control/actuator_controller.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
+#include "vil/safety/fail_safe.hpp"
+#include "vil_dbc.hpp"
 
 namespace {
 
 using vil::node::NodeRuntime;
+namespace dbc = vil::can::dbc;
+namespace safety = vil::safety;
 
 struct ActuatorConfig {
   double loop_rate_hz = 100.0;
-  vil::actuator::CommandEnvelope envelope;
+  std::string can_bus;
+  bool auto_engage = true;
+  safety::SafetyLimits limits;
+  safety::StopProfileLimits stop;
 };
 
 ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   ActuatorConfig c;
   c.loop_rate_hz = r.number("loop_rate_hz", 10.0, 2000.0);
-  c.envelope.timeout_ns = vil::core::s_to_ns(r.number("command_timeout_s", 0.01, 5.0));
-  c.envelope.accel_min_mps2 = r.number("accel_min_mps2", -15.0, 0.0);
-  c.envelope.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 10.0);
-  c.envelope.curvature_abs_max_1pm = r.number("curvature_abs_max_1pm", 0.0, 1.0);
+  c.can_bus = r.text("can_bus");
+  c.auto_engage = r.flag("auto_engage");
+  c.limits.command_timeout_ns = vil::core::s_to_ns(r.number("command_timeout_s", 0.01, 5.0));
+  c.limits.heartbeat_timeout_ns = vil::core::s_to_ns(r.number("heartbeat_timeout_s", 0.1, 30.0));
+  c.limits.can_rx_timeout_ns = vil::core::s_to_ns(r.number("can_rx_timeout_s", 0.005, 5.0));
+  c.limits.accel_min_mps2 = r.number("accel_min_mps2", -15.0, 0.0);
+  c.limits.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 10.0);
+  c.limits.curvature_abs_max_1pm = r.number("curvature_abs_max_1pm", 0.0, 1.0);
+  c.stop.decel_mps2 = r.number("failsafe_decel_mps2", 0.5, 8.0);
+  c.stop.jerk_mps3 = r.number("failsafe_jerk_mps3", 0.5, 20.0);
   return c;
+}
+
+vil::msg::ActuatorState to_msg(safety::SafetyState s) {
+  switch (s) {
+    case safety::SafetyState::kInit: return vil::msg::ACTUATOR_INIT;
+    case safety::SafetyState::kReady: return vil::msg::ACTUATOR_READY;
+    case safety::SafetyState::kEngaged: return vil::msg::ACTUATOR_ENGAGED;
+    case safety::SafetyState::kDegraded: return vil::msg::ACTUATOR_DEGRADED;
+    case safety::SafetyState::kFailsafe: return vil::msg::ACTUATOR_FAILSAFE;
+    case safety::SafetyState::kManual: return vil::msg::ACTUATOR_MANUAL;
+  }
+  return vil::msg::ACTUATOR_INIT;
 }
 
 class ActuatorNode {
  public:
   ActuatorNode(NodeRuntime& runtime, const ActuatorConfig& config)
-      : runtime_(runtime), config_(config), monitor_(config.envelope) {}
+      : runtime_(runtime),
+        config_(config),
+        fail_safe_(config.limits),
+        stop_(config.stop),
+        longitudinal_(vil::control::LongitudinalParams{}),
+        lateral_(vil::control::LateralParams{}) {}
 
   vil::core::Status wire() {
     auto& p = runtime_.participant();
@@ -41,41 +77,188 @@ class ActuatorNode {
                                             : status.error().message);
     }
     command.value().on_message([this](const vil::msg::ControlCommand& m, const vil::dds::SampleMeta& meta) {
-      const auto verdict =
-          monitor_.on_command({m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()}, meta.receive_ns);
-      rejected_ += verdict == vil::actuator::CommandVerdict::kAccepted ? 0 : 1;
+      pending_command_ = safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()};
+      command_receive_ns_ = meta.receive_ns;
+    });
+    runtime_.on_heartbeat([this](const vil::msg::Heartbeat& hb, std::int64_t receive_ns) {
+      if (hb.process() == vil::dds::process::kPlanner) last_heartbeat_ns_ = receive_ns;
     });
     status_writer_ = status.value();
+    if (config_.can_bus != "none") {
+      const auto uri = vil::node::resolve_can_uri(config_.can_bus, runtime_.options().domain_id, false);
+      auto bus = vil::can::open_can_bus(uri);
+      if (!bus) return bus.error();
+      channel_ = std::make_unique<vil::node::CanChannel>("vehicle", std::move(bus.value()));
+      runtime_.add_can_channel(channel_.get());
+      auto state = p.writer<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
+      auto energy = p.writer<vil::msg::EnergyMeasurement>(vil::dds::topic::kEnergyMeasurement);
+      if (!state || !energy) return vil::core::make_error(!state ? state.error().message : energy.error().message);
+      state_writer_ = state.value();
+      energy_writer_ = energy.value();
+      spdlog::info("vehicle CAN bus {}", uri);
+    }
     status_.state(vil::msg::ACTUATOR_INIT);
-    status_.reason(monitor_.reason());
+    status_.reason("start");
     runtime_.add_periodic("actuator", config_.loop_rate_hz, [this](std::int64_t now) { step(now); });
     return vil::core::Ok{};
   }
 
  private:
+  void read_vehicle(std::int64_t now_ns, safety::SafetyInputs& in) {
+    if (!channel_) return;
+    channel_->poll();
+    channel_->take([&](const vil::can::CanFrame& f) {
+      std::uint8_t counter = 0;
+      vil::can::CodecResult r;
+      vil::can::AliveCounterCheck* check = nullptr;
+      if (f.id == dbc::VehicleDynamics::kId) {
+        dbc::VehicleDynamics m;
+        r = dbc::decode(f, m, counter);
+        check = &dyn_counter_;
+        if (r.ok()) {
+          vehicle_.speed_mps(m.vehicle_speed_mps);
+          vehicle_.yaw_rate_radps(m.yaw_rate_radps);
+          vehicle_.accel_long_mps2(m.accel_long_mps2);
+        }
+      } else if (f.id == dbc::WheelSpeeds::kId) {
+        dbc::WheelSpeeds m;
+        r = dbc::decode(f, m, counter);
+        check = &wheel_counter_;
+        if (r.ok()) {
+          vehicle_.wheel_speed_fl_mps(m.wheel_speed_fl_mps);
+          vehicle_.wheel_speed_fr_mps(m.wheel_speed_fr_mps);
+          vehicle_.wheel_speed_rl_mps(m.wheel_speed_rl_mps);
+          vehicle_.wheel_speed_rr_mps(m.wheel_speed_rr_mps);
+        }
+      } else if (f.id == dbc::SteerDriver::kId) {
+        dbc::SteerDriver m;
+        r = dbc::decode(f, m, counter);
+        check = &steer_counter_;
+        if (r.ok()) {
+          vehicle_.steering_angle_rad(m.steering_angle_rad);
+          vehicle_.brake_pedal_pressed(m.brake_pedal);
+          vehicle_.driver_steering_torque_nm(m.driver_steer_torque_nm);
+          in.vehicle_actuator_fault = in.vehicle_actuator_fault || m.actuator_fault;
+        }
+      } else if (f.id == dbc::PowertrainEnergy::kId) {
+        dbc::PowertrainEnergy m;
+        r = dbc::decode(f, m, counter);
+        check = &energy_counter_;
+        if (r.ok()) publish_energy(m);
+      } else {
+        return;
+      }
+      if (r.error == vil::can::CodecError::kBadChecksum || r.error == vil::can::CodecError::kWrongLength) {
+        in.can_bad_checksum = true;
+      } else if (check->check(counter) != vil::can::CodecError::kOk) {
+        in.can_bad_counter = true;
+      } else if (f.id == dbc::VehicleDynamics::kId) {
+        last_vehicle_frame_ns_ = now_ns;
+      }
+    });
+  }
+
+  void publish_energy(const dbc::PowertrainEnergy& m) {
+    constexpr double kGasolineJPerG = 42'600.0;  // lower heating value of gasoline
+    const double battery_w = m.battery_voltage_v * m.battery_current_a;
+    const double fuel_w = m.fuel_flow_gps * kGasolineJPerG;
+    energy_j_ += (fuel_w + battery_w) * 0.1;
+    energy_.fuel_flow_gps(m.fuel_flow_gps);
+    energy_.fuel_power_w(fuel_w);
+    energy_.battery_voltage_v(m.battery_voltage_v);
+    energy_.battery_current_a(m.battery_current_a);
+    energy_.battery_power_w(battery_w);
+    energy_.cumulative_energy_j(energy_j_);
+    energy_writer_->publish(energy_);
+  }
+
   void step(std::int64_t now_ns) {
-    if (monitor_.update(now_ns)) {
-      status_.state(monitor_.state() == vil::actuator::MonitorState::kReady ? vil::msg::ACTUATOR_READY
-                                                                            : vil::msg::ACTUATOR_INIT);
-      status_.reason(monitor_.reason());
-      status_.transitions(status_.transitions() + 1);
+    const double dt = 1.0 / config_.loop_rate_hz;
+    safety::SafetyInputs in;
+    in.now_ns = now_ns;
+    read_vehicle(now_ns, in);
+    if (pending_command_) {
+      in.command = pending_command_;
+      if (safety::check_command(in, config_.limits, accepted_stamp_ns_) == safety::Reason::kNone) {
+        command_ = *pending_command_;
+        last_command_ns_ = command_receive_ns_;
+        accepted_stamp_ns_ = command_.source_stamp_ns;
+      }
+      pending_command_.reset();
     }
-    // Status at 10 Hz: every tenth loop iteration, and on every transition.
-    if (++iteration_ % 10 == 0 || status_.transitions() != published_transitions_) {
-      status_.last_command_age_ns(monitor_.command_age_ns(now_ns));
+    in.last_command_ns = last_command_ns_;
+    in.last_heartbeat_ns = last_heartbeat_ns_;
+    in.last_vehicle_frame_ns = last_vehicle_frame_ns_;
+    in.brake_pedal = vehicle_.brake_pedal_pressed();
+    in.vehicle_speed_mps = vehicle_.speed_mps();
+    in.engage_request = config_.auto_engage && fail_safe_.status().state == safety::SafetyState::kReady;
+    const auto& st = fail_safe_.step(in);
+    if (st.changed) {
+      spdlog::info("fail-safe: {} ({})", safety::to_string(st.state), safety::to_string(st.reason));
+      if (st.state == safety::SafetyState::kFailsafe) stop_.start(vehicle_.accel_long_mps2());
+    }
+    command_vehicle(dt);
+    publish_status(now_ns, st);
+  }
+
+  void command_vehicle(double dt) {
+    if (!channel_) return;
+    const bool failsafe = fail_safe_.status().state == safety::SafetyState::kFailsafe;
+    const bool authority = fail_safe_.has_authority();
+    double accel = 0.0, kappa = 0.0;
+    if (authority) {
+      accel = command_.accel_mps2;
+      kappa = command_.curvature_1pm;
+    } else if (failsafe) {
+      accel = stop_.step(dt, vehicle_.speed_mps());
+    }
+    const double v = vehicle_.speed_mps();
+    torque_nm_ = (authority || failsafe) ? longitudinal_.step(dt, accel, vehicle_.accel_long_mps2(), v) : 0.0;
+    angle_rad_ = authority ? lateral_.step(dt, kappa, vehicle_.yaw_rate_radps(), v) : 0.0;
+    if (!authority && !failsafe) longitudinal_.reset(0.0);
+    vil::can::CanFrame f;
+    if (dbc::encode(dbc::ActCmd{torque_nm_, angle_rad_, authority || failsafe}, tx_counter_++, f).ok()) {
+      (void)channel_->send(f);
+    }
+    state_writer_->publish(vehicle_);
+  }
+
+  void publish_status(std::int64_t now_ns, const safety::SafetyStatus& st) {
+    if (st.changed) {
+      status_.state(to_msg(st.state));
+      status_.reason(safety::to_string(st.reason));
+      status_.transitions(st.transitions);
+    }
+    // Status at 10 Hz and on every transition.
+    if (++iteration_ % 10 == 0 || st.changed) {
+      status_.wheel_torque_request_nm(torque_nm_);
+      status_.steering_angle_request_rad(angle_rad_);
+      status_.last_command_age_ns(last_command_ns_ < 0 ? -1 : now_ns - last_command_ns_);
       status_writer_->publish(status_);
-      published_transitions_ = status_.transitions();
     }
   }
 
   NodeRuntime& runtime_;
   ActuatorConfig config_;
-  vil::actuator::CommandMonitor monitor_;
-  std::uint64_t rejected_ = 0;
+  safety::FailSafe fail_safe_;
+  safety::MinimalRiskManeuver stop_;
+  vil::control::LongitudinalController longitudinal_;
+  vil::control::LateralController lateral_;
+  std::unique_ptr<vil::node::CanChannel> channel_;
+  vil::can::AliveCounterCheck dyn_counter_, wheel_counter_, steer_counter_, energy_counter_;
+  std::optional<safety::CommandSample> pending_command_;
+  safety::CommandSample command_;
+  std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
+  std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
+  double torque_nm_ = 0.0, angle_rad_ = 0.0, energy_j_ = 0.0;
+  std::uint8_t tx_counter_ = 0;
   std::uint64_t iteration_ = 0;
-  std::uint32_t published_transitions_ = 0;
   vil::dds::Writer<vil::msg::ActuatorStatus>* status_writer_ = nullptr;
+  vil::dds::Writer<vil::msg::VehicleState>* state_writer_ = nullptr;
+  vil::dds::Writer<vil::msg::EnergyMeasurement>* energy_writer_ = nullptr;
   vil::msg::ActuatorStatus status_;
+  vil::msg::VehicleState vehicle_;
+  vil::msg::EnergyMeasurement energy_;
 };
 
 }  // namespace
@@ -84,6 +267,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vil-actuator: actuator-level controller and fail-safe logic (MicroAutoBox stand-in)"};
   vil::node::ProcessCli cli;
   vil::node::add_process_options(app, cli, "config/actuator.yaml");
+  std::string can_override;
+  app.add_option("--can-bus", can_override, "CAN bus URI (overrides the file): none, auto, socketcan:<if>, udp:...");
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-actuator", cli.log_level);
   ActuatorConfig config;
@@ -92,5 +277,6 @@ int main(int argc, char** argv) {
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }
+  if (!can_override.empty()) config.can_bus = can_override;
   return vil::node::run_node<ActuatorNode>(options.value(), config);
 }

@@ -25,6 +25,18 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
       ->capture_default_str();
 }
 
+std::string resolve_can_uri(const std::string& configured, int domain_id, bool vehicle_side) {
+  if (configured != "auto") {
+    return configured;
+  }
+  constexpr int kBasePort = 29000;
+  const int vehicle_port = kBasePort + 2 * domain_id;
+  const int actuator_port = vehicle_port + 1;
+  const int local = vehicle_side ? vehicle_port : actuator_port;
+  const int peer = vehicle_side ? actuator_port : vehicle_port;
+  return "udp:127.0.0.1:" + std::to_string(local) + ",127.0.0.1:" + std::to_string(peer);
+}
+
 std::vector<std::string> default_run_processes() {
   return {std::string(dds::process::kTwin), std::string(dds::process::kPlanner), std::string(dds::process::kActuator)};
 }

@@ -100,6 +100,11 @@ core::Status NodeRuntime::wire() {
   if (!hb_reader) {
     return hb_reader.error();
   }
+  hb_reader.value().on_message([this](const msg::Heartbeat& hb, const dds::SampleMeta& meta) {
+    for (const auto& fn : heartbeat_callbacks_) {
+      fn(hb, meta.receive_ns);
+    }
+  });
   add_periodic("heartbeat", options_.heartbeat_rate_hz, [this](std::int64_t now_ns) { publish_heartbeat(now_ns); });
   if (options_.mode != TimeMode::kLockstep) {
     return core::Ok{};
@@ -178,6 +183,14 @@ bool NodeRuntime::manifest_satisfied(const std::vector<msg::SampleRef>& manifest
     if (ref.source() == options_.process) {
       continue;
     }
+    for (const CanChannel* channel : can_channels_) {
+      if (ref.topic() == channel->manifest_topic() && channel->received() < ref.sequence_number()) {
+        if (waiting_for != nullptr) {
+          *waiting_for = ref.topic() + " frame " + std::to_string(ref.sequence_number()) + " from " + ref.source();
+        }
+        return false;
+      }
+    }
     // Every reader of the topic must hold the sample (the recorder has two on some topics).
     for (const auto& reader : participant_->readers()) {
       if (reader->spec().name == ref.topic() && reader->last_sequence_from(ref.source()) < ref.sequence_number()) {
@@ -203,8 +216,9 @@ bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s
       spdlog::error("lockstep: gave up after {:.1f} s: {}", timeout_s, what());
       return false;
     }
-    participant_->wait(kWaitSliceNs / 4);
+    participant_->wait(can_channels_.empty() ? kWaitSliceNs / 4 : 200'000);
     participant_->drain_readers();
+    poll_can();
   }
   return true;
 }
@@ -215,6 +229,29 @@ void NodeRuntime::release(const std::vector<msg::SampleRef>& manifest) {
       reader->release(manifest);
     }
   }
+  for (CanChannel* channel : can_channels_) {
+    for (const auto& ref : manifest) {
+      if (ref.topic() == channel->manifest_topic() && ref.source() != options_.process) {
+        channel->release_up_to(ref.sequence_number());
+      }
+    }
+  }
+}
+
+void NodeRuntime::append_can_refs(std::vector<msg::SampleRef>& refs) const {
+  for (const CanChannel* channel : can_channels_) {
+    msg::SampleRef ref;
+    ref.topic(channel->manifest_topic());
+    ref.source(options_.process);
+    ref.sequence_number(channel->sent());
+    refs.push_back(std::move(ref));
+  }
+}
+
+void NodeRuntime::poll_can() {
+  for (CanChannel* channel : can_channels_) {
+    channel->poll();
+  }
 }
 
 int NodeRuntime::run() {
@@ -222,6 +259,9 @@ int NodeRuntime::run() {
   if (options_.mode == TimeMode::kLockstep) {
     for (const auto& reader : participant_->readers()) {
       reader->set_gated(reader->spec().name != dds::topic::kClockTick && reader.get() != protocol_reader_);
+    }
+    for (CanChannel* channel : can_channels_) {
+      channel->set_gated(true);
     }
   }
   int code = 0;
@@ -341,6 +381,7 @@ int NodeRuntime::run_lockstep_master() {
       manifest.push_back(std::move(ref));
     });
     participant_->publications().clear();
+    append_can_refs(manifest);
     // Acknowledgements arrive in any order; a sorted manifest keeps runs bit-identical.
     std::sort(manifest.begin(), manifest.end(), [](const msg::SampleRef& a, const msg::SampleRef& b) {
       return std::tie(a.source(), a.topic()) < std::tie(b.source(), b.topic());
@@ -378,8 +419,9 @@ int NodeRuntime::run_lockstep_follower() {
   std::int64_t last_progress = wall.now_ns();
   std::string waiting;
   while (!stop_requested()) {
-    participant_->wait(kWaitSliceNs);
+    participant_->wait(can_channels_.empty() ? kWaitSliceNs : 200'000);
     participant_->drain_readers();
+    poll_can();
     const double idle_s = core::ns_to_s(wall.now_ns() - last_progress);
     if (!pending_tick_) {
       if (idle_s > options_.lockstep_timeout_s + options_.discovery_timeout_s) {
@@ -417,6 +459,7 @@ int NodeRuntime::run_lockstep_follower() {
       ack_.published().push_back(std::move(ref));
     });
     participant_->publications().clear();
+    append_can_refs(ack_.published());
     ack_writer_->publish(ack_);
     participant_->publications().clear();
     const bool final_tick = tick.final_tick();

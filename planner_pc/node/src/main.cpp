@@ -5,6 +5,7 @@
 #include "plan.h"
 #include "planner_config.hpp"
 #include "spat.h"
+#include "vehicle.h"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/planner/planner_core.hpp"
@@ -52,6 +53,13 @@ class PlannerNode {
     auto world = p.reader<vil::msg::WorldVehicles>(vil::dds::topic::kWorldVehicles);
     auto spat = p.reader<vil::msg::Spat>(vil::dds::topic::kSpat);
     auto status = p.reader<vil::msg::ActuatorStatus>(vil::dds::topic::kActuatorStatus);
+    auto vehicle = p.reader<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
+    if (!vehicle) {
+      return vehicle.error();
+    }
+    // The CAN speed sensor (via the actuator unit) is what the tracking MPC feeds back on.
+    vehicle.value().on_message(
+        [this](const vil::msg::VehicleState& m, const vil::dds::SampleMeta&) { sensor_speed_mps_ = m.speed_mps(); });
     auto traj = p.writer<vil::msg::Trajectory>(vil::dds::topic::kTrajectory);
     auto decision = p.writer<vil::msg::LaneDecision>(vil::dds::topic::kLaneDecision);
     auto command = p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
@@ -163,7 +171,7 @@ class PlannerNode {
     const auto& here = plan_[static_cast<std::size_t>(index)];
     vp::TrackingState state;
     state.s_m = inputs_.ego.s_m;
-    state.v_mps = inputs_.ego.speed_mps;
+    state.v_mps = sensor_speed_mps_.value_or(inputs_.ego.speed_mps);
     state.e_y_m = (inputs_.ego.lane_index - plan_lane_) * w + inputs_.ego.e_y_m - here.e_y_m;
     state.e_psi_rad = inputs_.ego.e_psi_rad - here.heading_rad;
     const auto cmd = mpc_.step(state, ref);
@@ -181,6 +189,7 @@ class PlannerNode {
   vp::TrackingMpc mpc_;
   vp::PlannerInputs inputs_;
   bool have_ego_ = false;
+  std::optional<double> sensor_speed_mps_;
   std::vector<vp::PlanPoint2> plan_;
   std::int64_t plan_start_ns_ = 0;
   int plan_lane_ = 0;

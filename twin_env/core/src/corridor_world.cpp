@@ -71,7 +71,9 @@ CorridorWorld::CorridorWorld(Scenario scenario, std::uint64_t seed) : scenario_(
 
 void CorridorWorld::step(double dt_s) {
   time_s_ += dt_s;
-  ego_.s_m = std::fmod(ego_.s_m + ego_.speed_mps * dt_s, scenario_.route_length_m);
+  if (!ego_external_) {
+    ego_.s_m = std::fmod(ego_.s_m + ego_.speed_mps * dt_s, scenario_.route_length_m);
+  }
   for (auto& v : traffic_) {
     v.s_m = std::fmod(v.s_m + v.speed_mps * dt_s, scenario_.route_length_m);
   }

@@ -1,4 +1,6 @@
 // vil-twin: the virtual environment (paper Sec. V-B) and, in lockstep mode, the time master.
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "localization.h"
@@ -6,6 +8,7 @@
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/twin/corridor_world.hpp"
+#include "vil/twin/vehicle_can_link.hpp"
 #include "world.h"
 
 namespace {
@@ -19,6 +22,9 @@ struct TwinConfig {
   double world_rate_hz = 10.0;
   double spat_rate_hz = 10.0;
   double vehicle_range_m = 150.0;
+  std::string vehicle_link;  // "none": placeholder ego at constant speed; "can": virtual vehicle on CAN
+  std::string can_bus;
+  double vehicle_rate_hz = 100.0;
 };
 
 TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
@@ -31,6 +37,9 @@ TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   c.world_rate_hz = twin.number("world_rate_hz", 1.0, 1000.0);
   c.spat_rate_hz = twin.number("spat_rate_hz", 0.5, 100.0);
   c.vehicle_range_m = twin.number("vehicle_range_m", 10.0, 2000.0);
+  c.vehicle_link = twin.choice("vehicle_link", {"none", "can"});
+  c.can_bus = twin.text("can_bus");
+  c.vehicle_rate_hz = twin.number("vehicle_rate_hz", 10.0, 1000.0);
   return c;
 }
 
@@ -61,6 +70,24 @@ class TwinNode {
     world_writer_ = world.value();
     spat_writer_ = spat.value();
     near_.reserve(world_.traffic().size());
+    if (config_.vehicle_link == "can") {
+      const auto uri = vil::node::resolve_can_uri(config_.can_bus, runtime_.options().domain_id, true);
+      auto bus = vil::can::open_can_bus(uri);
+      if (!bus) {
+        return bus.error();
+      }
+      channel_ = std::make_unique<vil::node::CanChannel>("vehicle", std::move(bus.value()));
+      runtime_.add_can_channel(channel_.get());
+      vil::twin::VehicleTruth start;
+      start.x_m = world_.scenario().ego_start_s_m;
+      start.y_m = (world_.scenario().ego_lane + 0.5) * world_.scenario().lane_width_m;
+      start.speed_mps = world_.scenario().ego_speed_mps;
+      link_.reset(start);
+      received_.reserve(64);
+      to_send_.reserve(8);
+      runtime_.add_periodic("vehicle", config_.vehicle_rate_hz, [this](std::int64_t now) { step_vehicle(now); });
+      spdlog::info("virtual vehicle on CAN bus {}", uri);
+    }
     spat_.signals().resize(world_.scenario().signals.size());
     runtime_.add_periodic("world", config_.world_rate_hz, [this](std::int64_t now) { step_world(now); });
     runtime_.add_periodic("spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); });
@@ -68,6 +95,22 @@ class TwinNode {
   }
 
  private:
+  void step_vehicle(std::int64_t now_ns) {
+    channel_->poll();
+    received_.clear();
+    channel_->take([this](const vil::can::CanFrame& f) { received_.push_back(f); });
+    to_send_.clear();
+    const bool energy = (vehicle_steps_++ % 10) == 0;
+    link_.step(now_ns, 1.0 / config_.vehicle_rate_hz, received_, to_send_, energy);
+    for (const auto& f : to_send_) {
+      (void)channel_->send(f);
+    }
+    const auto& truth = link_.truth();
+    const double w = world_.scenario().lane_width_m;
+    const int lane = std::clamp(static_cast<int>(std::floor(truth.y_m / w)), 0, world_.scenario().lane_count - 1);
+    world_.set_ego(truth.x_m, lane, truth.speed_mps);
+  }
+
   void step_world(std::int64_t now_ns) {
     const double t_s = vil::core::ns_to_s(now_ns);
     if (started_) {
@@ -81,6 +124,15 @@ class TwinNode {
     localization_.y_m((ego.lane_index + 0.5) * lane_width);
     localization_.heading_rad(0.0);
     localization_.speed_mps(ego.speed_mps);
+    if (channel_) {
+      const auto& truth = link_.truth();
+      localization_.y_m(truth.y_m);
+      localization_.heading_rad(truth.heading_rad);
+      localization_.e_y_m(truth.y_m - (ego.lane_index + 0.5) * lane_width);
+      localization_.e_psi_rad(truth.heading_rad);
+      localization_.accel_mps2(truth.accel_mps2);
+      localization_.yaw_rate_radps(truth.yaw_rate_radps);
+    }
     localization_.s_m(ego.s_m);
     localization_.lane_index(ego.lane_index);
     localization_writer_->publish(localization_);
@@ -126,6 +178,10 @@ class TwinNode {
   NodeRuntime& runtime_;
   TwinConfig config_;
   vil::twin::CorridorWorld world_;
+  vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{}};
+  std::unique_ptr<vil::node::CanChannel> channel_;
+  std::vector<vil::can::CanFrame> received_, to_send_;
+  std::uint64_t vehicle_steps_ = 0;
   bool started_ = false;
   double last_step_s_ = 0.0;
   std::vector<const vil::twin::VehicleState*> near_;
@@ -147,6 +203,9 @@ int main(int argc, char** argv) {
   std::int64_t seed_override = -1;
   app.add_option("--scenario", scenario_override, "scenario YAML (overrides twin.scenario)");
   app.add_option("--seed", seed_override, "traffic seed (overrides twin.seed)")->check(CLI::NonNegativeNumber);
+  std::string vehicle_link_override;
+  app.add_option("--vehicle-link", vehicle_link_override, "none|can (overrides twin.vehicle_link)")
+      ->check(CLI::IsMember({"none", "can"}));
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-twin", cli.log_level);
 
@@ -158,6 +217,9 @@ int main(int argc, char** argv) {
   }
   if (!scenario_override.empty()) {
     config.scenario_path = scenario_override;
+  }
+  if (!vehicle_link_override.empty()) {
+    config.vehicle_link = vehicle_link_override;
   }
   if (seed_override >= 0) {
     config.seed = static_cast<std::uint64_t>(seed_override);

@@ -54,6 +54,12 @@ int run_node(const RuntimeOptions& options, Args&&... args) {
   return runtime.value()->run();
 }
 
+// The CAN bus URI of a process: `auto` means CAN over UDP on loopback with
+// ports derived from the DDS domain (twin and actuator unit on one host; the
+// twin's side listens on base + 2 * domain, the actuator's on the next port),
+// anything else is used as given (socketcan:can0, udp:...).
+std::string resolve_can_uri(const std::string& configured, int domain_id, bool vehicle_side);
+
 // The processes of a default run, used when --peers is not given.
 std::vector<std::string> default_run_processes();
 

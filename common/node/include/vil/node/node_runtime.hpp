@@ -15,6 +15,7 @@
 #include "vil/core/result.hpp"
 #include "vil/dds/participant.hpp"
 #include "vil/metrics/loop_timing.hpp"
+#include "vil/node/can_channel.hpp"
 
 namespace vil::node {
 
@@ -68,6 +69,13 @@ class NodeRuntime {
 
   // Registers a periodic task (configure time only; never from inside run()).
   void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn);
+  // A CAN link taking part in lockstep (configure time only).
+  void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
+  // Called for every heartbeat received (the actuator unit watches the planner's).
+  void on_heartbeat(std::function<void(const msg::Heartbeat&, std::int64_t receive_ns)> fn) {
+    heartbeat_callbacks_.push_back(std::move(fn));
+  }
+
   // Reported in the heartbeat; a node sets it from its core's state.
   void set_health(msg::HealthState state, std::string detail);
 
@@ -82,6 +90,8 @@ class NodeRuntime {
   void publish_heartbeat(std::int64_t now_ns);
   void run_due_tasks(std::int64_t now_ns);
   void release(const std::vector<msg::SampleRef>& manifest);
+  void append_can_refs(std::vector<msg::SampleRef>& refs) const;
+  void poll_can();
   bool manifest_satisfied(const std::vector<msg::SampleRef>& manifest, std::string* waiting_for) const;
   int run_realtime();
   int run_lockstep_master();
@@ -115,6 +125,8 @@ class NodeRuntime {
   std::uint64_t ticks_completed_ = 0;
   bool acked_any_ = false;
   bool peers_ever_matched_ = false;
+  std::vector<CanChannel*> can_channels_;
+  std::vector<std::function<void(const msg::Heartbeat&, std::int64_t)>> heartbeat_callbacks_;
 };
 
 // Installs SIGINT/SIGTERM handlers that ask every run() loop to stop.

@@ -50,6 +50,13 @@ class CorridorWorld {
   CorridorWorld(Scenario scenario, std::uint64_t seed);
 
   void step(double dt_s);
+  // With a virtual vehicle driving the ego, the world takes the ego's pose from it.
+  void set_ego(double s_m, int lane_index, double speed_mps) {
+    ego_.s_m = s_m;
+    ego_.lane_index = lane_index;
+    ego_.speed_mps = speed_mps;
+    ego_external_ = true;
+  }
   double time_s() const { return time_s_; }
   const Scenario& scenario() const { return scenario_; }
   const VehicleState& ego() const { return ego_; }
@@ -61,6 +68,7 @@ class CorridorWorld {
   Scenario scenario_;
   double time_s_ = 0.0;
   VehicleState ego_;
+  bool ego_external_ = false;
   std::vector<VehicleState> traffic_;
 };
 

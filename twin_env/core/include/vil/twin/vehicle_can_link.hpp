@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "vil/can/frame.hpp"
+#include "vil/can/signal_codec.hpp"
+#include "vil/twin/virtual_vehicle.hpp"
+
+namespace vil::twin {
+
+// The virtual vehicle's side of the CAN interface (vehicle.dbc): obeys
+// ACT_CMD frames, sends the sensor frames, and has its own by-wire watchdog:
+// no valid, enabled command for `watchdog_ns` -> it brakes to a stop.
+struct VehicleLinkParams {
+  std::int64_t watchdog_ns = 100'000'000;
+  double watchdog_decel_mps2 = 3.0;
+  double substep_s = 0.001;
+  double battery_voltage_v = 360.0;  // nominal pack voltage
+};
+
+struct VehicleLinkCounters {
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_rejected = 0;
+  std::uint64_t watchdog_activations = 0;
+};
+
+class VehicleCanLink {
+ public:
+  VehicleCanLink(const VehicleParams& vehicle, const VehicleLinkParams& link) : car_(vehicle), link_(link) {}
+  void reset(const VehicleTruth& start) { car_.reset(start); }
+  // One period: frames received, then the vehicle integrated for dt, then the
+  // sensor frames to send (appended to `out`, one set per call).
+  void step(std::int64_t now_ns, double dt_s, const std::vector<can::CanFrame>& received,
+            std::vector<can::CanFrame>& out, bool send_energy);
+  const VehicleTruth& truth() const { return car_.state(); }
+  const VehicleLinkCounters& counters() const { return counters_; }
+  bool watchdog_braking() const { return watchdog_active_; }
+
+ private:
+  VirtualVehicle car_;
+  VehicleLinkParams link_;
+  VehicleLinkCounters counters_;
+  can::AliveCounterCheck command_counter_;
+  double torque_request_nm_ = 0.0;
+  double angle_request_rad_ = 0.0;
+  std::int64_t last_valid_ns_ = -1;
+  bool watchdog_active_ = false;
+  std::uint8_t tx_counter_ = 0;         // shared by the three 100 Hz frames, sent together
+  std::uint8_t energy_tx_counter_ = 0;  // the 10 Hz energy frame
+};
+
+}  // namespace vil::twin

@@ -1,0 +1,65 @@
+#include "vil/twin/vehicle_can_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vil_dbc.hpp"
+
+namespace vil::twin {
+
+void VehicleCanLink::step(std::int64_t now_ns, double dt_s, const std::vector<can::CanFrame>& received,
+                          std::vector<can::CanFrame>& out, bool send_energy) {
+  for (const auto& f : received) {
+    can::dbc::ActCmd cmd;
+    std::uint8_t counter = 0;
+    if (f.id != can::dbc::ActCmd::kId) continue;
+    if (!can::dbc::decode(f, cmd, counter).ok() || command_counter_.check(counter) != can::CodecError::kOk) {
+      ++counters_.commands_rejected;
+      continue;
+    }
+    ++counters_.commands_accepted;
+    if (cmd.enable) {
+      torque_request_nm_ = cmd.wheel_torque_req_nm;
+      angle_request_rad_ = cmd.steer_angle_req_rad;
+      last_valid_ns_ = now_ns;
+    }
+  }
+  const bool starved = last_valid_ns_ < 0 || now_ns - last_valid_ns_ > link_.watchdog_ns;
+  if (starved && !watchdog_active_ && last_valid_ns_ >= 0) {
+    ++counters_.watchdog_activations;
+  }
+  watchdog_active_ = starved && last_valid_ns_ >= 0;
+  double torque = torque_request_nm_;
+  if (starved) {
+    // By-wire watchdog (or never engaged): brake to a stop and hold.
+    const auto& p = car_.params();
+    torque = car_.state().speed_mps > 0.0 ? -p.mass_kg * p.wheel_radius_m * link_.watchdog_decel_mps2 : -500.0;
+  }
+  const int substeps = std::max(1, static_cast<int>(std::lround(dt_s / link_.substep_s)));
+  for (int i = 0; i < substeps; ++i) {
+    car_.step(dt_s / substeps, torque, starved ? 0.0 : angle_request_rad_);
+  }
+  const auto& s = car_.state();
+  // One alive counter per frame: each advances by one per frame of its own id.
+  const auto counter = static_cast<std::uint8_t>(tx_counter_++ & 0x0F);
+  can::CanFrame f;
+  if (can::dbc::encode(can::dbc::WheelSpeeds{s.speed_mps, s.speed_mps, s.speed_mps, s.speed_mps}, counter, f).ok())
+    out.push_back(f);
+  if (can::dbc::encode(can::dbc::VehicleDynamics{s.speed_mps, s.yaw_rate_radps, std::clamp(s.accel_mps2, -20.0, 20.0)},
+                       counter, f)
+          .ok())
+    out.push_back(f);
+  if (can::dbc::encode(can::dbc::SteerDriver{s.road_wheel_angle_rad, 0.0, false, false, 0.0}, counter, f).ok())
+    out.push_back(f);
+  if (send_energy) {
+    // Placeholder powertrain until the truth model (issue #4): battery-only, 90 % efficient, 30 % regeneration.
+    const double wheel_power_w = s.wheel_torque_nm / car_.params().wheel_radius_m * s.speed_mps;
+    const double battery_w = wheel_power_w > 0.0 ? wheel_power_w / 0.9 : 0.3 * wheel_power_w;
+    const double current_a = std::clamp(battery_w / link_.battery_voltage_v, -327.0, 327.0);
+    const auto energy_counter = static_cast<std::uint8_t>(energy_tx_counter_++ & 0x0F);
+    if (can::dbc::encode(can::dbc::PowertrainEnergy{0.0, link_.battery_voltage_v, current_a}, energy_counter, f).ok())
+      out.push_back(f);
+  }
+}
+
+}  // namespace vil::twin
