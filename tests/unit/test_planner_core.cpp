@@ -96,3 +96,16 @@ TEST(PlannerCore, MpcReferenceIsSampledFromThePlan) {
   EXPECT_NEAR(r.s_m[2], 11.0, 1e-9);
   EXPECT_NEAR(r.kappa_1pm[0], 0.01, 1e-12);
 }
+
+TEST(PlannerCore, InfeasibleLaneKeepingGivesAnEmergencyStopPlan) {
+  PlannerCore core(params(Strategy::kProposed));
+  PlannerInputs in;
+  in.time_s = 1.0;
+  in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
+  in.vehicles.push_back(ObservedVehicle{0, 3.0, 0.0, 0.0, 4.6, 1.8});  // standing car 3 m ahead
+  const auto out = core.plan(in);
+  ASSERT_EQ(out.planner, PlannerUsed::kEmergencyStop) << out.solver_status;
+  ASSERT_EQ(out.trajectory.size(), 50u);
+  EXPECT_LT(out.trajectory.front().accel_mps2, -3.9);
+  EXPECT_EQ(out.trajectory.back().speed_mps, 0.0);
+}

@@ -57,6 +57,7 @@ const char* to_string(PlannerUsed p) {
     case PlannerUsed::kLaneKeeping: return "lane_keeping";
     case PlannerUsed::kLaneChange: return "lane_change";
     case PlannerUsed::kLaneKeepingBackup: return "lane_keeping_backup";
+    case PlannerUsed::kEmergencyStop: return "emergency_stop";
     case PlannerUsed::kNone: return "none";
   }
   return "?";
@@ -255,9 +256,21 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
   if (sol.ok()) {
     fill_from_lane_keeping(sol, in.ego.s_m, out);
   } else {
-    out.planner = PlannerUsed::kNone;
+    out.planner = PlannerUsed::kEmergencyStop;
+    fill_emergency_stop(in, out);
   }
   return out;
+}
+
+void PlannerCore::fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const {
+  out.trajectory.clear();
+  double s = in.ego.s_m, v = in.ego.speed_mps;
+  for (int i = 0; i < N; ++i) {
+    const double a = v > 0.0 ? -params_.emergency_decel_mps2 : 0.0;
+    out.trajectory.push_back({i * kDt, s, 0.0, 0.0, 0.0, v, a});
+    s += v * kDt;
+    v = std::max(0.0, v + a * kDt);
+  }
 }
 
 TrackingReference sample_for_mpc(const std::vector<PlanPoint2>& plan, double elapsed_s, const TrackingMpcParams& p) {

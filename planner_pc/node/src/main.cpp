@@ -33,6 +33,7 @@ vil::msg::PlannerKind to_msg(vp::PlannerUsed p) {
     case vp::PlannerUsed::kLaneKeeping: return vil::msg::PLANNER_LANE_KEEPING;
     case vp::PlannerUsed::kLaneChange: return vil::msg::PLANNER_LANE_CHANGE;
     case vp::PlannerUsed::kLaneKeepingBackup: return vil::msg::PLANNER_LANE_KEEPING_BACKUP;
+    case vp::PlannerUsed::kEmergencyStop: return vil::msg::PLANNER_EMERGENCY_STOP;
     case vp::PlannerUsed::kNone: return vil::msg::PLANNER_NONE;
   }
   return vil::msg::PLANNER_NONE;
@@ -111,8 +112,11 @@ class PlannerNode {
     }
     inputs_.time_s = vil::core::ns_to_s(now_ns);
     const auto out = core_.plan(inputs_);
+    if (out.planner == vp::PlannerUsed::kEmergencyStop && ++plan_failures_ % 10 == 1) {
+      spdlog::warn("planner: lane keeping infeasible ({}); emergency stop plan ({} so far)", out.solver_status,
+                   plan_failures_);
+    }
     if (out.planner == vp::PlannerUsed::kNone) {
-      ++plan_failures_;
       spdlog::warn("planner: no plan ({}); keeping the previous one", out.solver_status);
     } else {
       plan_ = out.trajectory;

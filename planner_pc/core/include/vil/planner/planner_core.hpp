@@ -53,7 +53,10 @@ struct PlannerInputs {
   std::vector<ObservedSignal> signals;
 };
 
-enum class PlannerUsed { kLaneKeeping, kLaneChange, kLaneKeepingBackup, kNone };
+// kEmergencyStop: lane keeping found no feasible plan (e.g. a vehicle cut in
+// closer than the gap constraint allows); the plan brakes to a stop at the
+// emergency deceleration, so the tracking MPC is never left without a plan.
+enum class PlannerUsed { kLaneKeeping, kLaneChange, kLaneKeepingBackup, kEmergencyStop, kNone };
 
 struct PlanPoint2 {
   double t_s, s_m, e_y_m, heading_rad, curvature_1pm, speed_mps, accel_mps2;
@@ -80,6 +83,7 @@ struct PlannerCoreParams {
   double lc_vehicle_range_m = 80.0;
   double lc_d_min_m = 1.0;
   double lane_change_done_tol_m = 0.3;
+  double emergency_decel_mps2 = 4.0;
   PointMassParams vehicle;
   EnergyModel energy;
   NlpSettings nlp;
@@ -101,6 +105,7 @@ class PlannerCore {
   LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
                                           const std::optional<ObservedSignal>& signal) const;
   LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane) const;
+  void fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const;
   void fill_from_lane_keeping(const LaneKeepingSolution& sol, double s0, PlannerOutput& out) const;
   void fill_from_lane_change(const LaneChangeSolution& sol, double elapsed_s, double s_offset,
                              PlannerOutput& out) const;
