@@ -148,3 +148,15 @@ TEST(LaneKeeping, CheckerCatchesAViolatedPlan) {
   sol.s_m[30] += 20.0;
   EXPECT_FALSE(check_lane_keeping_plan(p, sol, 1e-5).empty());
 }
+
+TEST(LaneKeeping, BrakeTorqueHeldAtStandstillStaysFeasible) {
+  LaneKeepingProblem p;
+  p.v0_mps = 0.0;
+  p.torque0_nm = -3000.0;  // the actuator unit still holds the brake
+  p.v_ref_mps = flow_speed_reference(13.9, std::nullopt, 0.0, 150.0);
+  LaneKeepingPlanner planner;
+  const auto sol = planner.solve_cold(p);
+  ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
+  EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
+  EXPECT_GT(sol.v_mps.back(), 2.0);
+}

@@ -73,9 +73,10 @@ TEST(ArrivalTime, CatchUpMatchesThePapersClosedForm) {
   }
 }
 
-TEST(ArrivalTime, StandingEgoHasNoFiniteArrival) {
+TEST(ArrivalTime, StandingEgoArrivesAfterTheStartUpLostTimeAndAcceleration) {
   ArrivalCase c;
-  EXPECT_TRUE(std::isinf(estimate_arrival_time_s(100, 0.0, std::nullopt, kParams, &c)));
+  // 2 s lost time, then 1.5 m/s^2 over 75 m: sqrt(2 * 75 / 1.5) = 10 s.
+  EXPECT_NEAR(estimate_arrival_time_s(75, 0.0, std::nullopt, kParams, &c), 12.0, 1e-9);
   EXPECT_EQ(c, ArrivalCase::kEgoStanding);
 }
 
@@ -118,9 +119,16 @@ TEST(CPassRule, FrontVehicleBeyondTheStopLineIsIgnored) {
   EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).arrival_case, ArrivalCase::kFreeRoad);
 }
 
-TEST(CPassRule, StandingEgoAtRedIsNeverPass) {
-  auto in = ego_at(0, 0, 0, {lane(0, LightPhase::kRed, 5, 30)});
-  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, CPass::kNonPass);
+TEST(CPassRule, StandingEgoAtTheStopLinePassesOnlyWhenGreenOutlastsItsStartUp) {
+  // At the stop line: arrival = 2 s lost time + sqrt(2 * 1.5 / 1.5) = 3.41 s.
+  auto red_long = ego_at(0, 0, 0, {lane(0, LightPhase::kRed, 30, 1.5)});
+  EXPECT_EQ(assess_lane(red_long, red_long.lanes[0], kParams).c_pass, CPass::kNonPass);
+  auto red_ending = ego_at(0, 0, 0, {lane(0, LightPhase::kRed, 2, 1.5)});
+  EXPECT_EQ(assess_lane(red_ending, red_ending.lanes[0], kParams).c_pass, CPass::kPass);
+  auto green = ego_at(0, 0, 0, {lane(0, LightPhase::kGreen, 20, 1.5)});
+  EXPECT_EQ(assess_lane(green, green.lanes[0], kParams).c_pass, CPass::kPass);
+  auto green_ending = ego_at(0, 0, 0, {lane(0, LightPhase::kGreen, 3, 1.5)});
+  EXPECT_EQ(assess_lane(green_ending, green_ending.lanes[0], kParams).c_pass, CPass::kNonPass);
 }
 
 TEST(QueueRule, StandingQueueAtRedIsNonPassWhenTheEgoReachesItBeforeItMoves) {

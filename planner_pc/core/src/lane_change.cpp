@@ -104,7 +104,10 @@ class LaneChangeNlp final : public NlpProblem {
       set(xl, xu, iu(i, kT), p_.vehicle.torque_brake_min_nm, p_.vehicle.torque_motor_max_nm);
       set(xl, xu, iu(i, kKappa), -p_.kappa_bound_1pm, p_.kappa_bound_1pm);
     }
-    const double t0 = std::clamp(p_.torque0_nm, p_.vehicle.torque_brake_min_nm, p_.vehicle.torque_motor_max_nm);
+    const double k = kDt / (p_.vehicle.mass_kg * p_.vehicle.wheel_radius_m);
+    // No rolling backwards at standstill under a held brake torque.
+    const double t0 = std::max(
+        std::clamp(p_.torque0_nm, p_.vehicle.torque_brake_min_nm, p_.vehicle.torque_motor_max_nm), -p_.v0_mps / k);
     const double k0 = std::clamp(p_.kappa0_1pm, -p_.kappa_bound_1pm, p_.kappa_bound_1pm);
     set(xl, xu, iu(0, kT), t0, t0);
     set(xl, xu, iu(0, kKappa), k0, k0);

@@ -34,12 +34,20 @@ double front_bound(const LaneKeepingProblem& p, int i) {
 
 }  // namespace
 
+// u_{0|k} = u_k, except that a brake torque held at standstill does not move
+// the car backwards: the point-mass model would, so it is limited to v_1 >= 0.
+double first_torque(const LaneKeepingProblem& p) {
+  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double t = std::clamp(p.torque0_nm, p.vehicle.torque_brake_min_nm, p.vehicle.torque_motor_max_nm);
+  return std::max(t, -p.v0_mps / k);
+}
+
 double speed_upper_bound(const LaneKeepingProblem& p, int i) {
   if (i == 0 || p.v0_mps <= p.v_max_mps) {
     return i == 0 ? p.v0_mps : p.v_max_mps;
   }
   const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
-  const double t0 = p.fix_first_input ? p.torque0_nm : p.vehicle.torque_brake_min_nm;
+  const double t0 = p.fix_first_input ? first_torque(p) : p.vehicle.torque_brake_min_nm;
   const double reachable = p.v0_mps + k * (t0 + p.vehicle.torque_brake_min_nm * (i - 1));
   return std::max(p.v_max_mps, reachable);
 }
@@ -94,7 +102,7 @@ class LaneKeepingNlp final : public NlpProblem {
       xu[iT(i)] = p_.vehicle.torque_motor_max_nm;
     }
     if (p_.fix_first_input) {
-      xl[iT(0)] = xu[iT(0)] = std::clamp(p_.torque0_nm, p_.vehicle.torque_brake_min_nm, p_.vehicle.torque_motor_max_nm);
+      xl[iT(0)] = xu[iT(0)] = first_torque(p_);
     }
     for (int i = 0; i < n_epi_; ++i) {
       xl[iE(i)] = 0.0;
@@ -279,7 +287,7 @@ std::vector<double> cold_start(const LaneKeepingProblem& p) {
     x[iV(i)] = p.v0_mps;
   }
   if (p.fix_first_input) {
-    x[iT(0)] = p.torque0_nm;
+    x[iT(0)] = first_torque(p);
   }
   for (int i = 0; p.energy_term && i < N; ++i) {
     x[iE(i)] = p.energy.clipped_power_w(x[iT(i)], x[iV(i)]) + 1.0;
@@ -298,7 +306,7 @@ std::vector<double> shifted_start(const LaneKeepingProblem& p, const LaneKeeping
     x[iV(i)] = i == 0 ? p.v0_mps : std::clamp(at(prev.v_mps, i + shift), 0.0, speed_upper_bound(p, i));
   }
   for (int i = 0; i < N; ++i) {
-    x[iT(i)] = (i == 0 && p.fix_first_input) ? p.torque0_nm : at(prev.torque_nm, i + shift);
+    x[iT(i)] = (i == 0 && p.fix_first_input) ? first_torque(p) : at(prev.torque_nm, i + shift);
   }
   for (int i = 0; p.energy_term && i < N; ++i) {
     x[iE(i)] = p.energy.clipped_power_w(x[iT(i)], x[iV(i)]) + 1.0;

@@ -18,8 +18,11 @@ double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
     }
   };
   if (v < params.min_ego_speed_mps) {
+    // A standing ego has no constant-speed estimate: it starts after the
+    // start-up lost time and accelerates at the start-up acceleration.
     set(ArrivalCase::kEgoStanding);
-    return kInf;
+    return params.start_up_lost_time_s +
+           std::sqrt(2.0 * std::max(0.0, distance_to_light_m) / params.start_up_accel_mps2);
   }
   const double free_time = distance_to_light_m / v;
   if (!front) {
@@ -77,8 +80,7 @@ LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation
       a.c_pass = arrival_known && lane.remaining_s > a.arrival_time_s ? CPass::kPass : CPass::kNonPass;
       break;
     case LightPhase::kRed:
-      // Red ends before the ego arrives: it passes at the next green. Unknown
-      // arrival (ego standing) is NONPASS, never PASS by default.
+      // Red ends before the ego arrives: it passes at the next green.
       a.c_pass = arrival_known && lane.remaining_s <= a.arrival_time_s ? CPass::kPass : CPass::kNonPass;
       break;
     case LightPhase::kYellow:

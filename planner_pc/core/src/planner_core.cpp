@@ -108,6 +108,10 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   if (const auto f = nearest_ahead(in, in.ego.lane_index)) {
     p.front = FrontVehiclePrediction{f->s_m, f->speed_mps};
   }
+  // The flow speed follows real traffic; a stop line is approached at the
+  // speed from which a comfortable stop (1.5 m/s^2) still ends at it, and held
+  // there by the virtual vehicle's gap constraint.
+  p.v_ref_mps = flow_speed_reference(p.v_max_mps, p.front, p.s0_m, params_.follow_range_m);
   // NONPASS: hold at the stop line with a standing virtual vehicle, unless the
   // ego can no longer stop comfortably before it (then it clears the junction).
   if (signal && d.c_pass == CPass::kNonPass) {
@@ -117,9 +121,12 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
     const auto virtual_front = stop_line_as_front_vehicle(signal->stop_line_s_m, params_.d_safe_m);
     if (can_stop && (!p.front || virtual_front.s_m - params_.d_safe_m < p.front->s_m)) {
       p.front = virtual_front;
+      const double approach = std::sqrt(2.0 * 1.5 * std::max(0.0, distance - 2.0));
+      for (auto& v : p.v_ref_mps) {
+        v = std::min(v, approach);
+      }
     }
   }
-  p.v_ref_mps = flow_speed_reference(p.v_max_mps, p.front, p.s0_m, params_.follow_range_m);
   return p;
 }
 

@@ -75,7 +75,14 @@ void CorridorWorld::step(double dt_s) {
     ego_.s_m = std::fmod(ego_.s_m + ego_.speed_mps * dt_s, scenario_.route_length_m);
   }
   for (auto& v : traffic_) {
+    const double before = v.s_m;
     v.s_m = std::fmod(v.s_m + v.speed_mps * dt_s, scenario_.route_length_m);
+    // Traffic does not drive through the ego: a follower in its lane is held
+    // a jam gap behind it (the placeholder world has no car-following model).
+    constexpr double kHoldGapM = 8.0;
+    if (v.lane_index == ego_.lane_index && before <= ego_.s_m - kHoldGapM + 1e-9 && v.s_m > ego_.s_m - kHoldGapM) {
+      v.s_m = ego_.s_m - kHoldGapM;
+    }
   }
 }
 

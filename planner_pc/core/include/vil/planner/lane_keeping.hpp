@@ -60,6 +60,8 @@ struct LaneKeepingSolution {
 // e.g. after the legal speed drops) to what full braking can reach, so the
 // problem stays feasible.
 double speed_upper_bound(const LaneKeepingProblem& p, int i);
+// The fixed first input: the applied torque, limited so the model does not roll backwards at standstill.
+double first_torque(const LaneKeepingProblem& p);
 
 // A NONPASS red light as a standing virtual front vehicle placed so that the
 // gap constraint holds the ego at the stop line: s_front - d_safe = stop line.

@@ -41,8 +41,10 @@ struct LaneSelectorParams {
   double start_up_lost_time_s = 2.0;
   double saturation_headway_s = 2.0;
   double jam_spacing_m = 7.5;
-  // Below this ego speed the constant-speed arrival estimate is undefined.
+  // Below this ego speed the constant-speed arrival estimate is undefined; a
+  // standing ego arrives after the lost time, accelerating at start_up_accel.
   double min_ego_speed_mps = 0.5;
+  double start_up_accel_mps2 = 1.5;
 };
 
 enum class ArrivalCase { kFreeRoad, kFrontNotSlower, kReachesLightFirst, kCatchesUp, kQueue, kEgoStanding };
@@ -75,7 +77,7 @@ struct LaneDecision {
 // Estimated time for the ego to reach the stop line (paper, Sec. III-A-2):
 // constant ego speed; a slower front vehicle is caught up and then followed at
 // its speed. `distance_to_light_m` is the paper's s_tl taken relative to the
-// ego (its catch-up formula reads so). Infinite when the ego is standing.
+// ego (its catch-up formula reads so). A standing ego uses a start-up model.
 double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
                                const std::optional<FrontVehicle>& front_relative, const LaneSelectorParams& params,
                                ArrivalCase* which);
