@@ -156,7 +156,7 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
   return p;
 }
 
-void PlannerCore::fill_from_lane_keeping(const LaneKeepingSolution& sol, double /*s0*/, PlannerOutput& out) const {
+void PlannerCore::fill_from_lane_keeping(const LaneKeepingSolution& sol, PlannerOutput& out) const {
   out.trajectory.clear();
   for (int i = 0; i < N; ++i) {
     const auto u = static_cast<std::size_t>(i);
@@ -261,7 +261,7 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
   }
   out.solver_iterations = sol.nlp.iterations;
   if (sol.ok()) {
-    fill_from_lane_keeping(sol, in.ego.s_m, out);
+    fill_from_lane_keeping(sol, out);
   } else {
     out.planner = PlannerUsed::kEmergencyStop;
     fill_emergency_stop(in, out);

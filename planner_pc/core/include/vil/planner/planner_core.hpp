@@ -106,7 +106,7 @@ class PlannerCore {
                                           const std::optional<ObservedSignal>& signal) const;
   LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane) const;
   void fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const;
-  void fill_from_lane_keeping(const LaneKeepingSolution& sol, double s0, PlannerOutput& out) const;
+  void fill_from_lane_keeping(const LaneKeepingSolution& sol, PlannerOutput& out) const;
   void fill_from_lane_change(const LaneChangeSolution& sol, double elapsed_s, double s_offset,
                              PlannerOutput& out) const;
 
