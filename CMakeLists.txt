@@ -30,6 +30,8 @@ find_package(GTest REQUIRED)
 # Compiled-in location of the default configuration, QoS and scenario files,
 # so that every binary runs from a fresh build with no arguments.
 set(VIL_DEPLOY_DIR ${PROJECT_SOURCE_DIR}/deploy)
+# Scenario networks built by netconvert at build time (deploy/CMakeLists.txt).
+set(VIL_SCENARIO_BUILD_DIR ${PROJECT_BINARY_DIR}/scenarios)
 
 function(vil_target_defaults target)
   target_compile_options(${target} PRIVATE ${VIL_WARNINGS})

@@ -5,3 +5,25 @@ vil_target_defaults(vil-recorder)
 add_executable(vil vil/main.cpp vil/supervisor.cpp)
 target_link_libraries(vil PRIVATE vil_node vil_recording)
 vil_target_defaults(vil)
+
+# Scenario networks: netconvert builds each .net.xml from the plain XML kept
+# in deploy/scenarios/<network>/ (see make_corridor.py) into the build tree.
+find_program(NETCONVERT netconvert REQUIRED)
+set(vil_networks corridor_4km corridor_1km)
+set(vil_network_outputs)
+foreach(network ${vil_networks})
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${network})
+  set(out ${VIL_SCENARIO_BUILD_DIR}/${network}/corridor.net.xml)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${VIL_SCENARIO_BUILD_DIR}/${network}
+    COMMAND ${NETCONVERT} --node-files ${src}/corridor.nod.xml --edge-files ${src}/corridor.edg.xml
+            --connection-files ${src}/corridor.con.xml --tllogic-files ${src}/corridor.tll.xml
+            --offset.disable-normalization true --no-turnarounds true --xml-validation never
+            --output-file ${out} --log ${VIL_SCENARIO_BUILD_DIR}/${network}/netconvert.log
+    DEPENDS ${src}/corridor.nod.xml ${src}/corridor.edg.xml ${src}/corridor.con.xml ${src}/corridor.tll.xml
+    COMMENT "netconvert: scenario network ${network}"
+    VERBATIM)
+  list(APPEND vil_network_outputs ${out})
+endforeach()
+add_custom_target(scenario_networks ALL DEPENDS ${vil_network_outputs})

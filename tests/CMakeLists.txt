@@ -14,7 +14,8 @@ vil_unit_test(test_latency_histogram vil_core)
 vil_unit_test(test_loop_timing vil_core)
 vil_unit_test(test_config_reader vil_config)
 vil_unit_test(test_signal_plan vil_twin_core)
-vil_unit_test(test_corridor_world vil_twin_core)
+vil_unit_test(test_signal_programme vil_twin_core)
+vil_unit_test(test_route_frame vil_twin_core)
 vil_unit_test(test_fail_safe vil_safety)
 vil_unit_test(test_actuator_controller vil_actuator_control vil_twin_core)
 vil_unit_test(test_lane_selector vil_planner_core)
@@ -27,7 +28,6 @@ vil_unit_test(test_json_reflect vil_dds)
 vil_unit_test(test_recording vil_recording)
 vil_unit_test(test_dbc_codec vil_can)
 vil_unit_test(test_cannelloni vil_can)
-target_compile_definitions(test_corridor_world PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 
 add_library(vil_test_process STATIC integration/process_helpers.cpp)
 target_include_directories(vil_test_process PUBLIC integration)
@@ -51,6 +51,15 @@ vil_integration_test(test_closed_loop_can)
 vil_integration_test(test_can_bus_udp)
 target_link_libraries(test_can_bus_udp PRIVATE vil_can)
 add_dependencies(test_energy_fit_cli vil-energy-fit)
+
+# Real SUMO, no DDS: libsumo in the test process, libtraci to a sumo child.
+add_executable(test_sumo_world integration/test_sumo_world.cpp)
+target_link_libraries(test_sumo_world PRIVATE GTest::gtest_main vil_sumo_bridge vil_config)
+target_compile_definitions(test_sumo_world PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}"
+                                                   VIL_SCENARIO_BUILD_DIR="${VIL_SCENARIO_BUILD_DIR}")
+add_dependencies(test_sumo_world scenario_networks)
+vil_target_defaults(test_sumo_world)
+gtest_discover_tests(test_sumo_world PROPERTIES LABELS integration TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 
 # bench: prints figures, asserts nothing about time; excluded from the default test command.
 find_package(benchmark REQUIRED)

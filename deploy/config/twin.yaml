@@ -8,9 +8,14 @@ twin:
   scenario: scenarios/default.yaml
   seed: 1
   lockstep_step_s: 0.01     # lockstep tick; the finest loop rate of the run (actuator 100 Hz)
-  world_rate_hz: 10         # world step and localization / world/vehicles publication
   spat_rate_hz: 10
   vehicle_range_m: 150      # surrounding vehicles published within this distance of the ego
   vehicle_link: can         # can: virtual vehicle driven by the actuator unit over CAN; none: ego at constant speed
   can_bus: auto             # auto: CAN over UDP on loopback, ports from the domain; or socketcan:vcan0, udp:...
   vehicle_rate_hz: 100      # CAN frame rate; the vehicle integrates at 1 ms inside each period
+  # SUMO steps at the scenario's sumo_step_s; localization and world/vehicles follow every step.
+  sumo:
+    backend: libsumo        # libsumo: SUMO inside vil-twin; libtraci: SUMO as its own process over TraCI
+    binary: ""              # libtraci: start this binary (sumo, or sumo-gui to watch); "" = connect to `port`
+    host: localhost         # libtraci, connecting: where SUMO listens (started with --remote-port)
+    port: 0                 # libtraci: 0 = any free port when starting `binary`

@@ -1,17 +1,14 @@
-# Short corridor for fast tests: about 1 km, two lanes, two signals.
+# Short scenario for fast tests: about 1 km, two lanes, two signalized
+# intersections (deploy/scenarios/corridor_1km, built by netconvert).
 name: short
+network: corridor_1km
+demand: demand.rou.xml
+additional: [busstops.add.xml]
+sumo_step_s: 0.1
+warmup_s: 120
 route_length_m: 1000
-lane_count: 2
-lane_width_m: 3.5
-speed_limit_mps: 13.9
-ego:
-  start_s_m: 0
-  lane: 0
-  speed_mps: 10
-traffic:
-  vehicles_per_lane: 4
-  speed_min_mps: 7
-  speed_max_mps: 13
-signals:
-  - {id: "I1", signal_group: 2, stop_line_s_m: 420, green_s: 27, yellow_s: 3, red_s: 30, offset_s: 0}
-  - {id: "I2", signal_group: 2, stop_line_s_m: 860, green_s: 32, yellow_s: 3, red_s: 35, offset_s: 17}
+speed_limit_mps: 13.89
+ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}
+intersections:
+  - {id: I1, tls: J1, actual: false}
+  - {id: I2, tls: J2, actual: false}

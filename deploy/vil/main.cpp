@@ -34,6 +34,8 @@ struct RunArgs {
   double discovery_timeout_s = 20.0;
   std::string vehicle;  // empty: as configured
   std::string strategy;
+  std::string summary;      // the twin's SUMO summary (JSON)
+  std::string sumo_binary;  // non-empty: SUMO over libtraci, started as this binary (sumo-gui to watch)
 };
 
 std::string join(const std::vector<std::string>& items) {
@@ -67,6 +69,12 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
       }
       if (a.seed >= 0) {
         s.args.insert(s.args.end(), {"--seed", std::to_string(a.seed)});
+      }
+      if (!a.summary.empty()) {
+        s.args.insert(s.args.end(), {"--summary", a.summary});
+      }
+      if (!a.sumo_binary.empty()) {
+        s.args.insert(s.args.end(), {"--sumo-backend", "libtraci", "--sumo-binary", a.sumo_binary});
       }
     }
     if (p == "vil-twin" && !a.vehicle.empty()) {
@@ -289,9 +297,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run_cmd->add_option("--record", run.record, "record every topic into this SQLite file");
   run_cmd->add_option("--seed", run.seed, "traffic seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--summary", run.summary, "write the twin's SUMO summary (collisions, ego trip) as JSON");
+  run_cmd->add_option("--sumo-binary", run.sumo_binary,
+                      "run SUMO as its own process over libtraci: sumo, or sumo-gui to watch the run");
   run_cmd->add_option("--domain", run.domain, "DDS domain (default: a private one)")->check(CLI::Range(0, 232));
-  run_cmd->add_option("--vehicle", run.vehicle,
-                      "can: virtual vehicle driven over CAN (the configured default); none: constant-speed ego")
+  run_cmd
+      ->add_option("--vehicle", run.vehicle,
+                   "can: virtual vehicle driven over CAN (the configured default); none: constant-speed ego")
       ->check(CLI::IsMember({"none", "can"}));
   run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
       ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));

@@ -53,10 +53,10 @@ TEST(ProcessLifecycle, WrongTypeRefusesToStartAndNamesKeyAndValue) {
 }
 
 TEST(ProcessLifecycle, OutOfRangeRefusesToStartAndNamesKeyAndValue) {
-  const auto cfg = write_config("range", "twin.yaml", "world_rate_hz: 10", "world_rate_hz: -5");
+  const auto cfg = write_config("range", "twin.yaml", "spat_rate_hz: 10", "spat_rate_hz: -5");
   const auto r = run_command(bin("vil-twin") + " --domain 43 --config " + cfg, 30);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("'twin.world_rate_hz': value -5 is out of range"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'twin.spat_rate_hz': value -5 is out of range"), std::string::npos) << r.output;
 }
 
 TEST(ProcessLifecycle, BadScenarioRefusesToStart) {
@@ -65,7 +65,19 @@ TEST(ProcessLifecycle, BadScenarioRefusesToStart) {
   const auto r = run_command(bin("vil-twin") + " --domain 44 --scenario " + scenario, 30);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("'route_length_m': value 10 is out of range"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("missing key 'lane_count'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing key 'network'"), std::string::npos) << r.output;
+}
+
+TEST(ProcessLifecycle, ScenarioNamingAnUnknownTrafficLightRefusesToStart) {
+  const auto scenario = vil::test::temp_file("scenario_tls", ".yaml");
+  std::ofstream(scenario) << "name: unknown_light\nnetwork: corridor_1km\ndemand: demand.rou.xml\nadditional: []\n"
+                             "sumo_step_s: 0.1\nwarmup_s: 0\nroute_length_m: 1000\nspeed_limit_mps: 13.89\n"
+                             "ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}\n"
+                             "intersections:\n  - {id: I9, tls: J9, actual: false}\n";
+  const auto r = run_command(bin("vil-twin") + " --domain 64 --scenario " + scenario, 30);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("intersections: I9"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("J9"), std::string::npos) << r.output;
 }
 
 TEST(ProcessLifecycle, EachProcessShutsDownCleanlyWithinOneSecondOfSigterm) {

@@ -38,6 +38,10 @@ bool stop_requested() {
   return g_stop.load();
 }
 
+void request_stop() {
+  g_stop.store(true);
+}
+
 std::optional<TimeMode> parse_time_mode(const std::string& text) {
   if (text == "realtime") {
     return TimeMode::kRealtime;

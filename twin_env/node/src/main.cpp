@@ -1,13 +1,15 @@
 // vil-twin: the virtual environment (paper Sec. V-B) and, in lockstep mode, the time master.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 
 #include "localization.h"
 #include "spat.h"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
-#include "vil/twin/corridor_world.hpp"
+#include "vil/twin/scenario.hpp"
+#include "vil/twin/sumo_world.hpp"
 #include "vil/twin/vehicle_can_link.hpp"
 #include "world.h"
 
@@ -19,12 +21,13 @@ struct TwinConfig {
   std::string scenario_path;
   std::uint64_t seed = 1;
   double lockstep_step_s = 0.01;
-  double world_rate_hz = 10.0;
   double spat_rate_hz = 10.0;
   double vehicle_range_m = 150.0;
-  std::string vehicle_link;  // "none": placeholder ego at constant speed; "can": virtual vehicle on CAN
+  std::string vehicle_link;  // "none": the twin drives the ego at constant speed; "can": virtual vehicle on CAN
   std::string can_bus;
   double vehicle_rate_hz = 100.0;
+  vil::twin::SumoLaunch sumo;
+  std::string summary_path;
 };
 
 TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
@@ -34,12 +37,16 @@ TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
       scenario.empty() || scenario.front() == '/' ? scenario : std::string(VIL_DEPLOY_DIR) + "/" + scenario;
   c.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
   c.lockstep_step_s = twin.number("lockstep_step_s", 0.001, 0.1);
-  c.world_rate_hz = twin.number("world_rate_hz", 1.0, 1000.0);
   c.spat_rate_hz = twin.number("spat_rate_hz", 0.5, 100.0);
   c.vehicle_range_m = twin.number("vehicle_range_m", 10.0, 2000.0);
   c.vehicle_link = twin.choice("vehicle_link", {"none", "can"});
   c.can_bus = twin.text("can_bus");
   c.vehicle_rate_hz = twin.number("vehicle_rate_hz", 10.0, 1000.0);
+  auto sumo = twin.section("sumo");
+  c.sumo.backend = sumo.choice("backend", {"libsumo", "libtraci"});
+  c.sumo.binary = sumo.text("binary");
+  c.sumo.host = sumo.text("host");
+  c.sumo.port = static_cast<int>(sumo.integer("port", 0, 65535));
   return c;
 }
 
@@ -52,13 +59,18 @@ vil::msg::SignalPhase to_msg(vil::twin::SignalPhase p) {
   return vil::msg::PHASE_UNAVAILABLE;
 }
 
-// Wires the corridor world to DDS: localization and world at the world rate, SPaT at its rate.
+// Wires the SUMO world and the virtual vehicle to DDS and CAN: localization
+// and world/vehicles at every SUMO step, SPaT at its rate, CAN at the vehicle rate.
 class TwinNode {
  public:
   TwinNode(NodeRuntime& runtime, const TwinConfig& config, vil::twin::Scenario scenario)
-      : runtime_(runtime), config_(config), world_(std::move(scenario), config.seed) {}
+      : runtime_(runtime), config_(config), scenario_(std::move(scenario)) {}
+  ~TwinNode() { write_summary(); }
 
   vil::core::Status wire() {
+    if (auto ok = open_world(); !ok) {
+      return ok;
+    }
     auto& p = runtime_.participant();
     auto loc = p.writer<vil::msg::Localization>(vil::dds::topic::kLocalization);
     auto world = p.writer<vil::msg::WorldVehicles>(vil::dds::topic::kWorldVehicles);
@@ -69,32 +81,64 @@ class TwinNode {
     localization_writer_ = loc.value();
     world_writer_ = world.value();
     spat_writer_ = spat.value();
-    near_.reserve(world_.traffic().size());
+    ego_ = {scenario_.ego.start_s_m, (scenario_.ego.lane + 0.5) * world_->frame().lane_width_m, 0.0,
+            scenario_.ego.speed_mps};
     if (config_.vehicle_link == "can") {
-      const auto uri = vil::node::resolve_can_uri(config_.can_bus, runtime_.options().domain_id, true);
-      auto bus = vil::can::open_can_bus(uri);
-      if (!bus) {
-        return bus.error();
+      if (auto ok = wire_vehicle(); !ok) {
+        return ok;
       }
-      channel_ = std::make_unique<vil::node::CanChannel>("vehicle", std::move(bus.value()));
-      runtime_.add_can_channel(channel_.get());
-      vil::twin::VehicleTruth start;
-      start.x_m = world_.scenario().ego_start_s_m;
-      start.y_m = (world_.scenario().ego_lane + 0.5) * world_.scenario().lane_width_m;
-      start.speed_mps = world_.scenario().ego_speed_mps;
-      link_.reset(start);
-      received_.reserve(64);
-      to_send_.reserve(8);
-      runtime_.add_periodic("vehicle", config_.vehicle_rate_hz, [this](std::int64_t now) { step_vehicle(now); });
-      spdlog::info("virtual vehicle on CAN bus {}", uri);
     }
-    spat_.signals().resize(world_.scenario().signals.size());
-    runtime_.add_periodic("world", config_.world_rate_hz, [this](std::int64_t now) { step_world(now); });
+    spat_.signals().resize(world_->signals().size());
+    runtime_.add_periodic("world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); });
     runtime_.add_periodic("spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); });
     return vil::core::Ok{};
   }
 
  private:
+  struct EgoPose {
+    double s_m, y_route_m, heading_rad, speed_mps;
+  };
+
+  vil::core::Status open_world() {
+    auto launch = config_.sumo;
+    launch.args = vil::twin::sumo_options(scenario_, config_.seed, VIL_DEPLOY_DIR "/scenarios", VIL_SCENARIO_BUILD_DIR);
+    auto sumo = vil::twin::open_sumo(launch);
+    if (!sumo) {
+      return sumo.error();
+    }
+    vil::twin::SumoWorldOptions options;
+    options.vehicle_range_m = config_.vehicle_range_m;
+    auto world = vil::twin::SumoWorld::start(scenario_, std::move(sumo.value()), options);
+    if (!world) {
+      return world.error();
+    }
+    world_ = std::move(world.value());
+    spdlog::info("SUMO ({}) network '{}': {} lanes, {} signal groups on the route, ego in after {:.0f} s warm-up",
+                 launch.backend, scenario_.network, world_->frame().lane_count, world_->signals().size(),
+                 scenario_.warmup_s);
+    return vil::core::Ok{};
+  }
+
+  vil::core::Status wire_vehicle() {
+    const auto uri = vil::node::resolve_can_uri(config_.can_bus, runtime_.options().domain_id, true);
+    auto bus = vil::can::open_can_bus(uri);
+    if (!bus) {
+      return bus.error();
+    }
+    channel_ = std::make_unique<vil::node::CanChannel>("vehicle", std::move(bus.value()));
+    runtime_.add_can_channel(channel_.get());
+    vil::twin::VehicleTruth start;
+    start.x_m = ego_.s_m;
+    start.y_m = ego_.y_route_m;
+    start.speed_mps = ego_.speed_mps;
+    link_.reset(start);
+    received_.reserve(64);
+    to_send_.reserve(8);
+    runtime_.add_periodic("vehicle", config_.vehicle_rate_hz, [this](std::int64_t now) { step_vehicle(now); });
+    spdlog::info("virtual vehicle on CAN bus {}", uri);
+    return vil::core::Ok{};
+  }
+
   void step_vehicle(std::int64_t now_ns) {
     channel_->poll();
     received_.clear();
@@ -106,64 +150,79 @@ class TwinNode {
       (void)channel_->send(f);
     }
     const auto& truth = link_.truth();
-    const double w = world_.scenario().lane_width_m;
-    const int lane = std::clamp(static_cast<int>(std::floor(truth.y_m / w)), 0, world_.scenario().lane_count - 1);
-    world_.set_ego(truth.x_m, lane, truth.speed_mps);
+    ego_ = {truth.x_m, truth.y_m, truth.heading_rad, truth.speed_mps};
   }
 
   void step_world(std::int64_t now_ns) {
-    const double t_s = vil::core::ns_to_s(now_ns);
-    if (started_) {
-      world_.step(t_s - last_step_s_);
+    if (!channel_ && started_) {
+      ego_.s_m += ego_.speed_mps * (vil::core::ns_to_s(now_ns) - last_step_s_);
     }
     started_ = true;
-    last_step_s_ = t_s;
-    const auto& ego = world_.ego();
-    const double lane_width = world_.scenario().lane_width_m;
-    localization_.x_m(ego.s_m);
-    localization_.y_m((ego.lane_index + 0.5) * lane_width);
-    localization_.heading_rad(0.0);
-    localization_.speed_mps(ego.speed_mps);
-    if (channel_) {
-      const auto& truth = link_.truth();
-      localization_.y_m(truth.y_m);
-      localization_.heading_rad(truth.heading_rad);
-      localization_.e_y_m(truth.y_m - (ego.lane_index + 0.5) * lane_width);
-      localization_.e_psi_rad(truth.heading_rad);
-      localization_.accel_mps2(truth.accel_mps2);
-      localization_.yaw_rate_radps(truth.yaw_rate_radps);
+    last_step_s_ = vil::core::ns_to_s(now_ns);
+    world_->set_ego_pose(ego_.s_m, ego_.y_route_m, ego_.heading_rad);
+    if (auto ok = world_->step(); !ok) {
+      spdlog::error("SUMO: {}; stopping the run", ok.error().message);
+      vil::node::request_stop();
+      return;
     }
-    localization_.s_m(ego.s_m);
-    localization_.lane_index(ego.lane_index);
-    localization_writer_->publish(localization_);
+    if (world_->ego_finished() && !finish_logged_) {
+      finish_logged_ = true;
+      spdlog::info("ego reached the end of its route (s = {:.0f} m) at t = {:.1f} s", ego_.s_m, last_step_s_);
+    }
+    publish_localization();
+    publish_vehicles();
+  }
 
-    world_.vehicles_near_ego(config_.vehicle_range_m, near_);
+  void publish_localization() {
+    const auto& frame = world_->frame();
+    const auto pose = vil::twin::route_pose(frame, ego_.s_m, ego_.y_route_m, ego_.heading_rad);
+    const auto map = vil::twin::to_sumo(frame, ego_.s_m, ego_.y_route_m, ego_.heading_rad);
+    localization_.x_m(map.x_m);
+    localization_.y_m(map.y_m);
+    localization_.heading_rad(ego_.heading_rad);
+    localization_.speed_mps(ego_.speed_mps);
+    localization_.s_m(ego_.s_m);
+    localization_.lane_index(pose.lane_index);
+    localization_.e_y_m(pose.lateral_offset_m);
+    localization_.e_psi_rad(ego_.heading_rad);
+    if (channel_) {
+      localization_.accel_mps2(link_.truth().accel_mps2);
+      localization_.yaw_rate_radps(link_.truth().yaw_rate_radps);
+    }
+    localization_writer_->publish(localization_);
+  }
+
+  void publish_vehicles() {
+    const auto& near = world_->vehicles();
     auto& out = world_msg_.vehicles();
-    out.resize(near_.size());
-    for (std::size_t i = 0; i < near_.size(); ++i) {
-      const auto& v = *near_[i];
+    out.resize(near.size());
+    for (std::size_t i = 0; i < near.size(); ++i) {
+      const auto& v = near[i];
       out[i].id(v.id);
       out[i].lane_index(v.lane_index);
       out[i].s_m(v.s_m);
+      out[i].lateral_offset_m(v.lateral_offset_m);
       out[i].speed_mps(v.speed_mps);
+      out[i].accel_mps2(v.accel_mps2);
       out[i].length_m(v.length_m);
       out[i].width_m(v.width_m);
-      out[i].x_m(v.s_m);
-      out[i].y_m((v.lane_index + 0.5) * lane_width);
+      out[i].x_m(v.x_m);
+      out[i].y_m(v.y_m);
+      out[i].heading_rad(v.heading_rad);
     }
     world_writer_->publish(world_msg_);
   }
 
-  void publish_spat(std::int64_t now_ns) {
-    const auto& signals = world_.scenario().signals;
+  void publish_spat(std::int64_t /*now_ns*/) {
+    const auto& signals = world_->signals();
     for (std::size_t i = 0; i < signals.size(); ++i) {
-      const auto timing = vil::twin::signal_timing_at(signals[i], vil::core::ns_to_s(now_ns));
+      const auto& timing = signals[i].timing;
       auto& s = spat_.signals()[i];
-      s.intersection_id(signals[i].intersection_id);
-      s.signal_group(signals[i].signal_group);
+      s.intersection_id(signals[i].intersection->id);
+      s.signal_group(signals[i].group.signal_group);
       s.stop_line_s_m(signals[i].stop_line_s_m);
-      s.lane_indices(signals[i].lane_indices);
-      s.available(true);
+      s.lane_indices(signals[i].group.lane_indices);
+      s.available(signals[i].available);
       s.phase(to_msg(timing.phase));
       s.remaining_s(timing.remaining_s);
       s.next_phases().resize(timing.next.size());
@@ -175,16 +234,39 @@ class TwinNode {
     spat_writer_->publish(spat_);
   }
 
+  // What the run did in SUMO, for operators and tests: collisions, emergency braking, the ego's trip.
+  void write_summary() const {
+    if (!world_) {
+      return;
+    }
+    const auto& c = world_->counters();
+    spdlog::info(
+        "SUMO summary: {} steps, {} collisions ({} with the ego), {} emergency-braking vehicle-steps, "
+        "ego at s = {:.1f} m{}",
+        c.steps, c.collisions, c.ego_collisions, c.emergency_braking, ego_.s_m,
+        world_->ego_finished() ? " (route complete)" : "");
+    if (config_.summary_path.empty()) {
+      return;
+    }
+    std::ofstream out(config_.summary_path);
+    out << "{\"scenario\":\"" << scenario_.name << "\",\"seed\":" << config_.seed << ",\"steps\":" << c.steps
+        << ",\"collisions\":" << c.collisions << ",\"ego_collisions\":" << c.ego_collisions
+        << ",\"emergency_braking\":" << c.emergency_braking << ",\"ego_s_m\":" << ego_.s_m
+        << ",\"route_complete\":" << (world_->ego_finished() ? "true" : "false") << "}\n";
+  }
+
   NodeRuntime& runtime_;
   TwinConfig config_;
-  vil::twin::CorridorWorld world_;
+  vil::twin::Scenario scenario_;
+  std::unique_ptr<vil::twin::SumoWorld> world_;
+  EgoPose ego_{};
   vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{}};
   std::unique_ptr<vil::node::CanChannel> channel_;
   std::vector<vil::can::CanFrame> received_, to_send_;
   std::uint64_t vehicle_steps_ = 0;
   bool started_ = false;
+  bool finish_logged_ = false;
   double last_step_s_ = 0.0;
-  std::vector<const vil::twin::VehicleState*> near_;
   vil::dds::Writer<vil::msg::Localization>* localization_writer_ = nullptr;
   vil::dds::Writer<vil::msg::WorldVehicles>* world_writer_ = nullptr;
   vil::dds::Writer<vil::msg::Spat>* spat_writer_ = nullptr;
@@ -206,6 +288,12 @@ int main(int argc, char** argv) {
   std::string vehicle_link_override;
   app.add_option("--vehicle-link", vehicle_link_override, "none|can (overrides twin.vehicle_link)")
       ->check(CLI::IsMember({"none", "can"}));
+  std::string sumo_backend_override, sumo_binary_override, summary_path;
+  app.add_option("--sumo-backend", sumo_backend_override, "libsumo|libtraci (overrides twin.sumo.backend)")
+      ->check(CLI::IsMember({"libsumo", "libtraci"}));
+  app.add_option("--sumo-binary", sumo_binary_override,
+                 "libtraci: start this SUMO binary, e.g. sumo-gui (overrides twin.sumo.binary)");
+  app.add_option("--summary", summary_path, "write the run's SUMO summary (collisions, ego trip) as JSON here");
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-twin", cli.log_level);
 
@@ -216,11 +304,20 @@ int main(int argc, char** argv) {
     return vil::node::refuse_to_start(options.error());
   }
   if (!scenario_override.empty()) {
-    config.scenario_path = scenario_override;
+    // A relative path is taken from the working directory, else from deploy/.
+    const bool here = scenario_override.front() == '/' || std::ifstream(scenario_override).good();
+    config.scenario_path = here ? scenario_override : std::string(VIL_DEPLOY_DIR) + "/" + scenario_override;
   }
   if (!vehicle_link_override.empty()) {
     config.vehicle_link = vehicle_link_override;
   }
+  if (!sumo_backend_override.empty()) {
+    config.sumo.backend = sumo_backend_override;
+  }
+  if (!sumo_binary_override.empty()) {
+    config.sumo.binary = sumo_binary_override;
+  }
+  config.summary_path = summary_path;
   if (seed_override >= 0) {
     config.seed = static_cast<std::uint64_t>(seed_override);
   }

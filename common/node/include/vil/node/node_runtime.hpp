@@ -132,5 +132,7 @@ class NodeRuntime {
 // Installs SIGINT/SIGTERM handlers that ask every run() loop to stop.
 void install_stop_signal_handlers();
 bool stop_requested();
+// Asks every run() loop to stop, as SIGTERM does (a lockstep master still sends its closing tick).
+void request_stop();
 
 }  // namespace vil::node

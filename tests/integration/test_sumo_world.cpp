@@ -1,0 +1,207 @@
+// The SUMO twin against real SUMO (libsumo in this process, libtraci to a
+// `sumo` child): the shipped networks, determinism per seed, SPaT against
+// SUMO's own light states, and traffic reacting to the ego.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "vil/config/config_reader.hpp"
+#include "vil/twin/sumo_world.hpp"
+
+using vil::twin::Scenario;
+using vil::twin::SumoWorld;
+
+namespace {
+
+Scenario load_scenario(const std::string& name, double warmup_s) {
+  auto r = vil::config::ConfigReader::from_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/" + name);
+  EXPECT_TRUE(r.ok());
+  Scenario sc = vil::twin::read_scenario(r.value());
+  EXPECT_TRUE(r.value().finish().ok());
+  sc.warmup_s = warmup_s;
+  return sc;
+}
+
+std::unique_ptr<SumoWorld> open_world(const Scenario& sc, std::uint64_t seed, const std::string& backend = "libsumo") {
+  vil::twin::SumoLaunch launch;
+  launch.backend = backend;
+  if (backend == "libtraci") {
+    launch.binary = "sumo";
+  }
+  launch.args = vil::twin::sumo_options(sc, seed, std::string(VIL_DEPLOY_DIR) + "/scenarios", VIL_SCENARIO_BUILD_DIR);
+  auto sumo = vil::twin::open_sumo(launch);
+  EXPECT_TRUE(sumo.ok()) << sumo.error().message;
+  if (!sumo.ok()) {
+    return nullptr;
+  }
+  auto world = SumoWorld::start(sc, std::move(sumo.value()), {});
+  EXPECT_TRUE(world.ok()) << world.error().message;
+  return world.ok() ? std::move(world.value()) : nullptr;
+}
+
+// Drives the ego at a constant speed in its lane and returns what the world reported, step by step.
+std::string drive(SumoWorld& world, int steps, double speed_mps) {
+  std::ostringstream trace;
+  double s = world.scenario().ego.start_s_m;
+  const double y = (world.scenario().ego.lane + 0.5) * world.frame().lane_width_m;
+  for (int k = 0; k < steps; ++k) {
+    s += speed_mps * world.step_s();
+    world.set_ego_pose(s, y, 0.0);
+    EXPECT_TRUE(world.step().ok());
+    for (const auto& v : world.vehicles()) {
+      trace << v.id << ':' << v.lane_index << ':' << std::lround(v.s_m * 100) << ':' << std::lround(v.speed_mps * 100)
+            << ' ';
+    }
+    trace << '\n';
+  }
+  return trace.str();
+}
+
+}  // namespace
+
+TEST(SumoWorld, DefaultNetworkIsA4kmTwoLaneCorridorWithEightSignalizedIntersections) {
+  auto world = open_world(load_scenario("default.yaml", 0.0), 1);
+  ASSERT_TRUE(world);
+  EXPECT_EQ(world->frame().lane_count, 2);
+  EXPECT_DOUBLE_EQ(world->frame().lane_width_m, 3.5);
+  auto edges = world->sumo().route_edges("ego_route");
+  ASSERT_TRUE(edges.ok());
+  auto last = world->sumo().lane_shape_xy(edges.value().back() + "_0");
+  ASSERT_TRUE(last.ok());
+  const double corridor_m = last.value()[last.value().size() - 2] - world->frame().origin_x_m;
+  EXPECT_GE(corridor_m, 4000.0);
+  EXPECT_LE(corridor_m, 4300.0);
+  for (const auto& e : edges.value()) {
+    auto n = world->sumo().lane_count(e);
+    ASSERT_TRUE(n.ok());
+    EXPECT_EQ(n.value(), 2) << e;
+  }
+  std::set<std::string> intersections;
+  double previous_stop_line = 0.0;
+  for (const auto& s : world->signals()) {
+    intersections.insert(s.intersection->id);
+    EXPECT_GT(s.stop_line_s_m, previous_stop_line) << s.intersection->id;
+    previous_stop_line = s.stop_line_s_m;
+    EXPECT_EQ(s.group.lane_indices, (std::vector<int>{0, 1})) << s.intersection->id;
+  }
+  EXPECT_GE(intersections.size(), 8u);
+  auto lights = world->sumo().traffic_lights();
+  ASSERT_TRUE(lights.ok());
+  EXPECT_GE(lights.value().size(), 8u);
+}
+
+TEST(SumoWorld, ShortNetworkIsAbout1kmWithTwoSignalizedIntersections) {
+  auto world = open_world(load_scenario("short.yaml", 0.0), 1);
+  ASSERT_TRUE(world);
+  EXPECT_EQ(world->frame().lane_count, 2);
+  EXPECT_EQ(world->signals().size(), 2u);
+  EXPECT_LT(world->signals().back().stop_line_s_m, world->scenario().route_length_m);
+}
+
+TEST(SumoWorld, SameSeedGivesTheSameTrafficAndAnotherSeedDoesNot) {
+  const auto sc = load_scenario("short.yaml", 60.0);
+  std::string a, b, c;
+  {
+    auto w = open_world(sc, 5);
+    ASSERT_TRUE(w);
+    a = drive(*w, 300, 8.0);
+  }
+  {
+    auto w = open_world(sc, 5);
+    ASSERT_TRUE(w);
+    b = drive(*w, 300, 8.0);
+  }
+  {
+    auto w = open_world(sc, 6);
+    ASSERT_TRUE(w);
+    c = drive(*w, 300, 8.0);
+  }
+  EXPECT_GT(a.size(), 3000u) << "expected traffic around the ego";
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(SumoWorld, LibtraciBackendSeesTheSameTrafficAsLibsumo) {
+  const auto sc = load_scenario("short.yaml", 30.0);
+  std::string in_process, over_traci;
+  {
+    auto w = open_world(sc, 3, "libsumo");
+    ASSERT_TRUE(w);
+    in_process = drive(*w, 200, 8.0);
+  }
+  {
+    auto w = open_world(sc, 3, "libtraci");
+    ASSERT_TRUE(w);
+    over_traci = drive(*w, 200, 8.0);
+  }
+  EXPECT_GT(in_process.size(), 1000u);
+  EXPECT_EQ(in_process, over_traci);
+}
+
+TEST(SumoWorld, SpatRemainingTimeMatchesSumoAtEveryStep) {
+  auto world = open_world(load_scenario("short.yaml", 0.0), 2);
+  ASSERT_TRUE(world);
+  const std::size_t n_signals = world->signals().size();
+  std::vector<std::vector<vil::twin::SignalTiming>> predicted(n_signals);
+  std::vector<std::vector<vil::twin::SignalPhase>> observed(n_signals);
+  const int steps = 4000;  // 400 s: several cycles of every light
+  for (int k = 0; k < steps; ++k) {
+    world->set_ego_pose(world->scenario().ego.start_s_m, 1.75, 0.0);  // the ego waits at the start
+    ASSERT_TRUE(world->step().ok());
+    for (std::size_t i = 0; i < n_signals; ++i) {
+      const auto& s = world->signals()[i];
+      auto state = world->sumo().link_states(s.intersection->tls_id);
+      ASSERT_TRUE(state.ok());
+      const auto colour = vil::twin::link_colour(state.value()[static_cast<std::size_t>(s.group.link_index)]);
+      ASSERT_TRUE(colour.has_value());
+      observed[i].push_back(*colour);
+      predicted[i].push_back(s.timing);
+    }
+  }
+  const double dt = world->step_s();
+  int checked = 0;
+  for (std::size_t i = 0; i < n_signals; ++i) {
+    for (int k = 0; k < steps; ++k) {
+      const auto& p = predicted[i][static_cast<std::size_t>(k)];
+      ASSERT_EQ(p.phase, observed[i][static_cast<std::size_t>(k)]) << "signal " << i << " step " << k;
+      // SUMO reports at time T the state that governed the step ending at T and
+      // switches at the start of the next step: a light whose colour ends at
+      // T + remaining still reports it at that time and the next colour one step later.
+      const int change = k + static_cast<int>(std::lround(p.remaining_s / dt));
+      if (change + 1 >= steps) {
+        continue;
+      }
+      for (int j = k; j <= change; ++j) {
+        ASSERT_EQ(observed[i][static_cast<std::size_t>(j)], p.phase) << "signal " << i << " changed early at " << j;
+      }
+      ASSERT_NE(observed[i][static_cast<std::size_t>(change + 1)], p.phase) << "signal " << i << " from step " << k;
+      ASSERT_EQ(observed[i][static_cast<std::size_t>(change + 1)], p.next[0].phase) << "signal " << i << " step " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 7000);
+}
+
+TEST(SumoWorld, TrafficWaitsBehindAStandingEgoAndNeverDrivesThroughIt) {
+  auto world = open_world(load_scenario("short.yaml", 0.0), 4);
+  ASSERT_TRUE(world);
+  const double ego_s = 200.0;
+  const double ego_length = 4.5;
+  int waiting_steps = 0;
+  for (int k = 0; k < 900; ++k) {
+    world->set_ego_pose(ego_s, 1.75, 0.0);  // standing in lane 0, mid-block
+    ASSERT_TRUE(world->step().ok());
+    for (const auto& v : world->vehicles()) {
+      if (v.lane_index != 0 || std::fabs(v.lateral_offset_m) > 0.5) {
+        continue;
+      }
+      const double gap = ego_s - v.s_m;  // centre to centre
+      ASSERT_FALSE(std::fabs(gap) < 0.5 * (ego_length + v.length_m)) << v.id << " overlaps the ego at step " << k;
+      waiting_steps += gap > 0.0 && gap < 15.0 && v.speed_mps < 0.1 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(waiting_steps, 10) << "no vehicle waited behind the standing ego in lane 0";
+  EXPECT_EQ(world->counters().ego_collisions, 0u);
+}

@@ -1,0 +1,78 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vil/core/result.hpp"
+#include "vil/twin/signal_programme.hpp"
+
+namespace vil::twin {
+
+// How to reach SUMO. libsumo runs it in this process (the default);
+// libtraci either starts `binary` (sumo or sumo-gui) and connects to it, or,
+// with a port and no binary, connects to a SUMO an operator already started
+// with --remote-port (the operator then gives it the scenario's files).
+struct SumoLaunch {
+  std::string backend = "libsumo";  // libsumo | libtraci
+  std::string binary;               // libtraci only: "sumo", "sumo-gui", or empty to connect
+  std::string host = "localhost";
+  int port = 0;                   // libtraci: 0 picks a free port when starting `binary`
+  std::vector<std::string> args;  // SUMO options (-n, -r, --seed ...)
+};
+
+struct SumoVehicle {
+  std::string id;
+  std::string lane_id;
+  double x_m = 0.0, y_m = 0.0, angle_deg = 0.0;
+  double speed_mps = 0.0, accel_mps2 = 0.0, decel_mps2 = 0.0;
+  double length_m = 0.0, width_m = 0.0;
+};
+
+struct SumoLink {
+  std::string from_lane;
+  std::string to_lane;
+};
+
+// The project's one door to SUMO: every call is a value-returning wrapper
+// around libsumo/libtraci, whose exceptions stop here.
+class SumoBridge {
+ public:
+  virtual ~SumoBridge() = default;
+  virtual core::Status step() = 0;
+  virtual double time_s() = 0;
+  virtual double step_length_s() = 0;
+
+  virtual core::Status add_vehicle(const std::string& id, const std::string& route_id, const std::string& type_id,
+                                   int lane_index, double position_m, double speed_mps) = 0;
+  // Places a vehicle SUMO must not drive itself (the ego) at a pose; SUMO traffic reacts to it.
+  virtual core::Status move_to_xy(const std::string& id, int lane_index, double x_m, double y_m, double angle_deg) = 0;
+  virtual core::Status release_from_sumo(const std::string& id) = 0;  // speed and lane changes by the caller only
+  virtual core::Status remove_vehicle(const std::string& id) = 0;
+  // Vehicles within range of `id` (not `id` itself), written into `out`.
+  virtual core::Status subscribe_around(const std::string& id, double range_m) = 0;
+  virtual core::Status vehicles_around(const std::string& id, std::vector<SumoVehicle>& out) = 0;
+  virtual bool has_vehicle(const std::string& id) = 0;
+
+  virtual core::Result<std::vector<double>> lane_shape_xy(const std::string& lane_id) = 0;  // x0,y0,x1,y1,...
+  virtual core::Result<std::vector<std::string>> route_edges(const std::string& route_id) = 0;
+  virtual core::Result<int> lane_count(const std::string& edge_id) = 0;
+  virtual core::Result<double> lane_width_m(const std::string& lane_id) = 0;
+
+  virtual core::Result<std::vector<std::string>> traffic_lights() = 0;
+  virtual core::Result<std::vector<ProgrammePhase>> programme(const std::string& tls_id) = 0;
+  // Per link index, the lanes the link joins.
+  virtual core::Result<std::vector<SumoLink>> controlled_links(const std::string& tls_id) = 0;
+  virtual core::Result<int> phase_index(const std::string& tls_id) = 0;
+  virtual core::Result<double> next_switch_s(const std::string& tls_id) = 0;
+  virtual core::Result<std::string> link_states(const std::string& tls_id) = 0;
+  // Forces a light into `phase_index` with `remaining_s` left (actual lights following a live feed).
+  virtual core::Status set_phase(const std::string& tls_id, int phase_index, double remaining_s) = 0;
+
+  virtual core::Result<std::vector<std::string>> colliding_vehicles() = 0;
+  virtual void close() = 0;
+};
+
+core::Result<std::unique_ptr<SumoBridge>> open_sumo(const SumoLaunch& launch);
+
+}  // namespace vil::twin

@@ -1,0 +1,107 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vil/core/result.hpp"
+#include "vil/twin/route_frame.hpp"
+#include "vil/twin/scenario.hpp"
+#include "vil/twin/signal_programme.hpp"
+#include "vil/twin/sumo_bridge.hpp"
+
+namespace vil::twin {
+
+// A vehicle on the corridor near the ego, in the route frame. s_m is the
+// vehicle's centre (SUMO reports the front bumper).
+struct WorldVehicle {
+  std::string id;
+  int lane_index = 0;
+  double s_m = 0.0, lateral_offset_m = 0.0, heading_rad = 0.0;
+  double speed_mps = 0.0, accel_mps2 = 0.0, length_m = 0.0, width_m = 0.0;
+  double x_m = 0.0, y_m = 0.0;  // SUMO map coordinates of the centre
+};
+
+// One signal group of an intersection on the route, with its timing now.
+struct RouteSignal {
+  const ScenarioIntersection* intersection = nullptr;
+  ThroughSignalGroup group;
+  double stop_line_s_m = 0.0;
+  SignalTiming timing;
+  bool available = true;
+};
+
+struct WorldCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t collisions = 0;         // SUMO collision reports involving any vehicle
+  std::uint64_t ego_collisions = 0;     // ... involving the ego
+  std::uint64_t emergency_braking = 0;  // vehicle-steps near the ego braking harder than its vType decel
+};
+
+// SUMO's options for a scenario: its network (built by netconvert into
+// `network_dir`/<network>/corridor.net.xml), demand and additional files
+// from `scenario_dir`/<network>/, the step, the seed, and the twin's fixed
+// choices (no teleports, collisions reported and left in place).
+std::vector<std::string> sumo_options(const Scenario& scenario, std::uint64_t seed, const std::string& scenario_dir,
+                                      const std::string& network_dir);
+
+struct SumoWorldOptions {
+  std::string ego_id = "ego";
+  double vehicle_range_m = 150.0;
+  double ego_length_m = 4.5;
+};
+
+// The SUMO digital twin of the corridor: runs the warm-up, inserts the ego
+// and moves it to the virtual vehicle's pose every step (so SUMO traffic
+// reacts to it), and reports the corridor traffic around the ego and the
+// timing of every signal on the route.
+class SumoWorld {
+ public:
+  static core::Result<std::unique_ptr<SumoWorld>> start(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo,
+                                                        const SumoWorldOptions& options);
+
+  // The pose the ego takes in SUMO at the next step (route frame, centre of the car).
+  void set_ego_pose(double s_m, double y_route_m, double heading_rad);
+  // One SUMO step: ego moved, simulation advanced, vehicles and signals refreshed.
+  core::Status step();
+
+  double time_s() const { return time_s_; }  // since the ego entered (SUMO time minus the warm-up)
+  double sumo_time_s() const { return sumo_time_s_; }
+  double step_s() const { return step_s_; }
+  const RouteFrame& frame() const { return frame_; }
+  const Scenario& scenario() const { return scenario_; }
+  const std::vector<WorldVehicle>& vehicles() const { return vehicles_; }
+  const std::vector<RouteSignal>& signals() const { return signals_; }
+  const WorldCounters& counters() const { return counters_; }
+  bool ego_finished() const { return ego_finished_; }
+  SumoBridge& sumo() { return *sumo_; }
+
+ private:
+  SumoWorld(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo, const SumoWorldOptions& options);
+  core::Status resolve_route();
+  core::Status resolve_signals();
+  core::Status warm_up_and_insert_ego();
+  core::Status refresh_vehicles();
+  core::Status refresh_signals();
+  core::Status count_collisions();
+
+  Scenario scenario_;
+  std::unique_ptr<SumoBridge> sumo_;
+  SumoWorldOptions options_;
+  RouteFrame frame_;
+  std::vector<std::string> route_edges_;
+  std::vector<RouteSignal> signals_;
+  std::vector<std::vector<ProgrammePhase>> programmes_;  // per signal
+  std::vector<WorldVehicle> vehicles_;
+  std::vector<SumoVehicle> around_;
+  WorldCounters counters_;
+  double step_s_ = 0.1;
+  double time_s_ = 0.0;
+  double sumo_time_s_ = 0.0;
+  SumoPose ego_pose_;
+  int ego_lane_ = 0;
+  bool ego_finished_ = false;
+};
+
+}  // namespace vil::twin

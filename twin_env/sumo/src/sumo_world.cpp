@@ -1,0 +1,303 @@
+#include "vil/twin/sumo_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vil::twin {
+
+namespace {
+
+constexpr double kMaxHeadingErrorRad = 1.05;  // 60 degrees: beyond this a vehicle is crossing or turning off
+constexpr double kStraightToleranceM = 0.05;
+
+struct LaneRef {
+  std::string edge;
+  int index = -1;
+};
+
+LaneRef split_lane_id(const std::string& lane_id) {
+  const auto cut = lane_id.rfind('_');
+  if (cut == std::string::npos || cut + 1 >= lane_id.size()) {
+    return {};
+  }
+  try {
+    return {lane_id.substr(0, cut), std::stoi(lane_id.substr(cut + 1))};
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+template <class T>
+core::Status take(core::Result<T> r, T& into) {
+  if (!r) {
+    return r.error();
+  }
+  into = std::move(r.value());
+  return core::Ok{};
+}
+
+}  // namespace
+
+std::vector<std::string> sumo_options(const Scenario& sc, std::uint64_t seed, const std::string& scenario_dir,
+                                      const std::string& network_dir) {
+  const std::string inputs = scenario_dir + "/" + sc.network + "/";
+  std::string additional;
+  for (const auto& f : sc.additional_files) {
+    additional += (additional.empty() ? "" : ",") + inputs + f;
+  }
+  std::vector<std::string> args{"--net-file",
+                                network_dir + "/" + sc.network + "/corridor.net.xml",
+                                "--route-files",
+                                inputs + sc.demand_file,
+                                "--step-length",
+                                std::to_string(sc.sumo_step_s),
+                                "--seed",
+                                std::to_string(seed),
+                                "--time-to-teleport",
+                                "-1",
+                                "--collision.action",
+                                "warn",
+                                "--collision.check-junctions",
+                                "true",
+                                "--no-step-log",
+                                "true",
+                                "--no-warnings",
+                                "true",
+                                "--xml-validation",
+                                "never"};
+  if (!additional.empty()) {
+    args.insert(args.end(), {"--additional-files", additional});
+  }
+  return args;
+}
+
+SumoWorld::SumoWorld(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo, const SumoWorldOptions& options)
+    : scenario_(scenario), sumo_(std::move(sumo)), options_(options) {}
+
+core::Result<std::unique_ptr<SumoWorld>> SumoWorld::start(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo,
+                                                          const SumoWorldOptions& options) {
+  std::unique_ptr<SumoWorld> world(new SumoWorld(scenario, std::move(sumo), options));
+  world->step_s_ = world->sumo_->step_length_s();
+  for (auto stage : {&SumoWorld::resolve_route, &SumoWorld::resolve_signals, &SumoWorld::warm_up_and_insert_ego}) {
+    if (auto ok = ((*world).*stage)(); !ok) {
+      return ok.error();
+    }
+  }
+  return world;
+}
+
+core::Status SumoWorld::resolve_route() {
+  if (auto ok = take(sumo_->route_edges(scenario_.ego.route_id), route_edges_); !ok) {
+    return ok;
+  }
+  if (route_edges_.empty()) {
+    return core::make_error("ego.route: route '" + scenario_.ego.route_id + "' has no edges");
+  }
+  int lanes = 0;
+  if (auto ok = take(sumo_->lane_count(route_edges_.front()), lanes); !ok) {
+    return ok;
+  }
+  std::vector<double> lane0;
+  if (auto ok = take(sumo_->lane_shape_xy(route_edges_.front() + "_0"), lane0); !ok) {
+    return ok;
+  }
+  double width = 0.0;
+  if (auto ok = take(sumo_->lane_width_m(route_edges_.front() + "_0"), width); !ok) {
+    return ok;
+  }
+  frame_ = RouteFrame{lane0[0], lane0[1], width, lanes, scenario_.route_length_m};
+  if (scenario_.ego.lane >= lanes) {
+    return core::make_error("ego.lane: " + std::to_string(scenario_.ego.lane) + " but the route has " +
+                            std::to_string(lanes) + " lanes");
+  }
+  // The route frame is a straight line along +x: check every lane of the route against it.
+  for (const auto& edge : route_edges_) {
+    int n = 0;
+    if (auto ok = take(sumo_->lane_count(edge), n); !ok) {
+      return ok;
+    }
+    for (int lane = 0; lane < std::min(n, lanes); ++lane) {
+      std::vector<double> xy;
+      if (auto ok = take(sumo_->lane_shape_xy(edge + "_" + std::to_string(lane)), xy); !ok) {
+        return ok;
+      }
+      for (std::size_t k = 1; k < xy.size(); k += 2) {
+        const double expected_y = frame_.lane0_centre_y_m + lane * frame_.lane_width_m;
+        if (std::fabs(xy[k] - expected_y) > kStraightToleranceM) {
+          return core::make_error("network '" + scenario_.network + "': lane " + edge + "_" + std::to_string(lane) +
+                                  " leaves the straight corridor (y " + std::to_string(xy[k]) + ", expected " +
+                                  std::to_string(expected_y) + "); the route frame needs a straight route along +x");
+        }
+      }
+    }
+  }
+  return core::Ok{};
+}
+
+core::Status SumoWorld::resolve_signals() {
+  for (const auto& x : scenario_.intersections) {
+    std::vector<SumoLink> links;
+    std::vector<ProgrammePhase> phases;
+    if (auto ok = take(sumo_->controlled_links(x.tls_id), links); !ok) {
+      return core::make_error("intersections: " + x.id + ": " + ok.error().message);
+    }
+    if (auto ok = take(sumo_->programme(x.tls_id), phases); !ok) {
+      return ok;
+    }
+    std::vector<LaneLink> through;
+    double stop_line_s = 0.0;
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      const LaneRef from = split_lane_id(links[k].from_lane);
+      const LaneRef to = split_lane_id(links[k].to_lane);
+      const auto at = std::find(route_edges_.begin(), route_edges_.end(), from.edge);
+      if (at == route_edges_.end() || std::next(at) == route_edges_.end() || *std::next(at) != to.edge) {
+        continue;
+      }
+      through.push_back({from.index, static_cast<int>(k)});
+      std::vector<double> shape;
+      if (auto ok = take(sumo_->lane_shape_xy(links[k].from_lane), shape); !ok) {
+        return ok;
+      }
+      stop_line_s = shape[shape.size() - 2] - frame_.origin_x_m;
+    }
+    if (through.empty()) {
+      return core::make_error("intersections: " + x.id + ": traffic light '" + x.tls_id +
+                              "' controls no through movement of route '" + scenario_.ego.route_id + "'");
+    }
+    for (auto& group : group_through_links(phases, through)) {
+      RouteSignal s;
+      s.intersection = &x;
+      s.group = std::move(group);
+      s.stop_line_s_m = stop_line_s;
+      signals_.push_back(std::move(s));
+      programmes_.push_back(phases);
+    }
+  }
+  return core::Ok{};
+}
+
+core::Status SumoWorld::warm_up_and_insert_ego() {
+  while (sumo_->time_s() + 0.5 * step_s_ < scenario_.warmup_s) {
+    if (auto ok = sumo_->step(); !ok) {
+      return ok;
+    }
+  }
+  const auto& ego = scenario_.ego;
+  const double front_s = ego.start_s_m + 0.5 * options_.ego_length_m;
+  if (auto ok = sumo_->add_vehicle(options_.ego_id, ego.route_id, ego.type_id, ego.lane, front_s, ego.speed_mps); !ok) {
+    return ok;
+  }
+  if (auto ok = sumo_->release_from_sumo(options_.ego_id); !ok) {
+    return ok;
+  }
+  set_ego_pose(ego.start_s_m, (ego.lane + 0.5) * frame_.lane_width_m, 0.0);
+  if (auto ok = step(); !ok) {
+    return ok;
+  }
+  return sumo_->subscribe_around(options_.ego_id, options_.vehicle_range_m);
+}
+
+void SumoWorld::set_ego_pose(double s_m, double y_route_m, double heading_rad) {
+  const double half = 0.5 * options_.ego_length_m;
+  ego_pose_ =
+      to_sumo(frame_, s_m + half * std::cos(heading_rad), y_route_m + half * std::sin(heading_rad), heading_rad);
+  ego_lane_ = std::clamp(static_cast<int>(std::floor(y_route_m / frame_.lane_width_m)), 0, frame_.lane_count - 1);
+  if (s_m >= scenario_.route_length_m && !ego_finished_) {
+    ego_finished_ = true;
+    (void)sumo_->remove_vehicle(options_.ego_id);
+  }
+}
+
+core::Status SumoWorld::step() {
+  if (!ego_finished_) {
+    if (auto ok = sumo_->move_to_xy(options_.ego_id, ego_lane_, ego_pose_.x_m, ego_pose_.y_m, ego_pose_.angle_deg);
+        !ok) {
+      return ok;
+    }
+  }
+  if (auto ok = sumo_->step(); !ok) {
+    return ok;
+  }
+  ++counters_.steps;
+  sumo_time_s_ = sumo_->time_s();
+  time_s_ = sumo_time_s_ - scenario_.warmup_s;
+  for (auto stage : {&SumoWorld::count_collisions, &SumoWorld::refresh_vehicles, &SumoWorld::refresh_signals}) {
+    if (auto ok = (this->*stage)(); !ok) {
+      return ok;
+    }
+  }
+  return core::Ok{};
+}
+
+core::Status SumoWorld::count_collisions() {
+  std::vector<std::string> colliding;
+  if (auto ok = take(sumo_->colliding_vehicles(), colliding); !ok) {
+    return ok;
+  }
+  counters_.collisions += colliding.size();
+  counters_.ego_collisions +=
+      static_cast<std::uint64_t>(std::count(colliding.begin(), colliding.end(), options_.ego_id));
+  return core::Ok{};
+}
+
+core::Status SumoWorld::refresh_vehicles() {
+  vehicles_.clear();
+  if (ego_finished_) {
+    return core::Ok{};
+  }
+  if (auto ok = sumo_->vehicles_around(options_.ego_id, around_); !ok) {
+    return ok;
+  }
+  for (const auto& v : around_) {
+    if (v.accel_mps2 < -(v.decel_mps2 + 0.1)) {
+      ++counters_.emergency_braking;
+    }
+    const auto front = corridor_pose(frame_, {v.x_m, v.y_m, v.angle_deg}, kMaxHeadingErrorRad);
+    if (!front) {
+      continue;
+    }
+    const double half = 0.5 * v.length_m;
+    SumoPose centre{v.x_m - half * std::cos(front->heading_rad), v.y_m - half * std::sin(front->heading_rad),
+                    v.angle_deg};
+    const RoutePose r = to_route(frame_, centre);
+    WorldVehicle w;
+    w.id = v.id;
+    w.lane_index = r.lane_index;
+    w.s_m = r.s_m;
+    w.lateral_offset_m = r.lateral_offset_m;
+    w.heading_rad = r.heading_rad;
+    w.speed_mps = v.speed_mps;
+    w.accel_mps2 = v.accel_mps2;
+    w.length_m = v.length_m;
+    w.width_m = v.width_m;
+    w.x_m = centre.x_m;
+    w.y_m = centre.y_m;
+    vehicles_.push_back(std::move(w));
+  }
+  // Subscription results come in id order; sort by s so that consumers see the road order.
+  std::sort(vehicles_.begin(), vehicles_.end(),
+            [](const WorldVehicle& a, const WorldVehicle& b) { return a.s_m != b.s_m ? a.s_m < b.s_m : a.id < b.id; });
+  return core::Ok{};
+}
+
+core::Status SumoWorld::refresh_signals() {
+  for (std::size_t i = 0; i < signals_.size(); ++i) {
+    auto& s = signals_[i];
+    int phase = 0;
+    double next_switch = 0.0;
+    if (auto ok = take(sumo_->phase_index(s.intersection->tls_id), phase); !ok) {
+      return ok;
+    }
+    if (auto ok = take(sumo_->next_switch_s(s.intersection->tls_id), next_switch); !ok) {
+      return ok;
+    }
+    auto timing = link_timing(programmes_[i], s.group.link_index, phase, next_switch - sumo_time_s_);
+    if (!timing) {
+      return core::make_error("intersection " + s.intersection->id + ": " + timing.error().message);
+    }
+    s.timing = timing.value();
+  }
+  return core::Ok{};
+}
+
+}  // namespace vil::twin
