@@ -80,10 +80,27 @@ TEST(ProcessLifecycle, ScenarioNamingAnUnknownTrafficLightRefusesToStart) {
   EXPECT_NE(r.output.find("J9"), std::string::npos) << r.output;
 }
 
+TEST(ProcessLifecycle, TwinStopsCleanlyWhenSigtermArrivesDuringTheSumoWarmUp) {
+  // The default scenario lets traffic settle for 600 simulated seconds before the run.
+  const auto log = vil::test::temp_file("sigterm_warmup", ".log");
+  const pid_t pid = vil::test::spawn({bin("vil-twin"), "--domain", "65", "--mode", "realtime", "--peers", "vil-twin"}, log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  const auto sent = std::chrono::steady_clock::now();
+  kill(pid, SIGTERM);
+  const int code = vil::test::wait_exit(pid, 5.0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  EXPECT_EQ(code, 0) << vil::test::read_file(log);
+  EXPECT_LT(took, 1.0) << "took " << took << " s to stop";
+}
+
 TEST(ProcessLifecycle, EachProcessShutsDownCleanlyWithinOneSecondOfSigterm) {
   for (const char* p : {"vil-twin", "vil-planner", "vil-actuator"}) {
     const auto log = vil::test::temp_file(std::string("sigterm_") + p, ".log");
-    const pid_t pid = vil::test::spawn({bin(p), "--domain", "45", "--mode", "realtime", "--peers", p}, log);
+    std::vector<std::string> args{bin(p), "--domain", "45", "--mode", "realtime", "--peers", p};
+    if (std::string(p) == "vil-twin") {
+      args.insert(args.end(), {"--scenario", std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"});
+    }
+    const pid_t pid = vil::test::spawn(args, log);
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     const auto sent = std::chrono::steady_clock::now();
     kill(pid, SIGTERM);
@@ -149,7 +166,8 @@ TEST(ProcessLifecycle, StandaloneRecorderRecordsALiveRealtimeDomain) {
   const auto db = vil::test::temp_file("live", ".db");
   vil::test::remove_recording(db);
   const pid_t run =
-      vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50"}, log);
+      vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50", "--scenario",
+                        std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"}, log);
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const auto r = run_command(bin("vil") + " record --domain 50 -o " + db + " --duration-s 3", 30);
   EXPECT_EQ(r.exit_code, 0) << r.output;

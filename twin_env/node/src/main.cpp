@@ -108,6 +108,7 @@ class TwinNode {
     }
     vil::twin::SumoWorldOptions options;
     options.vehicle_range_m = config_.vehicle_range_m;
+    options.stop_requested = [] { return vil::node::stop_requested(); };
     auto world = vil::twin::SumoWorld::start(scenario_, std::move(sumo.value()), options);
     if (!world) {
       return world.error();

@@ -181,6 +181,9 @@ core::Status SumoWorld::warm_up_and_insert_ego() {
     if (auto ok = sumo_->step(); !ok) {
       return ok;
     }
+    if (options_.stop_requested && options_.stop_requested()) {
+      return core::make_error("stopped during the SUMO warm-up");
+    }
   }
   const auto& ego = scenario_.ego;
   const double front_s = ego.start_s_m + 0.5 * options_.ego_length_m;

@@ -49,7 +49,8 @@ int run_node(const RuntimeOptions& options, Args&&... args) {
   }
   Node node(*runtime.value(), std::forward<Args>(args)...);
   if (auto wired = node.wire(); !wired) {
-    return refuse_to_start(wired.error());
+    // Asked to stop while still wiring (a long start-up): a clean exit, not a refusal.
+    return stop_requested() ? 0 : refuse_to_start(wired.error());
   }
   return runtime.value()->run();
 }

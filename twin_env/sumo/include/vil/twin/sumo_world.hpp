@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,6 +51,8 @@ struct SumoWorldOptions {
   std::string ego_id = "ego";
   double vehicle_range_m = 150.0;
   double ego_length_m = 4.5;
+  // Polled during the warm-up, which can take seconds of wall time: true stops it.
+  std::function<bool()> stop_requested;
 };
 
 // The SUMO digital twin of the corridor: runs the warm-up, inserts the ego
