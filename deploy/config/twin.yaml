@@ -12,6 +12,7 @@ twin:
   vehicle_range_m: 150      # surrounding vehicles published within this distance of the ego
   vehicle_link: can         # can: virtual vehicle driven by the actuator unit over CAN; none: ego at constant speed
   can_bus: auto             # auto: CAN over UDP on loopback, ports from the domain; or socketcan:vcan0, udp:...
+  end_run_at_route_end: true  # the run ends when the ego has driven the scenario's route_length_m
   vehicle_rate_hz: 100      # CAN frame rate; the vehicle integrates at 1 ms inside each period
   # SUMO steps at the scenario's sumo_step_s; localization and world/vehicles follow every step.
   sumo:

@@ -51,14 +51,19 @@ void VehicleCanLink::step(std::int64_t now_ns, double dt_s, const std::vector<ca
     out.push_back(f);
   if (can::dbc::encode(can::dbc::SteerDriver{s.road_wheel_angle_rad, 0.0, false, false, 0.0}, counter, f).ok())
     out.push_back(f);
+  const auto power = powertrain_.step(dt_s, s.wheel_torque_nm, s.speed_mps);
+  fuel_j_ += power.fuel_power_w * dt_s;
+  battery_j_ += power.battery_power_w * dt_s;
+  energy_window_s_ += dt_s;
   if (send_energy) {
-    // Placeholder powertrain until the truth model (issue #4): battery-only, 90 % efficient, 30 % regeneration.
-    const double wheel_power_w = s.wheel_torque_nm / car_.params().wheel_radius_m * s.speed_mps;
-    const double battery_w = wheel_power_w > 0.0 ? wheel_power_w / 0.9 : 0.3 * wheel_power_w;
-    const double current_a = std::clamp(battery_w / link_.battery_voltage_v, -327.0, 327.0);
+    const double voltage = power.battery_voltage_v;
+    const double fuel_gps = fuel_j_ / energy_window_s_ / kGasolineLowerHeatingValueJPerG;
+    const double current_a = std::clamp(battery_j_ / energy_window_s_ / voltage, -327.0, 327.0);
     const auto energy_counter = static_cast<std::uint8_t>(energy_tx_counter_++ & 0x0F);
-    if (can::dbc::encode(can::dbc::PowertrainEnergy{0.0, link_.battery_voltage_v, current_a}, energy_counter, f).ok())
+    if (can::dbc::encode(can::dbc::PowertrainEnergy{std::min(fuel_gps, 65.5), voltage, current_a}, energy_counter, f)
+            .ok())
       out.push_back(f);
+    fuel_j_ = battery_j_ = energy_window_s_ = 0.0;
   }
 }
 

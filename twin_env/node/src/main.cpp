@@ -28,6 +28,7 @@ struct TwinConfig {
   double vehicle_rate_hz = 100.0;
   vil::twin::SumoLaunch sumo;
   std::string summary_path;
+  bool end_run_at_route_end = true;
 };
 
 TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
@@ -42,6 +43,7 @@ TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   c.vehicle_link = twin.choice("vehicle_link", {"none", "can"});
   c.can_bus = twin.text("can_bus");
   c.vehicle_rate_hz = twin.number("vehicle_rate_hz", 10.0, 1000.0);
+  c.end_run_at_route_end = twin.flag("end_run_at_route_end");
   auto sumo = twin.section("sumo");
   c.sumo.backend = sumo.choice("backend", {"libsumo", "libtraci"});
   c.sumo.binary = sumo.text("binary");
@@ -169,6 +171,9 @@ class TwinNode {
     if (world_->ego_finished() && !finish_logged_) {
       finish_logged_ = true;
       spdlog::info("ego reached the end of its route (s = {:.0f} m) at t = {:.1f} s", ego_.s_m, last_step_s_);
+      if (config_.end_run_at_route_end) {
+        vil::node::request_stop();
+      }
     }
     publish_localization();
     publish_vehicles();

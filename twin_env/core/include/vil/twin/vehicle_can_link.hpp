@@ -5,6 +5,7 @@
 
 #include "vil/can/frame.hpp"
 #include "vil/can/signal_codec.hpp"
+#include "vil/twin/phev_powertrain.hpp"
 #include "vil/twin/virtual_vehicle.hpp"
 
 namespace vil::twin {
@@ -16,7 +17,6 @@ struct VehicleLinkParams {
   std::int64_t watchdog_ns = 100'000'000;
   double watchdog_decel_mps2 = 3.0;
   double substep_s = 0.001;
-  double battery_voltage_v = 360.0;  // nominal pack voltage
 };
 
 struct VehicleLinkCounters {
@@ -27,7 +27,9 @@ struct VehicleLinkCounters {
 
 class VehicleCanLink {
  public:
-  VehicleCanLink(const VehicleParams& vehicle, const VehicleLinkParams& link) : car_(vehicle), link_(link) {}
+  VehicleCanLink(const VehicleParams& vehicle, const VehicleLinkParams& link,
+                 const PowertrainParams& powertrain = PowertrainParams{})
+      : car_(vehicle), link_(link), powertrain_(powertrain) {}
   void reset(const VehicleTruth& start) { car_.reset(start); }
   // One period: frames received, then the vehicle integrated for dt, then the
   // sensor frames to send (appended to `out`, one set per call).
@@ -48,6 +50,9 @@ class VehicleCanLink {
   bool watchdog_active_ = false;
   std::uint8_t tx_counter_ = 0;         // shared by the three 100 Hz frames, sent together
   std::uint8_t energy_tx_counter_ = 0;  // the 10 Hz energy frame
+  PhevPowertrain powertrain_;
+  // Energy since the last energy frame, sent as the mean power over it so that nothing is lost between frames.
+  double fuel_j_ = 0.0, battery_j_ = 0.0, energy_window_s_ = 0.0;
 };
 
 }  // namespace vil::twin
