@@ -19,5 +19,6 @@ planner:
   t_gap_s: 1.5              # front-vehicle time gap
   d_safe_m: 10              # paper
   lane_change_d_min_m: 1.0  # OBCA safety distance
+  lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

@@ -9,6 +9,10 @@ twin:
   seed: 1
   lockstep_step_s: 0.01     # lockstep tick; the finest loop rate of the run (actuator 100 Hz)
   spat_rate_hz: 10
+  localization:             # dGPS-like fix of the ego (an RTK/INS unit such as the paper's dGPS gives 100 Hz)
+    rate_hz: 100
+    position_noise_m: 0.0   # standard deviation of white noise on s and the lateral position
+    heading_noise_rad: 0.0
   vehicle_range_m: 150      # surrounding vehicles published within this distance of the ego
   vehicle_link: can         # can: virtual vehicle driven by the actuator unit over CAN; none: ego at constant speed
   can_bus: auto             # auto: CAN over UDP on loopback, ports from the domain; or socketcan:vcan0, udp:...

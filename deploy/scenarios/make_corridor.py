@@ -145,8 +145,10 @@ def demand(sc):
         ' sigma="0.5" maxSpeed="11.0" speedFactor="normc(0.9,0.05,0.7,1.0)"/>',
         '    <vType id="bus" vClass="bus" length="12.0" width="2.5" accel="1.2" decel="4.0" emergencyDecel="7"'
         ' sigma="0.3" maxSpeed="13.0" lcStrategic="100"/>',
-        '    <vType id="ego" vClass="passenger" length="4.5" width="1.82" accel="2.6" decel="4.5"'
-        ' emergencyDecel="9" sigma="0" color="1,0,0"/>',
+        # The ego is driven by the virtual vehicle; SUMO lane changers judge the
+        # gap they leave in front of it by its decel, the planner's comfortable 3 m/s2.
+        '    <vType id="ego" vClass="passenger" length="4.5" width="1.82" accel="2.0" decel="3.0"'
+        ' emergencyDecel="6" sigma="0" color="1,0,0"/>',
         f'    <route id="ego_route" edges="{main}"/>',
         f'    <route id="through" edges="{main}"/>',
     ]

@@ -12,6 +12,7 @@
 #include "vehicle.h"
 #include "vil/dds/cdr.hpp"
 #include "vil/recording/recording.hpp"
+#include "world.h"
 
 using vil::test::bin;
 using vil::test::run_command;
@@ -83,4 +84,46 @@ TEST(ClosedLoopCan, LockstepWithTheCanLinkIsBitIdentical) {
   EXPECT_EQ(da, digest(b));
   vil::test::remove_recording(a);
   vil::test::remove_recording(b);
+}
+
+TEST(ClosedLoopCan, EgoDrivesThroughTheShortScenarioWithFollowersAndNoCollisionOrEmergencyBraking) {
+  const auto db = vil::test::temp_file("sumo_loop", ".db");
+  const auto summary = vil::test::temp_file("sumo_loop", ".json");
+  vil::test::remove_recording(db);
+  const auto r = run_command(bin("vil") + " run --mode lockstep --vehicle can --scenario " + VIL_DEPLOY_DIR +
+                                 "/scenarios/short.yaml --duration-s 400 --domain 66 --seed 1 --record " + db +
+                                 " --summary " + summary,
+                             280);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string s = vil::test::read_file(summary);
+  EXPECT_NE(s.find("\"collisions\":0,"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"emergency_braking\":0,"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"route_complete\":true"), std::string::npos) << s;
+  // Followers: a SUMO vehicle behind the ego in its own lane, within 40 m, at some time.
+  auto reader = vil::recording::RecordingReader::open(db);
+  ASSERT_TRUE(reader.ok());
+  double ego_s = 0.0;
+  int ego_lane = 0, steps_with_follower = 0;
+  ASSERT_TRUE(reader.value()
+                  ->for_each("",
+                             [&](const vil::recording::RecordedSample& sample) {
+                               if (sample.topic == "localization") {
+                                 vil::msg::Localization loc;
+                                 EXPECT_TRUE(vil::dds::from_cdr(sample.data, loc));
+                                 ego_s = loc.s_m();
+                                 ego_lane = loc.lane_index();
+                               } else if (sample.topic == "world/vehicles") {
+                                 vil::msg::WorldVehicles w;
+                                 EXPECT_TRUE(vil::dds::from_cdr(sample.data, w));
+                                 const bool follower =
+                                     std::any_of(w.vehicles().begin(), w.vehicles().end(), [&](const auto& v) {
+                                       return v.lane_index() == ego_lane && v.s_m() < ego_s && v.s_m() > ego_s - 40.0;
+                                     });
+                                 steps_with_follower += follower ? 1 : 0;
+                               }
+                               return true;
+                             })
+                  .ok());
+  EXPECT_GT(steps_with_follower, 100) << "no SUMO vehicle followed the ego";
+  vil::test::remove_recording(db);
 }

@@ -101,3 +101,15 @@ TEST(LaneChange, BlockedTargetLaneHasNoFreeSpaceOrFailsToSolve) {
   EXPECT_FALSE(sol.ok());
   EXPECT_FALSE(sol.nlp.solver_status.empty());
 }
+
+TEST(LaneChangePrediction, ABrakingVehicleIsPredictedToStopAndACruisingOneKeepsItsSpeed) {
+  vil::planner::SurroundingVehicleState braking;
+  braking.s_m = 100.0;
+  braking.speed_mps = 10.0;
+  braking.accel_mps2 = -2.0;
+  EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(braking, 2.0), 100.0 + 20.0 - 4.0);
+  EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(braking, 10.0), 125.0);  // stands after 5 s, 25 m on
+  vil::planner::SurroundingVehicleState cruising = braking;
+  cruising.accel_mps2 = 1.0;  // accelerating: constant speed, as the paper predicts
+  EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(cruising, 5.0), 150.0);
+}

@@ -48,7 +48,7 @@ TEST(PlannerCore, ProposedChangesLaneAwayFromAQueueAtRed) {
   EXPECT_EQ(out.target_lane, 1);
   EXPECT_TRUE(core.lane_change_active());
   EXPECT_GT(out.trajectory.back().e_y_m, 3.0);
-  // Followed, not re-solved, on the next plan: the same manoeuvre continues.
+  // Re-planned from the present state on the next plan: the same manoeuvre continues from where the car is.
   auto next = approaching_red(95.0);
   next.time_s += 1.0;
   next.ego.s_m = out.trajectory[10].s_m;
@@ -56,6 +56,18 @@ TEST(PlannerCore, ProposedChangesLaneAwayFromAQueueAtRed) {
   const auto later = core.plan(next);
   EXPECT_EQ(later.planner, PlannerUsed::kLaneChange);
   EXPECT_NEAR(later.trajectory.front().e_y_m, out.trajectory[10].e_y_m, 1e-6);
+}
+
+TEST(PlannerCore, NoNewLaneChangeStartsBelowTheMinimumSpeed) {
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = approaching_red(95.0);
+  in.ego.speed_mps = 3.0;  // crawling
+  const auto out = core.plan(in);
+  EXPECT_TRUE(out.decision.lane_change);  // the selector still prefers the other lane
+  EXPECT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
+  EXPECT_FALSE(out.lane_change_failed);
+  EXPECT_EQ(out.target_lane, 0);
+  EXPECT_FALSE(core.lane_change_active());
 }
 
 TEST(PlannerCore, BlockedTargetLaneFallsBackToLaneKeepingAndReportsIt) {

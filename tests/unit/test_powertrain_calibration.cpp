@@ -141,8 +141,8 @@ TEST(PowertrainCalibration, RegenerationRecoversPartOfTheBrakingEnergyOnly) {
   const double wheel_w = torque / p.wheel_radius_m * v;
   EXPECT_FALSE(out.engine_on);
   EXPECT_DOUBLE_EQ(out.fuel_power_w, 0.0);
-  EXPECT_LT(out.battery_power_w, 0.0);                            // charging
-  EXPECT_GT(out.battery_power_w, wheel_w + p.auxiliary_power_w);  // less than all of it
+  EXPECT_LT(out.battery_power_w, 0.0);                             // charging
+  EXPECT_GT(out.battery_power_w, wheel_w + p.auxiliary_power_w);   // less than all of it
   const auto crawl = vil::twin::powertrain_power(p, torque, 1.0);  // below the regen speed: friction only
   EXPECT_NEAR(crawl.battery_power_w, p.auxiliary_power_w, 1.0);
 }

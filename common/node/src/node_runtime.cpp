@@ -42,6 +42,14 @@ void request_stop() {
   g_stop.store(true);
 }
 
+void NodeRuntime::request_finish() {
+  if (options_.mode == TimeMode::kLockstep && options_.time_master) {
+    finish_requested_ = true;
+  } else {
+    request_stop();
+  }
+}
+
 std::optional<TimeMode> parse_time_mode(const std::string& text) {
   if (text == "realtime") {
     return TimeMode::kRealtime;
@@ -390,7 +398,7 @@ int NodeRuntime::run_lockstep_master() {
     std::sort(manifest.begin(), manifest.end(), [](const msg::SampleRef& a, const msg::SampleRef& b) {
       return std::tie(a.source(), a.topic()) < std::tie(b.source(), b.topic());
     });
-    if (stop_requested() && k < last_working_tick) {
+    if ((stop_requested() || finish_requested_) && k < last_working_tick) {
       last_working_tick = k;
       last_tick = k + 1;
     }

@@ -4,7 +4,7 @@
     <vType id="car" vClass="passenger" length="4.6" width="1.8" accel="2.6" decel="4.5" emergencyDecel="9" sigma="0.5" speedFactor="normc(1.0,0.1,0.7,1.3)"/>
     <vType id="truck" vClass="truck" length="12.0" width="2.5" accel="1.0" decel="4.0" emergencyDecel="7" sigma="0.5" maxSpeed="11.0" speedFactor="normc(0.9,0.05,0.7,1.0)"/>
     <vType id="bus" vClass="bus" length="12.0" width="2.5" accel="1.2" decel="4.0" emergencyDecel="7" sigma="0.3" maxSpeed="13.0" lcStrategic="100"/>
-    <vType id="ego" vClass="passenger" length="4.5" width="1.82" accel="2.6" decel="4.5" emergencyDecel="9" sigma="0" color="1,0,0"/>
+    <vType id="ego" vClass="passenger" length="4.5" width="1.82" accel="2.0" decel="3.0" emergencyDecel="6" sigma="0" color="1,0,0"/>
     <route id="ego_route" edges="m0 m1 m2"/>
     <route id="through" edges="m0 m1 m2"/>
     <flow id="through_car" type="car" route="through" begin="0" end="7200" probability="0.18278" departLane="random" departSpeed="desired"/>

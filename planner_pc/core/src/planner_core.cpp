@@ -7,6 +7,8 @@ namespace vil::planner {
 
 namespace {
 
+constexpr double kEgoLengthM = 4.6;  // Hyundai Ioniq: 4470 mm, rounded up
+
 constexpr int N = kHorizonSteps;
 constexpr double kDt = kHorizonDt_s;
 
@@ -22,11 +24,15 @@ bool controls_lane(const ObservedSignal& s, int lane) {
          std::find(s.lane_indices.begin(), s.lane_indices.end(), lane) != s.lane_indices.end();
 }
 
+// The front vehicle's s as gaps use it: d_safe is centre to centre for two
+// cars of the ego's length, so a longer vehicle (bus, truck) has its
+// reference moved back by its extra half-length.
 std::optional<FrontVehicle> nearest_ahead(const PlannerInputs& in, int lane) {
   std::optional<FrontVehicle> best;
   for (const auto& v : in.vehicles) {
-    if (v.lane_index == lane && v.s_m > in.ego.s_m && (!best || v.s_m < best->s_m)) {
-      best = FrontVehicle{v.s_m, v.speed_mps};
+    const double s = v.s_m - 0.5 * std::max(0.0, v.length_m - kEgoLengthM);
+    if (v.lane_index == lane && v.s_m > in.ego.s_m && (!best || s < best->s_m)) {
+      best = FrontVehicle{s, v.speed_mps};
     }
   }
   return best;
@@ -130,7 +136,33 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   return p;
 }
 
-LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int target_lane) const {
+bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
+                                   const std::optional<ObservedSignal>& signal, PlannerOutput& out) {
+  auto problem = lane_change_problem(in, target_lane, decision, signal);
+  const auto fs = select_free_space(problem, 0.5 * params_.road.lane_width_m, kEgoLengthM);
+  if (!fs) {
+    out.solver_status = "no free space in the target lane";
+    return false;
+  }
+  problem.free_space = *fs;
+  auto sol = solve_lane_change(problem, params_.nlp);
+  out.solver_status = sol.nlp.solver_status;
+  out.solver_iterations = sol.nlp.iterations;
+  if (!sol.ok()) {
+    return false;
+  }
+  out.planner = PlannerUsed::kLaneChange;
+  out.target_lane = target_lane;
+  fill_from_lane_change(sol, out);
+  const int from = active_lc_ ? active_lc_->from_lane : in.ego.lane_index;
+  const double started = active_lc_ ? active_lc_->start_time_s : in.time_s;
+  active_lc_ = ActiveLaneChange{std::move(sol), from, target_lane, started};
+  return true;
+}
+
+LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int target_lane,
+                                                   const LaneDecision& decision,
+                                                   const std::optional<ObservedSignal>& signal) const {
   const double w = params_.road.lane_width_m;
   const int current = in.ego.lane_index;
   LaneChangeProblem p;
@@ -150,7 +182,16 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
     if ((v.lane_index == current || v.lane_index == target_lane) &&
         std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
       p.vehicles.push_back(
-          {v.s_m, (v.lane_index - current) * w + v.lateral_offset_m, v.speed_mps, v.length_m, v.width_m});
+          {v.s_m, (v.lane_index - current) * w + v.lateral_offset_m, v.speed_mps, v.length_m, v.width_m, v.accel_mps2});
+    }
+  }
+  // A light the ego may not pass in a lane stands in that lane as an obstacle at the stop line.
+  if (signal && signal->stop_line_s_m > in.ego.s_m) {
+    for (const auto& a : decision.lanes) {
+      const bool involved = a.lane_index == current || a.lane_index == target_lane;
+      if (involved && a.c_pass == CPass::kNonPass) {
+        p.vehicles.push_back({signal->stop_line_s_m + 0.5, (a.lane_index - current) * w, 0.0, 1.0, 0.5 * w});
+      }
     }
   }
   return p;
@@ -165,18 +206,12 @@ void PlannerCore::fill_from_lane_keeping(const LaneKeepingSolution& sol, Planner
   }
 }
 
-void PlannerCore::fill_from_lane_change(const LaneChangeSolution& sol, double elapsed_s, double s_offset,
-                                        PlannerOutput& out) const {
+void PlannerCore::fill_from_lane_change(const LaneChangeSolution& sol, PlannerOutput& out) const {
   out.trajectory.clear();
-  const int first = static_cast<int>(std::lround(elapsed_s / kDt));
   for (int i = 0; i < N; ++i) {
-    const int k = std::min(first + i, N - 1);
-    const auto u = static_cast<std::size_t>(k);
-    const bool beyond = first + i > N - 1;
-    const double extra_t = beyond ? (first + i - (N - 1)) * kDt : 0.0;
-    out.trajectory.push_back({i * kDt, sol.s_m[u] + sol.v_mps[u] * extra_t, sol.e_y_m[u] - s_offset,
-                              beyond ? 0.0 : sol.e_psi_rad[u], beyond ? 0.0 : sol.kappa_1pm[u], sol.v_mps[u],
-                              beyond ? 0.0 : (sol.v_mps[u + 1] - sol.v_mps[u]) / kDt});
+    const auto u = static_cast<std::size_t>(i);
+    out.trajectory.push_back({i * kDt, sol.s_m[u], sol.e_y_m[u], sol.e_psi_rad[u], sol.kappa_1pm[u], sol.v_mps[u],
+                              (sol.v_mps[u + 1] - sol.v_mps[u]) / kDt});
   }
 }
 
@@ -202,47 +237,31 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
   out.target_lane = out.decision.target_lane;
 
   if (active_lc_) {
-    const double elapsed = in.time_s - active_lc_->start_time_s;
     const bool arrived =
         in.ego.lane_index == active_lc_->target_lane && std::fabs(in.ego.e_y_m) < params_.lane_change_done_tol_m;
-    const bool expired = elapsed >= N * kDt;
-    if (!arrived && !expired) {
-      out.planner = PlannerUsed::kLaneChange;
-      out.target_lane = active_lc_->target_lane;
-      out.solver_status = active_lc_->solution.nlp.solver_status;
-      const double lateral_done = (in.ego.lane_index - active_lc_->from_lane) * params_.road.lane_width_m;
-      fill_from_lane_change(active_lc_->solution, elapsed, lateral_done, out);
-      return out;
+    const bool overdue = in.time_s - active_lc_->start_time_s >= 2.0 * N * kDt;
+    if (!arrived && !overdue) {
+      // Re-planned every cycle from the present state and traffic: a stored
+      // plan replayed open-loop does not see a queue that came into range.
+      if (plan_lane_change(in, active_lc_->target_lane, out.decision, signal, out)) {
+        return out;
+      }
+      out.lane_change_failed = true;
     }
     active_lc_.reset();
   }
 
-  if (uses_selector(params_.strategy) && out.decision.lane_change) {
+  const bool deferred = out.decision.lane_change && in.ego.speed_mps < params_.lane_change_min_speed_mps;
+  if (!out.lane_change_failed && !deferred && uses_selector(params_.strategy) && out.decision.lane_change) {
     const int step = out.decision.target_lane > in.ego.lane_index ? 1 : -1;
-    const int target = in.ego.lane_index + step;
-    auto problem = lane_change_problem(in, target);
-    const auto fs = select_free_space(problem, 0.5 * params_.road.lane_width_m, 4.6);
-    if (fs) {
-      problem.free_space = *fs;
-      auto sol = solve_lane_change(problem, params_.nlp);
-      out.solver_status = sol.nlp.solver_status;
-      out.solver_iterations = sol.nlp.iterations;
-      if (sol.ok()) {
-        out.planner = PlannerUsed::kLaneChange;
-        out.target_lane = target;
-        fill_from_lane_change(sol, 0.0, 0.0, out);
-        active_lc_ = ActiveLaneChange{std::move(sol), in.ego.lane_index, target, in.time_s};
-        return out;
-      }
-    } else {
-      out.solver_status = "no free space in the target lane";
+    if (plan_lane_change(in, in.ego.lane_index + step, out.decision, signal, out)) {
+      return out;
     }
     out.lane_change_failed = true;
   }
-
   // Lane keeping: the normal planner and the backup of a failed lane change.
   LaneDecision keep = out.decision;
-  if (out.lane_change_failed || !uses_selector(params_.strategy)) {
+  if (out.lane_change_failed || deferred || !uses_selector(params_.strategy)) {
     keep.c_pass = out.decision.lanes.empty() ? out.decision.c_pass : CPass::kNonPass;
     for (const auto& a : out.decision.lanes) {
       if (a.lane_index == in.ego.lane_index) keep.c_pass = a.c_pass;
@@ -274,7 +293,7 @@ void PlannerCore::fill_emergency_stop(const PlannerInputs& in, PlannerOutput& ou
   double s = in.ego.s_m, v = in.ego.speed_mps;
   for (int i = 0; i < N; ++i) {
     const double a = v > 0.0 ? -params_.emergency_decel_mps2 : 0.0;
-    out.trajectory.push_back({i * kDt, s, 0.0, 0.0, 0.0, v, a});
+    out.trajectory.push_back({i * kDt, s, in.ego.e_y_m, 0.0, 0.0, v, a});  // straight on where it is
     s += v * kDt;
     v = std::max(0.0, v + a * kDt);
   }

@@ -84,7 +84,8 @@ class PlannerNode {
       inputs_.vehicles.resize(m.vehicles().size());
       for (std::size_t i = 0; i < m.vehicles().size(); ++i) {
         const auto& v = m.vehicles()[i];
-        inputs_.vehicles[i] = {v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m()};
+        inputs_.vehicles[i] = {v.lane_index(), v.s_m(),     v.lateral_offset_m(), v.speed_mps(),
+                               v.length_m(),   v.width_m(), v.accel_mps2()};
       }
     });
     spat.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) {

@@ -32,8 +32,8 @@ PowertrainOutput powertrain_power(const PowertrainParams& p, double wheel_torque
   double electric_w = p.auxiliary_power_w;  // drawn from the battery terminals
   if (wheel_power_w > 0.0) {
     const double shaft_w = wheel_power_w / p.transmission_efficiency;
-    const bool electric = v < p.electric_launch_below_mps && shaft_w <= p.motor_max_power_w &&
-                          shaft_w <= p.engine_on_above_demand_w;
+    const bool electric =
+        v < p.electric_launch_below_mps && shaft_w <= p.motor_max_power_w && shaft_w <= p.engine_on_above_demand_w;
     if (electric) {
       electric_w += shaft_w / p.motor_efficiency;
     } else {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <random>
 
 #include "localization.h"
 #include "spat.h"
@@ -22,6 +23,9 @@ struct TwinConfig {
   std::uint64_t seed = 1;
   double lockstep_step_s = 0.01;
   double spat_rate_hz = 10.0;
+  double localization_rate_hz = 100.0;
+  double localization_noise_m = 0.0;
+  double localization_heading_noise_rad = 0.0;
   double vehicle_range_m = 150.0;
   std::string vehicle_link;  // "none": the twin drives the ego at constant speed; "can": virtual vehicle on CAN
   std::string can_bus;
@@ -39,6 +43,10 @@ TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   c.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
   c.lockstep_step_s = twin.number("lockstep_step_s", 0.001, 0.1);
   c.spat_rate_hz = twin.number("spat_rate_hz", 0.5, 100.0);
+  auto loc = twin.section("localization");
+  c.localization_rate_hz = loc.number("rate_hz", 1.0, 1000.0);
+  c.localization_noise_m = loc.number("position_noise_m", 0.0, 5.0);
+  c.localization_heading_noise_rad = loc.number("heading_noise_rad", 0.0, 0.5);
   c.vehicle_range_m = twin.number("vehicle_range_m", 10.0, 2000.0);
   c.vehicle_link = twin.choice("vehicle_link", {"none", "can"});
   c.can_bus = twin.text("can_bus");
@@ -93,6 +101,8 @@ class TwinNode {
     spat_.signals().resize(world_->signals().size());
     runtime_.add_periodic("world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); });
     runtime_.add_periodic("spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); });
+    runtime_.add_periodic("localization", config_.localization_rate_hz,
+                          [this](std::int64_t /*now*/) { publish_localization(); });
     return vil::core::Ok{};
   }
 
@@ -172,25 +182,28 @@ class TwinNode {
       finish_logged_ = true;
       spdlog::info("ego reached the end of its route (s = {:.0f} m) at t = {:.1f} s", ego_.s_m, last_step_s_);
       if (config_.end_run_at_route_end) {
-        vil::node::request_stop();
+        runtime_.request_finish();
       }
     }
-    publish_localization();
     publish_vehicles();
   }
 
+  // dGPS-like fix of the ego: its true pose plus white noise of the configured size.
   void publish_localization() {
     const auto& frame = world_->frame();
-    const auto pose = vil::twin::route_pose(frame, ego_.s_m, ego_.y_route_m, ego_.heading_rad);
-    const auto map = vil::twin::to_sumo(frame, ego_.s_m, ego_.y_route_m, ego_.heading_rad);
+    const double s = ego_.s_m + config_.localization_noise_m * gauss_(noise_rng_);
+    const double y = ego_.y_route_m + config_.localization_noise_m * gauss_(noise_rng_);
+    const double heading = ego_.heading_rad + config_.localization_heading_noise_rad * gauss_(noise_rng_);
+    const auto pose = vil::twin::route_pose(frame, s, y, heading);
+    const auto map = vil::twin::to_sumo(frame, s, y, heading);
     localization_.x_m(map.x_m);
     localization_.y_m(map.y_m);
-    localization_.heading_rad(ego_.heading_rad);
+    localization_.heading_rad(heading);
     localization_.speed_mps(ego_.speed_mps);
-    localization_.s_m(ego_.s_m);
+    localization_.s_m(s);
     localization_.lane_index(pose.lane_index);
     localization_.e_y_m(pose.lateral_offset_m);
-    localization_.e_psi_rad(ego_.heading_rad);
+    localization_.e_psi_rad(heading);
     if (channel_) {
       localization_.accel_mps2(link_.truth().accel_mps2);
       localization_.yaw_rate_radps(link_.truth().yaw_rate_radps);
@@ -251,6 +264,11 @@ class TwinNode {
         "ego at s = {:.1f} m{}",
         c.steps, c.collisions, c.ego_collisions, c.emergency_braking, ego_.s_m,
         world_->ego_finished() ? " (route complete)" : "");
+    for (const auto& [t, col] : world_->collision_log()) {
+      spdlog::warn("SUMO collision at t = {:.1f} s: {} ({:.1f} m/s) into {} ({:.1f} m/s), {} on {} at {:.1f} m", t,
+                   col.collider, col.collider_speed_mps, col.victim, col.victim_speed_mps, col.type, col.lane_id,
+                   col.position_m);
+    }
     if (config_.summary_path.empty()) {
       return;
     }
@@ -266,6 +284,8 @@ class TwinNode {
   vil::twin::Scenario scenario_;
   std::unique_ptr<vil::twin::SumoWorld> world_;
   EgoPose ego_{};
+  std::mt19937_64 noise_rng_{config_.seed ^ 0x9e3779b97f4a7c15ULL};
+  std::normal_distribution<double> gauss_{0.0, 1.0};
   vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{}};
   std::unique_ptr<vil::node::CanChannel> channel_;
   std::vector<vil::can::CanFrame> received_, to_send_;

@@ -104,9 +104,16 @@ class Backend final : public SumoBridge {
     });
   }
   core::Status remove_vehicle(const std::string& id) override {
-    return guarded_status("remove '" + id + "'", [&] { api::Vehicle::remove(id); });
+    return guarded_status("remove '" + id + "'", [&] {
+      if (subscribed_range_m_ > 0.0) {
+        api::Vehicle::unsubscribeContext(id, libsumo::CMD_GET_VEHICLE_VARIABLE, subscribed_range_m_);
+        subscribed_range_m_ = 0.0;
+      }
+      api::Vehicle::remove(id);
+    });
   }
   core::Status subscribe_around(const std::string& id, double range_m) override {
+    subscribed_range_m_ = range_m;
     return guarded_status("subscribe around '" + id + "'", [&] {
       api::Vehicle::subscribeContext(
           id, libsumo::CMD_GET_VEHICLE_VARIABLE, range_m,
@@ -211,8 +218,14 @@ class Backend final : public SumoBridge {
     });
   }
 
-  core::Result<std::vector<std::string>> colliding_vehicles() override {
-    return guarded("collisions", [] { return api::Simulation::getCollidingVehiclesIDList(); });
+  core::Result<std::vector<SumoCollision>> collisions() override {
+    return guarded("collisions", [] {
+      std::vector<SumoCollision> out;
+      for (const auto& c : api::Simulation::getCollisions()) {
+        out.push_back({c.collider, c.victim, c.type, c.lane, c.colliderSpeed, c.victimSpeed, c.pos});
+      }
+      return out;
+    });
   }
 
   void close() override {
@@ -240,6 +253,7 @@ class Backend final : public SumoBridge {
   }
 
   bool open_ = false;
+  double subscribed_range_m_ = 0.0;  // one context subscription: the ego's
 };
 
 }  // namespace

@@ -233,13 +233,21 @@ core::Status SumoWorld::step() {
 }
 
 core::Status SumoWorld::count_collisions() {
-  std::vector<std::string> colliding;
-  if (auto ok = take(sumo_->colliding_vehicles(), colliding); !ok) {
+  std::vector<SumoCollision> now;
+  if (auto ok = take(sumo_->collisions(), now); !ok) {
     return ok;
   }
-  counters_.collisions += colliding.size();
-  counters_.ego_collisions +=
-      static_cast<std::uint64_t>(std::count(colliding.begin(), colliding.end(), options_.ego_id));
+  for (const auto& c : now) {
+    const bool known = std::any_of(collision_log_.begin(), collision_log_.end(), [&](const auto& seen) {
+      return seen.second.collider == c.collider && seen.second.victim == c.victim;
+    });
+    if (known) {
+      continue;
+    }
+    collision_log_.emplace_back(time_s_, c);
+    ++counters_.collisions;
+    counters_.ego_collisions += c.collider == options_.ego_id || c.victim == options_.ego_id ? 1 : 0;
+  }
   return core::Ok{};
 }
 

@@ -79,6 +79,10 @@ class NodeRuntime {
   // Reported in the heartbeat; a node sets it from its core's state.
   void set_health(msg::HealthState state, std::string detail);
 
+  // Ends the run early but in order (the time master's run is complete):
+  // in lockstep the master sends its closing tick and every peer finishes;
+  // in real time it stops like SIGTERM.
+  void request_finish();
   // Runs until SIGINT/SIGTERM, the duration, or the final lockstep tick. Returns the exit code.
   int run();
 
@@ -124,6 +128,7 @@ class NodeRuntime {
   std::uint64_t awaited_ack_tick_ = 0;
   std::uint64_t ticks_completed_ = 0;
   bool acked_any_ = false;
+  bool finish_requested_ = false;
   bool peers_ever_matched_ = false;
   std::vector<CanChannel*> can_channels_;
   std::vector<std::function<void(const msg::Heartbeat&, std::int64_t)>> heartbeat_callbacks_;

@@ -24,7 +24,13 @@ struct SurroundingVehicleState {
   double speed_mps = 0.0;
   double length_m = 4.6;
   double width_m = 1.8;
+  double accel_mps2 = 0.0;
 };
+
+// Where a surrounding vehicle is predicted t_s from now: at constant speed,
+// as the paper predicts, except that a braking vehicle keeps its deceleration
+// until it stands (a car braking for a queue does not drive on at its speed).
+double predicted_s_m(const SurroundingVehicleState& v, double t_s);
 
 struct LaneChangeWeights {
   double smooth_v = 1.0;

@@ -37,6 +37,7 @@ struct EgoObservation {
 struct ObservedVehicle {
   int lane_index = 0;
   double s_m = 0.0, lateral_offset_m = 0.0, speed_mps = 0.0, length_m = 4.6, width_m = 1.8;
+  double accel_mps2 = 0.0;
 };
 
 struct ObservedSignal {
@@ -83,6 +84,9 @@ struct PlannerCoreParams {
   double lc_vehicle_range_m = 80.0;
   double lc_d_min_m = 1.0;
   double lane_change_done_tol_m = 0.3;
+  // No new lane change below this speed: squeezing into a crawling queue is
+  // where cut-ins and merges of the surrounding traffic leave no margin.
+  double lane_change_min_speed_mps = 5.0;
   double emergency_decel_mps2 = 4.0;
   PointMassParams vehicle;
   EnergyModel energy;
@@ -104,11 +108,14 @@ class PlannerCore {
   LaneSelectorInput selector_input(const PlannerInputs& in, const ObservedSignal& signal) const;
   LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
                                           const std::optional<ObservedSignal>& signal) const;
-  LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane) const;
+  LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
+                                        const std::optional<ObservedSignal>& signal) const;
+  // Solves a lane change toward `target_lane` and fills `out`; false if there is no free space or no solution.
+  bool plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
+                        const std::optional<ObservedSignal>& signal, PlannerOutput& out);
   void fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const;
   void fill_from_lane_keeping(const LaneKeepingSolution& sol, PlannerOutput& out) const;
-  void fill_from_lane_change(const LaneChangeSolution& sol, double elapsed_s, double s_offset,
-                             PlannerOutput& out) const;
+  void fill_from_lane_change(const LaneChangeSolution& sol, PlannerOutput& out) const;
 
   PlannerCoreParams params_;
   LaneKeepingPlanner lane_keeping_;

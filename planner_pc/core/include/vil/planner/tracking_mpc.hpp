@@ -17,11 +17,17 @@ namespace vil::planner {
 // (H <= 40 inputs), have only box constraints and must run in well under a
 // millisecond with no allocation: a dense condensed QP with a first-order
 // box solver fits that exactly, where Ipopt would allocate and take longer.
+//
+// The lateral weights keep the loop's bandwidth below what the steering
+// chain (actuator lag, 0.5 rad/s road-wheel rate limit, 100 Hz actuator
+// loop) follows: a 1 s horizon with a light curvature penalty corrects a 1 m
+// offset at 12 m/s with 0.06 1/m and weaves with growing amplitude
+// (test_lateral_closed_loop).
 struct TrackingMpcParams {
-  int horizon = 20;
+  int horizon = 40;
   double dt_s = 0.05;
   double q_s = 1.0, q_v = 2.0, r_a = 0.5, r_da = 2.0;
-  double q_ey = 2.0, q_epsi = 4.0, r_kappa = 50.0, r_dkappa = 200.0;
+  double q_ey = 2.0, q_epsi = 4.0, r_kappa = 2000.0, r_dkappa = 1000.0;
   double accel_min_mps2 = -4.0, accel_max_mps2 = 2.0;
   double curvature_abs_max_1pm = 0.1;
   int iterations = 60;

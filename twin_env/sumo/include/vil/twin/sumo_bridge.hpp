@@ -29,6 +29,11 @@ struct SumoVehicle {
   double length_m = 0.0, width_m = 0.0;
 };
 
+struct SumoCollision {
+  std::string collider, victim, type, lane_id;
+  double collider_speed_mps = 0.0, victim_speed_mps = 0.0, position_m = 0.0;
+};
+
 struct SumoLink {
   std::string from_lane;
   std::string to_lane;
@@ -69,7 +74,8 @@ class SumoBridge {
   // Forces a light into `phase_index` with `remaining_s` left (actual lights following a live feed).
   virtual core::Status set_phase(const std::string& tls_id, int phase_index, double remaining_s) = 0;
 
-  virtual core::Result<std::vector<std::string>> colliding_vehicles() = 0;
+  // Collisions SUMO detected in the last step (an overlap is reported again every step it lasts).
+  virtual core::Result<std::vector<SumoCollision>> collisions() = 0;
   virtual void close() = 0;
 };
 

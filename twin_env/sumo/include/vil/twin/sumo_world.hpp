@@ -77,6 +77,8 @@ class SumoWorld {
   const std::vector<WorldVehicle>& vehicles() const { return vehicles_; }
   const std::vector<RouteSignal>& signals() const { return signals_; }
   const WorldCounters& counters() const { return counters_; }
+  // Every distinct collision of the run (the first report of each pair) with its twin time.
+  const std::vector<std::pair<double, SumoCollision>>& collision_log() const { return collision_log_; }
   bool ego_finished() const { return ego_finished_; }
   SumoBridge& sumo() { return *sumo_; }
 
@@ -99,6 +101,7 @@ class SumoWorld {
   std::vector<WorldVehicle> vehicles_;
   std::vector<SumoVehicle> around_;
   WorldCounters counters_;
+  std::vector<std::pair<double, SumoCollision>> collision_log_;
   double step_s_ = 0.1;
   double time_s_ = 0.0;
   double sumo_time_s_ = 0.0;
