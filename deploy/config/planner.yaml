@@ -20,5 +20,6 @@ planner:
   d_safe_m: 10              # paper
   lane_change_d_min_m: 1.0  # OBCA safety distance
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue
+  lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

@@ -176,6 +176,7 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
   p.e_y_min_m = -(current + 0.5) * w;
   p.e_y_max_m = (params_.road.lane_count - current - 0.5) * w;
   p.v_max_mps = params_.road.speed_limit_mps;
+  p.e_psi_bound_rad = std::max(params_.lane_change_heading_max_rad, std::fabs(in.ego.e_psi_rad) + 0.01);
   p.d_min_m = params_.lc_d_min_m;
   p.vehicle = params_.vehicle;
   for (const auto& v : in.vehicles) {

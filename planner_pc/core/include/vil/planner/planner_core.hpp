@@ -87,6 +87,10 @@ struct PlannerCoreParams {
   // No new lane change below this speed: squeezing into a crawling queue is
   // where cut-ins and merges of the surrounding traffic leave no margin.
   double lane_change_min_speed_mps = 5.0;
+  // Heading bound of the lane-change OCP. The paper's pi/2 lets a slow lane
+  // change swing the car 25 degrees across the lane; a bound near what a
+  // driver uses keeps the manoeuvre recoverable if it is abandoned.
+  double lane_change_heading_max_rad = 0.25;
   double emergency_decel_mps2 = 4.0;
   PointMassParams vehicle;
   EnergyModel energy;
