@@ -83,14 +83,21 @@ TEST(ProcessLifecycle, ScenarioNamingAnUnknownTrafficLightRefusesToStart) {
 TEST(ProcessLifecycle, TwinStopsCleanlyWhenSigtermArrivesDuringTheSumoWarmUp) {
   // The default scenario lets traffic settle for 600 simulated seconds before the run.
   const auto log = vil::test::temp_file("sigterm_warmup", ".log");
-  const pid_t pid = vil::test::spawn({bin("vil-twin"), "--domain", "65", "--mode", "realtime", "--peers", "vil-twin"}, log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  const pid_t pid =
+      vil::test::spawn({bin("vil-twin"), "--domain", "65", "--mode", "realtime", "--peers", "vil-twin"}, log);
+  // Signal once the twin is alive and into its start-up (it logs the scenario
+  // after installing its handlers), not after a fixed time a loaded machine may not meet.
+  for (int i = 0; i < 200 && vil::test::read_file(log).find("scenario '") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto sent = std::chrono::steady_clock::now();
   kill(pid, SIGTERM);
   const int code = vil::test::wait_exit(pid, 5.0);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
   EXPECT_EQ(code, 0) << vil::test::read_file(log);
   EXPECT_LT(took, 1.0) << "took " << took << " s to stop";
+  EXPECT_EQ(vil::test::read_file(log).find("ego in after"), std::string::npos) << "the warm-up had already ended";
 }
 
 TEST(ProcessLifecycle, EachProcessShutsDownCleanlyWithinOneSecondOfSigterm) {
@@ -165,9 +172,9 @@ TEST(ProcessLifecycle, StandaloneRecorderRecordsALiveRealtimeDomain) {
   const auto log = vil::test::temp_file("live", ".log");
   const auto db = vil::test::temp_file("live", ".db");
   vil::test::remove_recording(db);
-  const pid_t run =
-      vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50", "--scenario",
-                        std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"}, log);
+  const pid_t run = vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50",
+                                      "--scenario", std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"},
+                                     log);
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const auto r = run_command(bin("vil") + " record --domain 50 -o " + db + " --duration-s 3", 30);
   EXPECT_EQ(r.exit_code, 0) << r.output;

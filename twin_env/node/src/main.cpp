@@ -304,6 +304,8 @@ class TwinNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before anything slow (the SUMO warm-up can take seconds): SIGTERM always finds the handler.
+  vil::node::install_stop_signal_handlers();
   CLI::App app{"vil-twin: digital twin (world, traffic, signals, SPaT) and lockstep time master"};
   vil::node::ProcessCli cli;
   vil::node::add_process_options(app, cli, "config/twin.yaml");
