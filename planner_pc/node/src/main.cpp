@@ -8,6 +8,7 @@
 #include "vehicle.h"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
+#include "vil/planner/collision_guard.hpp"
 #include "vil/planner/planner_core.hpp"
 #include "world.h"
 
@@ -46,7 +47,14 @@ vil::msg::PassDecision to_msg(vp::CPass c) {
 class PlannerNode {
  public:
   PlannerNode(NodeRuntime& runtime, const PlannerConfig& config)
-      : runtime_(runtime), config_(config), core_(config.core), mpc_(config.mpc) {}
+      : runtime_(runtime), config_(config), core_(config.core), mpc_(config.mpc) {
+    guard_.lane_width_m = config.core.road.lane_width_m;
+  }
+  ~PlannerNode() {
+    if (guard_interventions_ > 0) {
+      spdlog::warn("collision guard braked in {} control cycles", guard_interventions_);
+    }
+  }
 
   vil::core::Status wire() {
     auto& p = runtime_.participant();
@@ -180,8 +188,10 @@ class PlannerNode {
     state.e_y_m = (inputs_.ego.lane_index - plan_lane_) * w + inputs_.ego.e_y_m - here.e_y_m;
     state.e_psi_rad = inputs_.ego.e_psi_rad - here.heading_rad;
     const auto cmd = mpc_.step(state, ref);
+    const auto guarded = vp::guard_acceleration(guard_, inputs_.ego, inputs_.vehicles, cmd.accel_mps2);
+    guard_interventions_ += guarded.intervened ? 1 : 0;
     inputs_.ego.curvature_1pm = cmd.curvature_1pm;
-    command_.accel_mps2(cmd.accel_mps2);
+    command_.accel_mps2(guarded.accel_mps2);
     command_.curvature_1pm(cmd.curvature_1pm);
     command_.yaw_rate_radps(cmd.yaw_rate_radps);
     command_.trajectory_sequence(trajectory_writer_->last_sequence());
@@ -192,6 +202,8 @@ class PlannerNode {
   PlannerConfig config_;
   vp::PlannerCore core_;
   vp::TrackingMpc mpc_;
+  vp::CollisionGuardParams guard_;
+  std::uint64_t guard_interventions_ = 0;
   vp::PlannerInputs inputs_;
   bool have_ego_ = false;
   std::optional<double> sensor_speed_mps_;
