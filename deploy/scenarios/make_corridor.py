@@ -20,6 +20,7 @@ SPEED_LIMIT_MPS = 13.89
 SIDE_ARM_M = 150.0
 PROTECTED_LEFT_S = 6
 YELLOW_S = 3
+ALL_RED_S = 2
 
 # Signal timing per intersection: x of the junction centre, main-street
 # green, cycle and offset (the time of the first main green onset). Cycles
@@ -47,13 +48,15 @@ SCENARIOS = {
 
 def junction_phases(green_s, cycle_s):
     """Phases over link indices 0..6 (see connections()): main through and
-    right, protected left, then the side street with its right turn in."""
-    cross_green = cycle_s - green_s - YELLOW_S - PROTECTED_LEFT_S - YELLOW_S - YELLOW_S
+    right, protected left, then the side street with its right turn in.
+    Each yellow is followed by an all-red clearance so that a vehicle that
+    entered on yellow has left the junction before the next green."""
+    cross_green = cycle_s - green_s - 3 * (YELLOW_S + ALL_RED_S) - PROTECTED_LEFT_S
     assert cross_green >= 8, f"cycle {cycle_s} s too short for green {green_s} s"
     return [
-        (green_s, "GGGrrrr"), (YELLOW_S, "yyyrrrr"),
-        (PROTECTED_LEFT_S, "rrrGrrr"), (YELLOW_S, "rrryrrr"),
-        (cross_green, "rrrrGGG"), (YELLOW_S, "rrrryyy"),
+        (green_s, "GGGrrrr"), (YELLOW_S, "yyyrrrr"), (ALL_RED_S, "rrrrrrr"),
+        (PROTECTED_LEFT_S, "rrrGrrr"), (YELLOW_S, "rrryrrr"), (ALL_RED_S, "rrrrrrr"),
+        (cross_green, "rrrrGGG"), (YELLOW_S, "rrrryyy"), (ALL_RED_S, "rrrrrrr"),
     ]
 
 

@@ -4,10 +4,13 @@
     <tlLogic id="J1" type="static" programID="fixed" offset="0">
         <phase duration="27" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="38" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="32" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m0" to="m1" fromLane="0" toLane="0" tl="J1" linkIndex="0"/>
     <connection from="m0" to="s1out" fromLane="0" toLane="0" tl="J1" linkIndex="1"/>
@@ -19,10 +22,13 @@
     <tlLogic id="J2" type="static" programID="fixed" offset="17">
         <phase duration="30" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="45" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="39" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m1" to="m2" fromLane="0" toLane="0" tl="J2" linkIndex="0"/>
     <connection from="m1" to="s2out" fromLane="0" toLane="0" tl="J2" linkIndex="1"/>

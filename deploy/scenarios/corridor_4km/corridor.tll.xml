@@ -4,10 +4,13 @@
     <tlLogic id="J1" type="static" programID="fixed" offset="0">
         <phase duration="27" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="38" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="32" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m0" to="m1" fromLane="0" toLane="0" tl="J1" linkIndex="0"/>
     <connection from="m0" to="s1out" fromLane="0" toLane="0" tl="J1" linkIndex="1"/>
@@ -19,10 +22,13 @@
     <tlLogic id="J2" type="static" programID="fixed" offset="17">
         <phase duration="30" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="45" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="39" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m1" to="m2" fromLane="0" toLane="0" tl="J2" linkIndex="0"/>
     <connection from="m1" to="s2out" fromLane="0" toLane="0" tl="J2" linkIndex="1"/>
@@ -34,10 +40,13 @@
     <tlLogic id="J3" type="static" programID="fixed" offset="41">
         <phase duration="25" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="60" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="54" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m2" to="m3" fromLane="0" toLane="0" tl="J3" linkIndex="0"/>
     <connection from="m2" to="s3out" fromLane="0" toLane="0" tl="J3" linkIndex="1"/>
@@ -49,10 +58,13 @@
     <tlLogic id="J4" type="static" programID="fixed" offset="8">
         <phase duration="33" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="42" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="36" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m3" to="m4" fromLane="0" toLane="0" tl="J4" linkIndex="0"/>
     <connection from="m3" to="s4out" fromLane="0" toLane="0" tl="J4" linkIndex="1"/>
@@ -64,10 +76,13 @@
     <tlLogic id="J5" type="static" programID="fixed" offset="55">
         <phase duration="28" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="67" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="61" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m4" to="m5" fromLane="0" toLane="0" tl="J5" linkIndex="0"/>
     <connection from="m4" to="s5out" fromLane="0" toLane="0" tl="J5" linkIndex="1"/>
@@ -79,10 +94,13 @@
     <tlLogic id="J6" type="static" programID="fixed" offset="23">
         <phase duration="27" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="38" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="32" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m5" to="m6" fromLane="0" toLane="0" tl="J6" linkIndex="0"/>
     <connection from="m5" to="s6out" fromLane="0" toLane="0" tl="J6" linkIndex="1"/>
@@ -94,10 +112,13 @@
     <tlLogic id="J7" type="static" programID="fixed" offset="62">
         <phase duration="31" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="54" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="48" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m6" to="m7" fromLane="0" toLane="0" tl="J7" linkIndex="0"/>
     <connection from="m6" to="s7out" fromLane="0" toLane="0" tl="J7" linkIndex="1"/>
@@ -109,10 +130,13 @@
     <tlLogic id="J8" type="static" programID="fixed" offset="12">
         <phase duration="26" state="GGGrrrr"/>
         <phase duration="3" state="yyyrrrr"/>
+        <phase duration="2" state="rrrrrrr"/>
         <phase duration="6" state="rrrGrrr"/>
         <phase duration="3" state="rrryrrr"/>
-        <phase duration="49" state="rrrrGGG"/>
+        <phase duration="2" state="rrrrrrr"/>
+        <phase duration="43" state="rrrrGGG"/>
         <phase duration="3" state="rrrryyy"/>
+        <phase duration="2" state="rrrrrrr"/>
     </tlLogic>
     <connection from="m7" to="m8" fromLane="0" toLane="0" tl="J8" linkIndex="0"/>
     <connection from="m7" to="s8out" fromLane="0" toLane="0" tl="J8" linkIndex="1"/>
