@@ -7,7 +7,6 @@ additional: [busstops.add.xml]
 sumo_step_s: 0.1
 warmup_s: 120
 route_length_m: 1000
-speed_limit_mps: 13.89
 ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}
 intersections:
   - {id: I1, tls: J1, actual: false}

@@ -13,7 +13,6 @@ Scenario read_scenario(config::ConfigReader& reader) {
   sc.sumo_step_s = reader.number("sumo_step_s", 0.01, 0.1);
   sc.warmup_s = reader.number("warmup_s", 0.0, 7200.0);
   sc.route_length_m = reader.number("route_length_m", 100.0, 1e5);
-  sc.speed_limit_mps = reader.number("speed_limit_mps", 1.0, 40.0);
   auto ego = reader.section("ego");
   sc.ego.route_id = ego.text("route");
   sc.ego.type_id = ego.text("type");

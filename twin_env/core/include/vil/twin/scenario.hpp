@@ -37,7 +37,6 @@ struct Scenario {
   double sumo_step_s = 0.1;
   double warmup_s = 0.0;
   double route_length_m = 1000.0;  // the ego's trip along the route from s = 0
-  double speed_limit_mps = 13.89;
   EgoStart ego;
   std::vector<ScenarioIntersection> intersections;
 };
