@@ -7,8 +7,6 @@ namespace vil::planner {
 
 namespace {
 
-constexpr double kEgoLengthM = 4.6;  // Hyundai Ioniq: 4470 mm, rounded up
-
 constexpr int N = kHorizonSteps;
 constexpr double kDt = kHorizonDt_s;
 

@@ -56,7 +56,6 @@ PowertrainOutput powertrain_power(const PowertrainParams& p, double wheel_torque
 PowertrainOutput PhevPowertrain::step(double dt_s, double wheel_torque_nm, double speed_mps) {
   PowertrainOutput out = powertrain_power(p_, wheel_torque_nm, speed_mps);
   if (out.engine_on && !engine_on_ && dt_s > 0.0) {
-    ++engine_starts_;
     out.fuel_power_w += p_.engine_restart_fuel_g * kGasolineLowerHeatingValueJPerG / dt_s;
   }
   engine_on_ = out.engine_on;

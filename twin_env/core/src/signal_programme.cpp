@@ -72,13 +72,12 @@ core::Result<SignalTiming> link_timing(const std::vector<ProgrammePhase>& phases
 std::vector<ThroughSignalGroup> group_through_links(const std::vector<ProgrammePhase>& phases,
                                                     const std::vector<LaneLink>& lane_links) {
   const auto same_sequence = [&phases](int a, int b) {
-    return std::all_of(phases.begin(), phases.end(), [a, b](const ProgrammePhase& p) {
-      const auto ca = static_cast<std::size_t>(a) < p.state.size() ? link_colour(p.state[static_cast<std::size_t>(a)])
-                                                                   : std::nullopt;
-      const auto cb = static_cast<std::size_t>(b) < p.state.size() ? link_colour(p.state[static_cast<std::size_t>(b)])
-                                                                   : std::nullopt;
-      return ca == cb;
-    });
+    for (std::size_t k = 0; k < phases.size(); ++k) {
+      if (colour_at(phases, k, a) != colour_at(phases, k, b)) {
+        return false;
+      }
+    }
+    return true;
   };
   std::vector<ThroughSignalGroup> groups;
   for (const auto& ll : lane_links) {

@@ -7,7 +7,6 @@
 #include <libsumo/libsumo.h>
 #endif
 
-#include <algorithm>
 #include <atomic>
 #include <exception>
 
@@ -147,10 +146,6 @@ class Backend final : public SumoBridge {
       }
     });
   }
-  bool has_vehicle(const std::string& id) override {
-    auto ids = guarded("vehicle list", [] { return api::Vehicle::getIDList(); });
-    return ids && std::find(ids.value().begin(), ids.value().end(), id) != ids.value().end();
-  }
 
   core::Result<std::vector<double>> lane_shape_xy(const std::string& lane_id) override {
     return guarded("shape of lane '" + lane_id + "'", [&] {
@@ -210,12 +205,6 @@ class Backend final : public SumoBridge {
   }
   core::Result<std::string> link_states(const std::string& tls_id) override {
     return guarded("state of '" + tls_id + "'", [&] { return api::TrafficLight::getRedYellowGreenState(tls_id); });
-  }
-  core::Status set_phase(const std::string& tls_id, int phase_index, double remaining_s) override {
-    return guarded_status("set phase of '" + tls_id + "'", [&] {
-      api::TrafficLight::setPhase(tls_id, phase_index);
-      api::TrafficLight::setPhaseDuration(tls_id, remaining_s);
-    });
   }
 
   core::Result<std::vector<SumoCollision>> collisions() override {

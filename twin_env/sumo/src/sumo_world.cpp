@@ -168,9 +168,9 @@ core::Status SumoWorld::resolve_signals() {
       RouteSignal s;
       s.intersection = &x;
       s.group = std::move(group);
+      s.programme = phases;
       s.stop_line_s_m = stop_line_s;
       signals_.push_back(std::move(s));
-      programmes_.push_back(phases);
     }
   }
   return core::Ok{};
@@ -292,8 +292,7 @@ core::Status SumoWorld::refresh_vehicles() {
 }
 
 core::Status SumoWorld::refresh_signals() {
-  for (std::size_t i = 0; i < signals_.size(); ++i) {
-    auto& s = signals_[i];
+  for (auto& s : signals_) {
     int phase = 0;
     double next_switch = 0.0;
     if (auto ok = take(sumo_->phase_index(s.intersection->tls_id), phase); !ok) {
@@ -302,7 +301,7 @@ core::Status SumoWorld::refresh_signals() {
     if (auto ok = take(sumo_->next_switch_s(s.intersection->tls_id), next_switch); !ok) {
       return ok;
     }
-    auto timing = link_timing(programmes_[i], s.group.link_index, phase, next_switch - sumo_time_s_);
+    auto timing = link_timing(s.programme, s.group.link_index, phase, next_switch - sumo_time_s_);
     if (!timing) {
       return core::make_error("intersection " + s.intersection->id + ": " + timing.error().message);
     }

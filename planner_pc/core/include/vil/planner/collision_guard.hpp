@@ -16,7 +16,7 @@ struct CollisionGuardParams {
   double margin_m = 2.0;            // bumper gap left at standstill
   double comfort_decel_mps2 = 3.0;  // the guard stays silent while the plan needs no more than this
   double max_decel_mps2 = 6.0;
-  double ego_length_m = 4.6;
+  double ego_length_m = kEgoLengthM;
   double ego_width_m = 1.8;
   double lane_width_m = 3.5;
 };

@@ -27,6 +27,8 @@ struct RoadGeometry {
   double speed_limit_mps = 13.9;
 };
 
+constexpr double kEgoLengthM = 4.6;  // Hyundai Ioniq: 4470 mm, rounded up
+
 struct EgoObservation {
   double s_m = 0.0, speed_mps = 0.0, e_y_m = 0.0, e_psi_rad = 0.0;  // e_y from the current lane's centre
   int lane_index = 0;

@@ -79,12 +79,10 @@ class PhevPowertrain {
   explicit PhevPowertrain(const PowertrainParams& p) : p_(p) {}
   PowertrainOutput step(double dt_s, double wheel_torque_nm, double speed_mps);
   const PowertrainParams& params() const { return p_; }
-  unsigned engine_starts() const { return engine_starts_; }
 
  private:
   PowertrainParams p_;
   bool engine_on_ = false;
-  unsigned engine_starts_ = 0;
 };
 
 constexpr double kGasolineLowerHeatingValueJPerG = 42'600.0;

@@ -57,7 +57,6 @@ class SumoBridge {
   // Vehicles within range of `id` (not `id` itself), written into `out`.
   virtual core::Status subscribe_around(const std::string& id, double range_m) = 0;
   virtual core::Status vehicles_around(const std::string& id, std::vector<SumoVehicle>& out) = 0;
-  virtual bool has_vehicle(const std::string& id) = 0;
 
   virtual core::Result<std::vector<double>> lane_shape_xy(const std::string& lane_id) = 0;  // x0,y0,x1,y1,...
   virtual core::Result<std::vector<std::string>> route_edges(const std::string& route_id) = 0;
@@ -71,8 +70,6 @@ class SumoBridge {
   virtual core::Result<int> phase_index(const std::string& tls_id) = 0;
   virtual core::Result<double> next_switch_s(const std::string& tls_id) = 0;
   virtual core::Result<std::string> link_states(const std::string& tls_id) = 0;
-  // Forces a light into `phase_index` with `remaining_s` left (actual lights following a live feed).
-  virtual core::Status set_phase(const std::string& tls_id, int phase_index, double remaining_s) = 0;
 
   // Collisions SUMO detected in the last step (an overlap is reported again every step it lasts).
   virtual core::Result<std::vector<SumoCollision>> collisions() = 0;

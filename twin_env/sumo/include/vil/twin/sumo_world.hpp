@@ -28,6 +28,7 @@ struct WorldVehicle {
 struct RouteSignal {
   const ScenarioIntersection* intersection = nullptr;
   ThroughSignalGroup group;
+  std::vector<ProgrammePhase> programme;  // of its intersection's light
   double stop_line_s_m = 0.0;
   SignalTiming timing;
   bool available = true;
@@ -70,7 +71,6 @@ class SumoWorld {
   core::Status step();
 
   double time_s() const { return time_s_; }  // since the ego entered (SUMO time minus the warm-up)
-  double sumo_time_s() const { return sumo_time_s_; }
   double step_s() const { return step_s_; }
   const RouteFrame& frame() const { return frame_; }
   const Scenario& scenario() const { return scenario_; }
@@ -97,7 +97,6 @@ class SumoWorld {
   RouteFrame frame_;
   std::vector<std::string> route_edges_;
   std::vector<RouteSignal> signals_;
-  std::vector<std::vector<ProgrammePhase>> programmes_;  // per signal
   std::vector<WorldVehicle> vehicles_;
   std::vector<SumoVehicle> around_;
   WorldCounters counters_;
