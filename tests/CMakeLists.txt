@@ -71,3 +71,8 @@ target_link_libraries(bench_planner PRIVATE vil_planner_core benchmark::benchmar
 vil_target_defaults(bench_planner)
 add_test(NAME bench_planner COMMAND bench_planner)
 set_tests_properties(bench_planner PROPERTIES LABELS bench)
+
+# J2735 codec; reads the interoperability vectors from ../shared/vectors when that folder exists.
+vil_unit_test(test_j2735 vil_j2735)
+get_filename_component(VIL_VECTORS_DIR ${PROJECT_SOURCE_DIR}/../shared/vectors ABSOLUTE)
+target_compile_definitions(test_j2735 PRIVATE VIL_VECTORS_DIR="${VIL_VECTORS_DIR}")
