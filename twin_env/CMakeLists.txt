@@ -18,3 +18,9 @@ target_link_libraries(vil-twin PRIVATE vil_twin_core vil_sumo_bridge vil_node)
 target_compile_definitions(vil-twin PRIVATE VIL_SCENARIO_BUILD_DIR="${VIL_SCENARIO_BUILD_DIR}")
 add_dependencies(vil-twin scenario_networks)
 vil_target_defaults(vil-twin)
+
+# DSRC: the roadside-unit stand-in and the SPaT adapter (pure cores; nodes below).
+add_library(vil_spat_core STATIC spat/src/signal_plan_file.cpp spat/src/rsu.cpp spat/src/spat_ingest.cpp)
+target_include_directories(vil_spat_core PUBLIC spat/include)
+target_link_libraries(vil_spat_core PUBLIC vil_twin_core vil_j2735 vil_config)
+vil_target_defaults(vil_spat_core)

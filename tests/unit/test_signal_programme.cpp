@@ -75,3 +75,36 @@ TEST(SignalProgramme, LanesWhoseLinksShowTheSameColoursShareASignalGroup) {
   EXPECT_EQ(groups[1].signal_group, 2);
   EXPECT_EQ(groups[1].lane_indices, (std::vector<int>{2}));
 }
+
+TEST(SignalProgramme, PositionAtCycleTimeWrapsIntoTheCycle) {
+  const auto at = vil::twin::position_at_cycle_time(kPhases, 80.0 + 28.0);  // cycle 80 s; 1 s into phase 1
+  EXPECT_EQ(at.phase_index, 1);
+  EXPECT_DOUBLE_EQ(at.time_left_s, 2.0);
+  const auto before = vil::twin::position_at_cycle_time(kPhases, -1.0);  // the last second of the cycle
+  EXPECT_EQ(before.phase_index, 5);
+  EXPECT_DOUBLE_EQ(before.time_left_s, 1.0);
+}
+
+// Every position of the programme, reported by all three links, is found again.
+TEST(SignalProgramme, ReportedColoursAndTimesGiveBackTheProgrammePosition) {
+  for (double t = 0.05; t < 80.0; t += 0.5) {
+    const auto truth = vil::twin::position_at_cycle_time(kPhases, t);
+    std::vector<vil::twin::ReportedLink> reported;
+    for (int link = 0; link < 3; ++link) {
+      const auto timing = link_timing(kPhases, link, truth.phase_index, truth.time_left_s).value();
+      reported.push_back({link, timing.phase, timing.remaining_s});
+    }
+    const auto found = vil::twin::programme_position(kPhases, reported);
+    ASSERT_TRUE(found.has_value()) << "t = " << t;
+    EXPECT_EQ(found->phase_index, truth.phase_index) << "t = " << t;
+    EXPECT_NEAR(found->time_left_s, truth.time_left_s, 1e-9) << "t = " << t;
+  }
+}
+
+TEST(SignalProgramme, AReportNoPositionExplainsIsRefused) {
+  // Main through green with 40 s left: its green lasts only 27 s in this programme.
+  EXPECT_FALSE(vil::twin::programme_position(kPhases, {{0, SignalPhase::kGreen, 40.0}}).has_value());
+  // Main green and side street green at once never happens.
+  EXPECT_FALSE(vil::twin::programme_position(kPhases, {{0, SignalPhase::kGreen, 5.0}, {2, SignalPhase::kGreen, 5.0}}));
+  EXPECT_FALSE(vil::twin::programme_position(kPhases, {}).has_value());
+}

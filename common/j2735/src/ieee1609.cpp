@@ -11,9 +11,9 @@ constexpr std::uint8_t kSignedData = 0x81;
 constexpr std::uint8_t kPayloadDataPresent = 0x40;  // SignedDataPayload preamble: `data` present
 
 // A J2735 MessageFrame in UPER starts with the extension bit 0 and the
-// 15-bit messageId; this project reads MAP (18) and SPaT (19).
+// 15-bit messageId; every standard message id is below 256.
 bool looks_like_frame(const std::uint8_t* p, std::size_t n) {
-  return n >= 3 && p[0] == 0x00 && (p[1] == 18 || p[1] == 19);
+  return n >= 3 && p[0] == 0x00;
 }
 
 // COER length determinant: short form (< 128) or 0x8N followed by N bytes.
@@ -56,7 +56,7 @@ core::Result<FrameLocation> locate_message_frame(const std::uint8_t* p, std::siz
     return FrameLocation{0, n, false, false};
   }
   if (n < 3 || p[0] != kProtocolVersion) {
-    return core::make_error("no J2735 MessageFrame: neither a bare frame (00 12 / 00 13) nor IEEE 1609.2 data");
+    return core::make_error("no J2735 MessageFrame: neither a bare frame (00 <messageId>) nor IEEE 1609.2 data");
   }
   if (p[1] == kUnsecuredData) {
     return unsecured_payload(p, n, 2);

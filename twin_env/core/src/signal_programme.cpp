@@ -1,6 +1,8 @@
 #include "vil/twin/signal_programme.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace vil::twin {
 
@@ -95,6 +97,70 @@ std::vector<ThroughSignalGroup> group_through_links(const std::vector<ProgrammeP
     std::sort(g.lane_indices.begin(), g.lane_indices.end());
   }
   return groups;
+}
+
+ProgrammePosition position_at_cycle_time(const std::vector<ProgrammePhase>& phases, double cycle_time_s) {
+  double cycle_s = 0.0;
+  for (const auto& p : phases) {
+    cycle_s += p.duration_s;
+  }
+  if (phases.empty() || cycle_s <= 0.0) {
+    return {};
+  }
+  double t = std::fmod(cycle_time_s, cycle_s);
+  if (t < 0.0) {
+    t += cycle_s;
+  }
+  for (std::size_t k = 0; k < phases.size(); ++k) {
+    if (t < phases[k].duration_s) {
+      return {static_cast<int>(k), phases[k].duration_s - t};
+    }
+    t -= phases[k].duration_s;
+  }
+  return {static_cast<int>(phases.size()) - 1, 0.0};
+}
+
+namespace {
+
+// The time left in `phase` that gives `link` its reported remaining time:
+// remaining = time left + the following phases of the same colour.
+std::optional<double> time_left_for(const std::vector<ProgrammePhase>& phases, int phase, const ReportedLink& link) {
+  const double duration = phases[static_cast<std::size_t>(phase)].duration_s;
+  auto full = link_timing(phases, link.link_index, phase, duration);
+  if (!full || full.value().phase != link.phase) {
+    return std::nullopt;
+  }
+  return link.remaining_s - (full.value().remaining_s - duration);
+}
+
+}  // namespace
+
+std::optional<ProgrammePosition> programme_position(const std::vector<ProgrammePhase>& phases,
+                                                    const std::vector<ReportedLink>& reported, double tolerance_s) {
+  if (reported.empty()) {
+    return std::nullopt;
+  }
+  std::optional<ProgrammePosition> best;
+  double best_spread = std::numeric_limits<double>::infinity();
+  for (int p = 0; p < static_cast<int>(phases.size()); ++p) {
+    const double duration = phases[static_cast<std::size_t>(p)].duration_s;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    bool fits = true;
+    for (const auto& link : reported) {
+      const auto left = time_left_for(phases, p, link);
+      if (!left || *left < -tolerance_s || *left > duration + tolerance_s) {
+        fits = false;
+        break;
+      }
+      lo = std::min(lo, *left);
+      hi = std::max(hi, *left);
+    }
+    if (fits && hi - lo <= 2.0 * tolerance_s && hi - lo < best_spread) {
+      best_spread = hi - lo;
+      best = ProgrammePosition{p, std::clamp(0.5 * (lo + hi), 0.0, duration)};
+    }
+  }
+  return best;
 }
 
 }  // namespace vil::twin

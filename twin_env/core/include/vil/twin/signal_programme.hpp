@@ -42,4 +42,27 @@ struct ThroughSignalGroup {
 std::vector<ThroughSignalGroup> group_through_links(const std::vector<ProgrammePhase>& phases,
                                                     const std::vector<LaneLink>& lane_links);
 
+// Where a programme stands: the phase index and the time left in it.
+struct ProgrammePosition {
+  int phase_index = 0;
+  double time_left_s = 0.0;
+};
+
+// The position `cycle_time_s` seconds into the cycle (wrapped into it),
+// the first phase starting at 0.
+ProgrammePosition position_at_cycle_time(const std::vector<ProgrammePhase>& phases, double cycle_time_s);
+
+// The position at which every reported link shows its reported colour with
+// its reported time remaining (within `tolerance_s`): how a simulated light
+// is set to follow an actual one. nullopt when no position of the programme
+// explains the report (the actual light runs another plan).
+struct ReportedLink {
+  int link_index = 0;
+  SignalPhase phase = SignalPhase::kRed;
+  double remaining_s = 0.0;
+};
+std::optional<ProgrammePosition> programme_position(const std::vector<ProgrammePhase>& phases,
+                                                    const std::vector<ReportedLink>& reported,
+                                                    double tolerance_s = 0.15);
+
 }  // namespace vil::twin
