@@ -3,7 +3,7 @@ target_link_libraries(vil-recorder PRIVATE vil_node vil_recording)
 vil_target_defaults(vil-recorder)
 
 add_executable(vil vil/main.cpp vil/supervisor.cpp)
-target_link_libraries(vil PRIVATE vil_node vil_recording)
+target_link_libraries(vil PRIVATE vil_node vil_recording vil_j2735)
 vil_target_defaults(vil)
 
 # Scenario networks: netconvert builds each .net.xml from the plain XML kept

@@ -10,6 +10,7 @@ PACKAGES=(
   sumo
   can-utils iproute2
   asn1c
+  clang libclang-rt-14-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -57,7 +57,7 @@ add_dependencies(test_energy_fit_cli vil-energy-fit)
 
 # Real SUMO, no DDS: libsumo in the test process, libtraci to a sumo child.
 add_executable(test_sumo_world integration/test_sumo_world.cpp)
-target_link_libraries(test_sumo_world PRIVATE GTest::gtest_main vil_sumo_bridge vil_config)
+target_link_libraries(test_sumo_world PRIVATE GTest::gtest_main vil_sumo_bridge vil_config vil_spat_core)
 target_compile_definitions(test_sumo_world PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}"
                                                    VIL_SCENARIO_BUILD_DIR="${VIL_SCENARIO_BUILD_DIR}")
 add_dependencies(test_sumo_world scenario_networks)
@@ -77,3 +77,19 @@ vil_unit_test(test_j2735 vil_j2735)
 get_filename_component(VIL_VECTORS_DIR ${PROJECT_SOURCE_DIR}/../shared/vectors ABSOLUTE)
 target_compile_definitions(test_j2735 PRIVATE VIL_VECTORS_DIR="${VIL_VECTORS_DIR}")
 vil_unit_test(test_spat_ingest vil_spat_core)
+vil_integration_test(test_spat_actual)
+add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
+
+# Fuzz tier: a bounded libFuzzer run of each target built by deploy/build.sh's clang build.
+add_executable(make_j2735_seeds fuzz/make_j2735_seeds.cpp)
+target_link_libraries(make_j2735_seeds PRIVATE vil_spat_core vil_j2735)
+vil_target_defaults(make_j2735_seeds)
+if(VIL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+set(VIL_FUZZ_SECONDS 60 CACHE STRING "length of each bounded fuzz run in the test command")
+add_test(NAME fuzz_j2735
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz/bin/fuzz_j2735
+                 ${VIL_FUZZ_SECONDS} $<TARGET_FILE:make_j2735_seeds> ${PROJECT_BINARY_DIR}/fuzz_work/j2735
+                 ${VIL_VECTORS_DIR})
+set_tests_properties(fuzz_j2735 PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 300)

@@ -24,3 +24,11 @@ add_library(vil_spat_core STATIC spat/src/signal_plan_file.cpp spat/src/rsu.cpp 
 target_include_directories(vil_spat_core PUBLIC spat/include)
 target_link_libraries(vil_spat_core PUBLIC vil_twin_core vil_j2735 vil_config)
 vil_target_defaults(vil_spat_core)
+
+add_executable(vil-rsu spat/node/rsu_main.cpp spat/node/udp_socket.cpp)
+target_link_libraries(vil-rsu PRIVATE vil_spat_core vil_node)
+vil_target_defaults(vil-rsu)
+
+add_executable(vil-spat-ingest spat/node/ingest_main.cpp spat/node/udp_socket.cpp)
+target_link_libraries(vil-spat-ingest PRIVATE vil_spat_core vil_node)
+vil_target_defaults(vil-spat-ingest)

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iostream>
 #include <map>
 #include <thread>
 
@@ -14,6 +16,8 @@
 #include "supervisor.hpp"
 #include "vil/dds/cdr.hpp"
 #include "vil/dds/message_registry.hpp"
+#include "vil/j2735/hex.hpp"
+#include "vil/j2735/json.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
 #include "vil/recording/recording.hpp"
@@ -278,6 +282,34 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
   return 0;
 }
 
+// One JSON object per input line; a bad line prints {"error": ...} and the
+// exit code is 1 if any line was bad.
+int cmd_spat_decode(const std::string& input) {
+  std::ifstream file;
+  if (input != "-") {
+    file.open(input);
+    if (!file) {
+      spdlog::error("spat decode: cannot read '{}'", input);
+      return 2;
+    }
+  }
+  std::istream& in = input == "-" ? std::cin : file;
+  int bad = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string hex = line.substr(0, line.find_first_of(" #\r\t"));
+    if (hex.empty()) {
+      continue;
+    }
+    auto bytes = vil::j2735::parse_hex(hex);
+    const std::string out =
+        bytes ? vil::j2735::decode_to_json(bytes.value()) : "{\"error\":\"" + bytes.error().message + "\"}";
+    bad += out.rfind("{\"error\"", 0) == 0 ? 1 : 0;
+    std::cout << out << "\n";
+  }
+  return bad > 0 ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -336,8 +368,18 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("args", plan_args, "SNAPSHOT [--config FILE]")->required();
   plan_cmd->allow_extras();
 
+  std::string spat_input = "-";
+  auto* spat_cmd = app.add_subcommand("spat", "J2735 SPaT/MAP tools");
+  auto* spat_decode_cmd =
+      spat_cmd->add_subcommand("decode", "UPER hex, one MessageFrame per line (bare or IEEE 1609.2), to JSON lines");
+  spat_decode_cmd->add_option("file", spat_input, "file of hex lines ('-': standard input)");
+  spat_cmd->require_subcommand(1);
+
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
+  if (*spat_decode_cmd) {
+    return cmd_spat_decode(spat_input);
+  }
   vil::node::install_stop_signal_handlers();
   if (*run_cmd) {
     return cmd_run(run);

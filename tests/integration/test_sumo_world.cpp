@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vil/config/config_reader.hpp"
+#include "vil/spat/signal_plan_file.hpp"
 #include "vil/twin/sumo_world.hpp"
 
 using vil::twin::Scenario;
@@ -90,6 +91,37 @@ TEST(SumoWorld, DefaultNetworkIsA4kmTwoLaneCorridorWithEightSignalizedIntersecti
   auto lights = world->sumo().traffic_lights();
   ASSERT_TRUE(lights.ok());
   EXPECT_GE(lights.value().size(), 8u);
+}
+
+// vil-rsu broadcasts signal_plan.yaml; the twin's lights run SUMO's programme:
+// they must be the same plan, phase by phase, and the through links the same.
+TEST(SumoWorld, RoadsideUnitPlanIsSumosProgrammeForEveryLight) {
+  for (const auto& [scenario, network] :
+       {std::pair<std::string, std::string>{"default.yaml", "corridor_4km"}, {"short.yaml", "corridor_1km"}}) {
+    auto file = vil::config::ConfigReader::from_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/" + network +
+                                                     "/signal_plan.yaml");
+    ASSERT_TRUE(file.ok());
+    const auto plan = vil::spat::read_signal_plan(file.value());
+    ASSERT_TRUE(file.value().finish().ok());
+    ASSERT_TRUE(vil::spat::check_signal_plan(plan).ok());
+    auto world = open_world(load_scenario(scenario, 0.0), 1);
+    ASSERT_TRUE(world);
+    ASSERT_EQ(plan.intersections.size(), world->scenario().intersections.size()) << network;
+    for (const auto& x : plan.intersections) {
+      auto phases = world->sumo().programme(x.tls_id);
+      ASSERT_TRUE(phases.ok()) << x.tls_id;
+      ASSERT_EQ(phases.value().size(), x.phases.size()) << x.tls_id;
+      for (std::size_t k = 0; k < x.phases.size(); ++k) {
+        EXPECT_DOUBLE_EQ(phases.value()[k].duration_s, x.phases[k].duration_s) << x.tls_id << " phase " << k;
+        EXPECT_EQ(phases.value()[k].state, x.phases[k].state) << x.tls_id << " phase " << k;
+      }
+    }
+    for (const auto& s : world->signals()) {
+      const auto* x = plan.find(s.intersection->tls_id);
+      ASSERT_NE(x, nullptr);
+      EXPECT_EQ(x->through_links.at(0) + 1, s.group.signal_group) << s.intersection->tls_id;
+    }
+  }
 }
 
 TEST(SumoWorld, ShortNetworkIsAbout1kmWithTwoSignalizedIntersections) {

@@ -11,6 +11,7 @@
 #include "vil/j2735/hex.hpp"
 #include "vil/j2735/ieee1609.hpp"
 #include "vil/j2735/j2735.hpp"
+#include "vil/j2735/json.hpp"
 #include "vil/j2735/time_mark.hpp"
 
 namespace j = vil::j2735;
@@ -341,4 +342,20 @@ TEST(J2735Ieee1609, BareFramesPassAndOtherContentIsRefused) {
   EXPECT_FALSE(j::locate_message_frame(encrypted.data(), encrypted.size()));
   const std::vector<std::uint8_t> junk = {0x47, 0x45, 0x54};
   EXPECT_FALSE(j::locate_message_frame(junk.data(), junk.size()));
+}
+
+TEST(J2735Json, OneObjectPerMessageWithTheOperatorsFields) {
+  const auto bytes = j::encode_spat_frame(full_spat(1234, 100, 200)).value();
+  const auto json = j::decode_to_json(bytes);
+  for (const char* expected :
+       {"\"messageId\":19", "\"id\":65535", "\"revision\":127", "\"moy\":100", "\"timeStamp\":200",
+        "\"signalGroup\":255", "\"eventState\":\"caution-Conflicting-Traffic\"", "\"minEndTime\":1234",
+        "\"maxEndTime\":1234", "\"likelyTime\":1234"}) {
+    EXPECT_NE(json.find(expected), std::string::npos) << expected << " in " << json;
+  }
+  EXPECT_EQ(json.find('\n'), std::string::npos);
+  const std::vector<std::uint8_t> junk = {0x47, 0x45, 0x54};
+  EXPECT_EQ(j::decode_to_json(junk).rfind("{\"error\":", 0), 0U);
+  const auto map = j::decode_to_json(j::encode_map_frame({std::nullopt, 1, {}}).value());
+  EXPECT_NE(map.find("\"messageId\":18"), std::string::npos) << map;
 }

@@ -69,6 +69,14 @@ vil::msg::SignalPhase to_msg(vil::twin::SignalPhase p) {
   return vil::msg::PHASE_UNAVAILABLE;
 }
 
+vil::twin::SignalPhase from_msg(vil::msg::SignalPhase p) {
+  switch (p) {
+    case vil::msg::PHASE_GREEN: return vil::twin::SignalPhase::kGreen;
+    case vil::msg::PHASE_YELLOW: return vil::twin::SignalPhase::kYellow;
+    default: return vil::twin::SignalPhase::kRed;
+  }
+}
+
 // Wires the SUMO world and the virtual vehicle to DDS and CAN: localization
 // and world/vehicles at every SUMO step, SPaT at its rate, CAN at the vehicle rate.
 class TwinNode {
@@ -99,6 +107,9 @@ class TwinNode {
       }
     }
     spat_.signals().resize(world_->signals().size());
+    if (auto ok = wire_actual_lights(); !ok) {
+      return ok;
+    }
     runtime_.add_periodic("world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); });
     runtime_.add_periodic("spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); });
     runtime_.add_periodic("localization", config_.localization_rate_hz,
@@ -130,6 +141,89 @@ class TwinNode {
                  launch.backend, scenario_.network, world_->frame().lane_count, world_->signals().size(),
                  scenario_.warmup_s);
     return vil::core::Ok{};
+  }
+
+  // Actual intersections follow spat/actual from the DSRC adapter (real-time
+  // mode only: the adapter is outside the lockstep, so its samples cannot be
+  // ordered into ticks; in lockstep the lights run their SUMO programme).
+  vil::core::Status wire_actual_lights() {
+    for (const auto& x : scenario_.intersections) {
+      if (x.actual) {
+        actual_.push_back({x.id, {}, 0, true, false, ""});
+      }
+    }
+    if (actual_.empty()) {
+      return vil::core::Ok{};
+    }
+    if (runtime_.options().mode == vil::node::TimeMode::kLockstep) {
+      spdlog::warn(
+          "{} actual intersection(s): in lockstep mode they run their SUMO programme (spat/actual is "
+          "followed in real-time mode)",
+          actual_.size());
+      actual_.clear();
+      return vil::core::Ok{};
+    }
+    auto reader = runtime_.participant().reader<vil::msg::Spat>(vil::dds::topic::kSpatActual);
+    if (!reader) {
+      return reader.error();
+    }
+    reader.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) { take_actual(m); });
+    for (auto& a : actual_) {
+      a.last_valid_ns = runtime_.clock().now_ns();  // one stale period of grace from the start
+    }
+    spdlog::info("{} actual intersection(s) follow spat/actual", actual_.size());
+    return vil::core::Ok{};
+  }
+
+  struct ActualLight {
+    std::string id;
+    std::vector<vil::twin::ReportedLink> pending;
+    std::int64_t last_valid_ns;
+    bool available;
+    bool has_pending;
+    std::string last_error;
+  };
+
+  void take_actual(const vil::msg::Spat& m) {
+    for (auto& a : actual_) {
+      a.pending.clear();
+      for (const auto& s : m.signals()) {
+        if (s.intersection_id() == a.id && s.available() && s.phase() != vil::msg::PHASE_UNAVAILABLE) {
+          a.pending.push_back({s.signal_group() - 1, from_msg(s.phase()), s.remaining_s()});
+        }
+      }
+      a.has_pending = !a.pending.empty();
+    }
+  }
+
+  // Before each SUMO step: apply the latest report of every actual light, and
+  // mark a light whose feed has been silent for kActualStaleNs unavailable.
+  void follow_actual_lights(std::int64_t now_ns) {
+    for (auto& a : actual_) {
+      if (a.has_pending) {
+        a.has_pending = false;
+        if (auto ok = world_->follow_actual(a.id, a.pending); ok) {
+          a.last_valid_ns = now_ns;
+          a.last_error.clear();
+        } else if (ok.error().message != a.last_error) {
+          a.last_error = ok.error().message;
+          spdlog::warn("spat/actual: {}", a.last_error);
+        }
+      }
+      const bool fresh = now_ns - a.last_valid_ns <= kActualStaleNs;
+      if (fresh != a.available) {
+        a.available = fresh;
+        world_->set_available(a.id, fresh);
+        if (fresh) {
+          spdlog::info("spat/actual: intersection {} feed is back; its SPaT is available", a.id);
+        } else {
+          spdlog::warn(
+              "spat/actual: no valid message for intersection {} for {:.1f} s: its SPaT is unavailable, "
+              "the light keeps its last programme",
+              a.id, vil::core::ns_to_s(now_ns - a.last_valid_ns));
+        }
+      }
+    }
   }
 
   vil::core::Status wire_vehicle() {
@@ -172,6 +266,7 @@ class TwinNode {
     }
     started_ = true;
     last_step_s_ = vil::core::ns_to_s(now_ns);
+    follow_actual_lights(now_ns);
     world_->set_ego_pose(ego_.s_m, ego_.y_route_m, ego_.heading_rad);
     if (auto ok = world_->step(); !ok) {
       spdlog::error("SUMO: {}; stopping the run", ok.error().message);
@@ -279,7 +374,10 @@ class TwinNode {
         << ",\"route_complete\":" << (world_->ego_finished() ? "true" : "false") << "}\n";
   }
 
+  static constexpr std::int64_t kActualStaleNs = 1'000'000'000;  // the DSRC feed's stale limit
+
   NodeRuntime& runtime_;
+  std::vector<ActualLight> actual_;
   TwinConfig config_;
   vil::twin::Scenario scenario_;
   std::unique_ptr<vil::twin::SumoWorld> world_;

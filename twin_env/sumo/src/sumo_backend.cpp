@@ -203,6 +203,12 @@ class Backend final : public SumoBridge {
   core::Result<double> next_switch_s(const std::string& tls_id) override {
     return guarded("next switch of '" + tls_id + "'", [&] { return api::TrafficLight::getNextSwitch(tls_id); });
   }
+  core::Status set_programme_position(const std::string& tls_id, int phase_index, double time_left_s) override {
+    return guarded_status("set phase of '" + tls_id + "'", [&] {
+      api::TrafficLight::setPhase(tls_id, phase_index);
+      api::TrafficLight::setPhaseDuration(tls_id, time_left_s);
+    });
+  }
   core::Result<std::string> link_states(const std::string& tls_id) override {
     return guarded("state of '" + tls_id + "'", [&] { return api::TrafficLight::getRedYellowGreenState(tls_id); });
   }

@@ -310,4 +310,26 @@ core::Status SumoWorld::refresh_signals() {
   return core::Ok{};
 }
 
+core::Status SumoWorld::follow_actual(const std::string& intersection_id, const std::vector<ReportedLink>& reported) {
+  const auto it = std::find_if(signals_.begin(), signals_.end(),
+                               [&](const RouteSignal& s) { return s.intersection->id == intersection_id; });
+  if (it == signals_.end() || !it->intersection->actual) {
+    return core::make_error("intersection '" + intersection_id + "' is not an actual intersection of the scenario");
+  }
+  const auto at = programme_position(it->programme, reported);
+  if (!at) {
+    return core::make_error("intersection '" + intersection_id +
+                            "': the reported SPaT fits no position of the light's programme");
+  }
+  return sumo_->set_programme_position(it->intersection->tls_id, at->phase_index, at->time_left_s);
+}
+
+void SumoWorld::set_available(const std::string& intersection_id, bool available) {
+  for (auto& s : signals_) {
+    if (s.intersection->id == intersection_id) {
+      s.available = available;
+    }
+  }
+}
+
 }  // namespace vil::twin

@@ -30,6 +30,14 @@ class SteadyClock final : public Clock {
   bool is_simulated() const override { return false; }
 };
 
+// UTC wall time (CLOCK_REALTIME), nanoseconds since the Unix epoch: for
+// what is stamped in UTC on the air (J2735 SPaT). May jump; never for loop timing.
+class UtcClock final : public Clock {
+ public:
+  std::int64_t now_ns() const override;
+  bool is_simulated() const override { return false; }
+};
+
 // Lockstep simulation: time is whatever the time master's last tick said.
 class LockstepClock final : public Clock {
  public:

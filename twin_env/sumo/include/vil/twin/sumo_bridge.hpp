@@ -70,6 +70,8 @@ class SumoBridge {
   virtual core::Result<int> phase_index(const std::string& tls_id) = 0;
   virtual core::Result<double> next_switch_s(const std::string& tls_id) = 0;
   virtual core::Result<std::string> link_states(const std::string& tls_id) = 0;
+  // Puts a light at a phase with `time_left_s` to go; its programme continues from there.
+  virtual core::Status set_programme_position(const std::string& tls_id, int phase_index, double time_left_s) = 0;
 
   // Collisions SUMO detected in the last step (an overlap is reported again every step it lasts).
   virtual core::Result<std::vector<SumoCollision>> collisions() = 0;

@@ -67,6 +67,13 @@ class SumoWorld {
 
   // The pose the ego takes in SUMO at the next step (route frame, centre of the car).
   void set_ego_pose(double s_m, double y_route_m, double heading_rad);
+  // An actual light (scenario `actual: true`) as its roadside unit reports
+  // it: SUMO's light is put at the programme position that explains the
+  // report, before the next step. Refused when no position does (the actual
+  // light runs another plan) or the intersection is not an actual one.
+  core::Status follow_actual(const std::string& intersection_id, const std::vector<ReportedLink>& reported);
+  // Marks an intersection's SPaT (un)available in signals(); its light keeps its programme.
+  void set_available(const std::string& intersection_id, bool available);
   // One SUMO step: ego moved, simulation advanced, vehicles and signals refreshed.
   core::Status step();
 

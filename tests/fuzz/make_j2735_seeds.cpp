@@ -1,0 +1,77 @@
+// Writes the J2735 fuzz target's seed corpus: the roadside unit's SPaT and
+// MAP, bare and 1609.2-wrapped, and a SPaT with every optional field.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "vil/j2735/hex.hpp"
+#include "vil/j2735/j2735.hpp"
+#include "vil/spat/rsu.hpp"
+
+namespace {
+
+bool write(const std::string& dir, const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(dir + "/" + name, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return static_cast<bool>(out);
+}
+
+std::vector<std::uint8_t> wrapped(const std::vector<std::uint8_t>& frame) {
+  std::vector<std::uint8_t> out = {0x03, 0x81, 0x00, 0x40, 0x03, 0x80};
+  out.push_back(static_cast<std::uint8_t>(frame.size() < 128 ? frame.size() : 0x7f));
+  out.insert(out.end(), frame.begin(), frame.end());
+  return out;
+}
+
+// Every hex line of the interoperability vectors' files, one seed each.
+bool write_vectors(const std::string& dir, const std::filesystem::path& vectors) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(vectors)) {
+    const auto name = entry.path().filename().string();
+    if (name.find("_uper.txt") == std::string::npos && name.find("_wrapped.txt") == std::string::npos) {
+      continue;
+    }
+    std::ifstream in(entry.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      auto bytes = vil::j2735::parse_hex(line.substr(0, line.find_first_of(" #\r")));
+      if (bytes && !bytes.value().empty() && !write(dir, "vector_" + std::to_string(++n), bytes.value())) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2 && argc != 3) {
+    std::cerr << "usage: make_j2735_seeds DIR [VECTORS_DIR]\n";
+    return 2;
+  }
+  const std::string dir = argv[1];
+  vil::spat::PlannedIntersection x;
+  x.tls_id = "J1";
+  x.j2735_id = 1;
+  x.through_links = {0, 2};
+  x.phases = {{27, "GGGrrrr"}, {3, "yyyrrrr"},  {2, "rrrrrrr"}, {6, "rrrGrrr"}, {3, "rrryrrr"},
+              {2, "rrrrrrr"},  {32, "rrrrGGG"}, {3, "rrrryyy"}, {2, "rrrrrrr"}};
+  auto spat = vil::spat::rsu_spat({&x}, 1'797'292'830'000'000'000LL, 1);
+  auto& first = spat.intersections[0].states[0];
+  first.movement_name = "main through";
+  first.maneuver_assist_list = {{1, 20, 100, true, false, {{1, {0x00}}}}};
+  first.state_time_speed[0].speeds = {{2, 139, 3, 300, 1, {}}};
+  spat.intersections[0].regional = {{2, {0x12, 0x34}}};
+  const auto spat_frame = vil::j2735::encode_spat_frame(spat);
+  const auto map_frame = vil::j2735::encode_map_frame(vil::spat::rsu_map({&x}, 1));
+  if (!spat_frame || !map_frame) {
+    std::cerr << "make_j2735_seeds: encoding failed\n";
+    return 1;
+  }
+  const bool ok = write(dir, "spat", spat_frame.value()) && write(dir, "map", map_frame.value()) &&
+                  write(dir, "spat_1609", wrapped(spat_frame.value()));
+  const bool vectors_ok = argc < 3 || !std::filesystem::is_directory(argv[2]) || write_vectors(dir, argv[2]);
+  return ok && vectors_ok ? 0 : 1;
+}

@@ -1,0 +1,166 @@
+// vil-rsu: the roadside unit stand-in. Broadcasts J2735 SPaT (10 Hz) and MAP
+// (1 Hz) over UDP from the fixed-time signal plan of the actual lights,
+// stamped with UTC as a real unit does. No DDS: it is not part of the vehicle.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <thread>
+
+#include "udp_socket.hpp"
+#include "vil/core/clock.hpp"
+#include "vil/j2735/j2735.hpp"
+#include "vil/log/log.hpp"
+#include "vil/node/node_cli.hpp"
+#include "vil/spat/rsu.hpp"
+
+namespace {
+
+struct RsuConfig {
+  std::string signal_plan;
+  std::vector<std::string> lights;
+  std::string destination;
+  double spat_rate_hz = 10.0;
+  double map_rate_hz = 1.0;
+  bool ieee1609_wrap = false;
+};
+
+std::string deploy_path(const std::string& p) {
+  return p.empty() || p.front() == '/' ? p : std::string(VIL_DEPLOY_DIR) + "/" + p;
+}
+
+vil::core::Result<RsuConfig> load_config(const std::string& path) {
+  auto file = vil::config::ConfigReader::from_file(path);
+  if (!file) {
+    return file.error();
+  }
+  auto rsu = file.value().section("rsu");
+  RsuConfig c;
+  c.signal_plan = deploy_path(rsu.text("signal_plan"));
+  c.lights = rsu.text_list("lights");
+  c.destination = rsu.text("destination");
+  c.spat_rate_hz = rsu.number("spat_rate_hz", 0.1, 100.0);
+  c.map_rate_hz = rsu.number("map_rate_hz", 0.0, 10.0);
+  c.ieee1609_wrap = rsu.flag("ieee1609_wrap");
+  if (auto ok = file.value().finish(); !ok) {
+    return ok.error();
+  }
+  return c;
+}
+
+vil::core::Result<std::vector<const vil::spat::PlannedIntersection*>> select_lights(
+    const vil::spat::SignalPlan& plan, const std::vector<std::string>& ids) {
+  std::vector<const vil::spat::PlannedIntersection*> out;
+  for (const auto& x : plan.intersections) {
+    if (ids.empty()) {
+      out.push_back(&x);
+    }
+  }
+  for (const auto& id : ids) {
+    const auto* x = plan.find(id);
+    if (x == nullptr) {
+      return vil::core::make_error("rsu.lights: '" + id + "' is not a light of the signal plan");
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+// IEEE 1609.2 Ieee1609Dot2Data, unsecuredData, around a MessageFrame (COER length).
+std::vector<std::uint8_t> wrap_1609(const std::vector<std::uint8_t>& frame) {
+  std::vector<std::uint8_t> out;
+  out.reserve(frame.size() + 5);
+  out.push_back(0x03);
+  out.push_back(0x80);
+  if (frame.size() >= 128) {
+    out.push_back(0x82);
+    out.push_back(static_cast<std::uint8_t>(frame.size() >> 8));
+  }
+  out.push_back(static_cast<std::uint8_t>(frame.size()));
+  for (auto b : frame) {
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  vil::node::install_stop_signal_handlers();
+  CLI::App app{"vil-rsu: roadside unit stand-in broadcasting J2735 SPaT and MAP over UDP"};
+  std::string config_path = std::string(VIL_DEPLOY_DIR) + "/config/rsu.yaml", destination, plan_path,
+              log_level = "info";
+  std::vector<std::string> lights;
+  double duration_s = 0.0, shift_s = 0.0;
+  app.add_option("--config", config_path, "configuration YAML");
+  app.add_option("--shift-s", shift_s, "delay every light's plan by this many seconds (drills and tests)");
+  app.add_option("--destination", destination, "host:port to send to (overrides rsu.destination)");
+  app.add_option("--signal-plan", plan_path, "signal plan YAML (overrides rsu.signal_plan)");
+  app.add_option("--lights", lights, "SUMO ids of the lights to broadcast (overrides rsu.lights)")->delimiter(',');
+  app.add_option("--duration-s", duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
+  CLI11_PARSE(app, argc, argv);
+  vil::log::init("vil-rsu", log_level);
+
+  auto config = load_config(config_path);
+  if (!config) {
+    return vil::node::refuse_to_start(config.error());
+  }
+  auto& c = config.value();
+  c.destination = destination.empty() ? c.destination : destination;
+  c.signal_plan = plan_path.empty() ? c.signal_plan : plan_path;
+  c.lights = lights.empty() ? c.lights : lights;
+  auto plan_file = vil::config::ConfigReader::from_file(c.signal_plan);
+  if (!plan_file) {
+    return vil::node::refuse_to_start(plan_file.error());
+  }
+  auto plan = vil::spat::read_signal_plan(plan_file.value());
+  for (auto& x : plan.intersections) {
+    x.offset_s += shift_s;
+  }
+  if (auto ok = plan_file.value().finish(); !ok) {
+    return vil::node::refuse_to_start(ok.error());
+  }
+  if (auto ok = vil::spat::check_signal_plan(plan); !ok) {
+    return vil::node::refuse_to_start(ok.error());
+  }
+  auto selected = select_lights(plan, c.lights);
+  auto socket = vil::spat::UdpSocket::sender_to(c.destination);
+  if (!selected || !socket) {
+    return vil::node::refuse_to_start(!selected ? selected.error() : socket.error());
+  }
+
+  const vil::core::UtcClock utc;
+  const vil::core::SteadyClock steady;
+  const auto period_ns = static_cast<std::int64_t>(1e9 / c.spat_rate_hz);
+  const std::int64_t map_every =
+      c.map_rate_hz > 0.0 ? std::max<std::int64_t>(1, std::llround(c.spat_rate_hz / c.map_rate_hz)) : 0;
+  const std::int64_t start_ns = steady.now_ns();
+  std::uint64_t sent_spat = 0, sent_map = 0, send_errors = 0;
+  spdlog::info("broadcasting SPaT of {} light(s) at {} Hz to {}{}", selected.value().size(), c.spat_rate_hz,
+               c.destination, c.ieee1609_wrap ? " (IEEE 1609.2 wrapped)" : "");
+  for (std::int64_t k = 0; !vil::node::stop_requested(); ++k) {
+    const std::int64_t due = start_ns + k * period_ns;
+    if (duration_s > 0.0 && vil::core::ns_to_s(due - start_ns) >= duration_s) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, due - steady.now_ns())));
+    const auto send = [&](vil::core::Result<std::vector<std::uint8_t>> frame, std::uint64_t& sent) {
+      if (!frame) {
+        spdlog::error("encoding: {}", frame.error().message);
+        ++send_errors;
+        return;
+      }
+      if (auto ok = socket.value().send(c.ieee1609_wrap ? wrap_1609(frame.value()) : frame.value()); !ok) {
+        ++send_errors;
+        spdlog::warn("{}", ok.error().message);
+        return;
+      }
+      ++sent;
+    };
+    if (map_every > 0 && k % map_every == 0) {
+      send(vil::j2735::encode_map_frame(vil::spat::rsu_map(selected.value(), 1)), sent_map);
+    }
+    send(vil::j2735::encode_spat_frame(vil::spat::rsu_spat(selected.value(), utc.now_ns(), 1)), sent_spat);
+  }
+  spdlog::info("sent {} SPaT and {} MAP messages, {} errors", sent_spat, sent_map, send_errors);
+  return 0;
+}
