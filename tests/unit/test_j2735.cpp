@@ -359,3 +359,16 @@ TEST(J2735Json, OneObjectPerMessageWithTheOperatorsFields) {
   const auto map = j::decode_to_json(j::encode_map_frame({std::nullopt, 1, {}}).value());
   EXPECT_NE(map.find("\"messageId\":18"), std::string::npos) << map;
 }
+
+// UPER gives TimeMark 16 bits, so 36002..65535 arrive as bits and must be
+// refused after decoding. asn1c 0.9.28's code drops a type's own check at its
+// first decode unless patched (common/j2735/asn/patch_skeletons.cmake), so
+// this test decodes first: ctest runs it in a process of its own.
+TEST(J2735Spat, DecodeRefusesAnOutOfRangeTimeMarkOnFirstUse) {
+  // One intersection, one movement, one event with startTime 36028 (built by
+  // encoding startTime 36001 and rewriting its 16 bits).
+  const auto bad = j::parse_hex("00000000000000000010438465E00320").value();
+  const auto refused = j::decode_spat(bad);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("TimeMark"), std::string::npos) << refused.error().message;
+}

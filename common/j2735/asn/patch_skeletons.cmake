@@ -16,3 +16,25 @@ function(vil_patch_asn1c_skeletons dir)
   string(REPLACE "${old}" "${old}\n\twhile(per_get_few_bits(pd, 1) >= 0);" text "${text}")
   file(WRITE ${file} "${text}")
 endfunction()
+
+# Constraint checks of constrained types: the generated *_inherit_TYPE_descriptor(),
+# run by the first encode, decode or free of a type, overwrites the type's own
+# check (TimeMark's 0..36001, say) with its base type's, which checks nothing;
+# from then on an out-of-range value passes. The type's descriptor already
+# holds the right check, so the overwrite is dropped.
+function(vil_patch_asn1c_inherited_checks dir)
+  file(GLOB sources ${dir}/*.c)
+  set(patched 0)
+  foreach(file ${sources})
+    file(READ ${file} text)
+    string(REGEX REPLACE "\ttd->check_constraints = asn_DEF_[A-Za-z0-9_]+\\.check_constraints;\n(\ttd->ber_decoder)"
+                         "\\1" new "${text}")
+    if(NOT new STREQUAL text)
+      file(WRITE ${file} "${new}")
+      math(EXPR patched "${patched} + 1")
+    endif()
+  endforeach()
+  if(patched EQUAL 0)
+    message(FATAL_ERROR "asn1c output changed: no inherited constraint check found to fix")
+  endif()
+endfunction()

@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> lights;
   double duration_s = 0.0, shift_s = 0.0;
   app.add_option("--config", config_path, "configuration YAML");
+  bool wrap = false;
+  app.add_flag("--ieee1609-wrap", wrap, "send each MessageFrame inside IEEE 1609.2 unsecuredData");
   app.add_option("--shift-s", shift_s, "delay every light's plan by this many seconds (drills and tests)");
   app.add_option("--destination", destination, "host:port to send to (overrides rsu.destination)");
   app.add_option("--signal-plan", plan_path, "signal plan YAML (overrides rsu.signal_plan)");
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
   c.destination = destination.empty() ? c.destination : destination;
   c.signal_plan = plan_path.empty() ? c.signal_plan : plan_path;
   c.lights = lights.empty() ? c.lights : lights;
+  c.ieee1609_wrap = c.ieee1609_wrap || wrap;
   auto plan_file = vil::config::ConfigReader::from_file(c.signal_plan);
   if (!plan_file) {
     return vil::node::refuse_to_start(plan_file.error());

@@ -139,9 +139,9 @@ IngestResult SpatIngest::take_spat(const j2735::Spat& spat, const j2735::UtcTime
                                                            ": end time " + std::to_string(*end) + " s from now");
         }
         const auto& t = *current.timing;
-        if (t.max_end_time && *t.max_end_time != j2735::kTimeMarkUnknown &&
-            j2735::seconds_until(*t.max_end_time, now).value() <
-                j2735::seconds_until(t.min_end_time, now).value_or(-1e9)) {
+        const auto max_end = t.max_end_time ? j2735::seconds_until(*t.max_end_time, now) : std::nullopt;
+        const auto min_end = j2735::seconds_until(t.min_end_time, now);
+        if (max_end && min_end && *max_end < *min_end) {
           return reject(Rejection::kImplausibleTiming,
                         where + "signal group " + std::to_string(m.signal_group) + ": maxEndTime before minEndTime");
         }
