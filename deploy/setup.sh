@@ -8,7 +8,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev coinor-libipopt-dev
   sumo
-  can-utils iproute2
+  can-utils iproute2 qemu-system-x86 busybox-static cpio
   asn1c
   clang libclang-rt-14-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev libsqlite3-dev sqlite3

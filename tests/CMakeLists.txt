@@ -93,3 +93,14 @@ add_test(NAME fuzz_j2735
                  ${VIL_FUZZ_SECONDS} $<TARGET_FILE:make_j2735_seeds> ${PROJECT_BINARY_DIR}/fuzz_work/j2735
                  ${VIL_VECTORS_DIR})
 set_tests_properties(fuzz_j2735 PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 300)
+
+# Hardware tier: SocketCAN on a real vcan0, natively or in a qemu VM (tests/hardware/run_tier.sh).
+add_executable(test_socketcan hardware/test_socketcan.cpp)
+target_link_libraries(test_socketcan PRIVATE GTest::gtest_main vil_node vil_twin_core)
+target_compile_definitions(test_socketcan PRIVATE VIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                  VIL_HW_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hardware")
+add_dependencies(test_socketcan vil-actuator)
+vil_target_defaults(test_socketcan)
+add_test(NAME hardware_tier COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hardware/run_tier.sh ${PROJECT_BINARY_DIR}
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(hardware_tier PROPERTIES LABELS hardware RUN_SERIAL TRUE TIMEOUT 300)

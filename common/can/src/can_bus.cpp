@@ -232,7 +232,9 @@ class SocketCanBus final : public CanBus {
   core::Status set_filters(const std::vector<std::uint32_t>& ids) override {
     std::vector<can_filter> filters;
     for (const auto id : ids) filters.push_back({id, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG});
-    const void* data = filters.empty() ? nullptr : filters.data();
+    // An empty kernel filter list delivers nothing; "every id" is the one filter with mask 0.
+    if (filters.empty()) filters.push_back({0, 0});
+    const void* data = filters.data();
     if (::setsockopt(fd_.get(), SOL_CAN_RAW, CAN_RAW_FILTER, data,
                      static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
       return sys_error(uri_ + ": filters");

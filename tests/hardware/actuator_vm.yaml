@@ -1,0 +1,20 @@
+# vil-actuator for the hardware tier: the shipped configuration with its
+# timeouts widened for software emulation (qemu without KVM runs about ten
+# times slower than the host; DESIGN.md). Only the bounds differ.
+runtime:
+  qos_file: qos/vil_qos.xml
+  heartbeat_rate_hz: 1
+  lockstep_timeout_s: 10
+  discovery_timeout_s: 20
+actuator:
+  loop_rate_hz: 100
+  can_bus: auto
+  auto_engage: true
+  command_timeout_s: 0.5
+  heartbeat_timeout_s: 3.0
+  can_rx_timeout_s: 0.25
+  accel_min_mps2: -8.0
+  accel_max_mps2: 4.0
+  curvature_abs_max_1pm: 0.2
+  failsafe_decel_mps2: 3.0
+  failsafe_jerk_mps3: 5.0
