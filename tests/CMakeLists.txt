@@ -78,6 +78,9 @@ get_filename_component(VIL_VECTORS_DIR ${PROJECT_SOURCE_DIR}/../shared/vectors A
 target_compile_definitions(test_j2735 PRIVATE VIL_VECTORS_DIR="${VIL_VECTORS_DIR}")
 vil_unit_test(test_spat_ingest vil_spat_core)
 vil_integration_test(test_spat_actual)
+vil_integration_test(test_operator)
+target_include_directories(test_operator PRIVATE support)
+target_link_libraries(test_operator PRIVATE vil_node vil_twin_core)
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
 
 # Fuzz tier: a bounded libFuzzer run of each target built by deploy/build.sh's clang build.
@@ -97,6 +100,7 @@ set_tests_properties(fuzz_j2735 PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 3
 # Hardware tier: SocketCAN on a real vcan0, natively or in a qemu VM (tests/hardware/run_tier.sh).
 add_executable(test_socketcan hardware/test_socketcan.cpp)
 target_link_libraries(test_socketcan PRIVATE GTest::gtest_main vil_node vil_twin_core)
+target_include_directories(test_socketcan PRIVATE support)
 target_compile_definitions(test_socketcan PRIVATE VIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                   VIL_HW_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hardware")
 add_dependencies(test_socketcan vil-actuator)

@@ -252,6 +252,21 @@
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
     </data_reader>
+    <!-- operator/request: engage, disengage, reset; rare, none may be lost -->
+    <data_writer profile_name="operator/request">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="operator/request">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    </data_reader>
     <data_reader profile_name="recorder">
         <qos>
           <reliability><kind>RELIABLE</kind></reliability>

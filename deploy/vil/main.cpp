@@ -5,13 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "actuator.h"
 #include "localization.h"
+#include "operator.h"
 #include "spat.h"
 #include "supervisor.hpp"
 #include "vil/dds/cdr.hpp"
@@ -282,6 +286,65 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
   return 0;
 }
 
+const char* state_name(vil::msg::ActuatorState s) {
+  switch (s) {
+    case vil::msg::ACTUATOR_INIT: return "INIT";
+    case vil::msg::ACTUATOR_READY: return "READY";
+    case vil::msg::ACTUATOR_ENGAGED: return "ENGAGED";
+    case vil::msg::ACTUATOR_DEGRADED: return "DEGRADED";
+    case vil::msg::ACTUATOR_FAILSAFE: return "FAILSAFE";
+    case vil::msg::ACTUATOR_MANUAL: return "MANUAL";
+  }
+  return "?";
+}
+
+// Sends one operator request to the actuator unit on `domain` and reports
+// the transition it caused: 0 when the unit changed state, 1 when it did
+// not (the reason is printed), 2 when no actuator unit answered.
+int cmd_operator(const std::string& action, int domain, double timeout_s, const std::string& name) {
+  const vil::core::SteadyClock clock;
+  auto participant = vil::dds::Participant::create(
+      {std::string(vil::dds::process::kOperator), domain, std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml"}, clock);
+  if (!participant) {
+    spdlog::error("{}", participant.error().message);
+    return 2;
+  }
+  auto& p = *participant.value();
+  auto writer = p.writer<vil::msg::OperatorRequest>(vil::dds::topic::kOperatorRequest);
+  auto reader = p.reader<vil::msg::ActuatorStatus>(vil::dds::topic::kActuatorStatus);
+  if (!writer || !reader) {
+    spdlog::error("{}", !writer ? writer.error().message : reader.error().message);
+    return 2;
+  }
+  std::optional<vil::msg::ActuatorStatus> latest;
+  reader.value().on_message([&](const vil::msg::ActuatorStatus& s, const vil::dds::SampleMeta&) { latest = s; });
+  const auto deadline = clock.now_ns() + vil::core::s_to_ns(timeout_s);
+  const auto wait_for = [&](const std::function<bool()>& done) {
+    while (!done() && clock.now_ns() < deadline && !vil::node::stop_requested()) {
+      p.drain_readers();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return done();
+  };
+  if (!wait_for([&] { return latest.has_value() && writer.value()->matched_readers() > 0; })) {
+    spdlog::error("operator: no vil-actuator answered on domain {} within {} s", domain, timeout_s);
+    return 2;
+  }
+  const auto before = *latest;
+  vil::msg::OperatorRequest request;
+  request.action(action == "reset" ? vil::msg::OPERATOR_RESET : vil::msg::OPERATOR_ENGAGE);
+  request.operator_name(name);
+  writer.value()->publish(request);
+  if (!wait_for([&] { return latest->transitions() != before.transitions(); })) {
+    std::cout << "vil-actuator stays " << state_name(latest->state()) << " (" << latest->reason() << "): " << action
+              << " has no effect in this state\n";
+    return 1;
+  }
+  std::cout << "vil-actuator: " << state_name(before.state()) << " -> " << state_name(latest->state()) << " ("
+            << latest->reason() << ")\n";
+  return 0;
+}
+
 // One JSON object per input line; a bad line prints {"error": ...} and the
 // exit code is 1 if any line was bad.
 int cmd_spat_decode(const std::string& input) {
@@ -375,8 +438,21 @@ int main(int argc, char** argv) {
   spat_decode_cmd->add_option("file", spat_input, "file of hex lines ('-': standard input)");
   spat_cmd->require_subcommand(1);
 
+  std::string op_action;
+  int op_domain = 0;
+  double op_timeout_s = 5.0;
+  std::string op_name = std::getenv("USER") != nullptr ? std::getenv("USER") : "operator";
+  auto* op_cmd = app.add_subcommand("operator", "ask the actuator unit to engage or to reset a latched fault");
+  op_cmd->add_option("action", op_action, "engage | reset")->required()->check(CLI::IsMember({"engage", "reset"}));
+  op_cmd->add_option("--domain", op_domain, "DDS domain of the running stack")->required()->check(CLI::Range(0, 232));
+  op_cmd->add_option("--timeout-s", op_timeout_s, "how long to wait for the actuator unit")->capture_default_str();
+  op_cmd->add_option("--name", op_name, "who asks (logged by the actuator unit)");
+
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
+  if (*op_cmd) {
+    return cmd_operator(op_action, op_domain, op_timeout_s, op_name);
+  }
   if (*spat_decode_cmd) {
     return cmd_spat_decode(spat_input);
   }

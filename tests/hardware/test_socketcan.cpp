@@ -15,13 +15,10 @@
 #include <sstream>
 #include <thread>
 
-#include "actuator.h"
-#include "control.h"
-#include "vehicle.h"
+#include "planner_vehicle_stand_in.hpp"
 #include "vil/can/can_bus.hpp"
 #include "vil/core/clock.hpp"
 #include "vil/node/node_runtime.hpp"
-#include "vil/twin/vehicle_can_link.hpp"
 #include "vil_dbc.hpp"
 
 namespace dbc = vil::can::dbc;
@@ -193,80 +190,6 @@ TEST(SocketCan, CandumpSeesEveryFrameTheBackendSends) {
   }
 }
 
-namespace {
-
-// The planner's side of the loop (a speed controller publishing
-// control/command over DDS, with the planner's heartbeat) and the vehicle's
-// side (the twin's virtual vehicle on the same vcan), around the real
-// vil-actuator process.
-class PlannerAndVehicle {
- public:
-  explicit PlannerAndVehicle(vil::node::NodeRuntime& runtime) : runtime_(runtime) {}
-
-  vil::core::Status wire() {
-    auto& p = runtime_.participant();
-    auto cmd = p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
-    auto status = p.reader<vil::msg::ActuatorStatus>(vil::dds::topic::kActuatorStatus);
-    auto state = p.reader<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);  // as the planner reads it
-    auto bus = vil::can::open_can_bus(uri());
-    if (!cmd || !status || !state || !bus) {
-      return vil::core::make_error(!cmd ? cmd.error().message : !status ? status.error().message : bus.error().message);
-    }
-    command_writer_ = cmd.value();
-    state.value().on_message([this](const vil::msg::VehicleState&, const vil::dds::SampleMeta&) { ++vehicle_states; });
-    status.value().on_message([this](const vil::msg::ActuatorStatus& s, const vil::dds::SampleMeta& m) {
-      states.push_back({m.receive_ns, s.state()});
-    });
-    bus_ = std::move(bus.value());
-    link_.reset({});
-    runtime_.add_periodic("vehicle", 100.0, [this](std::int64_t now) { step_vehicle(now); });
-    runtime_.add_periodic("command", 20.0, [this](std::int64_t) { publish_command(); });
-    return vil::core::Ok{};
-  }
-
-  std::vector<std::pair<std::int64_t, vil::msg::ActuatorState>> states;
-  double max_speed_mps = 0.0;
-  std::uint64_t vehicle_states = 0;
-  std::vector<double> speed_after_8s_mps;
-
- private:
-  void step_vehicle(std::int64_t now_ns) {
-    received_.clear();
-    bus_->receive(received_, 64, 0);
-    sent_.clear();
-    link_.step(now_ns, 0.01, received_, sent_, (steps_++ % 10) == 0);
-    for (const auto& f : sent_) {
-      (void)bus_->send(f);
-    }
-    max_speed_mps = std::max(max_speed_mps, link_.truth().speed_mps);
-    if (steps_ > 800 && steps_ <= 1100) {  // 8 to 11 s: settled, and the actuator unit still running
-      speed_after_8s_mps.push_back(link_.truth().speed_mps);
-    }
-  }
-
-  void publish_command() {
-    const double v = link_.truth().speed_mps;
-    command_.accel_mps2(std::clamp(0.8 * (kTargetSpeedMps - v), -1.0, 1.0));
-    command_.curvature_1pm(0.0);
-    command_writer_->publish(command_);
-  }
-
- public:
-  static constexpr double kTargetSpeedMps = 4.0;
-  const vil::twin::VehicleLinkCounters& vehicle_counters() const { return link_.counters(); }
-
- private:
-  vil::node::NodeRuntime& runtime_;
-  std::unique_ptr<vil::can::CanBus> bus_;
-  vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{300'000'000, 3.0, 0.001}};
-  std::vector<vil::can::CanFrame> received_, sent_;
-  std::uint64_t steps_ = 0;
-  vil::dds::Writer<vil::msg::ControlCommand>* command_writer_ = nullptr;
-  vil::msg::ControlCommand command_;
-};
-
-}  // namespace
-
 TEST(VcanClosedLoop, ActuatorUnitStaysEngagedAndTracksTheCommandedSpeedForTenSeconds) {
   constexpr int kDomain = 68;
   constexpr std::int64_t kEngagedNs = 10'000'000'000;
@@ -292,7 +215,7 @@ TEST(VcanClosedLoop, ActuatorUnitStaysEngagedAndTracksTheCommandedSpeedForTenSec
   options.duration_s = 14.0;
   auto runtime = vil::node::NodeRuntime::create(options);
   ASSERT_TRUE(runtime) << runtime.error().message;
-  PlannerAndVehicle loop(*runtime.value());
+  vil::test::PlannerAndVehicle loop(*runtime.value(), uri());
   ASSERT_TRUE(loop.wire());
   EXPECT_EQ(runtime.value()->run(), 0);
   int status = 0;
@@ -315,10 +238,10 @@ TEST(VcanClosedLoop, ActuatorUnitStaysEngagedAndTracksTheCommandedSpeedForTenSec
   ASSERT_FALSE(loop.states.empty());
   EXPECT_GE(loop.states.back().first - engaged_at, kEngagedNs) << "engaged for less than 10 s";
   // The vehicle followed: up to the commanded speed without overshoot, held there.
-  EXPECT_LT(loop.max_speed_mps, PlannerAndVehicle::kTargetSpeedMps + 0.5);
+  EXPECT_LT(loop.max_speed_mps, vil::test::PlannerAndVehicle::kTargetSpeedMps + 0.5);
   ASSERT_FALSE(loop.speed_after_8s_mps.empty());
   for (double v : loop.speed_after_8s_mps) {
-    EXPECT_NEAR(v, PlannerAndVehicle::kTargetSpeedMps, 0.5);
+    EXPECT_NEAR(v, vil::test::PlannerAndVehicle::kTargetSpeedMps, 0.5);
   }
   EXPECT_GT(loop.vehicle_counters().commands_accepted, 900U);  // 100 Hz ACT_CMD over 10 s and more
   EXPECT_EQ(loop.vehicle_counters().commands_rejected, 0U);

@@ -6,6 +6,7 @@
 #include "actuator.h"
 #include "control.h"
 #include "health.h"
+#include "operator.h"
 #include "plan.h"
 #include "vehicle.h"
 #include "vil/control/actuator_controller.hpp"
@@ -79,6 +80,13 @@ class ActuatorNode {
     command.value().on_message([this](const vil::msg::ControlCommand& m, const vil::dds::SampleMeta& meta) {
       pending_command_ = safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()};
       command_receive_ns_ = meta.receive_ns;
+    });
+    auto request = p.reader<vil::msg::OperatorRequest>(vil::dds::topic::kOperatorRequest);
+    if (!request) return request.error();
+    request.value().on_message([this](const vil::msg::OperatorRequest& r, const vil::dds::SampleMeta&) {
+      const bool reset = r.action() == vil::msg::OPERATOR_RESET;
+      (reset ? reset_pending_ : engage_pending_) = true;
+      spdlog::info("operator '{}' requests {}", r.operator_name(), reset ? "reset" : "engage");
     });
     runtime_.on_heartbeat([this](const vil::msg::Heartbeat& hb, std::int64_t receive_ns) {
       if (hb.process() == vil::dds::process::kPlanner) last_heartbeat_ns_ = receive_ns;
@@ -191,7 +199,10 @@ class ActuatorNode {
     in.last_vehicle_frame_ns = last_vehicle_frame_ns_;
     in.brake_pedal = vehicle_.brake_pedal_pressed();
     in.vehicle_speed_mps = vehicle_.speed_mps();
-    in.engage_request = config_.auto_engage && fail_safe_.status().state == safety::SafetyState::kReady;
+    in.engage_request =
+        engage_pending_ || (config_.auto_engage && fail_safe_.status().state == safety::SafetyState::kReady);
+    in.reset_request = reset_pending_;
+    engage_pending_ = reset_pending_ = false;  // an operator request is an edge: it acts in this step or not at all
     const auto& st = fail_safe_.step(in);
     if (st.changed) {
       spdlog::info("fail-safe: {} ({})", safety::to_string(st.state), safety::to_string(st.reason));
@@ -245,6 +256,7 @@ class ActuatorNode {
   vil::control::LongitudinalController longitudinal_;
   vil::control::LateralController lateral_;
   std::unique_ptr<vil::node::CanChannel> channel_;
+  bool engage_pending_ = false, reset_pending_ = false;
   vil::can::AliveCounterCheck dyn_counter_, wheel_counter_, steer_counter_, energy_counter_;
   std::optional<safety::CommandSample> pending_command_;
   safety::CommandSample command_;

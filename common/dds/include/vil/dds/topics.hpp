@@ -31,6 +31,7 @@ constexpr std::string_view kEnergyMeasurement = "energy/measurement";
 constexpr std::string_view kActuatorStatus = "actuator/status";
 constexpr std::string_view kHeartbeat = "health/heartbeat";
 constexpr std::string_view kFaultInjection = "fault/injection";
+constexpr std::string_view kOperatorRequest = "operator/request";
 }  // namespace topic
 
 namespace process {
@@ -39,6 +40,7 @@ constexpr std::string_view kPlanner = "vil-planner";
 constexpr std::string_view kActuator = "vil-actuator";
 constexpr std::string_view kRecorder = "vil-recorder";
 constexpr std::string_view kSpatIngest = "vil-spat-ingest";
+constexpr std::string_view kOperator = "vil";  // the operator's front door
 constexpr std::string_view kAnyProcess = "*";
 }  // namespace process
 
@@ -58,6 +60,7 @@ inline constexpr TopicSpec kTopics[] = {
   {topic::kActuatorStatus,    "vil::msg::ActuatorStatus",    process::kActuator,   "vil-planner"},
   {topic::kHeartbeat,         "vil::msg::Heartbeat",         process::kAnyProcess, "vil-twin,vil-planner,vil-actuator"},
   {topic::kFaultInjection,    "vil::msg::FaultInjection",    process::kAnyProcess, "vil-twin,vil-planner,vil-actuator"},
+  {topic::kOperatorRequest,   "vil::msg::OperatorRequest",   process::kOperator,   "vil-actuator"},
 };
 // clang-format on
 

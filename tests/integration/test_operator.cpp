@@ -1,0 +1,130 @@
+// Integration: the operator's requests (vil operator engage|reset) to the
+// real vil-actuator, closed over CAN-over-UDP around the virtual vehicle: a
+// latched fault stays latched until a reset, and with auto_engage off the
+// unit engages only when asked.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "planner_vehicle_stand_in.hpp"
+#include "process_helpers.hpp"
+
+using vil::msg::ActuatorState;
+using vil::test::bin;
+
+namespace {
+
+struct LoopRun {
+  std::vector<std::pair<std::int64_t, ActuatorState>> states;
+  vil::test::CommandResult op;
+  std::int64_t op_started_ns = 0, op_finished_ns = 0;
+};
+
+// vil-actuator (with `config`) against the stand-in for `duration_s`; `vil
+// operator ACTION` runs at `op_at_s` (waiting up to `op_timeout_s` for the
+// unit: discovery on a loaded machine can take seconds); commands are sent
+// while `commanding(t)`.
+LoopRun run_loop(int domain, const std::string& config, const std::string& action, double op_at_s,
+                 std::function<bool(double)> commanding, double op_timeout_s = 8.0) {
+  const int port = 29500 + 2 * domain;
+  const std::string actuator_uri = "udp:127.0.0.1:" + std::to_string(port) + ",127.0.0.1:" + std::to_string(port + 1);
+  const std::string vehicle_uri = "udp:127.0.0.1:" + std::to_string(port + 1) + ",127.0.0.1:" + std::to_string(port);
+  const auto log = vil::test::temp_file("operator_actuator", ".log");
+  const auto actuator =
+      vil::test::spawn({bin("vil-actuator"), "--domain", std::to_string(domain), "--config", config, "--can-bus",
+                        actuator_uri, "--peers", "vil-planner,vil-actuator", "--duration-s", "11"},
+                       log);
+  vil::node::RuntimeOptions options;
+  options.process = "vil-planner";
+  options.domain_id = domain;
+  options.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
+  options.run_processes = {"vil-planner", "vil-actuator"};
+  options.discovery_timeout_s = 20.0;
+  options.duration_s = 10.0;
+  auto runtime = vil::node::NodeRuntime::create(options);
+  EXPECT_TRUE(runtime);
+  LoopRun out;
+  if (!runtime) {
+    return out;
+  }
+  vil::test::PlannerAndVehicle loop(*runtime.value(), vehicle_uri);
+  loop.commanding = std::move(commanding);
+  EXPECT_TRUE(loop.wire());
+  const vil::core::SteadyClock clock;
+  std::thread op([&] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(op_at_s));
+    out.op_started_ns = clock.now_ns();
+    out.op = vil::test::run_command(bin("vil") + " operator " + action + " --domain " + std::to_string(domain) +
+                                    " --name test --timeout-s " + std::to_string(op_timeout_s));
+    out.op_finished_ns = clock.now_ns();
+  });
+  EXPECT_EQ(runtime.value()->run(), 0);
+  op.join();
+  EXPECT_EQ(vil::test::wait_exit(actuator, 20), 0) << vil::test::read_file(log);
+  out.states = loop.states;
+  return out;
+}
+
+// The first time at or after `from_ns` the unit reported `state` (-1: never).
+std::int64_t first(const LoopRun& r, ActuatorState state, std::int64_t from_ns) {
+  for (const auto& [t, s] : r.states) {
+    if (t >= from_ns && s == state) {
+      return t;
+    }
+  }
+  return -1;
+}
+
+std::string actuator_config(bool auto_engage) {
+  const auto path = vil::test::temp_file("operator_actuator", ".yaml");
+  std::ifstream in(std::string(VIL_DEPLOY_DIR) + "/config/actuator.yaml");
+  std::ofstream out(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("auto_engage:") != std::string::npos) {
+      line = std::string("  auto_engage: ") + (auto_engage ? "true" : "false");
+    }
+    out << line << "\n";
+  }
+  return path;
+}
+
+}  // namespace
+
+TEST(Operator, ALatchedFaultHoldsUntilTheOperatorResetsIt) {
+  // Commands stop from 3 to 4.5 s: command timeout, FAILSAFE, a stop; they
+  // resume, the fault stays latched; the reset at 6.5 s clears it.
+  const auto r = run_loop(69, actuator_config(true), "reset", 6.5, [](double t) { return t < 3.0 || t > 4.5; });
+  ASSERT_FALSE(r.states.empty());
+  const auto engaged = first(r, vil::msg::ACTUATOR_ENGAGED, 0);
+  const auto failsafe = first(r, vil::msg::ACTUATOR_FAILSAFE, 0);
+  ASSERT_GE(engaged, 0);
+  ASSERT_GT(failsafe, engaged);
+  EXPECT_EQ(r.op.exit_code, 0) << r.op.output;
+  EXPECT_NE(r.op.output.find("FAILSAFE -> INIT"), std::string::npos) << r.op.output;
+  for (const auto& [t, s] : r.states) {
+    if (t > failsafe && t < r.op_started_ns) {
+      EXPECT_EQ(s, vil::msg::ACTUATOR_FAILSAFE) << "the fault did not stay latched";
+    }
+  }
+  EXPECT_GT(first(r, vil::msg::ACTUATOR_ENGAGED, r.op_started_ns), 0) << "not engaged again after the reset";
+}
+
+TEST(Operator, WithAutoEngageOffTheUnitEngagesOnlyWhenAsked) {
+  const auto r = run_loop(70, actuator_config(false), "engage", 4.0, [](double) { return true; });
+  const auto ready = first(r, vil::msg::ACTUATOR_READY, 0);
+  ASSERT_GE(ready, 0);
+  EXPECT_EQ(first(r, vil::msg::ACTUATOR_ENGAGED, 0) < r.op_started_ns, false) << "engaged before it was asked";
+  EXPECT_EQ(r.op.exit_code, 0) << r.op.output;
+  EXPECT_NE(r.op.output.find("READY -> ENGAGED"), std::string::npos) << r.op.output;
+  EXPECT_GT(first(r, vil::msg::ACTUATOR_ENGAGED, r.op_started_ns), 0);
+}
+
+TEST(Operator, AResetWithNoFaultHasNoEffectAndSaysSo) {
+  const auto r = run_loop(
+      71, actuator_config(true), "reset", 2.0, [](double) { return true; }, 4.0);
+  EXPECT_EQ(r.op.exit_code, 1) << r.op.output;
+  EXPECT_NE(r.op.output.find("stays ENGAGED"), std::string::npos) << r.op.output;
+}
