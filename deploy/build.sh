@@ -9,7 +9,7 @@ cmake --build "$root/build" -j "$jobs"
 if command -v clang++ > /dev/null; then
   cmake -S "$root" -B "$root/build/fuzz" -DVIL_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-  cmake --build "$root/build/fuzz" --target fuzz_j2735 -j "$jobs"
+  cmake --build "$root/build/fuzz" --target fuzz_j2735 fuzz_can fuzz_config -j "$jobs"
 else
   echo "build: clang++ not found: no fuzz targets (the fuzz tests will fail); run deploy/setup.sh" >&2
 fi

@@ -84,18 +84,25 @@ target_link_libraries(test_operator PRIVATE vil_node vil_twin_core)
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
 
 # Fuzz tier: a bounded libFuzzer run of each target built by deploy/build.sh's clang build.
-add_executable(make_j2735_seeds fuzz/make_j2735_seeds.cpp)
-target_link_libraries(make_j2735_seeds PRIVATE vil_spat_core vil_j2735)
-vil_target_defaults(make_j2735_seeds)
+add_executable(make_fuzz_seeds fuzz/make_fuzz_seeds.cpp)
+target_link_libraries(make_fuzz_seeds PRIVATE vil_spat_core vil_j2735 vil_can)
+target_compile_definitions(make_fuzz_seeds PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
+vil_target_defaults(make_fuzz_seeds)
 if(VIL_FUZZ)
   add_subdirectory(fuzz)
 endif()
-set(VIL_FUZZ_SECONDS 60 CACHE STRING "length of each bounded fuzz run in the test command")
-add_test(NAME fuzz_j2735
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz/bin/fuzz_j2735
-                 ${VIL_FUZZ_SECONDS} $<TARGET_FILE:make_j2735_seeds> ${PROJECT_BINARY_DIR}/fuzz_work/j2735
-                 ${VIL_VECTORS_DIR})
-set_tests_properties(fuzz_j2735 PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 300)
+set(VIL_FUZZ_SECONDS 60 CACHE STRING "length of the J2735 fuzz run in the test command")
+set(VIL_FUZZ_SHORT_SECONDS 30 CACHE STRING "length of the CAN and configuration fuzz runs")
+foreach(corpus j2735 can config)
+  set(seconds ${VIL_FUZZ_SHORT_SECONDS})
+  if(corpus STREQUAL "j2735")
+    set(seconds ${VIL_FUZZ_SECONDS})
+  endif()
+  add_test(NAME fuzz_${corpus}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz/bin/fuzz_${corpus} ${seconds}
+                   $<TARGET_FILE:make_fuzz_seeds> ${corpus} ${PROJECT_BINARY_DIR}/fuzz_work/${corpus} ${VIL_VECTORS_DIR})
+  set_tests_properties(fuzz_${corpus} PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 300)
+endforeach()
 
 # Hardware tier: SocketCAN on a real vcan0, natively or in a qemu VM (tests/hardware/run_tier.sh).
 add_executable(test_socketcan hardware/test_socketcan.cpp)

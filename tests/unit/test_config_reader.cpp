@@ -91,3 +91,12 @@ TEST(ConfigReader, InvalidYamlAndMissingFileAreErrors) {
   ASSERT_FALSE(f.ok());
   EXPECT_NE(f.error().message.find("/nonexistent/vil.yaml"), std::string::npos);
 }
+
+// Found by the configuration fuzzer: a complex YAML key made finish() throw.
+TEST(ConfigReader, AListOrMappingAsAKeyIsAnErrorNotAnException) {
+  auto r = vil::config::ConfigReader::from_string("a: 1\n? [x, y]\n: 2\n", "test");
+  (void)r.integer("a", 0, 10);
+  auto ok = r.finish();
+  ASSERT_FALSE(ok.ok());
+  EXPECT_NE(ok.error().message.find("a key that is a list or mapping"), std::string::npos) << ok.error().message;
+}

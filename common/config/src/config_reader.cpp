@@ -220,7 +220,12 @@ std::vector<ConfigReader> ConfigReader::section_list(const std::string& key) {
 void ConfigReader::collect_unknown_keys(const State& state, Shared& shared) {
   if (state.node.IsMap()) {
     for (const auto& kv : state.node) {
-      const auto key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {  // YAML allows a list or mapping as a key; no configuration has one
+        shared.errors.push_back("a key that is a list or mapping under '" +
+                                (state.path.empty() ? "(top)" : state.path) + "'");
+        continue;
+      }
+      const auto& key = kv.first.Scalar();
       if (state.read_keys.count(key) == 0) {
         shared.errors.push_back("unknown key '" + (state.path.empty() ? key : state.path + "." + key) + "'");
       }
