@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The README's run command: installs what is needed, builds, and runs the
-# main job on embedded defaults (lockstep, the default scenario).
+# main job on embedded defaults: the paper's experiment (vil experiment:
+# baseline and proposed strategy on the same 4 traffic seeds of the default
+# 4 km scenario, lockstep, libsumo in-process, DDS on this host). Extra
+# arguments go to `vil experiment` (e.g. --runs 10, --strategies ...).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/deploy/setup.sh"
 "$root/deploy/build.sh"
 mkdir -p "$root/build/runs"
-rec="$root/build/runs/run-$(date +%Y%m%d-%H%M%S).db"
-exec "$root/build/bin/vil" run --mode lockstep --duration-s "${VIL_DURATION_S:-1500}" --record "$rec" "$@"
+exec "$root/build/bin/vil" experiment --duration-s "${VIL_DURATION_S:-1500}" "$@"

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "actuator.h"
+#include "experiment.hpp"
 #include "localization.h"
 #include "operator.h"
 #include "spat.h"
@@ -67,7 +68,7 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
                                            "--peers",  join(processes)};
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
-    ChildSpec s{p, common};
+    ChildSpec s{p, common, ""};
     if (p == "vil-twin") {
       if (a.mode == "lockstep") {
         s.args.insert(s.args.end(), {"--duration-s", std::to_string(a.duration_s)});
@@ -149,7 +150,8 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
   Supervisor sup(vil::front::executable_dir());
   ChildSpec s{"vil-recorder",
               {"--domain", std::to_string(domain), "--mode", mode, "--output", output, "--duration-s",
-               std::to_string(duration_s)}};
+               std::to_string(duration_s)},
+              ""};
   if (!sup.start(s)) {
     return 2;
   }
@@ -448,8 +450,32 @@ int main(int argc, char** argv) {
   op_cmd->add_option("--timeout-s", op_timeout_s, "how long to wait for the actuator unit")->capture_default_str();
   op_cmd->add_option("--name", op_name, "who asks (logged by the actuator unit)");
 
+  vil::front::ExperimentArgs exp;
+  auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: every strategy on the same traffic seeds");
+  exp_cmd->add_option("--runs", exp.runs, "traffic seeds per strategy")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  exp_cmd->add_option("--first-seed", exp.first_seed, "seeds first-seed .. first-seed + runs - 1")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  exp_cmd->add_option("--strategies", exp.strategies, "the first is the reference for the improvement")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}))
+      ->capture_default_str();
+  exp_cmd->add_option("--scenario", exp.scenario, "scenario YAML (default: the twin's configured scenario)");
+  exp_cmd->add_option("--record", exp.dir, "keep every run's recording, summary and log in this folder");
+  exp_cmd->add_option("--json", exp.json, "write the table as JSON here too");
+  exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16))->capture_default_str();
+  exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
+  if (*exp_cmd) {
+    vil::node::install_stop_signal_handlers();
+    return vil::front::cmd_experiment(exp);
+  }
   if (*op_cmd) {
     return cmd_operator(op_action, op_domain, op_timeout_s, op_name);
   }

@@ -1,5 +1,6 @@
 #include "supervisor.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -38,6 +39,13 @@ bool Supervisor::start(const ChildSpec& spec) {
     return false;
   }
   if (pid == 0) {
+    if (!spec.log_path.empty()) {
+      const int fd = ::open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+      }
+    }
     execv(path.c_str(), argv.data());
     std::fprintf(stderr, "vil: cannot execute %s: %s\n", path.c_str(), std::strerror(errno));
     _exit(127);

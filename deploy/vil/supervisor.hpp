@@ -10,6 +10,7 @@ namespace vil::front {
 struct ChildSpec {
   std::string name;  // process name, e.g. vil-planner
   std::vector<std::string> args;
+  std::string log_path;  // stdout and stderr go here when set (else to ours)
 };
 
 struct Child {

@@ -34,6 +34,7 @@ vmlinuz="$(ls "$work/kernel/root/boot/vmlinuz-"* | head -1)"
 modules="$(ls -d "$work/kernel/root/lib/modules/"* | head -1)"
 
 root="$work/initramfs"
+# /tmp stays part of the (writable) initramfs: the build may live under /tmp.
 rm -rf "$root" && mkdir -p "$root"/{bin,proc,sys,dev,tmp,modules,etc}
 cp /bin/busybox "$root/bin/busybox"
 for applet in sh mount mkdir insmod poweroff sleep cat echo; do ln -s busybox "$root/bin/$applet"; done
@@ -55,7 +56,6 @@ mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
 mkdir -p /dev/shm
 mount -t tmpfs shm /dev/shm
-mount -t tmpfs tmp /tmp
 for m in can can-raw can-dev vcan; do insmod /modules/\$m.ko; done
 ip link set lo up
 ip link add dev vcan0 type vcan && ip link set vcan0 up

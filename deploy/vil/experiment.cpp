@@ -1,0 +1,273 @@
+#include "experiment.hpp"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "actuator.h"
+#include "localization.h"
+#include "run_metrics.hpp"
+#include "supervisor.hpp"
+#include "vehicle.h"
+#include "vil/dds/cdr.hpp"
+#include "vil/log/log.hpp"
+#include "vil/node/node_runtime.hpp"
+#include "vil/recording/recording.hpp"
+#include "world.h"
+
+namespace vil::front {
+
+namespace {
+
+struct RunPlan {
+  std::string strategy;
+  int seed = 0;
+  std::string stem;  // dir/strategy-seedN
+};
+
+struct RunResult {
+  RunPlan plan;
+  int exit_code = -1;
+  double wall_s = 0.0;
+  RunMetrics metrics;
+  int ego_collisions = -1;
+  bool route_complete = false;
+  std::string error;
+};
+
+double seconds(std::int64_t ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+
+// The figures of one run from its recording and the twin's summary.
+void read_run(RunResult& r) {
+  auto reader = recording::RecordingReader::open(r.plan.stem + ".db");
+  if (!reader) {
+    r.error = reader.error().message;
+    return;
+  }
+  MetricsInputs in;
+  std::vector<std::pair<double, double>> torque_at;  // t, wheel torque request
+  const auto status = reader.value()->for_each("", [&](const recording::RecordedSample& s) {
+    const double t = seconds(s.source_stamp_ns);
+    if (s.topic == dds::topic::kLocalization) {
+      msg::Localization m;
+      if (dds::from_cdr(s.data, m)) in.ego.push_back({t, m.s_m(), m.speed_mps(), m.lane_index()});
+    } else if (s.topic == dds::topic::kEnergyMeasurement) {
+      msg::EnergyMeasurement m;
+      if (dds::from_cdr(s.data, m)) in.energy.push_back({t, m.fuel_power_w(), m.battery_power_w()});
+    } else if (s.topic == dds::topic::kActuatorStatus) {
+      msg::ActuatorStatus m;
+      if (dds::from_cdr(s.data, m)) {
+        in.failsafe.push_back(m.state() == msg::ACTUATOR_FAILSAFE);
+        torque_at.emplace_back(t, m.wheel_torque_request_nm());
+      }
+    } else if (s.topic == dds::topic::kWorldVehicles) {
+      msg::WorldVehicles m;
+      if (dds::from_cdr(s.data, m)) {
+        for (const auto& v : m.vehicles()) in.neighbours.push_back({t, v.s_m(), v.length_m(), v.lane_index()});
+      }
+    }
+    return true;
+  });
+  if (!status) {
+    r.error = status.error().message;
+    return;
+  }
+  std::size_t k = 0;
+  for (const auto& [t, torque] : torque_at) {  // each torque with the ego's speed at its time
+    while (k + 1 < in.ego.size() && in.ego[k + 1].t_s <= t) ++k;
+    if (!in.ego.empty()) in.torque.push_back({t, torque, in.ego[k].speed_mps});
+  }
+  r.metrics = compute_run_metrics(in);
+  std::ifstream summary(r.plan.stem + ".json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  std::smatch m;
+  if (std::regex_search(text, m, std::regex("\"ego_collisions\":([0-9]+)"))) r.ego_collisions = std::stoi(m[1]);
+  r.route_complete = text.find("\"route_complete\":true") != std::string::npos;
+}
+
+struct Spread {
+  double mean = 0.0, sd = 0.0;
+};
+
+template <class F>
+Spread spread(const std::vector<RunResult>& runs, const std::string& strategy, F value) {
+  std::vector<double> v;
+  for (const auto& r : runs) {
+    if (r.plan.strategy == strategy && r.error.empty()) v.push_back(value(r));
+  }
+  Spread s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x / static_cast<double>(v.size());
+  for (double x : v) s.sd += (x - s.mean) * (x - s.mean) / static_cast<double>(v.size() > 1 ? v.size() - 1 : 1);
+  s.sd = std::sqrt(s.sd);
+  return s;
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << v;
+  return o.str();
+}
+
+void print_table(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
+  std::cout << "\n"
+            << std::left << std::setw(14) << "strategy" << std::right << std::setw(5) << "seed" << std::setw(8)
+            << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7) << "stops"
+            << std::setw(8) << "time s" << std::setw(6) << "LCs" << std::setw(9) << "min gap" << std::setw(7) << "coll."
+            << std::setw(7) << "f-safe" << std::setw(9) << "complete"
+            << "\n";
+  for (const auto& r : runs) {
+    const auto& m = r.metrics;
+    std::cout << std::left << std::setw(14) << r.plan.strategy << std::right << std::setw(5) << r.plan.seed;
+    if (!r.error.empty()) {
+      std::cout << "  " << r.error << "\n";
+      continue;
+    }
+    std::cout << std::setw(8) << fixed(m.mpge, 1) << std::setw(8) << fixed(m.energy_kwh, 3) << std::setw(10)
+              << fixed(m.model_energy_kwh, 3) << std::setw(7) << m.full_stops << std::setw(8)
+              << fixed(m.travel_time_s, 0) << std::setw(6) << m.lane_changes << std::setw(9)
+              << (m.min_gap_m < 0 ? std::string("-") : fixed(m.min_gap_m, 1)) << std::setw(7) << r.ego_collisions
+              << std::setw(7) << m.failsafe_activations << std::setw(9) << (r.route_complete ? "yes" : "no") << "\n";
+  }
+  std::cout << "\nmean ± sd\n";
+  const auto& base = strategies.front();
+  const auto mpge = [](const RunResult& r) { return r.metrics.mpge; };
+  const auto stops = [](const RunResult& r) { return static_cast<double>(r.metrics.full_stops); };
+  const auto time = [](const RunResult& r) { return r.metrics.travel_time_s; };
+  const auto kwh = [](const RunResult& r) { return r.metrics.energy_kwh; };
+  for (const auto& s : strategies) {
+    const auto a = spread(runs, s, mpge), b = spread(runs, s, stops), c = spread(runs, s, time),
+               d = spread(runs, s, kwh);
+    std::cout << std::left << std::setw(14) << s << std::right << " MPGe " << fixed(a.mean, 1) << " ± "
+              << fixed(a.sd, 1) << "   kWh " << fixed(d.mean, 3) << " ± " << fixed(d.sd, 3) << "   stops "
+              << fixed(b.mean, 1) << " ± " << fixed(b.sd, 1) << "   time " << fixed(c.mean, 0) << " ± "
+              << fixed(c.sd, 0) << " s";
+    if (s != base && spread(runs, base, mpge).mean > 0.0) {
+      const auto pct = [](double x, double ref) { return ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0; };
+      std::cout << "   vs " << base << ": MPGe " << std::showpos << fixed(pct(a.mean, spread(runs, base, mpge).mean), 1)
+                << " %, stops " << fixed(pct(b.mean, spread(runs, base, stops).mean), 1) << " %, time "
+                << fixed(pct(c.mean, spread(runs, base, time).mean), 1) << " %" << std::noshowpos;
+    }
+    std::cout << "\n";
+  }
+}
+
+void write_json(const std::string& path, const std::vector<RunResult>& runs) {
+  std::ofstream out(path);
+  out << "{\"runs\":[";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    const auto& m = r.metrics;
+    out << (i ? "," : "") << "{\"strategy\":\"" << r.plan.strategy << "\",\"seed\":" << r.plan.seed
+        << ",\"exit_code\":" << r.exit_code << ",\"wall_s\":" << fixed(r.wall_s, 1) << ",\"mpge\":" << m.mpge
+        << ",\"energy_kwh\":" << m.energy_kwh << ",\"model_energy_kwh\":" << m.model_energy_kwh
+        << ",\"full_stops\":" << m.full_stops << ",\"travel_time_s\":" << m.travel_time_s
+        << ",\"distance_m\":" << m.distance_m << ",\"lane_changes\":" << m.lane_changes
+        << ",\"min_gap_m\":" << m.min_gap_m << ",\"ego_collisions\":" << r.ego_collisions
+        << ",\"failsafe_activations\":" << m.failsafe_activations
+        << ",\"route_complete\":" << (r.route_complete ? "true" : "false") << ",\"recording\":\"" << r.plan.stem
+        << ".db\",\"error\":\"" << r.error << "\"}";
+  }
+  out << "]}\n";
+}
+
+std::string default_dir() {
+  const std::time_t now = std::time(nullptr);
+  std::tm parts{};
+  localtime_r(&now, &parts);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &parts);
+  return executable_dir() + "/../runs/experiment-" + stamp;
+}
+
+}  // namespace
+
+int cmd_experiment(const ExperimentArgs& args) {
+  const std::string dir = args.dir.empty() ? default_dir() : args.dir;
+  ::mkdir(dir.c_str(), 0755);
+  std::vector<RunPlan> plans;
+  for (const auto& s : args.strategies) {
+    for (int k = 0; k < args.runs; ++k) {
+      const int seed = args.first_seed + k;
+      plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
+    }
+  }
+  std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
+            << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
+  std::vector<RunResult> results(plans.size());
+  Supervisor sup(executable_dir());
+  std::vector<std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;  // child index -> started
+  std::map<std::size_t, std::size_t> run_of_child;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t next = 0, done = 0;
+  while (done < plans.size() && !node::stop_requested()) {
+    while (next < plans.size() && static_cast<int>(sup.children().size() - done) < args.jobs) {
+      const auto& p = plans[next];
+      ChildSpec spec{"vil",
+                     {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed),
+                      "--record", p.stem + ".db", "--summary", p.stem + ".json", "--duration-s",
+                      std::to_string(args.duration_s), "--domain", std::to_string(150 + static_cast<int>(next) % 80)},
+                     p.stem + ".log"};
+      if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
+      std::remove((p.stem + ".db").c_str());
+      if (!sup.start(spec)) {
+        spdlog::error("experiment: cannot start run {}", p.stem);
+        return 2;
+      }
+      run_of_child[sup.children().size() - 1] = next;
+      results[next].plan = p;
+      running.emplace_back(sup.children().size() - 1, std::chrono::steady_clock::now());
+      ++next;
+    }
+    sup.poll();
+    for (auto it = running.begin(); it != running.end();) {
+      const auto& child = sup.children()[it->first];
+      if (!child.exited) {
+        ++it;
+        continue;
+      }
+      auto& r = results[run_of_child[it->first]];
+      r.exit_code = child.exit_code;
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count();
+      read_run(r);
+      if (r.exit_code != 0 && r.error.empty()) r.error = "vil run: " + child.how + " (see " + r.plan.stem + ".log)";
+      ++done;
+      std::cout << "[" << done << "/" << plans.size() << "] " << r.plan.strategy << " seed " << r.plan.seed << ": "
+                << (r.error.empty()
+                        ? fixed(r.metrics.travel_time_s, 0) + " s simulated, " + std::to_string(r.metrics.full_stops) +
+                              " stops, " + fixed(r.metrics.mpge, 1) + " MPGe"
+                        : r.error)
+                << " (" << fixed(r.wall_s, 0) << " s wall)" << std::endl;
+      it = running.erase(it);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  if (node::stop_requested()) {
+    sup.stop_all(5.0);
+    return 130;
+  }
+  print_table(results, args.strategies);
+  double simulated = 0.0;
+  for (const auto& r : results) simulated += r.metrics.travel_time_s;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "\nwall time " << fixed(wall, 0) << " s for " << fixed(simulated, 0)
+            << " s simulated: " << fixed(simulated / std::max(wall, 1e-9), 1) << "x real time\n";
+  if (!args.json.empty()) write_json(args.json, results);
+  write_json(dir + "/experiment.json", results);
+  bool ok = true;
+  for (const auto& r : results) ok = ok && r.error.empty();
+  return ok ? 0 : 1;
+}
+
+}  // namespace vil::front

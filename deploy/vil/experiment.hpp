@@ -1,0 +1,27 @@
+#pragma once
+
+// `vil experiment`: the paper's experiment. Each strategy is run on the same
+// traffic seeds (each run a `vil run` in lockstep with a recording and the
+// twin's summary), the figures of every run are computed from its recording,
+// and the table per run, the mean and spread per strategy, and the change of
+// each strategy against the baseline are printed (and written as JSON).
+
+#include <string>
+#include <vector>
+
+namespace vil::front {
+
+struct ExperimentArgs {
+  std::string scenario;  // empty: the twin's configured scenario
+  int runs = 4;
+  int first_seed = 1;
+  std::vector<std::string> strategies = {"baseline", "proposed"};
+  std::string dir;   // recordings, summaries and logs; empty: build/runs/experiment-<time>
+  std::string json;  // also write the table here
+  int jobs = 2;      // runs at once
+  double duration_s = 1500.0;
+};
+
+int cmd_experiment(const ExperimentArgs& args);
+
+}  // namespace vil::front

@@ -1,0 +1,65 @@
+#pragma once
+
+// The figures of one run of the paper's experiment (issue 7), from the
+// samples of its recording: a pure core, no SQLite, no DDS.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vil::front {
+
+// A full stop: speed below kStopSpeedMps for at least kStopMinS.
+constexpr double kStopSpeedMps = 0.5;
+constexpr double kStopMinS = 1.0;
+// One US gallon of gasoline equivalent (the EPA's MPGe).
+constexpr double kGallonEquivalentKwh = 33.7;
+constexpr double kMetersPerMile = 1609.344;
+
+struct EgoSample {
+  double t_s = 0.0, s_m = 0.0, speed_mps = 0.0;
+  int lane_index = 0;
+};
+
+struct EnergySample {
+  double t_s = 0.0;
+  double fuel_power_w = 0.0, battery_power_w = 0.0;  // battery: discharge positive
+};
+
+struct TorqueSample {  // for the paper's two-parameter energy model
+  double t_s = 0.0, wheel_torque_nm = 0.0, speed_mps = 0.0;
+};
+
+struct NeighbourSample {  // a surrounding vehicle at time t_s, route frame
+  double t_s = 0.0, s_m = 0.0, length_m = 0.0;
+  int lane_index = 0;
+};
+
+struct RunMetrics {
+  double distance_m = 0.0;
+  double travel_time_s = 0.0;
+  int full_stops = 0;
+  int lane_changes = 0;
+  double energy_kwh = 0.0;        // fuel + battery, measured on CAN
+  double model_energy_kwh = 0.0;  // the same trajectory under max(c1 T v + c2 v, 0)
+  double mpge = 0.0;
+  double min_gap_m = -1.0;  // bumper to bumper, same lane; -1: never a vehicle in the ego's lane
+  int failsafe_activations = 0;
+};
+
+struct MetricsInputs {
+  std::vector<EgoSample> ego;        // in time order
+  std::vector<EnergySample> energy;  // in time order
+  std::vector<TorqueSample> torque;  // in time order
+  std::vector<NeighbourSample> neighbours;
+  std::vector<bool> failsafe;  // actuator state samples: true while FAILSAFE
+  double ego_length_m = 4.6;
+  double c1 = 4.47, c2 = 1522.23;
+};
+
+RunMetrics compute_run_metrics(const MetricsInputs& in);
+
+// Integral of max(c1 T v + c2 v, 0) over the samples (rectangle rule), in J.
+double model_energy_j(const std::vector<TorqueSample>& torque, double c1, double c2);
+
+}  // namespace vil::front

@@ -1,0 +1,53 @@
+// Integration: `vil experiment` on the short scenario, one seed per
+// strategy: every run completes and is measured from its recording, and the
+// same seeds give the same table (lockstep).
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "process_helpers.hpp"
+
+using vil::test::bin;
+
+namespace {
+
+std::string experiment(const std::string& tag) {
+  const auto dir = vil::test::temp_file(tag, "");
+  const auto json = dir + ".json";
+  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
+                                        "--duration-s 30 --record " + dir + " --json " + json);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("vs baseline: MPGe"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("x real time"), std::string::npos) << r.output;
+  return vil::test::read_file(json);
+}
+
+// The measured figures of every run, without what differs between repeats (wall time, paths).
+std::string figures(const std::string& json) {
+  std::string out = std::regex_replace(json, std::regex("\"wall_s\":[0-9.]+,"), "");
+  return std::regex_replace(out, std::regex("\"recording\":\"[^\"]*\","), "");
+}
+
+double number(const std::string& json, const std::string& key, int nth) {
+  const std::regex re("\"" + key + "\":(-?[0-9.e+-]+)");
+  auto it = std::sregex_iterator(json.begin(), json.end(), re);
+  for (int i = 0; i < nth && it != std::sregex_iterator(); ++i) ++it;
+  return it == std::sregex_iterator() ? -1e9 : std::stod((*it)[1]);
+}
+
+}  // namespace
+
+TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
+  const auto first = experiment("experiment_a");
+  ASSERT_NE(first.find("\"strategy\":\"baseline\""), std::string::npos) << first;
+  ASSERT_NE(first.find("\"strategy\":\"proposed\""), std::string::npos) << first;
+  for (int run = 0; run < 2; ++run) {
+    EXPECT_GT(number(first, "distance_m", run), 150.0) << first;  // 30 s from 10 m/s on an open corridor
+    EXPECT_GT(number(first, "energy_kwh", run), 0.0) << first;
+    EXPECT_GT(number(first, "mpge", run), 5.0) << first;
+    EXPECT_LT(number(first, "mpge", run), 200.0) << first;
+    EXPECT_EQ(number(first, "ego_collisions", run), 0.0) << first;
+    EXPECT_EQ(number(first, "failsafe_activations", run), 0.0) << first;
+  }
+  EXPECT_EQ(figures(experiment("experiment_b")), figures(first)) << "the same seeds gave another table";
+}

@@ -1,0 +1,71 @@
+// The experiment's figures of one run, on hand-made samples whose answers
+// follow from the definitions (issue 7).
+#include <gtest/gtest.h>
+
+#include "run_metrics.hpp"
+
+namespace f = vil::front;
+
+namespace {
+
+// 100 s at 10 Hz: cruise at 10 m/s, two stops (3 s and 0.8 s at standstill), a lane change at 50 s.
+f::MetricsInputs drive() {
+  f::MetricsInputs in;
+  double s = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.1 * k;
+    double v = 10.0;
+    if (t >= 20.0 && t < 23.0) v = 0.0;  // a full stop
+    if (t >= 70.0 && t < 70.8) v = 0.2;  // too short to count
+    s += 0.1 * v;
+    in.ego.push_back({t, s, v, t < 50.0 ? 0 : 1});
+    in.energy.push_back({t, 10'000.0, 2'000.0});  // 12 kW
+    in.torque.push_back({t, 100.0, v});
+  }
+  return in;
+}
+
+}  // namespace
+
+TEST(RunMetrics, StopsNeedOneSecondBelowHalfAMetrePerSecond) {
+  EXPECT_EQ(f::compute_run_metrics(drive()).full_stops, 1);
+}
+
+TEST(RunMetrics, DistanceTimeEnergyAndMpgeFollowTheirDefinitions) {
+  const auto m = f::compute_run_metrics(drive());
+  EXPECT_NEAR(m.travel_time_s, 100.0, 1e-9);
+  EXPECT_NEAR(m.distance_m, 10.0 * 96.2 + 0.2 * 0.8, 1.5);  // 3 s stopped, 0.8 s creeping
+  EXPECT_NEAR(m.energy_kwh, 12'000.0 * 100.0 / 3.6e6, 1e-6);
+  EXPECT_NEAR(m.mpge, (m.distance_m / 1609.344) / (m.energy_kwh / 33.7), 1e-9);
+}
+
+TEST(RunMetrics, ModelEnergyIsTheClippedTwoParameterCost) {
+  // c1 T v + c2 v with T = 100 N m: 4.47 * 100 * 10 + 1522.23 * 10 W while moving; 0 at standstill.
+  const double moving_w = 4.47 * 100.0 * 10.0 + 1522.23 * 10.0;
+  std::vector<f::TorqueSample> braking = {{0.0, -5000.0, 10.0}, {1.0, -5000.0, 10.0}};
+  EXPECT_DOUBLE_EQ(f::model_energy_j(braking, 4.47, 1522.23), 0.0);  // clipped at zero, never negative
+  const auto m = f::compute_run_metrics(drive());
+  EXPECT_NEAR(m.model_energy_kwh * 3.6e6, moving_w * 96.2 + (4.47 * 100 * 0.2 + 1522.23 * 0.2) * 0.8, moving_w * 0.2);
+}
+
+TEST(RunMetrics, ALaneChangeCountsOnceTheEgoHeldTheNewLaneForASecond) {
+  auto in = drive();
+  EXPECT_EQ(f::compute_run_metrics(in).lane_changes, 1);
+  in.ego[300].lane_index = 1;  // a 0.1 s flicker of the lane estimate
+  EXPECT_EQ(f::compute_run_metrics(in).lane_changes, 1);
+}
+
+TEST(RunMetrics, MinimumGapIsBumperToBumperInTheEgosLaneOnly) {
+  auto in = drive();
+  EXPECT_LT(f::compute_run_metrics(in).min_gap_m, 0.0);  // nobody around
+  const double s_ego_10 = in.ego[100].s_m;
+  in.neighbours.push_back({10.0, s_ego_10 + 20.0, 4.0, 0});  // same lane, 20 m centre to centre
+  in.neighbours.push_back({10.0, s_ego_10 + 5.0, 4.0, 1});   // closer, but in the other lane
+  EXPECT_NEAR(f::compute_run_metrics(in).min_gap_m, 20.0 - 0.5 * (4.0 + 4.6), 1e-9);
+}
+
+TEST(RunMetrics, EachEntryIntoFailsafeCountsOnce) {
+  auto in = drive();
+  in.failsafe = {false, true, true, false, true};
+  EXPECT_EQ(f::compute_run_metrics(in).failsafe_activations, 2);
+}
