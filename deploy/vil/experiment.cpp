@@ -15,6 +15,7 @@
 
 #include "actuator.h"
 #include "localization.h"
+#include "plan.h"
 #include "run_metrics.hpp"
 #include "supervisor.hpp"
 #include "vehicle.h"
@@ -71,6 +72,12 @@ void read_run(RunResult& r) {
         in.failsafe.push_back(m.state() == msg::ACTUATOR_FAILSAFE);
         torque_at.emplace_back(t, m.wheel_torque_request_nm());
       }
+    } else if (s.topic == dds::topic::kTrajectory) {
+      msg::Trajectory m;
+      if (dds::from_cdr(s.data, m)) {
+        in.plans.push_back(
+            {m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP, m.planner() == msg::PLANNER_EMERGENCY_STOP});
+      }
     } else if (s.topic == dds::topic::kWorldVehicles) {
       msg::WorldVehicles m;
       if (dds::from_cdr(s.data, m)) {
@@ -124,8 +131,9 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
   std::cout << "\n"
             << std::left << std::setw(14) << "strategy" << std::right << std::setw(5) << "seed" << std::setw(8)
             << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7) << "stops"
-            << std::setw(8) << "time s" << std::setw(6) << "LCs" << std::setw(9) << "min gap" << std::setw(7) << "coll."
-            << std::setw(7) << "f-safe" << std::setw(9) << "complete"
+            << std::setw(8) << "time s" << std::setw(6) << "LCs" << std::setw(8) << "LC fail" << std::setw(8)
+            << "e-stop" << std::setw(9) << "min gap" << std::setw(7) << "coll." << std::setw(7) << "f-safe"
+            << std::setw(9) << "complete"
             << "\n";
   for (const auto& r : runs) {
     const auto& m = r.metrics;
@@ -136,7 +144,8 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
     }
     std::cout << std::setw(8) << fixed(m.mpge, 1) << std::setw(8) << fixed(m.energy_kwh, 3) << std::setw(10)
               << fixed(m.model_energy_kwh, 3) << std::setw(7) << m.full_stops << std::setw(8)
-              << fixed(m.travel_time_s, 0) << std::setw(6) << m.lane_changes << std::setw(9)
+              << fixed(m.travel_time_s, 0) << std::setw(6) << m.lane_changes << std::setw(8) << m.lane_change_failures
+              << std::setw(8) << m.emergency_stop_plans << std::setw(9)
               << (m.min_gap_m < 0 ? std::string("-") : fixed(m.min_gap_m, 1)) << std::setw(7) << r.ego_collisions
               << std::setw(7) << m.failsafe_activations << std::setw(9) << (r.route_complete ? "yes" : "no") << "\n";
   }
@@ -176,6 +185,8 @@ void write_json(const std::string& path, const std::vector<RunResult>& runs) {
         << ",\"distance_m\":" << m.distance_m << ",\"lane_changes\":" << m.lane_changes
         << ",\"min_gap_m\":" << m.min_gap_m << ",\"ego_collisions\":" << r.ego_collisions
         << ",\"failsafe_activations\":" << m.failsafe_activations
+        << ",\"lane_change_failures\":" << m.lane_change_failures
+        << ",\"emergency_stop_plans\":" << m.emergency_stop_plans
         << ",\"route_complete\":" << (r.route_complete ? "true" : "false") << ",\"recording\":\"" << r.plan.stem
         << ".db\",\"error\":\"" << r.error << "\"}";
   }

@@ -35,6 +35,11 @@ struct NeighbourSample {  // a surrounding vehicle at time t_s, route frame
   int lane_index = 0;
 };
 
+struct PlanSample {                 // one published trajectory: which planner made it
+  bool lane_change_backup = false;  // the lane-change planner failed; lane keeping took over
+  bool emergency_stop = false;      // no planner found a plan; a stop was planned
+};
+
 struct RunMetrics {
   double distance_m = 0.0;
   double travel_time_s = 0.0;
@@ -45,6 +50,8 @@ struct RunMetrics {
   double mpge = 0.0;
   double min_gap_m = -1.0;  // bumper to bumper, same lane; -1: never a vehicle in the ego's lane
   int failsafe_activations = 0;
+  int lane_change_failures = 0;  // plans made by the lane-keeping backup
+  int emergency_stop_plans = 0;
 };
 
 struct MetricsInputs {
@@ -53,6 +60,7 @@ struct MetricsInputs {
   std::vector<TorqueSample> torque;  // in time order
   std::vector<NeighbourSample> neighbours;
   std::vector<bool> failsafe;  // actuator state samples: true while FAILSAFE
+  std::vector<PlanSample> plans;
   double ego_length_m = 4.6;
   double c1 = 4.47, c2 = 1522.23;
 };

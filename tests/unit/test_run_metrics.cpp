@@ -69,3 +69,11 @@ TEST(RunMetrics, EachEntryIntoFailsafeCountsOnce) {
   in.failsafe = {false, true, true, false, true};
   EXPECT_EQ(f::compute_run_metrics(in).failsafe_activations, 2);
 }
+
+TEST(RunMetrics, PlansByTheBackupAndEmergencyStopsAreCounted) {
+  auto in = drive();
+  in.plans = {{false, false}, {true, false}, {true, false}, {false, true}};
+  const auto m = f::compute_run_metrics(in);
+  EXPECT_EQ(m.lane_change_failures, 2);
+  EXPECT_EQ(m.emergency_stop_plans, 1);
+}
