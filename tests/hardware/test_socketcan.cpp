@@ -206,14 +206,7 @@ TEST(VcanClosedLoop, ActuatorUnitStaysEngagedAndTracksTheCommandedSpeedForTenSec
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  vil::node::RuntimeOptions options;
-  options.process = "vil-planner";
-  options.domain_id = kDomain;
-  options.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
-  options.run_processes = {"vil-planner", "vil-actuator"};
-  options.discovery_timeout_s = 20.0;
-  options.duration_s = 14.0;
-  auto runtime = vil::node::NodeRuntime::create(options);
+  auto runtime = vil::node::NodeRuntime::create(vil::test::planner_runtime_options(kDomain, 14.0));
   ASSERT_TRUE(runtime) << runtime.error().message;
   vil::test::PlannerAndVehicle loop(*runtime.value(), uri());
   ASSERT_TRUE(loop.wire());

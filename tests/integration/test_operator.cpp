@@ -36,14 +36,7 @@ LoopRun run_loop(int domain, const std::string& config, const std::string& actio
       vil::test::spawn({bin("vil-actuator"), "--domain", std::to_string(domain), "--config", config, "--can-bus",
                         actuator_uri, "--peers", "vil-planner,vil-actuator", "--duration-s", "11"},
                        log);
-  vil::node::RuntimeOptions options;
-  options.process = "vil-planner";
-  options.domain_id = domain;
-  options.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
-  options.run_processes = {"vil-planner", "vil-actuator"};
-  options.discovery_timeout_s = 20.0;
-  options.duration_s = 10.0;
-  auto runtime = vil::node::NodeRuntime::create(options);
+  auto runtime = vil::node::NodeRuntime::create(vil::test::planner_runtime_options(domain, 10.0));
   EXPECT_TRUE(runtime);
   LoopRun out;
   if (!runtime) {

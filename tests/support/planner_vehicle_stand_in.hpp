@@ -20,6 +20,19 @@
 
 namespace vil::test {
 
+// The runtime the stand-in runs in: process vil-planner, real time, in a run
+// of the planner and the actuator unit (deploy/'s QoS profiles).
+inline node::RuntimeOptions planner_runtime_options(int domain, double duration_s) {
+  node::RuntimeOptions options;
+  options.process = "vil-planner";
+  options.domain_id = domain;
+  options.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
+  options.run_processes = {"vil-planner", "vil-actuator"};
+  options.discovery_timeout_s = 20.0;
+  options.duration_s = duration_s;
+  return options;
+}
+
 class PlannerAndVehicle {
  public:
   static constexpr double kTargetSpeedMps = 4.0;
