@@ -22,7 +22,7 @@ target_include_directories(vil_dds PUBLIC dds/include)
 target_link_libraries(vil_dds PUBLIC vil_core vil_msgs fastrtps)
 vil_target_defaults(vil_dds)
 
-add_library(vil_node STATIC node/src/node_runtime.cpp node/src/node_cli.cpp node/src/can_channel.cpp)
+add_library(vil_node STATIC node/src/node_runtime.cpp node/src/node_cli.cpp node/src/can_channel.cpp node/src/realtime.cpp)
 target_include_directories(vil_node PUBLIC node/include)
 target_link_libraries(vil_node PUBLIC vil_dds vil_config vil_log vil_can CLI11::CLI11)
 target_compile_definitions(vil_node PUBLIC VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")

@@ -4,6 +4,9 @@ runtime:
   heartbeat_rate_hz: 1
   lockstep_timeout_s: 10
   discovery_timeout_s: 20
+  # Optional, for vehicle computers: the loop thread's scheduling, CPUs and
+  # memory locking. Without the privilege the process warns and goes on.
+  # realtime: {scheduler: fifo, priority: 80, cpus: [1], lock_memory: true}
 actuator:
   loop_rate_hz: 100           # MicroAutoBox-like actuator loop
   can_bus: auto               # none | auto (CAN over UDP on loopback, ports from the domain) | socketcan:<if> | udp:...

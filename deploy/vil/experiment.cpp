@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -132,8 +133,8 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
             << std::left << std::setw(14) << "strategy" << std::right << std::setw(5) << "seed" << std::setw(8)
             << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7) << "stops"
             << std::setw(8) << "time s" << std::setw(6) << "LCs" << std::setw(8) << "LC fail" << std::setw(8)
-            << "e-stop" << std::setw(9) << "min gap" << std::setw(7) << "coll." << std::setw(7) << "f-safe"
-            << std::setw(9) << "complete"
+            << "e-stop" << std::setw(10) << "gap ahead" << std::setw(9) << "min gap" << std::setw(7) << "coll."
+            << std::setw(7) << "f-safe" << std::setw(9) << "complete"
             << "\n";
   for (const auto& r : runs) {
     const auto& m = r.metrics;
@@ -145,7 +146,8 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
     std::cout << std::setw(8) << fixed(m.mpge, 1) << std::setw(8) << fixed(m.energy_kwh, 3) << std::setw(10)
               << fixed(m.model_energy_kwh, 3) << std::setw(7) << m.full_stops << std::setw(8)
               << fixed(m.travel_time_s, 0) << std::setw(6) << m.lane_changes << std::setw(8) << m.lane_change_failures
-              << std::setw(8) << m.emergency_stop_plans << std::setw(9)
+              << std::setw(8) << m.emergency_stop_plans << std::setw(10)
+              << (m.min_gap_ahead_m < 0 ? std::string("-") : fixed(m.min_gap_ahead_m, 1)) << std::setw(9)
               << (m.min_gap_m < 0 ? std::string("-") : fixed(m.min_gap_m, 1)) << std::setw(7) << r.ego_collisions
               << std::setw(7) << m.failsafe_activations << std::setw(9) << (r.route_complete ? "yes" : "no") << "\n";
   }
@@ -163,10 +165,13 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
               << fixed(b.mean, 1) << " ± " << fixed(b.sd, 1) << "   time " << fixed(c.mean, 0) << " ± "
               << fixed(c.sd, 0) << " s";
     if (s != base && spread(runs, base, mpge).mean > 0.0) {
-      const auto pct = [](double x, double ref) { return ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0; };
-      std::cout << "   vs " << base << ": MPGe " << std::showpos << fixed(pct(a.mean, spread(runs, base, mpge).mean), 1)
-                << " %, stops " << fixed(pct(b.mean, spread(runs, base, stops).mean), 1) << " %, time "
-                << fixed(pct(c.mean, spread(runs, base, time).mean), 1) << " %" << std::noshowpos;
+      const auto pct = [](double x, double ref) {
+        const double p = ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0;
+        return (p >= 0.0 ? "+" : "") + fixed(p, 1);
+      };
+      std::cout << "   vs " << base << ": MPGe " << pct(a.mean, spread(runs, base, mpge).mean) << " %, stops "
+                << pct(b.mean, spread(runs, base, stops).mean) << " %, time "
+                << pct(c.mean, spread(runs, base, time).mean) << " %";
     }
     std::cout << "\n";
   }
@@ -183,8 +188,8 @@ void write_json(const std::string& path, const std::vector<RunResult>& runs) {
         << ",\"energy_kwh\":" << m.energy_kwh << ",\"model_energy_kwh\":" << m.model_energy_kwh
         << ",\"full_stops\":" << m.full_stops << ",\"travel_time_s\":" << m.travel_time_s
         << ",\"distance_m\":" << m.distance_m << ",\"lane_changes\":" << m.lane_changes
-        << ",\"min_gap_m\":" << m.min_gap_m << ",\"ego_collisions\":" << r.ego_collisions
-        << ",\"failsafe_activations\":" << m.failsafe_activations
+        << ",\"min_gap_m\":" << m.min_gap_m << ",\"min_gap_ahead_m\":" << m.min_gap_ahead_m
+        << ",\"ego_collisions\":" << r.ego_collisions << ",\"failsafe_activations\":" << m.failsafe_activations
         << ",\"lane_change_failures\":" << m.lane_change_failures
         << ",\"emergency_stop_plans\":" << m.emergency_stop_plans
         << ",\"route_complete\":" << (r.route_complete ? "true" : "false") << ",\"recording\":\"" << r.plan.stem
@@ -214,9 +219,19 @@ int cmd_experiment(const ExperimentArgs& args) {
       plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
     }
   }
+  std::vector<RunResult> results(plans.size());
+  if (args.measure_only) {
+    for (std::size_t i = 0; i < plans.size(); ++i) {
+      results[i].plan = plans[i];
+      results[i].exit_code = 0;
+      read_run(results[i]);
+    }
+    print_table(results, args.strategies);
+    if (!args.json.empty()) write_json(args.json, results);
+    return std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); }) ? 0 : 1;
+  }
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
-  std::vector<RunResult> results(plans.size());
   Supervisor sup(executable_dir());
   std::vector<std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;  // child index -> started
   std::map<std::size_t, std::size_t> run_of_child;

@@ -20,6 +20,7 @@ struct ExperimentArgs {
   std::string json;  // also write the table here
   int jobs = 2;      // runs at once
   double duration_s = 1500.0;
+  bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
 };
 
 int cmd_experiment(const ExperimentArgs& args);

@@ -465,6 +465,8 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("--scenario", exp.scenario, "scenario YAML (default: the twin's configured scenario)");
   exp_cmd->add_option("--record", exp.dir, "keep every run's recording, summary and log in this folder");
   exp_cmd->add_option("--json", exp.json, "write the table as JSON here too");
+  exp_cmd->add_flag("--measure-only", exp.measure_only,
+                    "measure the runs already recorded in --record DIR again, without running them");
   exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16))->capture_default_str();
   exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")
       ->check(CLI::PositiveNumber)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 namespace vil::front {
 
@@ -64,17 +66,22 @@ const EgoSample* ego_at(const std::vector<EgoSample>& ego, double t) {
   return it == ego.begin() ? nullptr : &*std::prev(it);
 }
 
-double min_gap_m(const MetricsInputs& in) {
-  double gap = -1.0;
+// Bumper-to-bumper gaps in the ego's lane: to anyone, and to vehicles ahead.
+std::pair<double, double> min_gaps_m(const MetricsInputs& in) {
+  double any = -1.0, ahead = -1.0;
+  const auto keep_min = [](double& m, double g) { m = m < 0.0 ? g : std::min(m, g); };
   for (const auto& n : in.neighbours) {
     const auto* e = ego_at(in.ego, n.t_s);
     if (e == nullptr || e->lane_index != n.lane_index) {
       continue;
     }
     const double g = std::fabs(n.s_m - e->s_m) - 0.5 * (n.length_m + in.ego_length_m);
-    gap = gap < 0.0 ? g : std::min(gap, g);
+    keep_min(any, g);
+    if (n.s_m > e->s_m) {
+      keep_min(ahead, g);
+    }
   }
-  return gap;
+  return {any, ahead};
 }
 
 }  // namespace
@@ -99,7 +106,7 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
   m.energy_kwh = measured_energy_j(in.energy) / kJoulesPerKwh;
   m.model_energy_kwh = model_energy_j(in.torque, in.c1, in.c2) / kJoulesPerKwh;
   m.mpge = m.energy_kwh > 0.0 ? (m.distance_m / kMetersPerMile) / (m.energy_kwh / kGallonEquivalentKwh) : 0.0;
-  m.min_gap_m = min_gap_m(in);
+  std::tie(m.min_gap_m, m.min_gap_ahead_m) = min_gaps_m(in);
   for (std::size_t i = 0; i < in.failsafe.size(); ++i) {
     m.failsafe_activations += in.failsafe[i] && (i == 0 || !in.failsafe[i - 1]) ? 1 : 0;
   }

@@ -48,7 +48,8 @@ struct RunMetrics {
   double energy_kwh = 0.0;        // fuel + battery, measured on CAN
   double model_energy_kwh = 0.0;  // the same trajectory under max(c1 T v + c2 v, 0)
   double mpge = 0.0;
-  double min_gap_m = -1.0;  // bumper to bumper, same lane; -1: never a vehicle in the ego's lane
+  double min_gap_m = -1.0;        // bumper to bumper, same lane, ahead or behind; -1: nobody in the ego's lane
+  double min_gap_ahead_m = -1.0;  // ... to the vehicle ahead only: the gap the planner keeps
   int failsafe_activations = 0;
   int lane_change_failures = 0;  // plans made by the lane-keeping backup
   int emergency_stop_plans = 0;

@@ -129,7 +129,8 @@ TEST(DbcCodec, DecodeRejectsWrongIdWrongLengthAndBadChecksum) {
 
 TEST(DbcCodec, AliveCounterMustAdvanceByOneAndWraps) {
   AliveCounterCheck c;
-  for (std::uint8_t k : std::initializer_list<std::uint8_t>{14, 15, 0, 1}) EXPECT_EQ(c.check(k), CodecError::kOk) << int(k);
+  for (std::uint8_t k : std::initializer_list<std::uint8_t>{14, 15, 0, 1})
+    EXPECT_EQ(c.check(k), CodecError::kOk) << int(k);
   EXPECT_EQ(c.check(3), CodecError::kBadCounter);  // skipped 2
   EXPECT_EQ(c.check(4), CodecError::kOk);
   EXPECT_EQ(c.check(4), CodecError::kBadCounter);  // stuck

@@ -62,6 +62,10 @@ TEST(RunMetrics, MinimumGapIsBumperToBumperInTheEgosLaneOnly) {
   in.neighbours.push_back({10.0, s_ego_10 + 20.0, 4.0, 0});  // same lane, 20 m centre to centre
   in.neighbours.push_back({10.0, s_ego_10 + 5.0, 4.0, 1});   // closer, but in the other lane
   EXPECT_NEAR(f::compute_run_metrics(in).min_gap_m, 20.0 - 0.5 * (4.0 + 4.6), 1e-9);
+  in.neighbours.push_back({10.0, s_ego_10 - 9.0, 4.0, 0});  // a follower, closer than the car ahead
+  const auto m = f::compute_run_metrics(in);
+  EXPECT_NEAR(m.min_gap_m, 9.0 - 0.5 * (4.0 + 4.6), 1e-9);
+  EXPECT_NEAR(m.min_gap_ahead_m, 20.0 - 0.5 * (4.0 + 4.6), 1e-9);
 }
 
 TEST(RunMetrics, EachEntryIntoFailsafeCountsOnce) {

@@ -70,6 +70,7 @@ void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options
   options.discovery_timeout_s = runtime.number("discovery_timeout_s", 0.1, 600.0);
   const std::string qos = runtime.text("qos_file");
   options.qos_file = qos.empty() || qos.front() == '/' ? qos : std::string(VIL_DEPLOY_DIR) + "/" + qos;
+  options.realtime = read_realtime_section(runtime);
 }
 
 NodeRuntime::NodeRuntime(RuntimeOptions options) : options_(std::move(options)) {}
@@ -268,6 +269,9 @@ void NodeRuntime::poll_can() {
 
 int NodeRuntime::run() {
   spdlog::info("running in {} mode on domain {}", to_string(options_.mode), options_.domain_id);
+  for (const auto& warning : apply_realtime_settings(options_.realtime)) {
+    spdlog::warn("{}", warning);
+  }
   if (options_.mode == TimeMode::kLockstep) {
     for (const auto& reader : participant_->readers()) {
       reader->set_gated(reader->spec().name != dds::topic::kClockTick && reader.get() != protocol_reader_);

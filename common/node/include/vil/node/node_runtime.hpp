@@ -16,6 +16,7 @@
 #include "vil/dds/participant.hpp"
 #include "vil/metrics/loop_timing.hpp"
 #include "vil/node/can_channel.hpp"
+#include "vil/node/realtime.hpp"
 
 namespace vil::node {
 
@@ -48,6 +49,8 @@ struct RuntimeOptions {
   bool time_master = false;
   double step_s = 0.01;
   double duration_s = 0.0;
+  // Scheduling, affinity and memory locking of the thread that runs the loops.
+  RealtimeSettings realtime;
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).

@@ -1,0 +1,31 @@
+#pragma once
+
+// Real-time settings of a process's control thread, from the optional
+// `runtime.realtime` section of its YAML file: scheduling class and
+// priority, CPU affinity, memory locking. Without the privileges for one,
+// the process warns, naming the setting, and runs without it.
+
+#include <string>
+#include <vector>
+
+#include "vil/config/config_reader.hpp"
+
+namespace vil::node {
+
+struct RealtimeSettings {
+  enum class Scheduler { kOther, kFifo, kRoundRobin };
+  Scheduler scheduler = Scheduler::kOther;
+  int priority = 0;       // 1..99 for fifo and rr
+  std::vector<int> cpus;  // the thread's CPUs; empty: any
+  bool lock_memory = false;
+};
+
+// runtime.realtime: {scheduler: other|fifo|rr, priority: 0..99, cpus: [..], lock_memory: bool}.
+// Absent: no change. Problems are recorded by the reader.
+RealtimeSettings read_realtime_section(config::ConfigReader& runtime);
+
+// Applies them to the calling thread (affinity, scheduler) and the process
+// (memory lock); returns one warning per setting that could not be applied.
+std::vector<std::string> apply_realtime_settings(const RealtimeSettings& settings);
+
+}  // namespace vil::node

@@ -1,0 +1,89 @@
+#include "vil/node/realtime.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace vil::node {
+
+RealtimeSettings read_realtime_section(config::ConfigReader& runtime) {
+  RealtimeSettings s;
+  auto rt = runtime.optional_section("realtime");
+  if (!rt) {
+    return s;
+  }
+  const auto scheduler = rt->choice("scheduler", {"other", "fifo", "rr"});
+  s.scheduler = scheduler == "fifo" ? RealtimeSettings::Scheduler::kFifo
+                : scheduler == "rr" ? RealtimeSettings::Scheduler::kRoundRobin
+                                    : RealtimeSettings::Scheduler::kOther;
+  s.priority = static_cast<int>(rt->integer("priority", 0, 99));
+  for (const auto& cpu : rt->text_list("cpus")) {
+    char* end = nullptr;
+    const long n = std::strtol(cpu.c_str(), &end, 10);
+    // A bad entry is kept as -1: apply_realtime_settings names it.
+    s.cpus.push_back(end != cpu.c_str() && *end == '\0' && n >= 0 && n < CPU_SETSIZE ? static_cast<int>(n) : -1);
+  }
+  s.lock_memory = rt->flag("lock_memory");
+  return s;
+}
+
+namespace {
+
+std::string why() {
+  return errno == EPERM ? "not permitted (needs CAP_SYS_NICE / CAP_IPC_LOCK or an rlimit)" : std::strerror(errno);
+}
+
+void apply_affinity(const std::vector<int>& cpus, std::vector<std::string>& warnings) {
+  if (cpus.empty()) {
+    return;
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  for (int cpu : cpus) {
+    if (cpu < 0 || cpu >= online) {
+      warnings.push_back("realtime.cpus: CPU " + std::to_string(cpu) + " is not one of this host's 0.." +
+                         std::to_string(online - 1) + "; affinity left as it was");
+      return;
+    }
+    CPU_SET(cpu, &set);
+  }
+  if (sched_setaffinity(0, sizeof set, &set) != 0) {
+    warnings.push_back("realtime.cpus: " + why() + "; affinity left as it was");
+  }
+}
+
+void apply_scheduler(const RealtimeSettings& s, std::vector<std::string>& warnings) {
+  using S = RealtimeSettings::Scheduler;
+  const int policy = s.scheduler == S::kFifo ? SCHED_FIFO : s.scheduler == S::kRoundRobin ? SCHED_RR : SCHED_OTHER;
+  const char* name = s.scheduler == S::kFifo         ? "SCHED_FIFO"
+                     : s.scheduler == S::kRoundRobin ? "SCHED_RR"
+                                                     : "SCHED_OTHER";
+  if (policy != SCHED_OTHER && (s.priority < 1 || s.priority > 99)) {
+    warnings.push_back(std::string("realtime.priority: ") + name + " needs 1..99, got " + std::to_string(s.priority));
+    return;
+  }
+  sched_param p{};
+  p.sched_priority = policy == SCHED_OTHER ? 0 : s.priority;
+  if (sched_setscheduler(0, policy, &p) != 0) {
+    warnings.push_back(std::string("realtime.scheduler: ") + name + " priority " + std::to_string(s.priority) + ": " +
+                       why() + "; running with the default scheduler");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> apply_realtime_settings(const RealtimeSettings& s) {
+  std::vector<std::string> warnings;
+  apply_affinity(s.cpus, warnings);
+  apply_scheduler(s, warnings);
+  if (s.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    warnings.push_back("realtime.lock_memory: " + why() + "; memory may be paged out");
+  }
+  return warnings;
+}
+
+}  // namespace vil::node
