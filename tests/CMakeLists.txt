@@ -88,9 +88,11 @@ target_sources(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/run_met
 target_include_directories(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
 vil_integration_test(test_spat_actual)
 vil_integration_test(test_experiment)
-vil_integration_test(test_operator)
-target_include_directories(test_operator PRIVATE support)
-target_link_libraries(test_operator PRIVATE vil_node vil_twin_core)
+foreach(t test_operator test_transports)
+  vil_integration_test(${t})
+  target_include_directories(${t} PRIVATE support)
+  target_link_libraries(${t} PRIVATE vil_node vil_twin_core)
+endforeach()
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
 
 # Fuzz tier: a bounded libFuzzer run of each target built by deploy/build.sh's clang build.

@@ -13,9 +13,37 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- Transports, chosen per process by runtime.transport (or - -transport):
+         default: Fast DDS's built-in shared memory and UDPv4 (one host or a LAN);
+         shm: shared memory only (every process on one host; nothing leaves it);
+         udp: UDPv4 only (processes on several computers, or in network namespaces). -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>vil_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>vil_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="participant">
       <rtps>
         <name>vil</name>
+      </rtps>
+    </participant>
+    <participant profile_name="participant/shm">
+      <rtps>
+        <name>vil</name>
+        <userTransports><transport_id>vil_shm</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+    <participant profile_name="participant/udp">
+      <rtps>
+        <name>vil</name>
+        <userTransports><transport_id>vil_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
     <!-- clock/tick: lockstep tick: late joiners must still see the start-up tick 0 -->

@@ -22,8 +22,10 @@ namespace vil::test {
 
 // The runtime the stand-in runs in: process vil-planner, real time, in a run
 // of the planner and the actuator unit (deploy/'s QoS profiles).
-inline node::RuntimeOptions planner_runtime_options(int domain, double duration_s) {
+inline node::RuntimeOptions planner_runtime_options(int domain, double duration_s,
+                                                    const std::string& transport = "default") {
   node::RuntimeOptions options;
+  options.transport = transport;
   options.process = "vil-planner";
   options.domain_id = domain;
   options.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";

@@ -20,6 +20,8 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
   app.add_option("--duration-s", cli.duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--transport", cli.transport, "DDS transport: default|shm|udp (overrides runtime.transport)")
+      ->check(CLI::IsMember({"default", "shm", "udp"}));
   app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -51,6 +53,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   RuntimeOptions options = runtime_options_from_cli(cli, process);
   auto runtime = file.value().section("runtime");
   read_runtime_section(runtime, options);
+  options.transport = cli.transport.empty() ? options.transport : cli.transport;
   auto own = file.value().section(section);
   read_section(own);
   if (auto ok = file.value().finish(); !ok) {

@@ -71,6 +71,9 @@ void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options
   const std::string qos = runtime.text("qos_file");
   options.qos_file = qos.empty() || qos.front() == '/' ? qos : std::string(VIL_DEPLOY_DIR) + "/" + qos;
   options.realtime = read_realtime_section(runtime);
+  if (runtime.has("transport")) {
+    options.transport = runtime.choice("transport", {"default", "shm", "udp"});
+  }
 }
 
 NodeRuntime::NodeRuntime(RuntimeOptions options) : options_(std::move(options)) {}
@@ -90,6 +93,9 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
   participant_options.process = self->options_.process;
   participant_options.domain_id = self->options_.domain_id;
   participant_options.qos_file = self->options_.qos_file;
+  if (self->options_.transport != "default") {
+    participant_options.participant_profile = "participant/" + self->options_.transport;
+  }
   auto participant = dds::Participant::create(participant_options, *self->clock_);
   if (!participant) {
     return participant.error();

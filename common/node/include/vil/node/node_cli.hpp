@@ -18,9 +18,10 @@ struct ProcessCli {
   std::vector<std::string> peers;
   double duration_s = 0.0;
   std::string log_level = "info";
+  std::string transport;  // empty: runtime.transport of the YAML file (default: "default")
 };
 
-// Adds --config, --domain, --mode, --peers, --duration-s and --log-level.
+// Adds --config, --domain, --mode, --peers, --duration-s, --log-level and --transport.
 // default_config is relative to deploy/.
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config);
 

@@ -51,6 +51,8 @@ struct RuntimeOptions {
   double duration_s = 0.0;
   // Scheduling, affinity and memory locking of the thread that runs the loops.
   RealtimeSettings realtime;
+  // DDS transport: default (built-in SHM + UDPv4), shm or udp (participant profiles in the QoS file).
+  std::string transport = "default";
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).

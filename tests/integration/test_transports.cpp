@@ -1,0 +1,68 @@
+// Integration: the DDS transport profiles (runtime.transport / --transport).
+// The closed loop around vil-actuator runs over shared memory only and over
+// UDPv4 only; a process on shared memory and one on UDP never meet, which
+// shows that each profile really restricts what the participant uses.
+#include <gtest/gtest.h>
+
+#include "planner_vehicle_stand_in.hpp"
+#include "process_helpers.hpp"
+
+using vil::test::bin;
+
+namespace {
+
+struct Outcome {
+  int actuator_exit = -1;
+  bool engaged = false;
+  std::uint64_t vehicle_states = 0;
+  std::string log;
+};
+
+Outcome loop_over(int domain, const std::string& actuator_transport, const std::string& planner_transport) {
+  const int port = 29700 + 2 * domain;
+  const auto log = vil::test::temp_file("transport_" + actuator_transport + "_" + planner_transport, ".log");
+  const auto actuator =
+      vil::test::spawn({bin("vil-actuator"), "--domain", std::to_string(domain), "--transport", actuator_transport,
+                        "--can-bus", "udp:127.0.0.1:" + std::to_string(port) + ",127.0.0.1:" + std::to_string(port + 1),
+                        "--peers", "vil-planner,vil-actuator", "--duration-s", "5"},
+                       log);
+  Outcome out;
+  auto runtime = vil::node::NodeRuntime::create(vil::test::planner_runtime_options(domain, 5.0, planner_transport));
+  EXPECT_TRUE(runtime) << runtime.error().message;
+  if (runtime) {
+    vil::test::PlannerAndVehicle loop(
+        *runtime.value(), "udp:127.0.0.1:" + std::to_string(port + 1) + ",127.0.0.1:" + std::to_string(port));
+    EXPECT_TRUE(loop.wire());
+    (void)runtime.value()->run();
+    for (const auto& [t, s] : loop.states) {
+      out.engaged = out.engaged || s == vil::msg::ACTUATOR_ENGAGED;
+    }
+    out.vehicle_states = loop.vehicle_states;
+  }
+  out.actuator_exit = vil::test::wait_exit(actuator, 20);
+  out.log = vil::test::read_file(log);
+  return out;
+}
+
+}  // namespace
+
+TEST(Transports, SharedMemoryOnlyCarriesTheClosedLoop) {
+  const auto r = loop_over(72, "shm", "shm");
+  EXPECT_EQ(r.actuator_exit, 0) << r.log;
+  EXPECT_TRUE(r.engaged) << r.log;
+  EXPECT_GT(r.vehicle_states, 300U);
+}
+
+TEST(Transports, UdpOnlyCarriesTheClosedLoop) {
+  const auto r = loop_over(73, "udp", "udp");
+  EXPECT_EQ(r.actuator_exit, 0) << r.log;
+  EXPECT_TRUE(r.engaged) << r.log;
+  EXPECT_GT(r.vehicle_states, 300U);
+}
+
+TEST(Transports, SharedMemoryAndUdpOnlyParticipantsNeverMeet) {
+  const auto r = loop_over(74, "shm", "udp");
+  EXPECT_EQ(r.actuator_exit, vil::node::kExitPeersNeverMatched) << r.log;
+  EXPECT_FALSE(r.engaged);
+  EXPECT_EQ(r.vehicle_states, 0U);
+}
