@@ -123,7 +123,9 @@ TEST(SpatActual, TwinLightFollowsTheRoadsideUnitAndGoesUnavailableWhenItStops) {
     }
   }
   ASSERT_GT(synced_at, 0) << "the twin never followed the roadside unit";
-  EXPECT_LT(1e-9 * static_cast<double>(synced_at - actual.front().stamp_ns), 3.0);
+  // The twin's spat/actual reader exists only after SUMO's warm-up, and
+  // discovery follows: seconds on a loaded machine.
+  EXPECT_LT(1e-9 * static_cast<double>(synced_at - actual.front().stamp_ns), 8.0);
   EXPECT_GT(compared, 30U);
 
   // The green-to-yellow switch of the roadside unit's plan shows in the twin within one step.
