@@ -45,6 +45,7 @@ struct RunArgs {
   std::string strategy;
   std::string summary;      // the twin's SUMO summary (JSON)
   std::string sumo_binary;  // non-empty: SUMO over libtraci, started as this binary (sumo-gui to watch)
+  std::string transport;    // empty: as configured
 };
 
 std::string join(const std::vector<std::string>& items) {
@@ -64,8 +65,10 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   if (!a.record.empty()) {
     processes.emplace_back("vil-recorder");
   }
-  const std::vector<std::string> common = {"--domain", std::to_string(domain), "--mode", a.mode,
-                                           "--peers",  join(processes)};
+  std::vector<std::string> common = {"--domain", std::to_string(domain), "--mode", a.mode, "--peers", join(processes)};
+  if (!a.transport.empty()) {
+    common.insert(common.end(), {"--transport", a.transport});
+  }
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
     ChildSpec s{p, common, ""};
@@ -402,6 +405,8 @@ int main(int argc, char** argv) {
       ->add_option("--vehicle", run.vehicle,
                    "can: virtual vehicle driven over CAN (the configured default); none: constant-speed ego")
       ->check(CLI::IsMember({"none", "can"}));
+  run_cmd->add_option("--transport", run.transport, "DDS transport of every process: default|shm|udp")
+      ->check(CLI::IsMember({"default", "shm", "udp"}));
   run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
       ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
 
