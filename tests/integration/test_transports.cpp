@@ -3,6 +3,9 @@
 // UDPv4 only; a process on shared memory and one on UDP never meet, which
 // shows that each profile really restricts what the participant uses.
 #include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cstdlib>
 
 #include "planner_vehicle_stand_in.hpp"
 #include "process_helpers.hpp"
@@ -65,4 +68,23 @@ TEST(Transports, SharedMemoryAndUdpOnlyParticipantsNeverMeet) {
   EXPECT_EQ(r.actuator_exit, vil::node::kExitPeersNeverMatched) << r.log;
   EXPECT_FALSE(r.engaged);
   EXPECT_EQ(r.vehicle_states, 0U);
+}
+
+// Discovery Server instead of multicast discovery: with ROS_DISCOVERY_SERVER
+// set, every participant is a client of the server (`fastdds discovery`,
+// Debian's fastdds-tools); without a server running, nobody meets.
+TEST(Transports, DiscoveryServerConnectsClientsAndWithoutItNobodyMeets) {
+  ::setenv("ROS_DISCOVERY_SERVER", "127.0.0.1:11911", 1);
+  const auto alone = loop_over(75, "udp", "udp");
+  EXPECT_EQ(alone.actuator_exit, vil::node::kExitPeersNeverMatched) << alone.log;
+  EXPECT_FALSE(alone.engaged);
+  const auto server = vil::test::spawn({"/usr/bin/fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", "11911"},
+                                       vil::test::temp_file("discovery_server", ".log"));
+  const auto served = loop_over(76, "udp", "udp");
+  ::kill(server, SIGINT);
+  (void)vil::test::wait_exit(server, 10);
+  ::unsetenv("ROS_DISCOVERY_SERVER");
+  EXPECT_EQ(served.actuator_exit, 0) << served.log;
+  EXPECT_TRUE(served.engaged) << served.log;
+  EXPECT_GT(served.vehicle_states, 300U);
 }
