@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -232,13 +231,14 @@ int cmd_experiment(const ExperimentArgs& args) {
   }
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
-  Supervisor sup(executable_dir());
-  std::vector<std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;  // child index -> started
-  std::map<std::size_t, std::size_t> run_of_child;
+  Supervisor sup(executable_dir());  // child k is run k: they start in plan order
+  std::vector<std::chrono::steady_clock::time_point> started(plans.size());
+  std::vector<bool> measured(plans.size(), false);
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t next = 0, done = 0;
+  std::size_t done = 0;
   while (done < plans.size() && !node::stop_requested()) {
-    while (next < plans.size() && static_cast<int>(sup.children().size() - done) < args.jobs) {
+    for (std::size_t next = sup.children().size(); next < plans.size() && next - done < std::size_t(args.jobs);
+         ++next) {
       const auto& p = plans[next];
       ChildSpec spec{"vil",
                      {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed),
@@ -251,21 +251,19 @@ int cmd_experiment(const ExperimentArgs& args) {
         spdlog::error("experiment: cannot start run {}", p.stem);
         return 2;
       }
-      run_of_child[sup.children().size() - 1] = next;
       results[next].plan = p;
-      running.emplace_back(sup.children().size() - 1, std::chrono::steady_clock::now());
-      ++next;
+      started[next] = std::chrono::steady_clock::now();
     }
     sup.poll();
-    for (auto it = running.begin(); it != running.end();) {
-      const auto& child = sup.children()[it->first];
-      if (!child.exited) {
-        ++it;
+    for (std::size_t k = 0; k < sup.children().size(); ++k) {
+      const auto& child = sup.children()[k];
+      if (!child.exited || measured[k]) {
         continue;
       }
-      auto& r = results[run_of_child[it->first]];
+      measured[k] = true;
+      auto& r = results[k];
       r.exit_code = child.exit_code;
-      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count();
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[k]).count();
       read_run(r);
       if (r.exit_code != 0 && r.error.empty()) r.error = "vil run: " + child.how + " (see " + r.plan.stem + ".log)";
       ++done;
@@ -275,7 +273,6 @@ int cmd_experiment(const ExperimentArgs& args) {
                               " stops, " + fixed(r.metrics.mpge, 1) + " MPGe"
                         : r.error)
                 << " (" << fixed(r.wall_s, 0) << " s wall)" << std::endl;
-      it = running.erase(it);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }

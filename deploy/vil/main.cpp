@@ -365,11 +365,10 @@ int cmd_spat_decode(const std::string& input) {
   int bad = 0;
   std::string line;
   while (std::getline(in, line)) {
-    const std::string hex = line.substr(0, line.find_first_of(" #\r\t"));
-    if (hex.empty()) {
+    auto bytes = vil::j2735::parse_hex_line(line);
+    if (bytes && bytes.value().empty()) {
       continue;
     }
-    auto bytes = vil::j2735::parse_hex(hex);
     const std::string out =
         bytes ? vil::j2735::decode_to_json(bytes.value()) : "{\"error\":\"" + bytes.error().message + "\"}";
     bad += out.rfind("{\"error\"", 0) == 0 ? 1 : 0;

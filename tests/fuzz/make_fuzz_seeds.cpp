@@ -39,7 +39,7 @@ bool write_vectors(const std::string& dir, const std::filesystem::path& vectors)
     std::ifstream in(entry.path());
     std::string line;
     while (std::getline(in, line)) {
-      auto bytes = vil::j2735::parse_hex(line.substr(0, line.find_first_of(" #\r")));
+      auto bytes = vil::j2735::parse_hex_line(line);
       if (bytes && !bytes.value().empty() && !write(dir, "vector_" + std::to_string(++n), bytes.value())) {
         return false;
       }

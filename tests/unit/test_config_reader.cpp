@@ -100,3 +100,15 @@ TEST(ConfigReader, AListOrMappingAsAKeyIsAnErrorNotAnException) {
   ASSERT_FALSE(ok.ok());
   EXPECT_NE(ok.error().message.find("a key that is a list or mapping"), std::string::npos) << ok.error().message;
 }
+
+TEST(ConfigReader, IntegerListsCheckEveryItemNamingItsIndex) {
+  auto r = ConfigReader::from_string("a: [1, 2, 3]\nb: [1, x, 300]\n", "test");
+  EXPECT_EQ(r.integer_list("a", 0, 10), (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_EQ(r.integer_list("b", 0, 255), (std::vector<std::int64_t>{1}));
+  const auto ok = r.finish();
+  ASSERT_FALSE(ok.ok());
+  EXPECT_NE(ok.error().message.find("key 'b[1]': expected an integer, got 'x'"), std::string::npos)
+      << ok.error().message;
+  EXPECT_NE(ok.error().message.find("key 'b[2]': value 300 is out of range [0, 255]"), std::string::npos)
+      << ok.error().message;
+}

@@ -192,6 +192,8 @@ TEST(J2735Hex, ParsesEitherCaseAndNamesTheBadDigit) {
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("'z' at position 2"), std::string::npos);
   EXPECT_FALSE(j::parse_hex("abc"));
+  EXPECT_EQ(j::parse_hex_line("00aB # origin").value(), (std::vector<std::uint8_t>{0x00, 0xab}));
+  EXPECT_TRUE(j::parse_hex_line("").value().empty());
 }
 
 // ---- interoperability vectors ---------------------------------------------
@@ -206,11 +208,10 @@ std::vector<std::vector<std::uint8_t>> read_vector_lines(const std::filesystem::
   std::ifstream in(file);
   std::string line;
   while (std::getline(in, line)) {
-    const std::string hex = line.substr(0, line.find_first_of(" #\r"));
-    if (!hex.empty()) {
-      auto bytes = j::parse_hex(hex);
-      EXPECT_TRUE(bytes) << file << ": " << bytes.error().message;
-      out.push_back(bytes ? bytes.value() : std::vector<std::uint8_t>{});
+    auto bytes = j::parse_hex_line(line);
+    EXPECT_TRUE(bytes) << file << ": " << bytes.error().message;
+    if (bytes && !bytes.value().empty()) {
+      out.push_back(bytes.value());
     }
   }
   return out;

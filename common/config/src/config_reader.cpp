@@ -193,6 +193,23 @@ std::vector<std::string> ConfigReader::text_list(const std::string& key) {
   return out;
 }
 
+std::vector<std::int64_t> ConfigReader::integer_list(const std::string& key, std::int64_t min, std::int64_t max) {
+  std::vector<std::int64_t> out;
+  const auto items = text_list(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    std::int64_t value = 0;
+    const std::string where = "key '" + key_path(key) + "[" + std::to_string(i) + "]': ";
+    if (!YAML::convert<std::int64_t>::decode(YAML::Node(items[i]), value)) {
+      fail(where + "expected an integer, got '" + items[i] + "'");
+    } else if (value < min || value > max) {
+      fail(where + "value " + items[i] + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    } else {
+      out.push_back(value);
+    }
+  }
+  return out;
+}
+
 std::vector<ConfigReader> ConfigReader::section_list(const std::string& key) {
   auto node = fetch(key, "a list of mappings");
   std::vector<ConfigReader> out;

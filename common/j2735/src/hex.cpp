@@ -1,5 +1,7 @@
 #include "vil/j2735/hex.hpp"
 
+#include <algorithm>
+
 namespace vil::j2735 {
 namespace {
 int nibble(char c) {
@@ -32,6 +34,10 @@ core::Result<std::vector<std::uint8_t>> parse_hex(std::string_view text) {
     out[i / 2] = static_cast<std::uint8_t>(hi * 16 + lo);
   }
   return out;
+}
+
+core::Result<std::vector<std::uint8_t>> parse_hex_line(std::string_view line) {
+  return parse_hex(line.substr(0, std::min(line.size(), line.find_first_of(" #\r\t"))));
 }
 
 std::string to_hex(const std::vector<std::uint8_t>& bytes) {

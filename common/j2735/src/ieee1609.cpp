@@ -72,4 +72,18 @@ core::Result<FrameLocation> locate_message_frame(const std::uint8_t* p, std::siz
   return unsecured_payload(p, n, 6);
 }
 
+std::vector<std::uint8_t> wrap_in_unsecured_data(const std::vector<std::uint8_t>& frame) {
+  std::vector<std::uint8_t> out;
+  out.reserve(frame.size() + 5);
+  out.push_back(kProtocolVersion);
+  out.push_back(kUnsecuredData);
+  if (frame.size() >= 128) {  // COER long form, two length bytes (a MessageFrame is below 64 KiB)
+    out.push_back(0x82);
+    out.push_back(static_cast<std::uint8_t>(frame.size() >> 8));
+  }
+  out.push_back(static_cast<std::uint8_t>(frame.size()));
+  out.insert(out.end(), frame.begin(), frame.end());
+  return out;
+}
+
 }  // namespace vil::j2735

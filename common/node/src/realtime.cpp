@@ -20,11 +20,8 @@ RealtimeSettings read_realtime_section(config::ConfigReader& runtime) {
                 : scheduler == "rr" ? RealtimeSettings::Scheduler::kRoundRobin
                                     : RealtimeSettings::Scheduler::kOther;
   s.priority = static_cast<int>(rt->integer("priority", 0, 99));
-  for (const auto& cpu : rt->text_list("cpus")) {
-    char* end = nullptr;
-    const long n = std::strtol(cpu.c_str(), &end, 10);
-    // A bad entry is kept as -1: apply_realtime_settings names it.
-    s.cpus.push_back(end != cpu.c_str() && *end == '\0' && n >= 0 && n < CPU_SETSIZE ? static_cast<int>(n) : -1);
+  for (auto cpu : rt->integer_list("cpus", 0, CPU_SETSIZE - 1)) {  // against this host's CPUs: when applied
+    s.cpus.push_back(static_cast<int>(cpu));
   }
   s.lock_memory = rt->flag("lock_memory");
   return s;

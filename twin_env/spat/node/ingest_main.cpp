@@ -20,7 +20,6 @@ struct IngestNodeConfig {
   double poll_rate_hz = 100.0;
   vil::spat::IngestConfig ingest;
   std::string replay_path;
-  std::string error;  // what the YAML types could not check
 };
 
 void read_ingest_section(vil::config::ConfigReader& r, IngestNodeConfig& c) {
@@ -33,23 +32,15 @@ void read_ingest_section(vil::config::ConfigReader& r, IngestNodeConfig& c) {
     vil::spat::IngestIntersection i;
     i.j2735_id = static_cast<std::uint16_t>(x.integer("j2735_id", 0, 65535));
     i.id = x.text("id");
-    for (const auto& lane : x.text_list("lane_ids")) {
-      char* end = nullptr;
-      const long id = std::strtol(lane.c_str(), &end, 10);
-      if (end == lane.c_str() || *end != '\0' || id < 0 || id > 255) {
-        c.error = "spat_ingest.intersections: " + i.id + ": lane_ids: '" + lane + "' is not a LaneID 0..255";
-      }
-      i.lane_ids.push_back(static_cast<std::uint8_t>(id));
+    for (auto lane : x.integer_list("lane_ids", 0, 255)) {  // J2735 LaneID
+      i.lane_ids.push_back(static_cast<std::uint8_t>(lane));
     }
     c.ingest.intersections.push_back(std::move(i));
   }
 }
 
-vil::msg::SignalPhase to_msg(const vil::spat::SignalGroupState& s) {
-  if (!s.available) {
-    return vil::msg::PHASE_UNAVAILABLE;
-  }
-  switch (s.phase) {
+vil::msg::SignalPhase to_msg(vil::twin::SignalPhase phase) {
+  switch (phase) {
     case vil::twin::SignalPhase::kGreen: return vil::msg::PHASE_GREEN;
     case vil::twin::SignalPhase::kYellow: return vil::msg::PHASE_YELLOW;
     case vil::twin::SignalPhase::kRed: return vil::msg::PHASE_RED;
@@ -92,14 +83,13 @@ class IngestNode {
       return vil::core::make_error("--replay: cannot read '" + config_.replay_path + "'");
     }
     std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-      const std::string hex = line.substr(0, line.find_first_of(" #\r\t"));
-      if (hex.empty()) {
+    while (std::getline(in, line)) {
+      auto bytes = vil::j2735::parse_hex_line(line);
+      if (bytes && bytes.value().empty()) {
         continue;
       }
-      auto bytes = vil::j2735::parse_hex(hex);
       // A bad line is kept as it is: the adapter counts and drops it like any malformed packet.
-      replay_.push_back(bytes ? bytes.value() : std::vector<std::uint8_t>(hex.begin(), hex.end()));
+      replay_.push_back(bytes ? bytes.value() : std::vector<std::uint8_t>(line.begin(), line.end()));
     }
     spdlog::info("replaying {} message(s) from {}", replay_.size(), config_.replay_path);
     return vil::core::Ok{};
@@ -141,12 +131,11 @@ class IngestNode {
       out[i].signal_group(in[i].signal_group);
       out[i].lane_indices(in[i].lane_indices);
       out[i].available(in[i].available);
-      out[i].phase(to_msg(in[i]));
+      out[i].phase(in[i].available ? to_msg(in[i].phase) : vil::msg::PHASE_UNAVAILABLE);
       out[i].remaining_s(in[i].remaining_s);
       out[i].next_phases().resize(in[i].next_phases.size());
       for (std::size_t k = 0; k < in[i].next_phases.size(); ++k) {
-        const vil::spat::SignalGroupState next{{}, 0, {}, true, in[i].next_phases[k].phase, 0.0, {}};
-        out[i].next_phases()[k].phase(to_msg(next));
+        out[i].next_phases()[k].phase(to_msg(in[i].next_phases[k].phase));
         out[i].next_phases()[k].duration_s(in[i].next_phases[k].duration_s);
       }
     }
@@ -185,9 +174,6 @@ int main(int argc, char** argv) {
                                                 [&](vil::config::ConfigReader& r) { read_ingest_section(r, config); });
   if (!options) {
     return vil::node::refuse_to_start(options.error());
-  }
-  if (!config.error.empty()) {
-    return vil::node::refuse_to_start(vil::core::make_error(config.error));
   }
   if (options.value().mode != vil::node::TimeMode::kRealtime) {
     return vil::node::refuse_to_start(vil::core::make_error("--mode: vil-spat-ingest runs in realtime mode only"));

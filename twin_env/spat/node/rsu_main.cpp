@@ -7,6 +7,7 @@
 
 #include "udp_socket.hpp"
 #include "vil/core/clock.hpp"
+#include "vil/j2735/ieee1609.hpp"
 #include "vil/j2735/j2735.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
@@ -60,23 +61,6 @@ vil::core::Result<std::vector<const vil::spat::PlannedIntersection*>> select_lig
       return vil::core::make_error("rsu.lights: '" + id + "' is not a light of the signal plan");
     }
     out.push_back(x);
-  }
-  return out;
-}
-
-// IEEE 1609.2 Ieee1609Dot2Data, unsecuredData, around a MessageFrame (COER length).
-std::vector<std::uint8_t> wrap_1609(const std::vector<std::uint8_t>& frame) {
-  std::vector<std::uint8_t> out;
-  out.reserve(frame.size() + 5);
-  out.push_back(0x03);
-  out.push_back(0x80);
-  if (frame.size() >= 128) {
-    out.push_back(0x82);
-    out.push_back(static_cast<std::uint8_t>(frame.size() >> 8));
-  }
-  out.push_back(static_cast<std::uint8_t>(frame.size()));
-  for (auto b : frame) {
-    out.push_back(b);
   }
   return out;
 }
@@ -152,7 +136,9 @@ int main(int argc, char** argv) {
         ++send_errors;
         return;
       }
-      if (auto ok = socket.value().send(c.ieee1609_wrap ? wrap_1609(frame.value()) : frame.value()); !ok) {
+      if (auto ok =
+              socket.value().send(c.ieee1609_wrap ? vil::j2735::wrap_in_unsecured_data(frame.value()) : frame.value());
+          !ok) {
         ++send_errors;
         spdlog::warn("{}", ok.error().message);
         return;

@@ -1,7 +1,5 @@
 #include "vil/spat/signal_plan_file.hpp"
 
-#include <cstdlib>
-
 namespace vil::spat {
 
 const PlannedIntersection* SignalPlan::find(const std::string& tls_id) const {
@@ -20,10 +18,8 @@ SignalPlan read_signal_plan(config::ConfigReader& reader) {
     x.tls_id = i.text("tls");
     x.j2735_id = static_cast<std::uint16_t>(i.integer("j2735_id", 0, 65535));
     x.offset_s = i.number("offset_s", -86400.0, 86400.0);
-    for (const auto& link : i.text_list("through_links")) {
-      char* end = nullptr;
-      const long value = std::strtol(link.c_str(), &end, 10);
-      x.through_links.push_back(end != link.c_str() && *end == '\0' ? static_cast<int>(value) : -1);
+    for (auto link : i.integer_list("through_links", 0, 255)) {  // against the light's links: check_signal_plan
+      x.through_links.push_back(static_cast<int>(link));
     }
     for (auto& p : i.section_list("phases")) {
       x.phases.push_back({p.number("duration_s", 0.1, 3600.0), p.text("state")});

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "vil/core/result.hpp"
 
@@ -20,5 +21,8 @@ struct FrameLocation {
 };
 
 core::Result<FrameLocation> locate_message_frame(const std::uint8_t* data, std::size_t size);
+
+// The other way: `frame` inside an Ieee1609Dot2Data with unsecuredData content.
+std::vector<std::uint8_t> wrap_in_unsecured_data(const std::vector<std::uint8_t>& frame);
 
 }  // namespace vil::j2735
