@@ -43,7 +43,7 @@ add_custom_command(
   DEPENDS ${VIL_DBC} ${CMAKE_CURRENT_SOURCE_DIR}/can/codegen/dbc_codegen.py
   COMMENT "dbc_codegen: vehicle.dbc"
   VERBATIM)
-add_library(vil_can STATIC can/src/signal_codec.cpp can/src/cannelloni.cpp can/src/can_bus.cpp ${VIL_DBC_GEN_DIR}/vil_dbc.cpp)
+add_library(vil_can STATIC can/src/signal_codec.cpp can/src/cannelloni.cpp can/src/can_bus.cpp can/src/can_fault_injector.cpp ${VIL_DBC_GEN_DIR}/vil_dbc.cpp)
 target_include_directories(vil_can PUBLIC can/include ${VIL_DBC_GEN_DIR})
 target_compile_definitions(vil_can PUBLIC VIL_DBC_FILE="${VIL_DBC}")
 target_link_libraries(vil_can PUBLIC vil_core)

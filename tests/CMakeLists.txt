@@ -31,6 +31,7 @@ vil_unit_test(test_json_reflect vil_dds)
 vil_unit_test(test_recording vil_recording)
 vil_unit_test(test_dbc_codec vil_can)
 vil_unit_test(test_cannelloni vil_can)
+vil_unit_test(test_can_fault_injector vil_can)
 
 add_library(vil_test_process STATIC integration/process_helpers.cpp)
 target_include_directories(vil_test_process PUBLIC integration)
@@ -86,6 +87,9 @@ vil_unit_test(test_realtime_settings vil_node)
 vil_unit_test(test_run_metrics)
 target_sources(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/run_metrics.cpp)
 target_include_directories(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
+vil_unit_test(test_drill_verdict)
+target_sources(test_drill_verdict PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/drill_verdict.cpp)
+target_include_directories(test_drill_verdict PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
 vil_integration_test(test_spat_actual)
 vil_integration_test(test_experiment)
 foreach(t test_operator test_transports)
@@ -115,6 +119,18 @@ foreach(corpus j2735 can config)
                    $<TARGET_FILE:make_fuzz_seeds> ${corpus} ${PROJECT_BINARY_DIR}/fuzz_work/${corpus} ${VIL_VECTORS_DIR})
   set_tests_properties(fuzz_${corpus} PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 300)
 endforeach()
+
+# Drill tier: each drill of the catalogue (vil drill --list) starts the stack in
+# real time, injects its fault and judges the response from the recording.
+set(VIL_DRILLS planner_kill planner_stop twin_kill can_silence_commands can_silence_sensors can_frozen_counter
+               can_bad_checksum can_wrong_length dds_loss_30 rogue_nan_command j2735_malformed_burst stale_spat)
+foreach(drill ${VIL_DRILLS})
+  add_test(NAME drill_${drill} COMMAND vil drill ${drill} --dir ${PROJECT_BINARY_DIR}/drills)
+  set_tests_properties(drill_${drill} PROPERTIES LABELS drill RUN_SERIAL TRUE TIMEOUT 180)
+endforeach()
+add_test(NAME drill_catalogue_is_tested COMMAND ${CMAKE_COMMAND} -DVIL=$<TARGET_FILE:vil> "-DDRILLS=${VIL_DRILLS}"
+                                                -P ${CMAKE_CURRENT_SOURCE_DIR}/drill/check_catalogue.cmake)
+set_tests_properties(drill_catalogue_is_tested PROPERTIES LABELS drill)
 
 # Hardware tier: SocketCAN on a real vcan0, natively or in a qemu VM (tests/hardware/run_tier.sh).
 add_executable(test_socketcan hardware/test_socketcan.cpp)

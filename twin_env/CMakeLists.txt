@@ -25,10 +25,16 @@ target_include_directories(vil_spat_core PUBLIC spat/include)
 target_link_libraries(vil_spat_core PUBLIC vil_twin_core vil_j2735 vil_config)
 vil_target_defaults(vil_spat_core)
 
-add_executable(vil-rsu spat/node/rsu_main.cpp spat/node/udp_socket.cpp)
-target_link_libraries(vil-rsu PRIVATE vil_spat_core vil_node)
+# The DSRC stand-ins' UDP socket (also the drills' malformed-packet sender).
+add_library(vil_spat_udp STATIC spat/node/udp_socket.cpp)
+target_include_directories(vil_spat_udp PUBLIC spat/node)
+target_link_libraries(vil_spat_udp PUBLIC vil_core)
+vil_target_defaults(vil_spat_udp)
+
+add_executable(vil-rsu spat/node/rsu_main.cpp)
+target_link_libraries(vil-rsu PRIVATE vil_spat_core vil_spat_udp vil_node)
 vil_target_defaults(vil-rsu)
 
-add_executable(vil-spat-ingest spat/node/ingest_main.cpp spat/node/udp_socket.cpp)
-target_link_libraries(vil-spat-ingest PRIVATE vil_spat_core vil_node)
+add_executable(vil-spat-ingest spat/node/ingest_main.cpp)
+target_link_libraries(vil-spat-ingest PRIVATE vil_spat_core vil_spat_udp vil_node)
 vil_target_defaults(vil-spat-ingest)

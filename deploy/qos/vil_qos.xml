@@ -10,6 +10,10 @@
   every writer, so a recording keeps every sample; "recorder/<topic>"
   profiles (TRANSIENT_LOCAL) take precedence for the topics whose writers keep
   history, so a recorder that joins late still gets it.
+  Every writer sends an RTPS heartbeat every 100 ms (control/command every
+  20 ms) instead of Fast DDS's default 3 s, so that a lost sample is
+  repaired before the next one replaces it in a KEEP_LAST history: neither a
+  reader nor the recording loses it (drill dds_loss_30).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -53,6 +57,7 @@
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="clock/tick">
         <qos>
@@ -68,6 +73,7 @@
           <durability><kind>VOLATILE</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="clock/ack">
         <qos>
@@ -84,6 +90,7 @@
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="localization">
         <qos>
@@ -101,6 +108,7 @@
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="world/vehicles">
         <qos>
@@ -118,6 +126,7 @@
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="spat">
         <qos>
@@ -135,6 +144,7 @@
           <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="spat/actual">
         <qos>
@@ -152,6 +162,7 @@
           <deadline><period><sec>2</sec><nanosec>500000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="plan/trajectory">
         <qos>
@@ -168,6 +179,7 @@
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="plan/lane_decision">
         <qos>
@@ -185,6 +197,9 @@
           <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>125000000</nanosec></announcement_period></liveliness>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+        <!-- A lost command is repaired within one heartbeat period: well inside the
+             actuator unit's 0.2 s command timeout (drill dds_loss_30). The default, 3 s, is not. -->
+        <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="control/command">
         <qos>
@@ -203,6 +218,7 @@
           <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="vehicle/state">
         <qos>
@@ -220,6 +236,7 @@
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="energy/measurement">
         <qos>
@@ -237,6 +254,7 @@
           <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="actuator/status">
         <qos>
@@ -255,6 +273,7 @@
           <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>750000000</nanosec></announcement_period></liveliness>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="health/heartbeat">
         <qos>
@@ -272,6 +291,7 @@
           <durability><kind>VOLATILE</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="fault/injection">
         <qos>
@@ -287,6 +307,7 @@
           <durability><kind>VOLATILE</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="operator/request">
         <qos>

@@ -14,8 +14,10 @@
 #include <thread>
 
 #include "actuator.h"
+#include "drill.hpp"
 #include "experiment.hpp"
 #include "localization.h"
+#include "msg_names.hpp"
 #include "operator.h"
 #include "spat.h"
 #include "supervisor.hpp"
@@ -168,16 +170,6 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
   return sup.children().front().exit_code;
 }
 
-const char* phase_name(const vil::msg::SignalState& s) {
-  if (!s.available()) return "UNKNOWN";
-  switch (s.phase()) {
-    case vil::msg::PHASE_RED: return "RED";
-    case vil::msg::PHASE_YELLOW: return "YELLOW";
-    case vil::msg::PHASE_GREEN: return "GREEN";
-    default: return "UNKNOWN";
-  }
-}
-
 // Writes the planner's inputs as they stood at time t (the newest sample of
 // each input topic stamped at or before t) in the `vil plan` snapshot format.
 int cmd_snapshot(const std::string& file, double t_s, const std::string& strategy) {
@@ -224,7 +216,7 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
     std::string lanes;
     for (const auto l : s.lane_indices()) lanes += (lanes.empty() ? "\"" : ", \"") + std::to_string(l) + "\"";
     std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f}\n", s.stop_line_s_m(),
-                lanes.c_str(), phase_name(s), s.remaining_s());
+                lanes.c_str(), vil::front::phase_name(s), s.remaining_s());
   }
   return 0;
 }
@@ -291,18 +283,6 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
   return 0;
 }
 
-const char* state_name(vil::msg::ActuatorState s) {
-  switch (s) {
-    case vil::msg::ACTUATOR_INIT: return "INIT";
-    case vil::msg::ACTUATOR_READY: return "READY";
-    case vil::msg::ACTUATOR_ENGAGED: return "ENGAGED";
-    case vil::msg::ACTUATOR_DEGRADED: return "DEGRADED";
-    case vil::msg::ACTUATOR_FAILSAFE: return "FAILSAFE";
-    case vil::msg::ACTUATOR_MANUAL: return "MANUAL";
-  }
-  return "?";
-}
-
 // Sends one operator request to the actuator unit on `domain` and reports
 // the transition it caused: 0 when the unit changed state, 1 when it did
 // not (the reason is printed), 2 when no actuator unit answered.
@@ -341,12 +321,12 @@ int cmd_operator(const std::string& action, int domain, double timeout_s, const 
   request.operator_name(name);
   writer.value()->publish(request);
   if (!wait_for([&] { return latest->transitions() != before.transitions(); })) {
-    std::cout << "vil-actuator stays " << state_name(latest->state()) << " (" << latest->reason() << "): " << action
-              << " has no effect in this state\n";
+    std::cout << "vil-actuator stays " << vil::front::actuator_state_name(latest->state()) << " (" << latest->reason()
+              << "): " << action << " has no effect in this state\n";
     return 1;
   }
-  std::cout << "vil-actuator: " << state_name(before.state()) << " -> " << state_name(latest->state()) << " ("
-            << latest->reason() << ")\n";
+  std::cout << "vil-actuator: " << vil::front::actuator_state_name(before.state()) << " -> "
+            << vil::front::actuator_state_name(latest->state()) << " (" << latest->reason() << ")\n";
   return 0;
 }
 
@@ -476,8 +456,20 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  vil::front::DrillArgs drill;
+  auto* drill_cmd = app.add_subcommand("drill", "fault-injection drills: start the stack, inject, judge the response");
+  drill_cmd->add_option("names", drill.names, "drills to run (vil drill --list shows the catalogue)");
+  drill_cmd->add_flag("--all", drill.all, "every drill of the catalogue");
+  drill_cmd->add_flag("--list", drill.list, "print the catalogue");
+  drill_cmd->add_option("--dir", drill.dir, "keep recordings, summaries and logs here (default: a new /tmp folder)");
+  drill_cmd->add_option("--json", drill.json, "write the verdicts as JSON here");
+
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
+  if (*drill_cmd) {
+    vil::node::install_stop_signal_handlers();
+    return vil::front::cmd_drill(drill);
+  }
   if (*exp_cmd) {
     vil::node::install_stop_signal_handlers();
     return vil::front::cmd_experiment(exp);

@@ -238,3 +238,24 @@ TEST(MinimalRiskManeuver, StopsWithinTheDecelerationAndJerkBoundsThenHolds) {
     }
   }
 }
+
+TEST(MinimalRiskManeuver, WithoutTrustedSensorsStopsOnItsOwnSpeedEstimate) {
+  const StopProfileLimits lim;
+  MinimalRiskManeuver mrm(lim);
+  mrm.track(12.0);
+  mrm.start(0.0);
+  const double dt = 0.01;
+  double a_prev = 0.0, t = 0.0;
+  for (; t < 30.0 && mrm.speed_estimate_mps() > 0.0; t += dt) {
+    const double a = mrm.step_open_loop(dt);
+    EXPECT_GE(a, -lim.decel_mps2 - 1e-9);
+    EXPECT_LE(std::fabs(a - a_prev) / dt, lim.jerk_mps3 + 1e-6) << "t " << t;
+    a_prev = a;
+  }
+  EXPECT_EQ(mrm.speed_estimate_mps(), 0.0);
+  // 12 m/s at 3 m/s^2 is 4 s, plus the jerk-limited ramps in and out.
+  EXPECT_GT(t, 4.0);
+  EXPECT_LT(t, 6.0);
+  for (int k = 0; k < 200; ++k) a_prev = mrm.step_open_loop(dt);
+  EXPECT_NEAR(a_prev, -lim.hold_decel_mps2, 1e-9) << "holds at standstill";
+}

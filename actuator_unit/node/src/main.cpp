@@ -208,23 +208,28 @@ class ActuatorNode {
       spdlog::info("fail-safe: {} ({})", safety::to_string(st.state), safety::to_string(st.reason));
       if (st.state == safety::SafetyState::kFailsafe) stop_.start(vehicle_.accel_long_mps2());
     }
-    command_vehicle(dt);
+    command_vehicle(now_ns, dt);
     publish_status(now_ns, st);
   }
 
-  void command_vehicle(double dt) {
+  void command_vehicle(std::int64_t now_ns, double dt) {
     if (!channel_) return;
     const bool failsafe = fail_safe_.status().state == safety::SafetyState::kFailsafe;
     const bool authority = fail_safe_.has_authority();
+    const bool sensors_trusted =
+        last_vehicle_frame_ns_ >= 0 && now_ns - last_vehicle_frame_ns_ <= config_.limits.can_rx_timeout_ns;
+    if (sensors_trusted) stop_.track(vehicle_.speed_mps());
     double accel = 0.0, kappa = 0.0;
     if (authority) {
       accel = command_.accel_mps2;
       kappa = command_.curvature_1pm;
     } else if (failsafe) {
-      accel = stop_.step(dt, vehicle_.speed_mps());
+      accel = sensors_trusted ? stop_.step(dt, vehicle_.speed_mps()) : stop_.step_open_loop(dt);
     }
-    const double v = vehicle_.speed_mps();
-    torque_nm_ = (authority || failsafe) ? longitudinal_.step(dt, accel, vehicle_.accel_long_mps2(), v) : 0.0;
+    // Stale feedback would wind the controller up: without it, feedforward only.
+    const double v = sensors_trusted ? vehicle_.speed_mps() : stop_.speed_estimate_mps();
+    const double accel_measured = sensors_trusted ? vehicle_.accel_long_mps2() : accel;
+    torque_nm_ = (authority || failsafe) ? longitudinal_.step(dt, accel, accel_measured, v) : 0.0;
     angle_rad_ = authority ? lateral_.step(dt, kappa, vehicle_.yaw_rate_radps(), v) : 0.0;
     if (!authority && !failsafe) longitudinal_.reset(0.0);
     vil::can::CanFrame f;

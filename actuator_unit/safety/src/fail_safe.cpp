@@ -119,6 +119,12 @@ double MinimalRiskManeuver::step(double dt_s, double speed_mps) {
   return accel_mps2_;
 }
 
+double MinimalRiskManeuver::step_open_loop(double dt_s) {
+  const double a = step(dt_s, speed_estimate_mps_);
+  speed_estimate_mps_ = std::max(0.0, speed_estimate_mps_ + a * dt_s);
+  return a;
+}
+
 const char* to_string(SafetyState s) {
   switch (s) {
     case SafetyState::kInit: return "INIT";

@@ -1,6 +1,7 @@
 #include "vil/dds/participant.hpp"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 #include <algorithm>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
@@ -201,6 +202,16 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
     return core::make_error(options.qos_file + ": no participant profile named '" + options.participant_profile + "'");
   }
   qos.name(options.process);
+  if (options.drop_data_percent > 0) {
+    if (options.drop_data_percent > 100) {
+      return core::make_error("drop_data_percent: " + std::to_string(options.drop_data_percent) + " is not 0..100");
+    }
+    auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    lossy->dropDataMessagesPercentage = static_cast<std::uint8_t>(options.drop_data_percent);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+    qos.transport().user_transports.push_back(lossy);
+  }
   std::unique_ptr<Participant> self(new Participant(options, clock));
   self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
   if (self->participant_ == nullptr) {

@@ -22,6 +22,9 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
       ->capture_default_str();
   app.add_option("--transport", cli.transport, "DDS transport: default|shm|udp (overrides runtime.transport)")
       ->check(CLI::IsMember({"default", "shm", "udp"}));
+  app.add_option("--dds-drop-percent", cli.dds_drop_percent,
+                 "drills only: drop this percentage of the process's outgoing DDS data (Fast DDS test UDPv4 transport)")
+      ->check(CLI::Range(0, 100));
   app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -54,6 +57,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   auto runtime = file.value().section("runtime");
   read_runtime_section(runtime, options);
   options.transport = cli.transport.empty() ? options.transport : cli.transport;
+  options.dds_drop_percent = cli.dds_drop_percent;
   auto own = file.value().section(section);
   read_section(own);
   if (auto ok = file.value().finish(); !ok) {

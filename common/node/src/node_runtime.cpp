@@ -96,6 +96,11 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
   if (self->options_.transport != "default") {
     participant_options.participant_profile = "participant/" + self->options_.transport;
   }
+  participant_options.drop_data_percent = self->options_.dds_drop_percent;
+  if (participant_options.drop_data_percent > 0) {
+    spdlog::warn("drill: {} % of this process's outgoing DDS data is dropped (test UDPv4 transport)",
+                 participant_options.drop_data_percent);
+  }
   auto participant = dds::Participant::create(participant_options, *self->clock_);
   if (!participant) {
     return participant.error();

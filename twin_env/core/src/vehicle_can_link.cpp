@@ -30,10 +30,17 @@ void VehicleCanLink::step(std::int64_t now_ns, double dt_s, const std::vector<ca
   }
   watchdog_active_ = starved && last_valid_ns_ >= 0;
   double torque = torque_request_nm_;
+  if (!watchdog_active_) {
+    watchdog_accel_mps2_ = car_.state().accel_mps2;
+  }
   if (starved) {
-    // By-wire watchdog (or never engaged): brake to a stop and hold.
+    // By-wire watchdog: a jerk-limited stop from the acceleration it found; never engaged: hold.
     const auto& p = car_.params();
-    torque = car_.state().speed_mps > 0.0 ? -p.mass_kg * p.wheel_radius_m * link_.watchdog_decel_mps2 : -500.0;
+    const auto& s = car_.state();
+    watchdog_accel_mps2_ = std::max(-link_.watchdog_decel_mps2, watchdog_accel_mps2_ - link_.watchdog_jerk_mps3 * dt_s);
+    const double accel_mps2 = watchdog_active_ ? watchdog_accel_mps2_ : -link_.watchdog_decel_mps2;
+    const double force_n = p.mass_kg * accel_mps2 + car_.resistance_force_n(s.speed_mps);
+    torque = s.speed_mps > 0.0 ? force_n * p.wheel_radius_m : -500.0;
   }
   const int substeps = std::max(1, static_cast<int>(std::lround(dt_s / link_.substep_s)));
   for (int i = 0; i < substeps; ++i) {
@@ -49,7 +56,8 @@ void VehicleCanLink::step(std::int64_t now_ns, double dt_s, const std::vector<ca
                        counter, f)
           .ok())
     out.push_back(f);
-  if (can::dbc::encode(can::dbc::SteerDriver{s.road_wheel_angle_rad, 0.0, false, false, 0.0}, counter, f).ok())
+  if (can::dbc::encode(can::dbc::SteerDriver{s.road_wheel_angle_rad, 0.0, false, watchdog_active_, 0.0}, counter, f)
+          .ok())
     out.push_back(f);
   const auto power = powertrain_.step(dt_s, s.wheel_torque_nm, s.speed_mps);
   fuel_j_ += power.fuel_power_w * dt_s;

@@ -414,7 +414,9 @@ int main(int argc, char** argv) {
   std::string vehicle_link_override;
   app.add_option("--vehicle-link", vehicle_link_override, "none|can (overrides twin.vehicle_link)")
       ->check(CLI::IsMember({"none", "can"}));
-  std::string sumo_backend_override, sumo_binary_override, summary_path;
+  std::string sumo_backend_override, sumo_binary_override, summary_path, can_override;
+  app.add_option("--can-bus", can_override,
+                 "vehicle CAN bus URI (overrides twin.can_bus): auto, socketcan:<if>, udp:...");
   app.add_option("--sumo-backend", sumo_backend_override, "libsumo|libtraci (overrides twin.sumo.backend)")
       ->check(CLI::IsMember({"libsumo", "libtraci"}));
   app.add_option("--sumo-binary", sumo_binary_override,
@@ -436,6 +438,9 @@ int main(int argc, char** argv) {
   }
   if (!vehicle_link_override.empty()) {
     config.vehicle_link = vehicle_link_override;
+  }
+  if (!can_override.empty()) {
+    config.can_bus = can_override;
   }
   if (!sumo_backend_override.empty()) {
     config.sumo.backend = sumo_backend_override;

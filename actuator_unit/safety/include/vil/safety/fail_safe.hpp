@@ -110,16 +110,25 @@ struct StopProfileLimits {
   double hold_decel_mps2 = 1.0;  // standstill hold
 };
 
+// Without trusted sensor frames (CAN silent or corrupt) the stop runs open
+// loop on a speed estimate integrated from its own profile, starting at the
+// last trusted speed.
 class MinimalRiskManeuver {
  public:
   explicit MinimalRiskManeuver(const StopProfileLimits& limits) : limits_(limits) {}
   void start(double current_accel_mps2) { accel_mps2_ = current_accel_mps2; }
-  // Acceleration command for the next dt at the given speed.
+  // Acceleration command for the next dt at the given (measured) speed.
   double step(double dt_s, double speed_mps);
+  // The last trusted speed, while the sensors are trusted.
+  void track(double speed_mps) { speed_estimate_mps_ = speed_mps; }
+  // Acceleration command for the next dt on the speed estimate.
+  double step_open_loop(double dt_s);
+  double speed_estimate_mps() const { return speed_estimate_mps_; }
 
  private:
   StopProfileLimits limits_;
   double accel_mps2_ = 0.0;
+  double speed_estimate_mps_ = 0.0;
 };
 
 const char* to_string(SafetyState s);

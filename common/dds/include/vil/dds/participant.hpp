@@ -193,6 +193,11 @@ struct ParticipantOptions {
   int domain_id = 0;
   std::string qos_file;
   std::string participant_profile = "participant";
+  // Drills only: when above 0, the participant sends over Fast DDS's test
+  // UDPv4 transport, which drops this percentage of its outgoing user DATA
+  // submessages (the reliable protocol repairs what it can). Replaces the
+  // profile's transports.
+  int drop_data_percent = 0;
 };
 
 // Owns the Fast DDS creation chain (participant, types, publisher,

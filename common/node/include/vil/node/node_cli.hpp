@@ -19,9 +19,10 @@ struct ProcessCli {
   double duration_s = 0.0;
   std::string log_level = "info";
   std::string transport;  // empty: runtime.transport of the YAML file (default: "default")
+  int dds_drop_percent = 0;
 };
 
-// Adds --config, --domain, --mode, --peers, --duration-s, --log-level and --transport.
+// Adds --config, --domain, --mode, --peers, --duration-s, --log-level, --transport and --dds-drop-percent.
 // default_config is relative to deploy/.
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config);
 

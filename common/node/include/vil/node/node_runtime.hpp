@@ -53,6 +53,8 @@ struct RuntimeOptions {
   RealtimeSettings realtime;
   // DDS transport: default (built-in SHM + UDPv4), shm or udp (participant profiles in the QoS file).
   std::string transport = "default";
+  // Drills only: percentage of this process's outgoing DDS data dropped (see dds::ParticipantOptions).
+  int dds_drop_percent = 0;
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).

@@ -12,10 +12,13 @@ namespace vil::twin {
 
 // The virtual vehicle's side of the CAN interface (vehicle.dbc): obeys
 // ACT_CMD frames, sends the sensor frames, and has its own by-wire watchdog:
-// no valid, enabled command for `watchdog_ns` -> it brakes to a stop.
+// no valid, enabled command for `watchdog_ns` -> it brakes to a stop with
+// bounded jerk, and reports the by-wire fault on STEER_DRIVER's
+// ActuatorFault until commands return.
 struct VehicleLinkParams {
   std::int64_t watchdog_ns = 100'000'000;
   double watchdog_decel_mps2 = 3.0;
+  double watchdog_jerk_mps3 = 5.0;
   double substep_s = 0.001;
 };
 
@@ -48,6 +51,7 @@ class VehicleCanLink {
   double angle_request_rad_ = 0.0;
   std::int64_t last_valid_ns_ = -1;
   bool watchdog_active_ = false;
+  double watchdog_accel_mps2_ = 0.0;  // the watchdog's deceleration ramp
   std::uint8_t tx_counter_ = 0;         // shared by the three 100 Hz frames, sent together
   std::uint8_t energy_tx_counter_ = 0;  // the 10 Hz energy frame
   PhevPowertrain powertrain_;

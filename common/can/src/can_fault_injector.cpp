@@ -1,0 +1,83 @@
+#include "vil/can/can_fault_injector.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "vil/can/signal_codec.hpp"
+#include "vil_dbc.hpp"
+
+namespace vil::can {
+namespace {
+
+const SignalSpec* find_signal(std::uint32_t id, const char* name) {
+  for (const auto& m : dbc::kMessages) {
+    if (m.id != id) continue;
+    for (int i = 0; i < m.signal_count; ++i) {
+      if (std::strcmp(m.signals[i].name, name) == 0) return &m.signals[i];
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::optional<CanFault> can_fault_from_string(const std::string& name) {
+  for (auto f : {CanFault::kNone, CanFault::kSilence, CanFault::kFrozenCounter, CanFault::kBadChecksum,
+                 CanFault::kWrongLength}) {
+    if (name == to_string(f)) return f;
+  }
+  return std::nullopt;
+}
+
+const char* to_string(CanFault f) {
+  switch (f) {
+    case CanFault::kNone: return "none";
+    case CanFault::kSilence: return "silence";
+    case CanFault::kFrozenCounter: return "frozen_counter";
+    case CanFault::kBadChecksum: return "bad_checksum";
+    case CanFault::kWrongLength: return "wrong_length";
+  }
+  return "?";
+}
+
+void CanFaultInjector::apply(std::vector<CanFrame>& frames) {
+  auto keep = frames.begin();
+  for (auto& f : frames) {
+    const bool targeted = plan_.fault != CanFault::kNone && (plan_.id == 0 || plan_.id == f.id);
+    if (!targeted) {
+      ++passed_;
+      *keep++ = f;
+      continue;
+    }
+    ++altered_;
+    if (alter(f)) *keep++ = f;
+  }
+  frames.erase(keep, frames.end());
+}
+
+bool CanFaultInjector::alter(CanFrame& f) {
+  const SignalSpec* checksum = find_signal(f.id, "Checksum");
+  switch (plan_.fault) {
+    case CanFault::kNone: return true;
+    case CanFault::kSilence: return false;
+    case CanFault::kWrongLength: f.dlc = static_cast<std::uint8_t>(std::max(0, f.dlc - 1)); return true;
+    case CanFault::kBadChecksum:
+      if (checksum != nullptr) {
+        const auto good = static_cast<std::uint8_t>(unpack_signal(*checksum, f));
+        (void)pack_signal(*checksum, static_cast<std::uint8_t>(good ^ 0x5A), f);
+      }
+      return true;
+    case CanFault::kFrozenCounter: {
+      const SignalSpec* counter = find_signal(f.id, "Counter");
+      if (counter == nullptr || f.id >= frozen_counter_.size()) return true;
+      auto& frozen = frozen_counter_[f.id];
+      if (frozen == 0) frozen = static_cast<std::int16_t>(unpack_signal(*counter, f) + 1);
+      (void)pack_signal(*counter, frozen - 1, f);
+      if (checksum != nullptr) (void)pack_signal(*checksum, frame_checksum(f), f);
+      return true;
+    }
+  }
+  return true;
+}
+
+}  // namespace vil::can

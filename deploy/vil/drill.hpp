@@ -1,0 +1,47 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "drill_verdict.hpp"
+
+namespace vil::front {
+
+// How a drill injects its fault, from outside the victim wherever possible.
+enum class Injection {
+  kKill,          // SIGKILL to `target`
+  kStop,          // SIGSTOP to `target` (SIGCONT and an operator reset are the recovery)
+  kCanLink,       // the injector on the CAN link alters or drops frames
+  kDdsLoss,       // `target` starts on Fast DDS's lossy test transport
+  kRogueCommand,  // another participant publishes NaN control commands
+  kJ2735Burst,    // malformed UDP packets to the DSRC adapter
+  kStopSpatFeed,  // the roadside unit dies
+};
+
+struct DrillSpec {
+  std::string name;
+  std::string fault;     // what fails, in words
+  std::string response;  // what the stack must do, in words
+  Injection injection = Injection::kKill;
+  std::string target;      // process, or "vehicle->actuator" / "actuator->vehicle" on the CAN link
+  std::string can_fault;   // kCanLink: none|silence|frozen_counter|bad_checksum|wrong_length
+  unsigned can_id = 0;     // kCanLink: only this frame id (0: all)
+  int magnitude = 0;       // kDdsLoss: percent; kJ2735Burst: packets
+  bool spat_feed = false;  // the run includes vil-rsu and vil-spat-ingest (I1 actual)
+  double observe_s = 9.0;  // after the fault
+  DrillExpectation expect;
+};
+
+const std::vector<DrillSpec>& drill_catalogue();
+
+struct DrillArgs {
+  std::vector<std::string> names;
+  bool all = false;
+  bool list = false;
+  std::string dir;   // recordings, logs and summaries (default: a fresh folder under /tmp)
+  std::string json;  // verdicts as JSON
+};
+
+int cmd_drill(const DrillArgs& args);
+
+}  // namespace vil::front

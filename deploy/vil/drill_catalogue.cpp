@@ -1,0 +1,99 @@
+// The drill catalogue: each fault, how it is injected, its detection bound
+// and the expected response. docs/drills.md is the same list for people;
+// bounds follow from deploy/config/actuator.yaml and the twin's limits.
+#include "drill.hpp"
+
+namespace vil::front {
+namespace {
+
+constexpr double kLoopS = 0.01;  // one actuator loop period (100 Hz)
+
+DrillExpectation failsafe(std::vector<std::string> reasons, double bound_s) {
+  DrillExpectation e;
+  e.response = DrillResponse::kFailsafe;
+  e.reasons = std::move(reasons);
+  e.detection_bound_s = bound_s;
+  return e;
+}
+
+DrillExpectation stays_engaged() {
+  DrillExpectation e;
+  e.response = DrillResponse::kStaysEngaged;
+  return e;
+}
+
+DrillSpec can_drill(const std::string& name, const std::string& fault, const std::string& direction,
+                    const std::string& can_fault, unsigned id, DrillExpectation e, const std::string& response) {
+  DrillSpec d{name, fault, response, Injection::kCanLink, direction, can_fault, id, 0, false, 9.0, std::move(e)};
+  return d;
+}
+
+std::vector<DrillSpec> make_catalogue() {
+  std::vector<DrillSpec> c;
+  const std::vector<std::string> command_lost = {"control command timeout", "control command DDS deadline missed",
+                                                 "planner heartbeat lost"};
+  // Command timeout 0.2 s, checked every loop.
+  c.push_back({"planner_kill", "the planner PC dies (kill -9 vil-planner)",
+               "FAILSAFE on the lost command stream; minimal-risk stop", Injection::kKill, "vil-planner", "", 0, 0,
+               false, 9.0, failsafe(command_lost, 0.2 + 3 * kLoopS)});
+  auto stop = failsafe(command_lost, 0.2 + 3 * kLoopS);
+  stop.recovery = true;
+  stop.recovery_bound_s = 3.0;
+  c.push_back({"planner_stop", "the planner PC hangs (SIGSTOP vil-planner), then resumes (SIGCONT)",
+               "FAILSAFE and a stop; after SIGCONT an operator reset re-engages", Injection::kStop, "vil-planner", "",
+               0, 0, false, 12.0, stop});
+  // The twin takes the virtual vehicle with it: the actuator unit hears no sensor frame for 50 ms
+  // after the last one, which left up to one frame period (10 ms) before the fault.
+  constexpr double kCanSilentS = 0.05 + 0.01 + 3 * kLoopS;
+  auto twin = failsafe({"CAN receive timeout"}, kCanSilentS);
+  twin.vehicle_observable = false;
+  c.push_back({"twin_kill", "the twin and its virtual vehicle die (kill -9 vil-twin)",
+               "FAILSAFE on the CAN receive timeout", Injection::kKill, "vil-twin", "", 0, 0, false, 4.0, twin});
+  // The vehicle's by-wire watchdog (100 ms) brakes and reports ActuatorFault on STEER_DRIVER.
+  c.push_back(can_drill("can_silence_commands", "the actuator unit's frames no longer reach the vehicle",
+                        "actuator->vehicle", "silence", 0, failsafe({"vehicle actuator fault"}, 0.1 + 5 * kLoopS),
+                        "the vehicle's watchdog stops the car; the actuator unit goes FAILSAFE on its fault report"));
+  c.push_back(can_drill("can_silence_sensors", "the vehicle's frames no longer reach the actuator unit",
+                        "vehicle->actuator", "silence", 0, failsafe({"CAN receive timeout"}, kCanSilentS),
+                        "FAILSAFE on the CAN receive timeout; minimal-risk stop"));
+  // A second corrupt frame within 1 s latches FAILSAFE; VEHICLE_DYNAMICS comes every 10 ms, so the
+  // bound is the first frame the injector alters, the second one, and a loop each side.
+  constexpr unsigned kVehicleDynamics = 513;
+  c.push_back(can_drill("can_frozen_counter", "VEHICLE_DYNAMICS' alive counter freezes", "vehicle->actuator",
+                        "frozen_counter", kVehicleDynamics, failsafe({"CAN bad alive counter"}, 5 * kLoopS),
+                        "FAILSAFE on the second bad counter; minimal-risk stop"));
+  c.push_back(can_drill("can_bad_checksum", "VEHICLE_DYNAMICS' checksum is wrong", "vehicle->actuator", "bad_checksum",
+                        kVehicleDynamics, failsafe({"CAN bad checksum"}, 5 * kLoopS),
+                        "FAILSAFE on the second bad checksum; minimal-risk stop"));
+  c.push_back(can_drill("can_wrong_length", "VEHICLE_DYNAMICS arrives one byte short", "vehicle->actuator",
+                        "wrong_length", kVehicleDynamics, failsafe({"CAN bad checksum"}, 5 * kLoopS),
+                        "FAILSAFE on the second malformed frame; minimal-risk stop"));
+  c.push_back({"dds_loss_30", "30 % of the planner's outgoing DDS data is lost (control/command among it)",
+               "reliable QoS repairs the loss within the command timeout: the actuator unit stays ENGAGED",
+               Injection::kDdsLoss, "vil-planner", "", 0, 30, false, 9.0, stays_engaged()});
+  c.push_back({"rogue_nan_command", "a rogue participant publishes NaN control commands",
+               "FAILSAFE on the first NaN command; minimal-risk stop", Injection::kRogueCommand, "vil-actuator", "", 0,
+               0, false, 9.0, failsafe({"NaN or infinite command"}, 3 * kLoopS)});
+  auto burst = stays_engaged();
+  burst.spat_stays_available = true;
+  burst.min_rejected_packets = 500;
+  c.push_back({"j2735_malformed_burst", "500 malformed J2735 packets reach the DSRC adapter",
+               "every one counted and dropped; spat/actual keeps flowing; the light stays available",
+               Injection::kJ2735Burst, "vil-spat-ingest", "", 0, 500, true, 5.0, burst});
+  DrillExpectation stale;
+  stale.response = DrillResponse::kSpatUnavailable;
+  stale.detection_bound_s = 1.0 + 0.25;  // the twin's 1 s stale limit, at its SUMO step
+  c.push_back({"stale_spat", "the roadside unit falls silent (kill -9 vil-rsu)",
+               "the actual light's SPaT goes unavailable after 1 s; the stack drives on", Injection::kStopSpatFeed,
+               "vil-rsu", "", 0, 0, true, 4.0, stale});
+  return c;
+}
+
+}  // namespace
+
+const std::vector<DrillSpec>& drill_catalogue() {
+  static const std::vector<DrillSpec> catalogue = make_catalogue();
+  return catalogue;
+}
+
+}  // namespace vil::front

@@ -1,0 +1,18 @@
+# Fails when the drill catalogue (vil drill --list) and the drills registered
+# with ctest (VIL_DRILLS in tests/CMakeLists.txt) differ.
+execute_process(COMMAND ${VIL} drill --list OUTPUT_VARIABLE listing RESULT_VARIABLE code)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "vil drill --list failed: ${code}")
+endif()
+string(REGEX MATCHALL "(^|\n)[a-z0-9_]+" names "${listing}")
+set(catalogue)
+foreach(n ${names})
+  string(STRIP "${n}" n)
+  list(APPEND catalogue ${n})
+endforeach()
+list(SORT catalogue)
+set(registered ${DRILLS})
+list(SORT registered)
+if(NOT catalogue STREQUAL registered)
+  message(FATAL_ERROR "catalogue: ${catalogue}\nregistered: ${registered}")
+endif()
