@@ -98,6 +98,13 @@ foreach(t test_operator test_transports)
   target_link_libraries(${t} PRIVATE vil_node vil_twin_core)
 endforeach()
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
+# Three network namespaces with fixed names: never two at a time.
+add_executable(test_three_computers integration/test_three_computers.cpp)
+target_link_libraries(test_three_computers PRIVATE GTest::gtest_main vil_test_process)
+add_dependencies(test_three_computers vil-twin vil-planner vil-actuator vil-recorder)
+vil_target_defaults(test_three_computers)
+gtest_discover_tests(test_three_computers PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 300
+                                                     DISCOVERY_TIMEOUT 60)
 
 # Fuzz tier: a bounded libFuzzer run of each target built by deploy/build.sh's clang build.
 add_executable(make_fuzz_seeds fuzz/make_fuzz_seeds.cpp)

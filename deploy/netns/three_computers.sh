@@ -91,22 +91,22 @@ setup
 peers=vil-twin,vil-planner,vil-actuator
 [[ -n "$record" ]] && peers="$peers,vil-recorder"
 common=(--domain "$domain" --mode realtime --transport udp --peers "$peers")
+pids=()
 start() {  # start HOST LOG PROGRAM ARGS...
   local h="$1" log="$2"; shift 2
   ip netns exec "$h" "$@" >"$logs/$log.log" 2>&1 &
-  echo "$!"
+  pids+=("$!")
 }
-pids=()
 if [[ -n "$record" ]]; then
   rm -f "$record" "$record-wal" "$record-shm"
-  pids+=("$(start laptop vil-recorder "$bin/vil-recorder" "${common[@]}" --output "$record")")
+  start laptop vil-recorder "$bin/vil-recorder" "${common[@]}" --output "$record"
 fi
 twin_args=("${common[@]}" --can-bus "udp:${address[laptop]}:$can_port_vehicle,${address[mabx]}:$can_port_actuator")
 [[ -n "$scenario" ]] && twin_args+=(--scenario "$scenario")
-pids+=("$(start laptop vil-twin "$bin/vil-twin" "${twin_args[@]}")")
-pids+=("$(start rugged-pc vil-planner "$bin/vil-planner" "${common[@]}")")
-pids+=("$(start mabx vil-actuator "$bin/vil-actuator" "${common[@]}" \
-  --can-bus "udp:${address[mabx]}:$can_port_actuator,${address[laptop]}:$can_port_vehicle")")
+start laptop vil-twin "$bin/vil-twin" "${twin_args[@]}"
+start rugged-pc vil-planner "$bin/vil-planner" "${common[@]}"
+start mabx vil-actuator "$bin/vil-actuator" "${common[@]}" \
+  --can-bus "udp:${address[mabx]}:$can_port_actuator,${address[laptop]}:$can_port_vehicle"
 echo "three_computers: laptop, rugged-pc and mabx up on $subnet.0/24, domain $domain; logs in $logs"
 
 deadline=$((SECONDS + ${duration_s%.*}))
