@@ -9,6 +9,7 @@
 #
 # Usage (root): three_computers.sh [--duration-s S] [--domain D] [--record FILE]
 #                                  [--scenario FILE] [--logs DIR] [--keep-up]
+#        three_computers.sh up          only the network (for drills and by-hand runs)
 #        three_computers.sh down        removes whatever a run left behind
 # Everything is torn down at the end, also after a failure or Ctrl-C.
 set -euo pipefail
@@ -63,10 +64,10 @@ setup() {
   done
 }
 
-if [[ "${1:-}" == "down" ]]; then
-  teardown
-  exit 0
-fi
+case "${1:-}" in
+  down) teardown; exit 0 ;;
+  up) [[ $EUID -eq 0 ]] || die "needs root (network namespaces)"; teardown; setup; exit 0 ;;
+esac
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --duration-s) duration_s="$2"; shift 2 ;;

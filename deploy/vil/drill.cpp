@@ -3,13 +3,17 @@
 // the run's recording (drill_verdict.hpp). The catalogue is drill_catalogue.cpp.
 #include "drill.hpp"
 
+#include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -46,6 +50,36 @@ constexpr int kIngestBasePort = 48100;
 constexpr double kSteadySpeedMps = 5.0;
 constexpr double kSteadyHoldS = 2.0;
 constexpr double kSteadyTimeoutS = 60.0;
+// deploy/netns/three_computers.sh: its namespaces, addresses and CAN ports.
+const std::string kNetnsScript = std::string(VIL_DEPLOY_DIR) + "/netns/three_computers.sh";
+constexpr const char* kLaptop = "10.77.0.1";
+constexpr const char* kMabx = "10.77.0.3";
+
+int shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Moves this thread (and the threads it starts later) into a named network
+// namespace, and back when it goes out of scope.
+class NetnsEntry {
+ public:
+  explicit NetnsEntry(const std::string& name) {
+    original_ = ::open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
+    const int target = ::open(("/var/run/netns/" + name).c_str(), O_RDONLY | O_CLOEXEC);
+    entered_ = original_ >= 0 && target >= 0 && setns(target, CLONE_NEWNET) == 0;
+    if (target >= 0) ::close(target);
+  }
+  ~NetnsEntry() {
+    if (entered_) (void)setns(original_, CLONE_NEWNET);
+    if (original_ >= 0) ::close(original_);
+  }
+  bool entered() const { return entered_; }
+
+ private:
+  int original_ = -1;
+  bool entered_ = false;
+};
 
 std::int64_t ns_of(double s) {
   return static_cast<std::int64_t>(s * 1e9);
@@ -129,6 +163,10 @@ class DrillRun {
     actuator_can_ = "udp:127.0.0.1:" + std::to_string(actuator) + ",127.0.0.1:" + std::to_string(proxy);
     twin_can_ = "udp:127.0.0.1:" + std::to_string(vehicle) + ",127.0.0.1:" + std::to_string(proxy + 1);
     ingest_ = "127.0.0.1:" + std::to_string(kIngestBasePort + index);
+    if (spec.three_computers) {
+      twin_can_ = std::string("udp:") + kLaptop + ":29990," + kMabx + ":29991";
+      actuator_can_ = std::string("udp:") + kMabx + ":29991," + kLaptop + ":29990";
+    }
     paths_ = {dir + "/" + spec.name + ".db", dir + "/" + spec.name + ".summary.json", dir};
   }
 
@@ -152,6 +190,13 @@ class DrillRun {
     return judge_drill(spec_.expect, read_observations());
   }
 
+  ~DrillRun() {
+    sup_.stop_all(2.0);
+    participant_.reset();
+    netns_.reset();
+    if (spec_.three_computers) (void)shell(kNetnsScript + " down");
+  }
+
   const DrillPaths& paths() const { return paths_; }
 
  private:
@@ -167,8 +212,16 @@ class DrillRun {
     return out;
   }
 
+  // The host of each process on the three computers.
+  static std::string host_of(const std::string& name) {
+    if (name == "vil-planner") return "rugged-pc";
+    if (name == "vil-actuator") return "mabx";
+    return "laptop";
+  }
+
   core::Status start_child(const std::string& name, std::vector<std::string> args) {
-    ChildSpec spec{name, std::move(args), paths_.log_dir + "/" + spec_.name + "." + name + ".log"};
+    ChildSpec spec{name, std::move(args), paths_.log_dir + "/" + spec_.name + "." + name + ".log",
+                   spec_.three_computers ? host_of(name) : ""};
     if (!sup_.start(spec)) return core::make_error("cannot start " + name);
     return core::Ok{};
   }
@@ -176,11 +229,16 @@ class DrillRun {
   core::Status start() {
     std::filesystem::remove(paths_.db);
     std::filesystem::remove(paths_.summary);
-    auto injector = CanLinkInjector::open(proxy_actuator_side_, proxy_vehicle_side_);
-    if (!injector) return injector.error();
-    injector_ = std::move(injector.value());
+    if (spec_.three_computers) {
+      if (shell(kNetnsScript + " up") != 0) return core::make_error("drill: " + kNetnsScript + " up failed");
+    } else {
+      auto injector = CanLinkInjector::open(proxy_actuator_side_, proxy_vehicle_side_);
+      if (!injector) return injector.error();
+      injector_ = std::move(injector.value());
+    }
     const std::string d = std::to_string(domain_);
-    const std::vector<std::string> common = {"--domain", d, "--mode", "realtime", "--peers", peers()};
+    std::vector<std::string> common = {"--domain", d, "--mode", "realtime", "--peers", peers()};
+    if (spec_.three_computers) common.insert(common.end(), {"--transport", "udp"});
     const auto with = [&](std::vector<std::string> extra) {
       extra.insert(extra.begin(), common.begin(), common.end());
       return extra;
@@ -207,7 +265,13 @@ class DrillRun {
 
   core::Status open_participant() {
     const std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
-    auto p = dds::Participant::create({std::string(dds::process::kOperator), domain_, qos}, clock_);
+    dds::ParticipantOptions options{std::string(dds::process::kOperator), domain_, qos};
+    if (spec_.three_computers) {
+      netns_ = std::make_unique<NetnsEntry>("laptop");
+      if (!netns_->entered()) return core::make_error("drill: cannot enter the network namespace 'laptop'");
+      options.participant_profile = "participant/udp";
+    }
+    auto p = dds::Participant::create(options, clock_);
     if (!p) return p.error();
     participant_ = std::move(p.value());
     auto status = participant_->reader<msg::ActuatorStatus>(dds::topic::kActuatorStatus);
@@ -284,6 +348,7 @@ class DrillRun {
       case Injection::kDdsLoss: break;  // active since the planner's start
       case Injection::kRogueCommand: publish_rogue_commands(); break;
       case Injection::kJ2735Burst: send_malformed_burst(); break;
+      case Injection::kPartition: (void)shell("ip -n " + spec_.target + " link set eth0 down"); break;
     }
   }
 
@@ -325,13 +390,14 @@ class DrillRun {
   }
 
   void observe() {
-    if (spec_.injection != Injection::kStop) {
+    if (!spec_.expect.recovery) {
       spin(spec_.observe_s);
       return;
     }
     spin(spec_.observe_s - 4.0, [&] { return view_.actuator_state == "FAILSAFE" && view_.speed_mps < 0.1; });
     spin(1.0);
-    kill(pid_of(spec_.target), SIGCONT);
+    if (spec_.injection == Injection::kStop) kill(pid_of(spec_.target), SIGCONT);
+    if (spec_.injection == Injection::kPartition) (void)shell("ip -n " + spec_.target + " link set eth0 up");
     spin(1.0);
     msg::OperatorRequest r;
     r.action(msg::OPERATOR_RESET);
@@ -394,6 +460,7 @@ class DrillRun {
   DrillPaths paths_;
   std::string proxy_actuator_side_, proxy_vehicle_side_, actuator_can_, twin_can_, ingest_;
   std::unique_ptr<CanLinkInjector> injector_;
+  std::unique_ptr<NetnsEntry> netns_;  // before participant_: left only after the participant is gone
   std::unique_ptr<dds::Participant> participant_, rogue_;
   dds::Writer<msg::FaultInjection>* fault_writer_ = nullptr;
   dds::Writer<msg::OperatorRequest>* request_writer_ = nullptr;

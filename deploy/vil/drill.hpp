@@ -15,6 +15,7 @@ enum class Injection {
   kDdsLoss,       // `target` starts on Fast DDS's lossy test transport
   kRogueCommand,  // another participant publishes NaN control commands
   kJ2735Burst,    // malformed UDP packets to the DSRC adapter
+  kPartition,     // `target`'s namespace loses its link (three computers; link up and a reset recover)
   kStopSpatFeed,  // the roadside unit dies
 };
 
@@ -28,6 +29,9 @@ struct DrillSpec {
   unsigned can_id = 0;     // kCanLink: only this frame id (0: all)
   int magnitude = 0;       // kDdsLoss: percent; kJ2735Burst: packets
   bool spat_feed = false;  // the run includes vil-rsu and vil-spat-ingest (I1 actual)
+  // The processes run on the three computers of deploy/netns/three_computers.sh
+  // (DDS over UDP; the drill itself joins from "laptop").
+  bool three_computers = false;
   double observe_s = 9.0;  // after the fault
   DrillExpectation expect;
 };

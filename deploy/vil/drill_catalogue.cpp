@@ -24,7 +24,7 @@ DrillExpectation stays_engaged() {
 
 DrillSpec can_drill(const std::string& name, const std::string& fault, const std::string& direction,
                     const std::string& can_fault, unsigned id, DrillExpectation e, const std::string& response) {
-  DrillSpec d{name, fault, response, Injection::kCanLink, direction, can_fault, id, 0, false, 9.0, std::move(e)};
+  DrillSpec d{name, fault, response, Injection::kCanLink, direction, can_fault, id, 0, false, false, 9.0, std::move(e)};
   return d;
 }
 
@@ -35,20 +35,20 @@ std::vector<DrillSpec> make_catalogue() {
   // Command timeout 0.2 s, checked every loop.
   c.push_back({"planner_kill", "the planner PC dies (kill -9 vil-planner)",
                "FAILSAFE on the lost command stream; minimal-risk stop", Injection::kKill, "vil-planner", "", 0, 0,
-               false, 9.0, failsafe(command_lost, 0.2 + 3 * kLoopS)});
+               false, false, 9.0, failsafe(command_lost, 0.2 + 3 * kLoopS)});
   auto stop = failsafe(command_lost, 0.2 + 3 * kLoopS);
   stop.recovery = true;
   stop.recovery_bound_s = 3.0;
   c.push_back({"planner_stop", "the planner PC hangs (SIGSTOP vil-planner), then resumes (SIGCONT)",
                "FAILSAFE and a stop; after SIGCONT an operator reset re-engages", Injection::kStop, "vil-planner", "",
-               0, 0, false, 12.0, stop});
+               0, 0, false, false, 12.0, stop});
   // The twin takes the virtual vehicle with it: the actuator unit hears no sensor frame for 50 ms
   // after the last one, which left up to one frame period (10 ms) before the fault.
   constexpr double kCanSilentS = 0.05 + 0.01 + 3 * kLoopS;
   auto twin = failsafe({"CAN receive timeout"}, kCanSilentS);
   twin.vehicle_observable = false;
   c.push_back({"twin_kill", "the twin and its virtual vehicle die (kill -9 vil-twin)",
-               "FAILSAFE on the CAN receive timeout", Injection::kKill, "vil-twin", "", 0, 0, false, 4.0, twin});
+               "FAILSAFE on the CAN receive timeout", Injection::kKill, "vil-twin", "", 0, 0, false, false, 4.0, twin});
   // The vehicle's by-wire watchdog (100 ms) brakes and reports ActuatorFault on STEER_DRIVER.
   c.push_back(can_drill("can_silence_commands", "the actuator unit's frames no longer reach the vehicle",
                         "actuator->vehicle", "silence", 0, failsafe({"vehicle actuator fault"}, 0.1 + 5 * kLoopS),
@@ -70,22 +70,39 @@ std::vector<DrillSpec> make_catalogue() {
                         "FAILSAFE on the second malformed frame; minimal-risk stop"));
   c.push_back({"dds_loss_30", "30 % of the planner's outgoing DDS data is lost (control/command among it)",
                "reliable QoS repairs the loss within the command timeout: the actuator unit stays ENGAGED",
-               Injection::kDdsLoss, "vil-planner", "", 0, 30, false, 9.0, stays_engaged()});
+               Injection::kDdsLoss, "vil-planner", "", 0, 30, false, false, 9.0, stays_engaged()});
   c.push_back({"rogue_nan_command", "a rogue participant publishes NaN control commands",
                "FAILSAFE on the first NaN command; minimal-risk stop", Injection::kRogueCommand, "vil-actuator", "", 0,
-               0, false, 9.0, failsafe({"NaN or infinite command"}, 3 * kLoopS)});
+               0, false, false, 9.0, failsafe({"NaN or infinite command"}, 3 * kLoopS)});
   auto burst = stays_engaged();
   burst.spat_stays_available = true;
   burst.min_rejected_packets = 500;
   c.push_back({"j2735_malformed_burst", "500 malformed J2735 packets reach the DSRC adapter",
                "every one counted and dropped; spat/actual keeps flowing; the light stays available",
-               Injection::kJ2735Burst, "vil-spat-ingest", "", 0, 500, true, 5.0, burst});
+               Injection::kJ2735Burst, "vil-spat-ingest", "", 0, 500, true, false, 5.0, burst});
   DrillExpectation stale;
   stale.response = DrillResponse::kSpatUnavailable;
   stale.detection_bound_s = 1.0 + 0.25;  // the twin's 1 s stale limit, at its SUMO step
   c.push_back({"stale_spat", "the roadside unit falls silent (kill -9 vil-rsu)",
                "the actual light's SPaT goes unavailable after 1 s; the stack drives on", Injection::kStopSpatFeed,
-               "vil-rsu", "", 0, 0, true, 4.0, stale});
+               "vil-rsu", "", 0, 0, true, false, 4.0, stale});
+  auto partition = failsafe(command_lost, 0.2 + 3 * kLoopS);
+  partition.recovery = true;
+  partition.recovery_bound_s = 3.0;
+  partition.cut_off_source = "vil-planner";
+  DrillSpec p{"planner_partition",
+              "the planner PC's network goes down (ip link set eth0 down in rugged-pc)",
+              "FAILSAFE and a stop; with the link back an operator reset re-engages",
+              Injection::kPartition,
+              "rugged-pc",
+              "",
+              0,
+              0,
+              false,
+              true,
+              12.0,
+              partition};
+  c.push_back(p);
   return c;
 }
 

@@ -139,7 +139,11 @@ void judge_recovery(const DrillExpectation& e, const DrillObservations& o, Drill
 
 void judge_record(const DrillExpectation& e, const DrillObservations& o, DrillVerdict& v) {
   if (!o.fault_recorded) v.failures.push_back("the fault/injection sample is missing from the recording");
+  const std::string cut_off = " from " + e.cut_off_source;
   for (const auto& g : o.gaps) {
+    const bool of_cut_off = !e.cut_off_source.empty() && g.stream.size() > cut_off.size() &&
+                            g.stream.compare(g.stream.size() - cut_off.size(), cut_off.size(), cut_off) == 0;
+    if (of_cut_off && g.t_ns >= o.fault_ns) continue;
     v.failures.push_back("recording: " + std::to_string(g.missing) + " sample(s) of " + g.stream + " lost after #" +
                          std::to_string(g.after_sequence) + ", " + std::to_string(seconds(g.t_ns - o.fault_ns)) +
                          " s from the fault");

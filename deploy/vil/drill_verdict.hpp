@@ -27,6 +27,9 @@ struct DrillExpectation {
   std::uint64_t min_rejected_packets = 0;
   bool recovery = false;  // ENGAGED again after the recovery action
   double recovery_bound_s = 0.0;
+  // A process cut off from the recorder by the fault itself: gaps in its
+  // streams after the fault are the fault, not a loss (a partition).
+  std::string cut_off_source;
 };
 
 struct StatusSample {

@@ -244,7 +244,8 @@ int cmd_experiment(const ExperimentArgs& args) {
                      {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed),
                       "--record", p.stem + ".db", "--summary", p.stem + ".json", "--duration-s",
                       std::to_string(args.duration_s), "--domain", std::to_string(150 + static_cast<int>(next) % 80)},
-                     p.stem + ".log"};
+                     p.stem + ".log",
+                     ""};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {

@@ -73,7 +73,7 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   }
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
-    ChildSpec s{p, common, ""};
+    ChildSpec s{p, common, "", ""};
     if (p == "vil-twin") {
       if (a.mode == "lockstep") {
         s.args.insert(s.args.end(), {"--duration-s", std::to_string(a.duration_s)});
@@ -156,6 +156,7 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
   ChildSpec s{"vil-recorder",
               {"--domain", std::to_string(domain), "--mode", mode, "--output", output, "--duration-s",
                std::to_string(duration_s)},
+              "",
               ""};
   if (!sup.start(s)) {
     return 2;

@@ -27,9 +27,17 @@ Supervisor::~Supervisor() {
 }
 
 bool Supervisor::start(const ChildSpec& spec) {
-  const std::string path = bin_dir_ + "/" + spec.name;
+  std::string path = bin_dir_ + "/" + spec.name;
+  std::vector<std::string> netns_prefix;
+  if (!spec.netns.empty()) {
+    netns_prefix = {"netns", "exec", spec.netns, path};
+    path = "/usr/sbin/ip";
+  }
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(path.c_str()));
+  for (const auto& a : netns_prefix) {
+    argv.push_back(const_cast<char*>(a.c_str()));
+  }
   for (const auto& a : spec.args) {
     argv.push_back(const_cast<char*>(a.c_str()));
   }

@@ -11,6 +11,7 @@ struct ChildSpec {
   std::string name;  // process name, e.g. vil-planner
   std::vector<std::string> args;
   std::string log_path;  // stdout and stderr go here when set (else to ours)
+  std::string netns;     // run inside this network namespace (`ip netns exec`) when set
 };
 
 struct Child {

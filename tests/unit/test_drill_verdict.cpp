@@ -146,3 +146,15 @@ TEST(DrillVerdict, TheRecordingMustHoldTheFaultAndLoseNothing) {
   o.collisions = 1;
   EXPECT_FALSE(f::judge_drill(expect_failsafe(0.3), o).passed);
 }
+
+TEST(DrillVerdict, APartitionedProcessMayGapOnlyAfterTheFault) {
+  auto e = expect_failsafe(0.3);
+  e.cut_off_source = "vil-planner";
+  auto o = failsafe_at(kFault + 100 * kMs, "control command timeout");
+  o.gaps = {{"control/command from vil-planner", 43, 112, kFault + 5'000 * kMs}};
+  EXPECT_TRUE(f::judge_drill(e, o).passed) << "cut off by the partition";
+  o.gaps = {{"control/command from vil-planner", 3, 2, kFault - 2'000 * kMs}};
+  EXPECT_FALSE(f::judge_drill(e, o).passed) << "lost before the fault";
+  o.gaps = {{"vehicle/state from vil-actuator", 43, 1, kFault + 5'000 * kMs}};
+  EXPECT_FALSE(f::judge_drill(e, o).passed) << "not the cut-off process";
+}
