@@ -140,6 +140,11 @@ add_test(NAME drill_catalogue_is_tested COMMAND ${CMAKE_COMMAND} -DVIL=$<TARGET_
                                                 -P ${CMAKE_CURRENT_SOURCE_DIR}/drill/check_catalogue.cmake)
 set_tests_properties(drill_catalogue_is_tested PROPERTIES LABELS drill)
 
+# The systemd unit templates of deploy/systemd, against this build's binaries.
+add_test(NAME systemd_units_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/verify_systemd_units.sh
+                                           ${VIL_DEPLOY_DIR}/systemd ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(systemd_units_verify PROPERTIES LABELS integration)
+
 # Hardware tier: SocketCAN on a real vcan0, natively or in a qemu VM (tests/hardware/run_tier.sh).
 add_executable(test_socketcan hardware/test_socketcan.cpp)
 target_link_libraries(test_socketcan PRIVATE GTest::gtest_main vil_node vil_twin_core)
