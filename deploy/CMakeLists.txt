@@ -3,7 +3,7 @@ target_link_libraries(vil-recorder PRIVATE vil_node vil_recording)
 vil_target_defaults(vil-recorder)
 
 add_executable(vil vil/main.cpp vil/supervisor.cpp vil/experiment.cpp vil/run_metrics.cpp vil/drill.cpp
-                   vil/drill_catalogue.cpp vil/drill_verdict.cpp)
+                   vil/drill_catalogue.cpp vil/drill_verdict.cpp vil/latency.cpp)
 target_link_libraries(vil PRIVATE vil_node vil_recording vil_j2735 vil_spat_udp)
 vil_target_defaults(vil)
 
@@ -28,3 +28,8 @@ foreach(network ${vil_networks})
   list(APPEND vil_network_outputs ${out})
 endforeach()
 add_custom_target(scenario_networks ALL DEPENDS ${vil_network_outputs})
+
+# The raw Fast DDS baseline of `vil latency`.
+add_executable(vil-dds-pingpong tools/dds_pingpong.cpp)
+target_link_libraries(vil-dds-pingpong PRIVATE vil_node)
+vil_target_defaults(vil-dds-pingpong)

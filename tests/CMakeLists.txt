@@ -98,6 +98,8 @@ foreach(t test_operator test_transports)
   target_link_libraries(${t} PRIVATE vil_node vil_twin_core)
 endforeach()
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
+vil_integration_test(test_latency)
+add_dependencies(test_latency vil-dds-pingpong)
 # Three network namespaces with fixed names: never two at a time.
 add_executable(test_three_computers integration/test_three_computers.cpp)
 target_link_libraries(test_three_computers PRIVATE GTest::gtest_main vil_test_process)

@@ -16,6 +16,7 @@
 #include "actuator.h"
 #include "drill.hpp"
 #include "experiment.hpp"
+#include "latency.hpp"
 #include "localization.h"
 #include "msg_names.hpp"
 #include "operator.h"
@@ -465,8 +466,32 @@ int main(int argc, char** argv) {
   drill_cmd->add_option("--dir", drill.dir, "keep recordings, summaries and logs here (default: a new /tmp folder)");
   drill_cmd->add_option("--json", drill.json, "write the verdicts as JSON here");
 
+  vil::front::LatencyArgs lat;
+  auto* lat_cmd = app.add_subcommand("latency", "measure per-topic latency, the end-to-end chain and loop jitter");
+  lat_cmd->add_option("--duration-s", lat.duration_s, "how long the stack runs")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  lat_cmd->add_option("--baseline-s", lat.baseline_s, "how long each baseline runs")
+      ->check(CLI::Range(2.0, 600.0))
+      ->capture_default_str();
+  lat_cmd->add_option("--transport", lat.transport, "one host: shm|udp|default")
+      ->check(CLI::IsMember({"default", "shm", "udp"}))
+      ->capture_default_str();
+  lat_cmd->add_flag("--three-computers", lat.three_computers,
+                    "run on the three namespaces of deploy/netns/three_computers.sh (root; DDS over UDP)");
+  lat_cmd->add_option("--dir", lat.dir, "metrics, logs and baselines (default: a new /tmp folder)");
+  lat_cmd->add_option("--json", lat.json, "the report as JSON (default DIR/latency.json)");
+  lat_cmd->add_option("--png", lat.png, "the histograms (default DIR/latency.png)");
+  lat_cmd->add_option("--domain", lat.domain, "DDS domain of the stack (the ping-pong uses the next)")
+      ->check(CLI::Range(0, 231))
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
+  if (*lat_cmd) {
+    vil::node::install_stop_signal_handlers();
+    return vil::front::cmd_latency(lat);
+  }
   if (*drill_cmd) {
     vil::node::install_stop_signal_handlers();
     return vil::front::cmd_drill(drill);

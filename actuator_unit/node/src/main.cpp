@@ -11,6 +11,7 @@
 #include "vehicle.h"
 #include "vil/control/actuator_controller.hpp"
 #include "vil/log/log.hpp"
+#include "vil/metrics/latency_histogram.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/safety/fail_safe.hpp"
 #include "vil_dbc.hpp"
@@ -79,6 +80,7 @@ class ActuatorNode {
     }
     command.value().on_message([this](const vil::msg::ControlCommand& m, const vil::dds::SampleMeta& meta) {
       pending_command_ = safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()};
+      pending_vehicle_sensor_ns_ = m.vehicle_sensor_ns();
       command_receive_ns_ = meta.receive_ns;
     });
     auto request = p.reader<vil::msg::OperatorRequest>(vil::dds::topic::kOperatorRequest);
@@ -107,6 +109,7 @@ class ActuatorNode {
     }
     status_.state(vil::msg::ACTUATOR_INIT);
     status_.reason("start");
+    runtime_.add_histogram("sensor_to_actuation", &sensor_to_actuation_);
     runtime_.add_periodic("actuator", config_.loop_rate_hz, [this](std::int64_t now) { step(now); });
     return vil::core::Ok{};
   }
@@ -124,6 +127,7 @@ class ActuatorNode {
         r = dbc::decode(f, m, counter);
         check = &dyn_counter_;
         if (r.ok()) {
+          vehicle_.sensor_receive_ns(now_ns);
           vehicle_.speed_mps(m.vehicle_speed_mps);
           vehicle_.yaw_rate_radps(m.yaw_rate_radps);
           vehicle_.accel_long_mps2(m.accel_long_mps2);
@@ -189,6 +193,7 @@ class ActuatorNode {
       in.command = pending_command_;
       if (safety::check_command(in, config_.limits, accepted_stamp_ns_) == safety::Reason::kNone) {
         command_ = *pending_command_;
+        command_vehicle_sensor_ns_ = pending_vehicle_sensor_ns_;
         last_command_ns_ = command_receive_ns_;
         accepted_stamp_ns_ = command_.source_stamp_ns;
       }
@@ -233,8 +238,11 @@ class ActuatorNode {
     angle_rad_ = authority ? lateral_.step(dt, kappa, vehicle_.yaw_rate_radps(), v) : 0.0;
     if (!authority && !failsafe) longitudinal_.reset(0.0);
     vil::can::CanFrame f;
-    if (dbc::encode(dbc::ActCmd{torque_nm_, angle_rad_, authority || failsafe}, tx_counter_++, f).ok()) {
-      (void)channel_->send(f);
+    if (dbc::encode(dbc::ActCmd{torque_nm_, angle_rad_, authority || failsafe}, tx_counter_++, f).ok() &&
+        channel_->send(f) && authority && command_vehicle_sensor_ns_ >= 0) {
+      // End-to-end chain: sensor frame taken here -> vehicle/state -> MPC -> control/command -> this frame.
+      sensor_to_actuation_.record(now_ns - command_vehicle_sensor_ns_);
+      command_vehicle_sensor_ns_ = -1;  // once per command: the first frame that carries it
     }
     state_writer_->publish(vehicle_);
   }
@@ -267,6 +275,8 @@ class ActuatorNode {
   safety::CommandSample command_;
   std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
   std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
+  std::int64_t pending_vehicle_sensor_ns_ = -1, command_vehicle_sensor_ns_ = -1;
+  vil::metrics::LatencyHistogram sensor_to_actuation_;
   double torque_nm_ = 0.0, angle_rad_ = 0.0, energy_j_ = 0.0;
   std::uint8_t tx_counter_ = 0;
   std::uint64_t iteration_ = 0;

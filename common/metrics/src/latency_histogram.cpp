@@ -98,4 +98,18 @@ std::string to_json(const LatencySummary& s) {
   return buf;
 }
 
+std::string to_json(const LatencyHistogram& h) {
+  std::string out = "{\"summary\":" + to_json(h.summary()) + ",\"buckets_us\":[";
+  bool first = true;
+  char buf[64];
+  for (std::size_t i = 0; i < LatencyHistogram::kBucketCount; ++i) {
+    if (h.bucket_count(i) == 0) continue;
+    std::snprintf(buf, sizeof buf, "%s[%.3f,%llu]", first ? "" : ",",
+                  static_cast<double>(LatencyHistogram::bucket_upper_ns(i)) / 1e3,
+                  static_cast<unsigned long long>(h.bucket_count(i)));
+    out += buf;
+    first = false;
+  }
+  return out + "]}";
+}
 }  // namespace vil::metrics

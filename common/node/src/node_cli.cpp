@@ -25,6 +25,8 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
   app.add_option("--dds-drop-percent", cli.dds_drop_percent,
                  "drills only: drop this percentage of the process's outgoing DDS data (Fast DDS test UDPv4 transport)")
       ->check(CLI::Range(0, 100));
+  app.add_option("--metrics", cli.metrics_path,
+                 "write per-topic latency, loop jitter and chain histograms as JSON here at exit");
   app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -58,6 +60,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   read_runtime_section(runtime, options);
   options.transport = cli.transport.empty() ? options.transport : cli.transport;
   options.dds_drop_percent = cli.dds_drop_percent;
+  options.metrics_path = cli.metrics_path;
   auto own = file.value().section(section);
   read_section(own);
   if (auto ok = file.value().finish(); !ok) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <tuple>
 
 #include "vil/log/log.hpp"
@@ -298,6 +299,7 @@ int NodeRuntime::run() {
     code = options_.time_master ? run_lockstep_master() : run_lockstep_follower();
   }
   print_summary();
+  write_metrics();
   if (code == 0 && !peers_ever_matched_ && !participant_->writers_matched(options_.run_processes, nullptr)) {
     std::string missing;
     (void)participant_->writers_matched(options_.run_processes, &missing);
@@ -520,6 +522,40 @@ void NodeRuntime::print_summary() const {
     spdlog::info("loop  {:<20} iterations {:>7}  deadline misses {:>4}  period jitter p99 {:.1f} us max {:.1f} us",
                  task.name, task.timing.iterations(), task.timing.deadline_misses(), us(j.p99_ns), us(j.max_ns));
   }
+  for (const auto& [name, histogram] : histograms_) {
+    const auto s = histogram->summary();
+    spdlog::info("chain {:<20} samples {:>7}  p50 {:.1f} us p99 {:.1f} us max {:.1f} us", name, s.count, us(s.p50_ns),
+                 us(s.p99_ns), us(s.max_ns));
+  }
+}
+
+void NodeRuntime::write_metrics() const {
+  if (options_.metrics_path.empty()) return;
+  std::ofstream out(options_.metrics_path);
+  out << "{\"process\":\"" << options_.process << "\",\"mode\":\"" << to_string(options_.mode) << "\",\"transport\":\""
+      << options_.transport << "\",\"topics\":[";
+  const char* sep = "";
+  for (const auto& reader : participant_->readers()) {
+    out << sep << "{\"topic\":\"" << reader->spec().name << "\",\"received\":" << reader->samples_received()
+        << ",\"gaps\":" << reader->sequence_gaps() << ",\"latency\":" << metrics::to_json(reader->latency()) << "}";
+    sep = ",";
+  }
+  out << "],\"loops\":[";
+  sep = "";
+  for (const auto& task : tasks_) {
+    out << sep << "{\"loop\":\"" << task.name << "\",\"period_ns\":" << task.schedule.period_ns()
+        << ",\"iterations\":" << task.timing.iterations() << ",\"deadline_misses\":" << task.timing.deadline_misses()
+        << ",\"period_jitter\":" << metrics::to_json(task.timing.period_jitter()) << "}";
+    sep = ",";
+  }
+  out << "],\"chains\":[";
+  sep = "";
+  for (const auto& [name, histogram] : histograms_) {
+    out << sep << "{\"chain\":\"" << name << "\",\"latency\":" << metrics::to_json(*histogram) << "}";
+    sep = ",";
+  }
+  out << "]}\n";
+  if (!out) spdlog::error("cannot write the metrics to {}", options_.metrics_path);
 }
 
 }  // namespace vil::node

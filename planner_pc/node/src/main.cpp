@@ -67,8 +67,10 @@ class PlannerNode {
       return vehicle.error();
     }
     // The CAN speed sensor (via the actuator unit) is what the tracking MPC feeds back on.
-    vehicle.value().on_message(
-        [this](const vil::msg::VehicleState& m, const vil::dds::SampleMeta&) { sensor_speed_mps_ = m.speed_mps(); });
+    vehicle.value().on_message([this](const vil::msg::VehicleState& m, const vil::dds::SampleMeta&) {
+      sensor_speed_mps_ = m.speed_mps();
+      vehicle_sensor_ns_ = m.sensor_receive_ns();
+    });
     auto traj = p.writer<vil::msg::Trajectory>(vil::dds::topic::kTrajectory);
     auto decision = p.writer<vil::msg::LaneDecision>(vil::dds::topic::kLaneDecision);
     auto command = p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
@@ -195,6 +197,7 @@ class PlannerNode {
     command_.curvature_1pm(cmd.curvature_1pm);
     command_.yaw_rate_radps(cmd.yaw_rate_radps);
     command_.trajectory_sequence(trajectory_writer_->last_sequence());
+    command_.vehicle_sensor_ns(vehicle_sensor_ns_);
     command_writer_->publish(command_);
   }
 
@@ -218,6 +221,7 @@ class PlannerNode {
   vil::msg::Trajectory trajectory_;
   vil::msg::LaneDecision decision_;
   vil::msg::ControlCommand command_;
+  std::int64_t vehicle_sensor_ns_ = -1;
 };
 
 }  // namespace

@@ -36,6 +36,7 @@ class LatencyHistogram {
   std::int64_t quantile_ns(double q) const;
   LatencySummary summary() const;
 
+  std::uint64_t bucket_count(std::size_t index) const { return buckets_[index]; }
   static std::size_t bucket_index(std::int64_t value_ns);
   static std::int64_t bucket_upper_ns(std::size_t index);
 
@@ -50,5 +51,7 @@ class LatencyHistogram {
 
 // One line of JSON with the summary figures in microseconds.
 std::string to_json(const LatencySummary& s);
+// The summary plus the non-empty buckets: {"summary":{...},"buckets_us":[[upper, count], ...]}.
+std::string to_json(const LatencyHistogram& h);
 
 }  // namespace vil::metrics

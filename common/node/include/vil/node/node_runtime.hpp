@@ -55,6 +55,8 @@ struct RuntimeOptions {
   std::string transport = "default";
   // Drills only: percentage of this process's outgoing DDS data dropped (see dds::ParticipantOptions).
   int dds_drop_percent = 0;
+  // Where to write the run's figures at exit (per-topic latency, loop jitter, the node's own histograms) as JSON.
+  std::string metrics_path;
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).
@@ -78,6 +80,10 @@ class NodeRuntime {
   void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn);
   // A CAN link taking part in lockstep (configure time only).
   void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
+  // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
+  void add_histogram(std::string name, const metrics::LatencyHistogram* histogram) {
+    histograms_.emplace_back(std::move(name), histogram);
+  }
   // Called for every heartbeat received (the actuator unit watches the planner's).
   void on_heartbeat(std::function<void(const msg::Heartbeat&, std::int64_t receive_ns)> fn) {
     heartbeat_callbacks_.push_back(std::move(fn));
@@ -109,6 +115,7 @@ class NodeRuntime {
   int run_lockstep_follower();
   bool wait_until(const std::function<bool()>& done, double timeout_s, const std::function<std::string()>& what);
   void print_summary() const;
+  void write_metrics() const;
 
   struct Task {
     std::string name;
@@ -122,6 +129,7 @@ class NodeRuntime {
   core::LockstepClock* lockstep_clock_ = nullptr;
   std::unique_ptr<dds::Participant> participant_;
   std::vector<Task> tasks_;
+  std::vector<std::pair<std::string, const metrics::LatencyHistogram*>> histograms_;
   dds::Writer<msg::Heartbeat>* heartbeat_writer_ = nullptr;
   msg::Heartbeat heartbeat_;
   dds::Writer<msg::ClockTick>* tick_writer_ = nullptr;

@@ -1,0 +1,112 @@
+// vil-dds-pingpong: the DDS baseline of `vil latency`. Two processes and
+// nothing of the stack between them: "ping" publishes vehicle/state at the
+// actuator unit's rate, "pong" answers each sample at once with a
+// control/command. Same message types, sizes, QoS profiles and transport as
+// the closed loop, so the stack's per-topic latency can be read as a ratio
+// to what Fast DDS alone gives on this machine.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "control.h"
+#include "vehicle.h"
+#include "vil/dds/participant.hpp"
+#include "vil/log/log.hpp"
+#include "vil/metrics/latency_histogram.hpp"
+#include "vil/node/node_runtime.hpp"
+
+namespace {
+
+struct Args {
+  std::string role;
+  int domain = 0;
+  std::string transport = "default";
+  double duration_s = 10.0;
+  double rate_hz = 100.0;
+  std::string metrics;
+  std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
+};
+
+void write_metrics(const Args& a, vil::dds::Participant& p, const vil::metrics::LatencyHistogram* rtt) {
+  if (a.metrics.empty()) return;
+  std::ofstream out(a.metrics);
+  out << "{\"process\":\"vil-dds-" << a.role << "\",\"transport\":\"" << a.transport << "\",\"topics\":[";
+  const char* sep = "";
+  for (const auto& r : p.readers()) {
+    out << sep << "{\"topic\":\"" << r->spec().name << "\",\"received\":" << r->samples_received()
+        << ",\"latency\":" << vil::metrics::to_json(r->latency()) << "}";
+    sep = ",";
+  }
+  out << "]";
+  if (rtt != nullptr) out << ",\"round_trip\":" << vil::metrics::to_json(*rtt);
+  out << "}\n";
+}
+
+int run(const Args& a) {
+  const vil::core::SteadyClock clock;
+  vil::dds::ParticipantOptions options{"vil-dds-" + a.role, a.domain, a.qos};
+  if (a.transport != "default") options.participant_profile = "participant/" + a.transport;
+  auto created = vil::dds::Participant::create(options, clock);
+  if (!created) {
+    spdlog::error("{}", created.error().message);
+    return 2;
+  }
+  auto& p = *created.value();
+  const bool ping = a.role == "ping";
+  auto state_w = ping ? p.writer<vil::msg::VehicleState>(vil::dds::topic::kVehicleState) : nullptr;
+  auto command_w = ping ? nullptr : p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
+  vil::metrics::LatencyHistogram rtt;
+  vil::msg::ControlCommand answer;
+  if (ping) {
+    auto r = p.reader<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
+    if (!r || !state_w) return 2;
+    r.value().on_message([&](const vil::msg::ControlCommand& c, const vil::dds::SampleMeta& m) {
+      if (c.vehicle_sensor_ns() > 0) rtt.record(m.receive_ns - c.vehicle_sensor_ns());
+    });
+  } else {
+    auto r = p.reader<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
+    if (!r || !command_w) return 2;
+    r.value().on_message([&](const vil::msg::VehicleState& s, const vil::dds::SampleMeta&) {
+      answer.vehicle_sensor_ns(s.sensor_receive_ns());
+      command_w.value()->publish(answer);
+    });
+  }
+  const auto period_ns = static_cast<std::int64_t>(1e9 / a.rate_hz);
+  const auto end_ns = clock.now_ns() + vil::core::s_to_ns(a.duration_s);
+  auto next_ns = clock.now_ns();
+  vil::msg::VehicleState state;
+  while (clock.now_ns() < end_ns && !vil::node::stop_requested()) {
+    const auto now = clock.now_ns();
+    if (ping && now >= next_ns && state_w.value()->matched_readers() > 0) {
+      state.sensor_receive_ns(now);
+      state_w.value()->publish(state);
+      next_ns += period_ns;
+    }
+    p.wait(std::max<std::int64_t>(0, std::min(next_ns, end_ns) - clock.now_ns()));
+    p.drain_readers();
+  }
+  write_metrics(a, p, ping ? &rtt : nullptr);
+  const auto s = rtt.summary();
+  if (ping)
+    spdlog::info("round trip: {} samples, p50 {:.1f} us, p99 {:.1f} us", s.count, static_cast<double>(s.p50_ns) / 1e3,
+                 static_cast<double>(s.p99_ns) / 1e3);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vil-dds-pingpong: the raw Fast DDS baseline of vil latency (vehicle/state out, control/command back)"};
+  Args a;
+  app.add_option("role", a.role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("--domain", a.domain, "DDS domain")->check(CLI::Range(0, 232))->required();
+  app.add_option("--transport", a.transport, "default|shm|udp")->check(CLI::IsMember({"default", "shm", "udp"}));
+  app.add_option("--duration-s", a.duration_s, "how long")->check(CLI::PositiveNumber);
+  app.add_option("--rate-hz", a.rate_hz, "ping's publication rate")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--metrics", a.metrics, "write the latency figures as JSON here");
+  CLI11_PARSE(app, argc, argv);
+  vil::log::init("vil-dds-" + a.role, "info");
+  vil::node::install_stop_signal_handlers();
+  return run(a);
+}

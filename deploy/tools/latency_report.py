@@ -1,0 +1,177 @@
+#!/usr/bin/python3
+"""The report of `vil latency`: reads the metrics the processes and the
+baselines wrote into DIR, prints the table, writes JSON and a PNG.
+
+Baselines, measured in the same run on the same machine:
+  - DDS: vil-dds-pingpong, one-way latency of vehicle/state (ping -> pong)
+    and control/command (pong -> ping), the closed loop's own types, QoS
+    profiles and transport, nothing else running.
+  - loop jitter: cyclictest at the actuator loop's period (wake-up latency).
+Goals (issue 8): per-topic p99 <= 1.5 x the DDS baseline's p99; end-to-end
+chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's p99.
+"""
+import argparse
+import json
+import os
+import sys
+
+STACK = ["vil-twin", "vil-planner", "vil-actuator"]
+TOPIC_GOAL = 1.5
+CHAIN_GOAL_US = 5000.0
+JITTER_GOAL = 2.0
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit(f"latency report: cannot read {path}: {e}")
+
+
+def quantile(hist, q):
+    """hist: [[upper_us, count], ...] sorted; the upper bound holding quantile q."""
+    total = sum(c for _, c in hist)
+    seen = 0
+    for upper, c in hist:
+        seen += c
+        if seen >= q * total:
+            return upper
+    return hist[-1][0] if hist else 0.0
+
+
+def cyclictest_summary(path):
+    if not os.path.exists(path):
+        return None
+    data = load(path)
+    thread = data["thread"]["0"]
+    hist = sorted([float(k), v] for k, v in thread["histogram"].items())
+    return {"count": sum(c for _, c in hist), "p50_us": quantile(hist, 0.5), "p90_us": quantile(hist, 0.9),
+            "p99_us": quantile(hist, 0.99), "p99_9_us": quantile(hist, 0.999), "max_us": float(thread["max"]),
+            "buckets_us": hist}
+
+
+def ratio(value, base):
+    return round(value / base, 2) if base else None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir")
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--png", required=True)
+    ap.add_argument("--setup", default="")
+    a = ap.parse_args()
+
+    stack = {p: load(os.path.join(a.dir, p + ".json")) for p in STACK}
+    ping = load(os.path.join(a.dir, "vil-dds-ping.json"))
+    pong = load(os.path.join(a.dir, "vil-dds-pong.json"))
+    base_topic = {t["topic"]: t["latency"]["summary"] for t in ping["topics"] + pong["topics"]}
+    default_base = base_topic.get("vehicle/state")
+    cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
+
+    topics, loops, chains = [], [], []
+    for p, m in stack.items():
+        for t in m["topics"]:
+            s = t["latency"]["summary"]
+            if s["count"] == 0:
+                continue
+            base = base_topic.get(t["topic"], default_base)
+            topics.append({"topic": t["topic"], "receiver": p, **{k: s[k] for k in
+                           ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
+                           "baseline_p99_us": base["p99_us"], "ratio_p99": ratio(s["p99_us"], base["p99_us"]),
+                           "buckets_us": t["latency"]["buckets_us"]})
+        for l in m["loops"]:
+            s = l["period_jitter"]["summary"]
+            entry = {"process": p, "loop": l["loop"], "period_us": l["period_ns"] / 1e3,
+                     "iterations": l["iterations"], "deadline_misses": l["deadline_misses"],
+                     **{k: s[k] for k in ("p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
+                     "buckets_us": l["period_jitter"]["buckets_us"]}
+            if p == "vil-actuator" and l["loop"] == "actuator" and cyclic:
+                entry["cyclictest_p99_us"] = cyclic["p99_us"]
+                entry["ratio_p99"] = ratio(s["p99_us"], cyclic["p99_us"])
+            loops.append(entry)
+        for c in m["chains"]:
+            s = c["latency"]["summary"]
+            chains.append({"chain": c["chain"], "process": p, **{k: s[k] for k in
+                           ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
+                           "goal_p99_us": CHAIN_GOAL_US, "buckets_us": c["latency"]["buckets_us"]})
+
+    rt = ping.get("round_trip", {}).get("summary", {})
+    report = {"setup": a.setup, "transport": stack["vil-actuator"]["transport"],
+              "goals": {"topic_p99_ratio": TOPIC_GOAL, "chain_p99_us": CHAIN_GOAL_US, "jitter_p99_ratio": JITTER_GOAL},
+              "topics": topics, "chains": chains, "loops": loops,
+              "baselines": {"dds_one_way": {k: {x: v[x] for x in ("count", "p50_us", "p99_us", "p99_9_us", "max_us")}
+                                            for k, v in base_topic.items()},
+                            "dds_round_trip": {x: rt.get(x) for x in ("count", "p50_us", "p99_us", "max_us")},
+                            "cyclictest": {k: v for k, v in (cyclic or {}).items() if k != "buckets_us"}}}
+    with open(a.json, "w") as f:
+        json.dump(report, f, indent=1)
+    print_table(report)
+    plot(report, cyclic, a.png)
+    return 0
+
+
+def print_table(r):
+    print(f"\nvil latency: {r['setup']}")
+    print(f"{'topic':<20} {'receiver':<13} {'count':>7} {'p50':>8} {'p90':>8} {'p99':>8} {'p99.9':>8} {'max':>8}"
+          f" {'base p99':>9} {'ratio':>6}   (us)")
+    for t in sorted(r["topics"], key=lambda t: (t["topic"], t["receiver"])):
+        print(f"{t['topic']:<20} {t['receiver']:<13} {t['count']:>7} {t['p50_us']:>8.0f} {t['p90_us']:>8.0f}"
+              f" {t['p99_us']:>8.0f} {t['p99_9_us']:>8.0f} {t['max_us']:>8.0f} {t['baseline_p99_us']:>9.0f}"
+              f" {t['ratio_p99']:>6}")
+    for c in r["chains"]:
+        print(f"\nend-to-end chain {c['chain']}: {c['count']} cycles, p50 {c['p50_us']:.0f} us, p90 {c['p90_us']:.0f},"
+              f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f} (goal p99 < {CHAIN_GOAL_US:.0f})")
+    rt = r["baselines"]["dds_round_trip"]
+    if rt.get("count"):
+        print(f"DDS ping-pong round trip: p50 {rt['p50_us']:.0f} us, p99 {rt['p99_us']:.0f} us")
+    print(f"\n{'loop':<28} {'period':>8} {'iter':>7} {'misses':>6} {'p50':>7} {'p99':>7} {'p99.9':>7} {'max':>7}"
+          f" {'cyclic p99':>10} {'ratio':>6}   (period jitter, us)")
+    for l in r["loops"]:
+        print(f"{l['process'] + ' ' + l['loop']:<28} {l['period_us']:>8.0f} {l['iterations']:>7} {l['deadline_misses']:>6}"
+              f" {l['p50_us']:>7.0f} {l['p99_us']:>7.0f} {l['p99_9_us']:>7.0f} {l['max_us']:>7.0f}"
+              f" {l.get('cyclictest_p99_us', float('nan')):>10.0f} {str(l.get('ratio_p99', '')):>6}")
+
+
+def plot(r, cyclic, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8))
+
+    def step(ax, buckets, label):
+        if not buckets:
+            return
+        total = sum(c for _, c in buckets)
+        xs = [max(b, 1.0) for b, _ in buckets]
+        ax.step(xs, [c / total for _, c in buckets], where="post", label=label)
+
+    chain_topics = ("vehicle/state", "control/command", "localization")
+    for t in r["topics"]:
+        if t["topic"] in chain_topics:
+            step(axes[0], t["buckets_us"], f"{t['topic']} -> {t['receiver']}")
+    axes[0].set_title("per-topic latency")
+    for c in r["chains"]:
+        step(axes[1], c["buckets_us"], c["chain"])
+    axes[1].axvline(CHAIN_GOAL_US, color="red", linestyle="--", label="goal p99 5 ms")
+    axes[1].set_title("end-to-end chain (CAN in -> CAN out)")
+    for l in r["loops"]:
+        if l["process"] == "vil-actuator" and l["loop"] == "actuator":
+            step(axes[2], l["buckets_us"], "actuator loop period jitter")
+    if cyclic:
+        step(axes[2], cyclic["buckets_us"], "cyclictest (same period)")
+    axes[2].set_title("loop jitter")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("microseconds")
+        ax.set_ylabel("share of samples")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"vil latency: {r['setup']}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    print(f"\nwrote {path}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

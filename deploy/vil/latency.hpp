@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+
+namespace vil::front {
+
+struct LatencyArgs {
+  double duration_s = 60.0;
+  double baseline_s = 20.0;  // ping-pong and cyclictest, after the stack
+  std::string transport = "shm";
+  bool three_computers = false;  // laptop / rugged-pc / mabx namespaces, DDS over UDP
+  std::string dir;               // the processes' metrics, logs, cyclictest's output
+  std::string json;              // default: DIR/latency.json
+  std::string png;               // default: DIR/latency.png
+  int domain = 88;
+};
+
+// Runs the stack in real time, then the two baselines (raw Fast DDS
+// ping-pong with the closed loop's types, QoS and transport; cyclictest at
+// the actuator loop's period), and reports every figure with its ratio to
+// its baseline (deploy/tools/latency_report.py).
+int cmd_latency(const LatencyArgs& args);
+
+}  // namespace vil::front
