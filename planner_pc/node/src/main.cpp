@@ -3,6 +3,7 @@
 #include "control.h"
 #include "localization.h"
 #include "plan.h"
+#include "plan_worker.hpp"
 #include "planner_config.hpp"
 #include "spat.h"
 #include "vehicle.h"
@@ -111,6 +112,9 @@ class PlannerNode {
     trajectory_writer_ = traj.value();
     decision_writer_ = decision.value();
     command_writer_ = command.value();
+    // Lockstep runs solve in the tick that asked (same seed, same result); real time solves aside.
+    if (runtime_.options().mode == vil::node::TimeMode::kRealtime)
+      worker_ = std::make_unique<vil::planner_node::PlanWorker>(core_);
     runtime_.add_periodic("planner", config_.planner_rate_hz, [this](std::int64_t now) { plan(now); });
     runtime_.add_periodic("mpc", config_.control_rate_hz, [this](std::int64_t now) { control(now); });
     return vil::core::Ok{};
@@ -122,7 +126,17 @@ class PlannerNode {
       return;
     }
     inputs_.time_s = vil::core::ns_to_s(now_ns);
-    const auto out = core_.plan(inputs_);
+    if (!worker_) {
+      install(core_.plan(inputs_), now_ns, inputs_.ego.lane_index);
+    } else if (worker_->idle()) {
+      worker_->request(inputs_, now_ns);
+    } else if (++plans_overrun_ % 10 == 1) {
+      spdlog::warn("planner: the previous solve is still running; this cycle is skipped ({} so far)", plans_overrun_);
+    }
+  }
+
+  // A finished plan: followed from the time its inputs were taken.
+  void install(const vp::PlannerOutput& out, std::int64_t inputs_ns, int lane) {
     if (out.planner == vp::PlannerUsed::kEmergencyStop && ++plan_failures_ % 10 == 1) {
       spdlog::warn("planner: lane keeping infeasible ({}); emergency stop plan ({} so far)", out.solver_status,
                    plan_failures_);
@@ -131,12 +145,12 @@ class PlannerNode {
       spdlog::warn("planner: no plan ({}); keeping the previous one", out.solver_status);
     } else {
       plan_ = out.trajectory;
-      plan_start_ns_ = now_ns;
-      plan_lane_ = inputs_.ego.lane_index;
+      plan_start_ns_ = inputs_ns;
+      plan_lane_ = lane;
     }
     lane_change_failures_ += out.lane_change_failed ? 1 : 0;
     publish_trajectory(out);
-    publish_decision(out);
+    publish_decision(out, lane);
   }
 
   void publish_trajectory(const vp::PlannerOutput& out) {
@@ -158,8 +172,8 @@ class PlannerNode {
     trajectory_writer_->publish(trajectory_);
   }
 
-  void publish_decision(const vp::PlannerOutput& out) {
-    decision_.current_lane(inputs_.ego.lane_index);
+  void publish_decision(const vp::PlannerOutput& out, int lane) {
+    decision_.current_lane(lane);
     decision_.target_lane(out.decision.target_lane);
     decision_.lane_change(out.decision.lane_change);
     decision_.c_pass(to_msg(out.decision.c_pass));
@@ -176,6 +190,9 @@ class PlannerNode {
   }
 
   void control(std::int64_t now_ns) {
+    if (worker_) {
+      if (const auto* r = worker_->take()) install(r->out, r->inputs_ns, r->lane);
+    }
     if (plan_.empty()) {
       return;
     }
@@ -214,6 +231,7 @@ class PlannerNode {
   std::int64_t plan_start_ns_ = 0;
   int plan_lane_ = 0;
   std::uint64_t plan_failures_ = 0;
+  std::uint64_t plans_overrun_ = 0;
   std::uint64_t lane_change_failures_ = 0;
   vil::dds::Writer<vil::msg::Trajectory>* trajectory_writer_ = nullptr;
   vil::dds::Writer<vil::msg::LaneDecision>* decision_writer_ = nullptr;
@@ -222,6 +240,7 @@ class PlannerNode {
   vil::msg::LaneDecision decision_;
   vil::msg::ControlCommand command_;
   std::int64_t vehicle_sensor_ns_ = -1;
+  std::unique_ptr<vil::planner_node::PlanWorker> worker_;  // after core_: stopped before the core goes
 };
 
 }  // namespace
