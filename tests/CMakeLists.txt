@@ -99,6 +99,7 @@ foreach(t test_operator test_transports)
 endforeach()
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
 vil_integration_test(test_latency)
+vil_integration_test(test_security)
 add_dependencies(test_latency vil-dds-pingpong)
 # Three network namespaces with fixed names: never two at a time.
 add_executable(test_three_computers integration/test_three_computers.cpp)

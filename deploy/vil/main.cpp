@@ -24,6 +24,7 @@
 #include "supervisor.hpp"
 #include "vil/dds/cdr.hpp"
 #include "vil/dds/message_registry.hpp"
+#include "vil/dds/security_policy.hpp"
 #include "vil/j2735/hex.hpp"
 #include "vil/j2735/json.hpp"
 #include "vil/log/log.hpp"
@@ -49,6 +50,7 @@ struct RunArgs {
   std::string summary;      // the twin's SUMO summary (JSON)
   std::string sumo_binary;  // non-empty: SUMO over libtraci, started as this binary (sumo-gui to watch)
   std::string transport;    // empty: as configured
+  std::string secure;       // DDS Security PKI folder; empty: off
 };
 
 std::string join(const std::vector<std::string>& items) {
@@ -71,6 +73,9 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   std::vector<std::string> common = {"--domain", std::to_string(domain), "--mode", a.mode, "--peers", join(processes)};
   if (!a.transport.empty()) {
     common.insert(common.end(), {"--transport", a.transport});
+  }
+  if (!a.secure.empty()) {
+    common.insert(common.end(), {"--secure", a.secure});
   }
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
@@ -388,6 +393,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "can"}));
   run_cmd->add_option("--transport", run.transport, "DDS transport of every process: default|shm|udp")
       ->check(CLI::IsMember({"default", "shm", "udp"}));
+  run_cmd->add_option("--secure", run.secure, "DDS Security for every process, with the PKI in this folder")
+      ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
       ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
 
@@ -466,6 +473,11 @@ int main(int argc, char** argv) {
   drill_cmd->add_option("--dir", drill.dir, "keep recordings, summaries and logs here (default: a new /tmp folder)");
   drill_cmd->add_option("--json", drill.json, "write the verdicts as JSON here");
 
+  std::string policy_dir;
+  auto* policy_cmd = app.add_subcommand(
+      "security-policy", "write the DDS Security governance and permissions documents derived from the topic table");
+  policy_cmd->add_option("--out", policy_dir, "folder for governance.xml and permissions.xml")->required();
+
   vil::front::LatencyArgs lat;
   auto* lat_cmd = app.add_subcommand("latency", "measure per-topic latency, the end-to-end chain and loop jitter");
   lat_cmd->add_option("--duration-s", lat.duration_s, "how long the stack runs")
@@ -488,6 +500,13 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);
+  if (*policy_cmd) {
+    std::ofstream(policy_dir + "/governance.xml") << vil::dds::governance_xml();
+    std::ofstream(policy_dir + "/permissions.xml") << vil::dds::permissions_xml();
+    std::ofstream subjects(policy_dir + "/subjects.txt");
+    for (const auto& p : vil::dds::security_identities()) subjects << p << " " << vil::dds::security_subject(p) << "\n";
+    return subjects ? 0 : 2;
+  }
   if (*lat_cmd) {
     vil::node::install_stop_signal_handlers();
     return vil::front::cmd_latency(lat);

@@ -15,6 +15,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fstream>
 #include <mutex>
 
 #include "vil/dds/cdr.hpp"
@@ -188,6 +189,33 @@ bool WriterBase::write_raw(void* sample, std::uint64_t sequence_number) {
   return writer_->write(sample);
 }
 
+namespace {
+
+core::Status add_security(const ParticipantOptions& options, fdds::DomainParticipantQos& qos) {
+  const std::string dir = options.security_dir + "/";
+  const std::vector<std::string> files = {"ca.crt", options.process + ".crt", options.process + ".key",
+                                          "governance.smime", "permissions.smime"};
+  for (const auto& f : files) {
+    if (!std::ifstream(dir + f)) {
+      return core::make_error("DDS Security: no " + dir + f + " (make it with deploy/security/make_pki.sh)");
+    }
+  }
+  auto& p = qos.properties().properties();
+  const auto file = [&](const std::string& f) { return "file://" + dir + f; };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.crt"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(options.process + ".crt"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(options.process + ".key"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.crt"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.smime"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file("permissions.smime"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  return core::Ok{};
+}
+
+}  // namespace
+
 Participant::Participant(ParticipantOptions options, const core::Clock& clock)
     : options_(std::move(options)), clock_(clock) {}
 
@@ -211,6 +239,9 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.clear();
     qos.transport().user_transports.push_back(lossy);
+  }
+  if (!options.security_dir.empty()) {
+    if (auto secured = add_security(options, qos); !secured) return secured.error();
   }
   std::unique_ptr<Participant> self(new Participant(options, clock));
   self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);

@@ -27,6 +27,9 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
       ->check(CLI::Range(0, 100));
   app.add_option("--metrics", cli.metrics_path,
                  "write per-topic latency, loop jitter and chain histograms as JSON here at exit");
+  app.add_option("--secure", cli.security_dir,
+                 "DDS Security: authenticate, obey the signed permissions and encrypt, with the PKI in this folder "
+                 "(deploy/security/make_pki.sh)");
   app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -61,6 +64,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   options.transport = cli.transport.empty() ? options.transport : cli.transport;
   options.dds_drop_percent = cli.dds_drop_percent;
   options.metrics_path = cli.metrics_path;
+  options.security_dir = cli.security_dir;
   auto own = file.value().section(section);
   read_section(own);
   if (auto ok = file.value().finish(); !ok) {

@@ -198,6 +198,12 @@ struct ParticipantOptions {
   // submessages (the reliable protocol repairs what it can). Replaces the
   // profile's transports.
   int drop_data_percent = 0;
+  // DDS Security: when set, the folder deploy/security/make_pki.sh made
+  // (ca.crt, <process>.crt/.key, governance.smime, permissions.smime); the
+  // participant authenticates as `process` (PKI-DH), is held to the signed
+  // permissions (Access-Permissions) and encrypts as the governance says
+  // (AES-GCM-GMAC).
+  std::string security_dir = {};
 };
 
 // Owns the Fast DDS creation chain (participant, types, publisher,

@@ -21,6 +21,7 @@ struct ProcessCli {
   std::string transport;  // empty: runtime.transport of the YAML file (default: "default")
   int dds_drop_percent = 0;
   std::string metrics_path;
+  std::string security_dir;
 };
 
 // Adds --config, --domain, --mode, --peers, --duration-s, --log-level, --transport and --dds-drop-percent.

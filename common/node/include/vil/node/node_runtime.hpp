@@ -57,6 +57,8 @@ struct RuntimeOptions {
   int dds_drop_percent = 0;
   // Where to write the run's figures at exit (per-topic latency, loop jitter, the node's own histograms) as JSON.
   std::string metrics_path;
+  // DDS Security (dds::ParticipantOptions::security_dir); empty: off.
+  std::string security_dir;
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).
