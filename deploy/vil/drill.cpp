@@ -6,7 +6,6 @@
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -32,6 +31,7 @@
 #include "operator.h"
 #include "spat.h"
 #include "supervisor.hpp"
+#include "three_computers.hpp"
 #include "udp_socket.hpp"
 #include "vil/can/can_bus.hpp"
 #include "vil/can/can_fault_injector.hpp"
@@ -50,15 +50,7 @@ constexpr int kIngestBasePort = 48100;
 constexpr double kSteadySpeedMps = 5.0;
 constexpr double kSteadyHoldS = 2.0;
 constexpr double kSteadyTimeoutS = 60.0;
-// deploy/netns/three_computers.sh: its namespaces, addresses and CAN ports.
-const std::string kNetnsScript = std::string(VIL_DEPLOY_DIR) + "/netns/three_computers.sh";
-constexpr const char* kLaptop = "10.77.0.1";
-constexpr const char* kMabx = "10.77.0.3";
-
-int shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using three_computers::shell;
 
 // Moves this thread (and the threads it starts later) into a named network
 // namespace, and back when it goes out of scope.
@@ -164,8 +156,8 @@ class DrillRun {
     twin_can_ = "udp:127.0.0.1:" + std::to_string(vehicle) + ",127.0.0.1:" + std::to_string(proxy + 1);
     ingest_ = "127.0.0.1:" + std::to_string(kIngestBasePort + index);
     if (spec.three_computers) {
-      twin_can_ = std::string("udp:") + kLaptop + ":29990," + kMabx + ":29991";
-      actuator_can_ = std::string("udp:") + kMabx + ":29991," + kLaptop + ":29990";
+      twin_can_ = three_computers::kTwinCan;
+      actuator_can_ = three_computers::kActuatorCan;
     }
     paths_ = {dir + "/" + spec.name + ".db", dir + "/" + spec.name + ".summary.json", dir};
   }
@@ -194,7 +186,7 @@ class DrillRun {
     sup_.stop_all(2.0);
     participant_.reset();
     netns_.reset();
-    if (spec_.three_computers) (void)shell(kNetnsScript + " down");
+    if (spec_.three_computers) three_computers::network_down();
   }
 
   const DrillPaths& paths() const { return paths_; }
@@ -212,16 +204,9 @@ class DrillRun {
     return out;
   }
 
-  // The host of each process on the three computers.
-  static std::string host_of(const std::string& name) {
-    if (name == "vil-planner") return "rugged-pc";
-    if (name == "vil-actuator") return "mabx";
-    return "laptop";
-  }
-
   core::Status start_child(const std::string& name, std::vector<std::string> args) {
     ChildSpec spec{name, std::move(args), paths_.log_dir + "/" + spec_.name + "." + name + ".log",
-                   spec_.three_computers ? host_of(name) : ""};
+                   spec_.three_computers ? three_computers::host_of(name) : ""};
     if (!sup_.start(spec)) return core::make_error("cannot start " + name);
     return core::Ok{};
   }
@@ -230,7 +215,7 @@ class DrillRun {
     std::filesystem::remove(paths_.db);
     std::filesystem::remove(paths_.summary);
     if (spec_.three_computers) {
-      if (shell(kNetnsScript + " up") != 0) return core::make_error("drill: " + kNetnsScript + " up failed");
+      if (!three_computers::network_up()) return core::make_error("drill: " + three_computers::kScript + " up failed");
     } else {
       auto injector = CanLinkInjector::open(proxy_actuator_side_, proxy_vehicle_side_);
       if (!injector) return injector.error();
@@ -363,9 +348,10 @@ class DrillRun {
     // discovery may lag, and a sample it drops waits for a repair. Let it settle,
     // so that detection is timed from a NaN the actuator unit can receive.
     spin(0.5);
-    fault_ns_ = clock_.now_ns();  // the first NaN leaves now
+    fault_ns_ = clock_.now_ns();  // the first rogue command leaves now
     msg::ControlCommand c;
-    c.accel_mps2(std::nan(""));
+    // magnitude 0: NaN; else this acceleration [m/s^2], outside the unit's envelope.
+    c.accel_mps2(spec_.magnitude == 0 ? std::nan("") : static_cast<double>(spec_.magnitude));
     c.curvature_1pm(0.0);
     for (int i = 0; i < 10; ++i) {
       writer.value()->publish(c);
@@ -490,8 +476,8 @@ std::string verdict_json(const DrillSpec& d, const DrillVerdict& v) {
 
 void print_catalogue() {
   for (const auto& d : drill_catalogue()) {
-    std::cout << std::left << std::setw(24) << d.name << d.fault << "\n"
-              << std::setw(24) << ""
+    std::cout << std::left << std::setw(28) << d.name << d.fault << "\n"
+              << std::setw(28) << ""
               << "-> " << d.response << "\n";
   }
 }

@@ -27,7 +27,7 @@ struct DrillSpec {
   std::string target;      // process, or "vehicle->actuator" / "actuator->vehicle" on the CAN link
   std::string can_fault;   // kCanLink: none|silence|frozen_counter|bad_checksum|wrong_length
   unsigned can_id = 0;     // kCanLink: only this frame id (0: all)
-  int magnitude = 0;       // kDdsLoss: percent; kJ2735Burst: packets
+  int magnitude = 0;       // kDdsLoss: percent; kJ2735Burst: packets; kRogueCommand: accel, 0 = NaN
   bool spat_feed = false;  // the run includes vil-rsu and vil-spat-ingest (I1 actual)
   // The processes run on the three computers of deploy/netns/three_computers.sh
   // (DDS over UDP; the drill itself joins from "laptop").

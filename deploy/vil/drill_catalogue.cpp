@@ -74,6 +74,10 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back({"rogue_nan_command", "a rogue participant publishes NaN control commands",
                "FAILSAFE on the first NaN command; minimal-risk stop", Injection::kRogueCommand, "vil-actuator", "", 0,
                0, false, false, 9.0, failsafe({"NaN or infinite command"}, 3 * kLoopS)});
+  c.push_back({"rogue_out_of_range_command", "a rogue participant publishes commands of 50 m/s^2",
+               "FAILSAFE on the first command outside the envelope (accel_max_mps2 4); minimal-risk stop",
+               Injection::kRogueCommand, "vil-actuator", "", 0, 50, false, false, 9.0,
+               failsafe({"command out of envelope"}, 3 * kLoopS)});
   auto burst = stays_engaged();
   burst.spat_stays_available = true;
   burst.min_rejected_packets = 500;

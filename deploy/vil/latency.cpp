@@ -1,44 +1,32 @@
 #include "latency.hpp"
 
-#include <sys/wait.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
 
 #include "supervisor.hpp"
+#include "three_computers.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
 
 namespace vil::front {
 namespace {
 
-const std::string kNetnsScript = std::string(VIL_DEPLOY_DIR) + "/netns/three_computers.sh";
+using three_computers::shell;
 constexpr int kActuatorLoopUs = 10'000;  // deploy/config/actuator.yaml: loop_rate_hz 100
-
-int shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string host_of(const std::string& process) {
-  if (process == "vil-planner" || process == "vil-dds-pong") return "rugged-pc";
-  if (process == "vil-actuator" || process == "vil-dds-ping") return "mabx";
-  return "laptop";
-}
 
 class LatencyRun {
  public:
   explicit LatencyRun(const LatencyArgs& a) : a_(a), sup_(executable_dir()) {}
   ~LatencyRun() {
     sup_.stop_all(2.0);
-    if (a_.three_computers) (void)shell(kNetnsScript + " down");
+    if (a_.three_computers) three_computers::network_down();
   }
 
   int run() {
-    if (a_.three_computers && shell(kNetnsScript + " up") != 0) {
-      spdlog::error("latency: {} up failed", kNetnsScript);
+    if (a_.three_computers && !three_computers::network_up()) {
+      spdlog::error("latency: {} up failed", three_computers::kScript);
       return 2;
     }
     if (!run_stack() || !run_pingpong()) return 1;
@@ -48,7 +36,8 @@ class LatencyRun {
 
  private:
   bool start(const std::string& process, std::vector<std::string> args, const std::string& tag) {
-    ChildSpec s{process, std::move(args), a_.dir + "/" + tag + ".log", a_.three_computers ? host_of(tag) : ""};
+    ChildSpec s{process, std::move(args), a_.dir + "/" + tag + ".log",
+                a_.three_computers ? three_computers::host_of(tag) : ""};
     if (sup_.start(s)) return true;
     spdlog::error("latency: cannot start {}", process);
     return false;
@@ -68,8 +57,8 @@ class LatencyRun {
                                              transport};
     std::string twin_can = "auto", actuator_can = "auto";
     if (a_.three_computers) {
-      twin_can = "udp:10.77.0.1:29990,10.77.0.3:29991";
-      actuator_can = "udp:10.77.0.3:29991,10.77.0.1:29990";
+      twin_can = three_computers::kTwinCan;
+      actuator_can = three_computers::kActuatorCan;
     }
     const auto with = [&](const std::string& p, std::vector<std::string> extra) {
       extra.insert(extra.begin(), common.begin(), common.end());
