@@ -38,3 +38,23 @@ function(vil_patch_asn1c_inherited_checks dir)
     message(FATAL_ERROR "asn1c output changed: no inherited constraint check found to fix")
   endif()
 endfunction()
+
+# Undefined behaviour in the PER and INTEGER support code (found by gcc's
+# UBSan on the interoperability vectors): a byte promoted to int shifted
+# into the sign bit (240 << 24), and a negative long shifted left. Both are
+# done in unsigned arithmetic instead; the results are the same bits.
+function(vil_replace_in_skeleton file old new)
+  file(READ ${file} text)
+  string(FIND "${text}" "${old}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "asn1c skeleton ${file} changed: cannot apply the shift fix")
+  endif()
+  string(REPLACE "${old}" "${new}" text "${text}")
+  file(WRITE ${file} "${text}")
+endfunction()
+
+function(vil_patch_asn1c_shifts dir)
+  vil_replace_in_skeleton(${dir}/per_support.c "accum = ((buf[0] << 24) + (buf[1] << 16)"
+                          "accum = (((uint32_t)buf[0] << 24) + ((uint32_t)buf[1] << 16)")
+  vil_replace_in_skeleton(${dir}/INTEGER.c "l = (l << 8) | *b" "l = (long)(((unsigned long)l << 8) | *b)")
+endfunction()
