@@ -1,20 +1,25 @@
 # Fixes in the support code asn1c 0.9.28 copies next to what it generates,
 # each one what a later asn1c release changed.
+# Replaces `old` by `new` in one generated file; fails the configuration if
+# `old` is not there (a different asn1c).
+function(vil_replace_in_skeleton file old new)
+  file(READ ${file} text)
+  string(FIND "${text}" "${old}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "asn1c skeleton ${file} changed: '${old}' is no longer there to fix")
+  endif()
+  string(REPLACE "${old}" "${new}" text "${text}")
+  file(WRITE ${file} "${text}")
+endfunction()
+
 function(vil_patch_asn1c_skeletons dir)
   # Skipping an unknown extension addition: the skip reads 24 bits at a time
   # and stops with up to 23 bits of the addition unread, which the caller
   # then rejects as "too large padding". Reading the rest one bit at a time
   # lets a message with extension additions from a later J2735 edition
   # decode (vector 30 of ../shared/vectors has one).
-  set(file ${dir}/per_opentype.c)
-  file(READ ${file} text)
-  set(old "while(per_get_few_bits(pd, 24) >= 0);")
-  string(FIND "${text}" "${old}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "asn1c skeleton per_opentype.c changed: cannot apply the extension-skip fix")
-  endif()
-  string(REPLACE "${old}" "${old}\n\twhile(per_get_few_bits(pd, 1) >= 0);" text "${text}")
-  file(WRITE ${file} "${text}")
+  set(old "while(per_get_few_bits(pd, 24) >= 0)")
+  vil_replace_in_skeleton(${dir}/per_opentype.c "${old}" "${old};\n\twhile(per_get_few_bits(pd, 1) >= 0)")
 endfunction()
 
 # Constraint checks of constrained types: the generated *_inherit_TYPE_descriptor(),
@@ -43,15 +48,6 @@ endfunction()
 # UBSan on the interoperability vectors): a byte promoted to int shifted
 # into the sign bit (240 << 24), and a negative long shifted left. Both are
 # done in unsigned arithmetic instead; the results are the same bits.
-function(vil_replace_in_skeleton file old new)
-  file(READ ${file} text)
-  string(FIND "${text}" "${old}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "asn1c skeleton ${file} changed: cannot apply the shift fix")
-  endif()
-  string(REPLACE "${old}" "${new}" text "${text}")
-  file(WRITE ${file} "${text}")
-endfunction()
 
 function(vil_patch_asn1c_shifts dir)
   vil_replace_in_skeleton(${dir}/per_support.c "accum = ((buf[0] << 24) + (buf[1] << 16)"
