@@ -13,6 +13,16 @@ if(VIL_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The sanitizer tier (deploy/build.sh, into build/sanitize): every target
+# checked by ASan and UBSan, the first finding aborting the process.
+option(VIL_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(VIL_SANITIZE)
+  # GCC's flow analysis reports uninitialized reads inside libstdc++ (std::regex,
+  # std::function) under ASan's instrumentation that are not there without it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()

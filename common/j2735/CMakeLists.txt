@@ -18,6 +18,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/asn/patch_skeletons.cmake)
 vil_patch_asn1c_skeletons(${VIL_J2735_GEN_DIR})
 vil_patch_asn1c_inherited_checks(${VIL_J2735_GEN_DIR})
 vil_patch_asn1c_shifts(${VIL_J2735_GEN_DIR})
+vil_patch_asn1c_debug_macro(${VIL_J2735_GEN_DIR})
 file(GLOB VIL_J2735_GEN_SOURCES ${VIL_J2735_GEN_DIR}/*.c)
 list(FILTER VIL_J2735_GEN_SOURCES EXCLUDE REGEX "converter-sample\\.c$")
 

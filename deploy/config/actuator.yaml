@@ -19,3 +19,5 @@ actuator:
   curvature_abs_max_1pm: 0.2
   failsafe_decel_mps2: 3.0    # minimal-risk stop
   failsafe_jerk_mps3: 5.0
+  speed_disagreement_mps: 1.0    # vehicle speed against the mean wheel speed: FAILSAFE when apart
+  speed_disagreement_window_s: 0.1  # by more than this (or 15 %) for this long

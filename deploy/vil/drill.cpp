@@ -50,6 +50,19 @@ constexpr int kIngestBasePort = 48100;
 constexpr double kSteadySpeedMps = 5.0;
 constexpr double kSteadyHoldS = 2.0;
 constexpr double kSteadyTimeoutS = 60.0;
+constexpr const char* kLibFaketime = "/usr/lib/x86_64-linux-gnu/faketime/libfaketimeMT.so.1";
+
+// The steady clock, `lag_ns` behind: a rogue publisher's stale stamps.
+class LaggingClock final : public core::Clock {
+ public:
+  LaggingClock(const core::Clock& base, std::int64_t lag_ns) : base_(base), lag_ns_(lag_ns) {}
+  std::int64_t now_ns() const override { return base_.now_ns() - lag_ns_; }
+  bool is_simulated() const override { return false; }
+
+ private:
+  const core::Clock& base_;
+  std::int64_t lag_ns_;
+};
 using three_computers::shell;
 
 // Moves this thread (and the threads it starts later) into a named network
@@ -96,8 +109,9 @@ class CanLinkInjector {
     stop_ = true;
     thread_.join();
   }
-  void inject(bool to_vehicle, can::CanFault fault, unsigned id) {
+  void inject(bool to_vehicle, can::CanFault fault, unsigned id, std::int64_t delay_ns) {
     pending_id_ = id;
+    pending_delay_ns_ = delay_ns;
     pending_fault_ = static_cast<int>(fault);
     pending_to_vehicle_ = to_vehicle;
     pending_ = true;
@@ -111,14 +125,14 @@ class CanLinkInjector {
   void forward(can::CanBus& from, can::CanBus& to, can::CanFaultInjector& injector) {
     frames_.clear();
     from.receive(frames_, 64, 1'000'000);
-    injector.apply(frames_);
+    injector.apply(frames_, clock_.now_ns());
     for (const auto& f : frames_) (void)to.send(f);
   }
   void run() {
     while (!stop_) {
       if (pending_.exchange(false)) {
         auto& injector = pending_to_vehicle_ ? to_vehicle_ : to_actuator_;
-        injector.set({static_cast<can::CanFault>(pending_fault_.load()), pending_id_.load()});
+        injector.set({static_cast<can::CanFault>(pending_fault_.load()), pending_id_.load(), pending_delay_ns_.load()});
       }
       forward(*actuator_side_, *vehicle_side_, to_vehicle_);
       forward(*vehicle_side_, *actuator_side_, to_actuator_);
@@ -130,6 +144,8 @@ class CanLinkInjector {
   std::atomic<bool> stop_{false}, pending_{false}, pending_to_vehicle_{false};
   std::atomic<int> pending_fault_{0};
   std::atomic<unsigned> pending_id_{0};
+  std::atomic<std::int64_t> pending_delay_ns_{0};
+  core::SteadyClock clock_;
   std::thread thread_;
 };
 
@@ -205,8 +221,11 @@ class DrillRun {
   }
 
   core::Status start_child(const std::string& name, std::vector<std::string> args) {
-    ChildSpec spec{name, std::move(args), paths_.log_dir + "/" + spec_.name + "." + name + ".log",
-                   spec_.three_computers ? three_computers::host_of(name) : ""};
+    ChildSpec spec{name,
+                   std::move(args),
+                   paths_.log_dir + "/" + spec_.name + "." + name + ".log",
+                   spec_.three_computers ? three_computers::host_of(name) : "",
+                   {}};
     if (!sup_.start(spec)) return core::make_error("cannot start " + name);
     return core::Ok{};
   }
@@ -239,14 +258,26 @@ class DrillRun {
     }
     if (spec_.spat_feed) {
       if (auto s = start_child("vil-spat-ingest", with({"--listen", ingest_})); !s) return s;
-      if (auto s = start_child(
-              "vil-rsu", {"--destination", ingest_, "--signal-plan",
-                          std::string(VIL_DEPLOY_DIR) + "/scenarios/corridor_1km/signal_plan.yaml", "--lights", "J1"});
-          !s)
-        return s;
+      ChildSpec rsu{"vil-rsu",
+                    {"--destination", ingest_, "--signal-plan",
+                     std::string(VIL_DEPLOY_DIR) + "/scenarios/corridor_1km/signal_plan.yaml", "--lights", "J1"},
+                    paths_.log_dir + "/" + spec_.name + ".vil-rsu.log",
+                    "",
+                    {}};
+      if (spec_.injection == Injection::kClockJump) rsu.env = faketime_env();
+      if (!sup_.start(rsu)) return core::make_error("cannot start vil-rsu");
     }
     return open_participant();
   }
+
+  // libfaketime moves only CLOCK_REALTIME, by the offset in a file it
+  // re-reads on every call; the drill writes the jump there.
+  std::vector<std::string> faketime_env() {
+    std::ofstream(faketime_file()) << "+0\n";
+    return {"LD_PRELOAD=" + std::string(kLibFaketime), "FAKETIME_TIMESTAMP_FILE=" + faketime_file(),
+            "FAKETIME_NO_CACHE=1", "FAKETIME_DONT_FAKE_MONOTONIC=1"};
+  }
+  std::string faketime_file() const { return paths_.log_dir + "/" + spec_.name + ".faketime"; }
 
   core::Status open_participant() {
     const std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
@@ -328,18 +359,21 @@ class DrillRun {
       case Injection::kStopSpatFeed: kill(pid_of("vil-rsu"), SIGKILL); break;
       case Injection::kCanLink:
         injector_->inject(spec_.target == "actuator->vehicle", *can::can_fault_from_string(spec_.can_fault),
-                          spec_.can_id);
+                          spec_.can_id, ns_of(spec_.magnitude * 1e-3));
         break;
       case Injection::kDdsLoss: break;  // active since the planner's start
       case Injection::kRogueCommand: publish_rogue_commands(); break;
       case Injection::kJ2735Burst: send_malformed_burst(); break;
       case Injection::kPartition: (void)shell("ip -n " + spec_.target + " link set eth0 down"); break;
+      case Injection::kClockJump:
+        std::ofstream(faketime_file()) << (spec_.magnitude >= 0 ? "+" : "") << spec_.magnitude << "\n";
+        break;
     }
   }
 
   void publish_rogue_commands() {
-    auto rogue =
-        dds::Participant::create({"vil-rogue", domain_, std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml"}, clock_);
+    auto rogue = dds::Participant::create({"vil-rogue", domain_, std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml"},
+                                          rogue_clock_);
     if (!rogue) return;
     auto writer = rogue.value()->writer<msg::ControlCommand>(dds::topic::kControlCommand);
     if (!writer) return;
@@ -443,6 +477,7 @@ class DrillRun {
   int domain_;
   Supervisor sup_;
   core::SteadyClock clock_;
+  LaggingClock rogue_clock_{clock_, ns_of(spec_.stamp_age_s)};
   DrillPaths paths_;
   std::string proxy_actuator_side_, proxy_vehicle_side_, actuator_can_, twin_can_, ingest_;
   std::unique_ptr<CanLinkInjector> injector_;

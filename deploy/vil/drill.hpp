@@ -17,6 +17,7 @@ enum class Injection {
   kJ2735Burst,    // malformed UDP packets to the DSRC adapter
   kPartition,     // `target`'s namespace loses its link (three computers; link up and a reset recover)
   kStopSpatFeed,  // the roadside unit dies
+  kClockJump,     // the roadside unit's UTC clock steps `magnitude` s (libfaketime under vil-rsu)
 };
 
 struct DrillSpec {
@@ -24,16 +25,19 @@ struct DrillSpec {
   std::string fault;     // what fails, in words
   std::string response;  // what the stack must do, in words
   Injection injection = Injection::kKill;
-  std::string target;      // process, or "vehicle->actuator" / "actuator->vehicle" on the CAN link
-  std::string can_fault;   // kCanLink: none|silence|frozen_counter|bad_checksum|wrong_length
-  unsigned can_id = 0;     // kCanLink: only this frame id (0: all)
-  int magnitude = 0;       // kDdsLoss: percent; kJ2735Burst: packets; kRogueCommand: accel, 0 = NaN
+  std::string target;     // process, or "vehicle->actuator" / "actuator->vehicle" on the CAN link
+  std::string can_fault;  // kCanLink: a can::CanFault name (silence, stuck_values, delay, ...)
+  unsigned can_id = 0;    // kCanLink: only this frame id (0: all)
+  // kDdsLoss: percent; kJ2735Burst: packets; kRogueCommand: accel, 0 = NaN;
+  // kCanLink with delay: milliseconds; kClockJump: seconds.
+  int magnitude = 0;
   bool spat_feed = false;  // the run includes vil-rsu and vil-spat-ingest (I1 actual)
   // The processes run on the three computers of deploy/netns/three_computers.sh
   // (DDS over UDP; the drill itself joins from "laptop").
   bool three_computers = false;
   double observe_s = 9.0;  // after the fault
   DrillExpectation expect;
+  double stamp_age_s = 0.0;  // kRogueCommand: the commands are stamped this long ago
 };
 
 const std::vector<DrillSpec>& drill_catalogue();

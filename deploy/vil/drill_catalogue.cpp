@@ -68,6 +68,24 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back(can_drill("can_wrong_length", "VEHICLE_DYNAMICS arrives one byte short", "vehicle->actuator",
                         "wrong_length", kVehicleDynamics, failsafe({"CAN bad checksum"}, 5 * kLoopS),
                         "FAILSAFE on the second malformed frame; minimal-risk stop"));
+  // The actuator unit's receive timeout is 50 ms: a 20 ms delay leaves a 30 ms gap at its onset and
+  // is then only latency; a 200 ms delay is a 210 ms silence first.
+  auto delay_20 = can_drill("can_delay_sensors_20ms", "the vehicle's frames reach the actuator unit 20 ms late",
+                            "vehicle->actuator", "delay", 0, stays_engaged(),
+                            "within the receive timeout: the actuator unit stays ENGAGED");
+  delay_20.magnitude = 20;
+  c.push_back(delay_20);
+  auto delay_200 = can_drill("can_delay_sensors_200ms", "the vehicle's frames reach the actuator unit 200 ms late",
+                             "vehicle->actuator", "delay", 0, failsafe({"CAN receive timeout"}, kCanSilentS),
+                             "FAILSAFE on the receive timeout at the delay's onset; minimal-risk stop");
+  delay_200.magnitude = 200;
+  c.push_back(delay_200);
+  // Detected once the true speed has moved 1 m/s (or 15 %) from the stuck one, for 100 ms: how soon
+  // depends on the drive; the closed loop on a frozen speed moves it within seconds.
+  c.push_back(can_drill("can_stuck_vehicle_speed", "VEHICLE_DYNAMICS' signals stick (counter and checksum still valid)",
+                        "vehicle->actuator", "stuck_values", kVehicleDynamics,
+                        failsafe({"vehicle speed implausible"}, 4.0),
+                        "FAILSAFE when vehicle and wheel speeds disagree; an open-loop minimal-risk stop"));
   c.push_back({"dds_loss_30", "30 % of the planner's outgoing DDS data is lost (control/command among it)",
                "reliable QoS repairs the loss within the command timeout: the actuator unit stays ENGAGED",
                Injection::kDdsLoss, "vil-planner", "", 0, 30, false, false, 9.0, stays_engaged()});
@@ -78,6 +96,21 @@ std::vector<DrillSpec> make_catalogue() {
                "FAILSAFE on the first command outside the envelope (accel_max_mps2 4); minimal-risk stop",
                Injection::kRogueCommand, "vil-actuator", "", 0, 50, false, false, 9.0,
                failsafe({"command out of envelope"}, 3 * kLoopS)});
+  auto stale_command = failsafe({"stale command timestamp"}, 3 * kLoopS);
+  DrillSpec rogue_stale{"rogue_stale_command",
+                        "a rogue participant publishes plausible commands stamped 1 s ago",
+                        "FAILSAFE on the first command older than 0.3 s; minimal-risk stop",
+                        Injection::kRogueCommand,
+                        "vil-actuator",
+                        "",
+                        0,
+                        1,
+                        false,
+                        false,
+                        9.0,
+                        stale_command};
+  rogue_stale.stamp_age_s = 1.0;
+  c.push_back(rogue_stale);
   auto burst = stays_engaged();
   burst.spat_stays_available = true;
   burst.min_rejected_packets = 500;
@@ -90,6 +123,12 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back({"stale_spat", "the roadside unit falls silent (kill -9 vil-rsu)",
                "the actual light's SPaT goes unavailable after 1 s; the stack drives on", Injection::kStopSpatFeed,
                "vil-rsu", "", 0, 0, true, false, 4.0, stale});
+  // Every SPaT stamped 120 s ahead is refused (2 s tolerance) from the first one after the jump.
+  auto jump = stale;
+  jump.min_rejected_packets = 10;
+  c.push_back({"rsu_clock_jump", "the roadside unit's UTC clock steps 120 s ahead (a GNSS or NTP step)",
+               "its SPaT is refused as off-time and counted; the light goes unavailable after 1 s; the stack drives on",
+               Injection::kClockJump, "vil-rsu", "", 0, 120, true, false, 4.0, jump});
   auto partition = failsafe(command_lost, 0.2 + 3 * kLoopS);
   partition.recovery = true;
   partition.recovery_bound_s = 3.0;

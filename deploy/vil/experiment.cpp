@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
@@ -17,6 +18,7 @@
 #include "localization.h"
 #include "plan.h"
 #include "run_metrics.hpp"
+#include "spat.h"
 #include "supervisor.hpp"
 #include "vehicle.h"
 #include "vil/dds/cdr.hpp"
@@ -49,6 +51,38 @@ double seconds(std::int64_t ns) {
   return static_cast<double>(ns) * 1e-9;
 }
 
+const char* phase_name(msg::SignalPhase p) {
+  switch (p) {
+    case msg::PHASE_RED: return "red";
+    case msg::PHASE_YELLOW: return "yellow";
+    case msg::PHASE_GREEN: return "green";
+    case msg::PHASE_UNAVAILABLE: break;
+  }
+  return "unavailable";
+}
+
+void add_signal_samples(const msg::Spat& m, double t, std::vector<SignalSample>& out) {
+  for (const auto& g : m.signals()) {
+    out.push_back({t, g.intersection_id() + "/" + std::to_string(g.signal_group()), g.stop_line_s_m(),
+                   g.available() ? phase_name(g.phase()) : "unavailable"});
+  }
+}
+
+// What `vil report` draws, beside the recording: the ego at 10 Hz with its
+// energy so far, and every signal's phase intervals.
+void write_run_trace(const std::string& stem, const MetricsInputs& in, const std::vector<SignalSample>& signals) {
+  std::ofstream trace(stem + ".trace.csv");
+  trace << "t_s,s_m,speed_mps,lane_index,energy_kwh\n" << std::setprecision(10);
+  for (const auto& p : run_trace(in, 0.1)) {
+    trace << p.t_s << ',' << p.s_m << ',' << p.speed_mps << ',' << p.lane_index << ',' << p.energy_kwh << '\n';
+  }
+  std::ofstream phases(stem + ".signals.csv");
+  phases << "signal,stop_line_s_m,phase,start_s,end_s\n" << std::setprecision(10);
+  for (const auto& i : signal_intervals(signals)) {
+    phases << i.signal << ',' << i.stop_line_s_m << ',' << i.phase << ',' << i.start_s << ',' << i.end_s << '\n';
+  }
+}
+
 // The figures of one run from its recording and the twin's summary.
 void read_run(RunResult& r) {
   auto reader = recording::RecordingReader::open(r.plan.stem + ".db");
@@ -58,6 +92,7 @@ void read_run(RunResult& r) {
   }
   MetricsInputs in;
   std::vector<std::pair<double, double>> torque_at;  // t, wheel torque request
+  std::vector<SignalSample> signals;
   const auto status = reader.value()->for_each("", [&](const recording::RecordedSample& s) {
     const double t = seconds(s.source_stamp_ns);
     if (s.topic == dds::topic::kLocalization) {
@@ -78,6 +113,9 @@ void read_run(RunResult& r) {
         in.plans.push_back(
             {m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP, m.planner() == msg::PLANNER_EMERGENCY_STOP});
       }
+    } else if (s.topic == dds::topic::kSpat) {
+      msg::Spat m;
+      if (dds::from_cdr(s.data, m)) add_signal_samples(m, t, signals);
     } else if (s.topic == dds::topic::kWorldVehicles) {
       msg::WorldVehicles m;
       if (dds::from_cdr(s.data, m)) {
@@ -96,6 +134,7 @@ void read_run(RunResult& r) {
     if (!in.ego.empty()) in.torque.push_back({t, torque, in.ego[k].speed_mps});
   }
   r.metrics = compute_run_metrics(in);
+  write_run_trace(r.plan.stem, in, signals);
   std::ifstream summary(r.plan.stem + ".json");
   const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
   std::smatch m;
@@ -176,6 +215,17 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
   }
 }
 
+std::string events_json(const std::vector<RouteEvent>& events) {
+  std::ostringstream out;
+  out << '[';
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    out << (i ? "," : "") << "{\"t_s\":" << fixed(events[i].t_s, 2) << ",\"s_m\":" << fixed(events[i].s_m, 2)
+        << ",\"lane_index\":" << events[i].lane_index << '}';
+  }
+  out << ']';
+  return out.str();
+}
+
 void write_json(const std::string& path, const std::vector<RunResult>& runs) {
   std::ofstream out(path);
   out << "{\"runs\":[";
@@ -190,7 +240,8 @@ void write_json(const std::string& path, const std::vector<RunResult>& runs) {
         << ",\"min_gap_m\":" << m.min_gap_m << ",\"min_gap_ahead_m\":" << m.min_gap_ahead_m
         << ",\"ego_collisions\":" << r.ego_collisions << ",\"failsafe_activations\":" << m.failsafe_activations
         << ",\"lane_change_failures\":" << m.lane_change_failures
-        << ",\"emergency_stop_plans\":" << m.emergency_stop_plans
+        << ",\"emergency_stop_plans\":" << m.emergency_stop_plans << ",\"stops\":" << events_json(m.stops)
+        << ",\"lane_change_points\":" << events_json(m.lane_change_points)
         << ",\"route_complete\":" << (r.route_complete ? "true" : "false") << ",\"recording\":\"" << r.plan.stem
         << ".db\",\"error\":\"" << r.error << "\"}";
   }
@@ -206,7 +257,29 @@ std::string default_dir() {
   return executable_dir() + "/../runs/experiment-" + stamp;
 }
 
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string command_line(const ExperimentArgs& a) {
+  std::string c = "vil experiment --runs " + std::to_string(a.runs) + " --first-seed " + std::to_string(a.first_seed) +
+                  " --strategies ";
+  for (std::size_t i = 0; i < a.strategies.size(); ++i) c += (i ? "," : "") + a.strategies[i];
+  if (!a.scenario.empty()) c += " --scenario " + a.scenario;
+  return c;
+}
+
 }  // namespace
+
+int cmd_report(const std::string& dir, const std::string& out, const std::string& command) {
+  std::string c = "/usr/bin/python3 " + quoted(std::string(VIL_DEPLOY_DIR) + "/tools/experiment_report.py") + " " +
+                  quoted(dir) + " --command " + quoted(command);
+  if (!out.empty()) c += " --out " + quoted(out);
+  const int status = std::system(c.c_str());
+  return status == 0 ? 0 : 1;
+}
 
 int cmd_experiment(const ExperimentArgs& args) {
   const std::string dir = args.dir.empty() ? default_dir() : args.dir;
@@ -227,7 +300,10 @@ int cmd_experiment(const ExperimentArgs& args) {
     }
     print_table(results, args.strategies);
     if (!args.json.empty()) write_json(args.json, results);
-    return std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); }) ? 0 : 1;
+    write_json(dir + "/experiment.json", results);
+    const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
+    const int report = args.report.empty() ? 0 : cmd_report(dir, args.report, command_line(args));
+    return ok && report == 0 ? 0 : 1;
   }
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
@@ -245,7 +321,8 @@ int cmd_experiment(const ExperimentArgs& args) {
                       "--record", p.stem + ".db", "--summary", p.stem + ".json", "--duration-s",
                       std::to_string(args.duration_s), "--domain", std::to_string(150 + static_cast<int>(next) % 80)},
                      p.stem + ".log",
-                     ""};
+                     "",
+                     {}};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {
@@ -291,7 +368,8 @@ int cmd_experiment(const ExperimentArgs& args) {
   write_json(dir + "/experiment.json", results);
   bool ok = true;
   for (const auto& r : results) ok = ok && r.error.empty();
-  return ok ? 0 : 1;
+  const int report = args.report.empty() ? 0 : cmd_report(dir, args.report, command_line(args));
+  return ok && report == 0 ? 0 : 1;
 }
 
 }  // namespace vil::front

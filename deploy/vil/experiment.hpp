@@ -21,8 +21,13 @@ struct ExperimentArgs {
   int jobs = 2;      // runs at once
   double duration_s = 1500.0;
   bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
+  std::string report;         // also write the HTML report into this folder
 };
 
 int cmd_experiment(const ExperimentArgs& args);
+
+// `vil report DIR`: the HTML page and figures of the experiment recorded in
+// `dir` (deploy/tools/experiment_report.py), into `out` (default DIR/report).
+int cmd_report(const std::string& dir, const std::string& out, const std::string& command);
 
 }  // namespace vil::front

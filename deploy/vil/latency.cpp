@@ -36,8 +36,11 @@ class LatencyRun {
 
  private:
   bool start(const std::string& process, std::vector<std::string> args, const std::string& tag) {
-    ChildSpec s{process, std::move(args), a_.dir + "/" + tag + ".log",
-                a_.three_computers ? three_computers::host_of(tag) : ""};
+    ChildSpec s{process,
+                std::move(args),
+                a_.dir + "/" + tag + ".log",
+                a_.three_computers ? three_computers::host_of(tag) : "",
+                {}};
     if (sup_.start(s)) return true;
     spdlog::error("latency: cannot start {}", process);
     return false;

@@ -79,7 +79,7 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   }
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
-    ChildSpec s{p, common, "", ""};
+    ChildSpec s{p, common, "", "", {}};
     if (p == "vil-twin") {
       if (a.mode == "lockstep") {
         s.args.insert(s.args.end(), {"--duration-s", std::to_string(a.duration_s)});
@@ -163,7 +163,8 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
               {"--domain", std::to_string(domain), "--mode", mode, "--output", output, "--duration-s",
                std::to_string(duration_s)},
               "",
-              ""};
+              "",
+              {}};
   if (!sup.start(s)) {
     return 2;
   }
@@ -464,6 +465,16 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  exp_cmd->add_option("--report", exp.report, "write the HTML report (figures and tables) into this folder");
+
+  std::string report_dir, report_out, report_command = "vil experiment";
+  auto* report_cmd = app.add_subcommand("report", "the HTML report of an experiment recorded with --record DIR");
+  report_cmd->add_option("dir", report_dir, "the experiment's --record folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--out", report_out, "where the page and figures go (default DIR/report)");
+  report_cmd->add_option("--command", report_command, "the command that made the runs, shown on the page")
+      ->capture_default_str();
 
   vil::front::DrillArgs drill;
   auto* drill_cmd = app.add_subcommand("drill", "fault-injection drills: start the stack, inject, judge the response");
@@ -518,6 +529,9 @@ int main(int argc, char** argv) {
   if (*exp_cmd) {
     vil::node::install_stop_signal_handlers();
     return vil::front::cmd_experiment(exp);
+  }
+  if (*report_cmd) {
+    return vil::front::cmd_report(report_dir, report_out, report_command);
   }
   if (*op_cmd) {
     return cmd_operator(op_action, op_domain, op_timeout_s, op_name);

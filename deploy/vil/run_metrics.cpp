@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <tuple>
 #include <utility>
 
@@ -12,40 +13,41 @@ namespace {
 constexpr double kJoulesPerKwh = 3.6e6;
 constexpr double kLaneHoldS = 1.0;  // a lane counts as changed once the ego has been in the new one this long
 
-int count_full_stops(const std::vector<EgoSample>& ego) {
-  int stops = 0;
-  double slow_since = -1.0;
+std::vector<RouteEvent> full_stops(const std::vector<EgoSample>& ego) {
+  std::vector<RouteEvent> stops;
+  const EgoSample* slow_since = nullptr;
   bool counted = false;
   for (const auto& e : ego) {
     if (e.speed_mps < kStopSpeedMps) {
-      slow_since = slow_since < 0.0 ? e.t_s : slow_since;
-      if (!counted && e.t_s - slow_since >= kStopMinS) {
-        ++stops;
+      slow_since = slow_since == nullptr ? &e : slow_since;
+      if (!counted && e.t_s - slow_since->t_s >= kStopMinS) {
+        stops.push_back({slow_since->t_s, e.s_m, e.lane_index});
         counted = true;
       }
     } else {
-      slow_since = -1.0;
+      slow_since = nullptr;
       counted = false;
     }
   }
   return stops;
 }
 
-int count_lane_changes(const std::vector<EgoSample>& ego) {
+std::vector<RouteEvent> lane_changes(const std::vector<EgoSample>& ego) {
+  std::vector<RouteEvent> changes;
   if (ego.empty()) {
-    return 0;
+    return changes;
   }
-  int changes = 0, lane = ego.front().lane_index, candidate = lane;
-  double candidate_since = 0.0;
+  int lane = ego.front().lane_index, candidate = lane;
+  const EgoSample* candidate_since = &ego.front();
   for (const auto& e : ego) {
     if (e.lane_index == lane) {
       candidate = lane;
     } else if (e.lane_index != candidate) {
       candidate = e.lane_index;
-      candidate_since = e.t_s;
-    } else if (e.t_s - candidate_since >= kLaneHoldS) {
+      candidate_since = &e;
+    } else if (e.t_s - candidate_since->t_s >= kLaneHoldS) {
       lane = candidate;
-      ++changes;
+      changes.push_back({candidate_since->t_s, candidate_since->s_m, lane});
     }
   }
   return changes;
@@ -101,8 +103,10 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
     m.distance_m = in.ego.back().s_m - in.ego.front().s_m;
     m.travel_time_s = in.ego.back().t_s - in.ego.front().t_s;
   }
-  m.full_stops = count_full_stops(in.ego);
-  m.lane_changes = count_lane_changes(in.ego);
+  m.stops = full_stops(in.ego);
+  m.lane_change_points = lane_changes(in.ego);
+  m.full_stops = static_cast<int>(m.stops.size());
+  m.lane_changes = static_cast<int>(m.lane_change_points.size());
   m.energy_kwh = measured_energy_j(in.energy) / kJoulesPerKwh;
   m.model_energy_kwh = model_energy_j(in.torque, in.c1, in.c2) / kJoulesPerKwh;
   m.mpge = m.energy_kwh > 0.0 ? (m.distance_m / kMetersPerMile) / (m.energy_kwh / kGallonEquivalentKwh) : 0.0;
@@ -115,6 +119,41 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
     m.emergency_stop_plans += p.emergency_stop ? 1 : 0;
   }
   return m;
+}
+
+std::vector<TracePoint> run_trace(const MetricsInputs& in, double period_s) {
+  std::vector<TracePoint> trace;
+  double energy_j = 0.0;
+  std::size_t k = 1;
+  for (const auto& e : in.ego) {
+    if (!trace.empty() && e.t_s < trace.back().t_s + period_s) continue;
+    for (; k < in.energy.size() && in.energy[k].t_s <= e.t_s; ++k) {
+      energy_j +=
+          (in.energy[k].t_s - in.energy[k - 1].t_s) * (in.energy[k].fuel_power_w + in.energy[k].battery_power_w);
+    }
+    trace.push_back({e.t_s, e.s_m, e.speed_mps, energy_j / kJoulesPerKwh, e.lane_index});
+  }
+  return trace;
+}
+
+std::vector<SignalInterval> signal_intervals(const std::vector<SignalSample>& samples) {
+  std::vector<SignalInterval> done;
+  std::map<std::string, SignalInterval> open;  // per signal, the interval its last sample belongs to
+  for (const auto& x : samples) {
+    auto it = open.find(x.signal);
+    if (it != open.end()) {
+      it->second.end_s = x.t_s;
+      if (it->second.phase == x.phase) continue;
+      done.push_back(it->second);
+      open.erase(it);
+    }
+    open.emplace(x.signal, SignalInterval{x.signal, x.stop_line_s_m, x.phase, x.t_s, x.t_s});
+  }
+  for (auto& [signal, interval] : open) done.push_back(interval);
+  std::stable_sort(done.begin(), done.end(), [](const SignalInterval& a, const SignalInterval& b) {
+    return a.signal != b.signal ? a.signal < b.signal : a.start_s < b.start_s;
+  });
+  return done;
 }
 
 }  // namespace vil::front

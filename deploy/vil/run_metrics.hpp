@@ -40,6 +40,13 @@ struct PlanSample {                 // one published trajectory: which planner m
   bool emergency_stop = false;      // no planner found a plan; a stop was planned
 };
 
+// Where something happened on the route: a full stop (where the ego came to
+// rest), a lane change (where it left the old lane).
+struct RouteEvent {
+  double t_s = 0.0, s_m = 0.0;
+  int lane_index = 0;  // the lane it happened in; for a lane change, the new one
+};
+
 struct RunMetrics {
   double distance_m = 0.0;
   double travel_time_s = 0.0;
@@ -53,6 +60,7 @@ struct RunMetrics {
   int failsafe_activations = 0;
   int lane_change_failures = 0;  // plans made by the lane-keeping backup
   int emergency_stop_plans = 0;
+  std::vector<RouteEvent> stops, lane_change_points;
 };
 
 struct MetricsInputs {
@@ -67,6 +75,31 @@ struct MetricsInputs {
 };
 
 RunMetrics compute_run_metrics(const MetricsInputs& in);
+
+// The run for the report's figures: the ego every `period_s`, with the
+// energy measured on CAN up to then.
+struct TracePoint {
+  double t_s = 0.0, s_m = 0.0, speed_mps = 0.0, energy_kwh = 0.0;
+  int lane_index = 0;
+};
+std::vector<TracePoint> run_trace(const MetricsInputs& in, double period_s);
+
+// One signal group's phase at one SPaT sample, and the intervals they make.
+struct SignalSample {
+  double t_s = 0.0;
+  std::string signal;  // "intersection/group"
+  double stop_line_s_m = 0.0;
+  std::string phase;  // red, yellow, green, unavailable
+};
+struct SignalInterval {
+  std::string signal;
+  double stop_line_s_m = 0.0;
+  std::string phase;
+  double start_s = 0.0, end_s = 0.0;
+};
+// Consecutive samples of a signal in the same phase make one interval, from
+// its first sample to the next sample of that signal. In time order per signal.
+std::vector<SignalInterval> signal_intervals(const std::vector<SignalSample>& samples);
 
 // Integral of max(c1 T v + c2 v, 0) over the samples (rectangle rule), in J.
 double model_energy_j(const std::vector<TorqueSample>& torque, double c1, double c2);

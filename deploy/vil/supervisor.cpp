@@ -42,6 +42,11 @@ bool Supervisor::start(const ChildSpec& spec) {
     argv.push_back(const_cast<char*>(a.c_str()));
   }
   argv.push_back(nullptr);
+  // Built before fork: the child only execs.
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+  for (const auto& e : spec.env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) {
     return false;
@@ -54,7 +59,7 @@ bool Supervisor::start(const ChildSpec& spec) {
         dup2(fd, STDERR_FILENO);
       }
     }
-    execv(path.c_str(), argv.data());
+    execve(path.c_str(), argv.data(), envp.data());
     std::fprintf(stderr, "vil: cannot execute %s: %s\n", path.c_str(), std::strerror(errno));
     _exit(127);
   }

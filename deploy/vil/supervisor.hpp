@@ -10,8 +10,9 @@ namespace vil::front {
 struct ChildSpec {
   std::string name;  // process name, e.g. vil-planner
   std::vector<std::string> args;
-  std::string log_path;  // stdout and stderr go here when set (else to ours)
-  std::string netns;     // run inside this network namespace (`ip netns exec`) when set
+  std::string log_path;          // stdout and stderr go here when set (else to ours)
+  std::string netns;             // run inside this network namespace (`ip netns exec`) when set
+  std::vector<std::string> env;  // "NAME=value" entries added to the inherited environment
 };
 
 struct Child {

@@ -1,8 +1,10 @@
 // Integration: `vil experiment` on the short scenario, one seed per
-// strategy: every run completes and is measured from its recording, and the
-// same seeds give the same table (lockstep).
+// strategy: every run completes and is measured from its recording, the
+// same seeds give the same table (lockstep), and the report opens in a
+// real browser (headless Chromium) with every figure loaded.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 
 #include "process_helpers.hpp"
@@ -50,4 +52,39 @@ TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
     EXPECT_EQ(number(first, "failsafe_activations", run), 0.0) << first;
   }
   EXPECT_EQ(figures(experiment("experiment_b")), figures(first)) << "the same seeds gave another table";
+}
+
+namespace {
+
+// What the report page's own check says once Chromium has loaded it.
+std::string figure_check(const std::string& page) {
+  const auto r = vil::test::run_command(
+      "chromium --headless --no-sandbox --disable-gpu --dump-dom file://" + page + " 2>/dev/null", 60);
+  EXPECT_EQ(r.exit_code, 0) << "chromium (Debian's chromium, installed by deploy/setup.sh): " << r.output;
+  std::smatch m;
+  return std::regex_search(r.output, m, std::regex("id=\"figure-check\" class=\"(good|bad)\">([^<]*)<"))
+             ? std::string(m[1]) + ": " + std::string(m[2])
+             : "no figure check in the page: " + r.output.substr(0, 400);
+}
+
+}  // namespace
+
+TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
+  const auto dir = vil::test::temp_file("experiment_report", "");
+  const auto report = dir + "/report";
+  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
+                                        "--duration-s 30 --record " + dir + " --report " + report);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto page = vil::test::read_file(report + "/index.html");
+  for (const char* figure :
+       {"mpge.png", "time_space.png", "speed_distance.png", "energy_distance.png", "lane_distance.png"}) {
+    EXPECT_NE(page.find(std::string("src='") + figure + "'"), std::string::npos) << figure;
+    EXPECT_GT(std::filesystem::file_size(report + "/" + figure), 10'000U) << figure;
+  }
+  EXPECT_NE(page.find("<td>baseline</td>"), std::string::npos);
+  EXPECT_NE(page.find("<td>proposed</td>"), std::string::npos);
+  EXPECT_EQ(figure_check(report + "/index.html"), "good: figures loaded: 5 of 5");
+  // The check is the browser's: a figure gone from disk is reported by name.
+  std::filesystem::remove(report + "/lane_distance.png");
+  EXPECT_EQ(figure_check(report + "/index.html"), "bad: figures loaded: 4 of 5 (missing: lane_distance.png)");
 }

@@ -215,6 +215,60 @@ TEST(FailSafe, EngageIsRefusedWhileTheBrakeIsPressed) {
   EXPECT_EQ(h.step(in), SafetyState::kReady);
 }
 
+TEST(FailSafe, VehicleAndWheelSpeedsApartForTheWindowIsAFailsafeThatDistrustsTheFeedback) {
+  Harness h;
+  h.reach(SafetyState::kEngaged);
+  auto apart = [&](double vehicle_mps, double wheels_mps) {
+    auto in = h.healthy();
+    in.vehicle_speed_mps = vehicle_mps;
+    in.wheel_speed_mean_mps = wheels_mps;
+    return h.step(in);
+  };
+  // 15 % of 20 m/s is 3 m/s: 2.5 m/s apart at speed is within the bound.
+  for (int i = 0; i < 30; ++i) EXPECT_EQ(apart(20.0, 17.5), SafetyState::kEngaged);
+  // 1.5 m/s apart at 8 m/s: tolerated for 100 ms (10 steps of 10 ms), then a fault.
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(apart(8.0, 6.5), SafetyState::kEngaged) << "step " << i;
+  EXPECT_TRUE(h.machine().feedback_trusted());
+  EXPECT_EQ(apart(8.0, 6.5), SafetyState::kFailsafe);
+  EXPECT_EQ(h.machine().status().reason, Reason::kSpeedImplausible);
+  EXPECT_TRUE(is_fault(Reason::kSpeedImplausible));
+  EXPECT_FALSE(h.machine().feedback_trusted());
+  auto reset = h.healthy();
+  reset.reset_request = true;
+  EXPECT_EQ(h.step(reset), SafetyState::kInit);
+  EXPECT_TRUE(h.machine().feedback_trusted()) << "the operator's reset restores trust";
+}
+
+TEST(FailSafe, OnlySensorSideFaultsWithdrawTrustInTheFeedback) {
+  for (const auto& [trigger, trusted] :
+       {std::pair{Trigger::kCanTimeout, false}, std::pair{Trigger::kCanBadChecksum, false},
+        std::pair{Trigger::kHeartbeatLost, true}, std::pair{Trigger::kNonFinite, true},
+        std::pair{Trigger::kActuatorFault, true}}) {
+    Harness h;
+    h.reach(SafetyState::kDegraded);  // a second corrupt frame is then a FAILSAFE
+    h.step(with_trigger(h, trigger));
+    ASSERT_EQ(h.state(), SafetyState::kFailsafe) << static_cast<int>(trigger);
+    EXPECT_EQ(h.machine().feedback_trusted(), trusted) << to_string(h.machine().status().reason);
+  }
+}
+
+TEST(FailSafe, ABriefSpeedDisagreementResetsItsWindow) {
+  Harness h;
+  h.reach(SafetyState::kEngaged);
+  for (int round = 0; round < 5; ++round) {
+    for (int i = 0; i < 8; ++i) {
+      auto in = h.healthy();
+      in.vehicle_speed_mps = 8.0;
+      in.wheel_speed_mean_mps = 5.0;
+      EXPECT_EQ(h.step(in), SafetyState::kEngaged);
+    }
+    auto agree = h.healthy();
+    agree.vehicle_speed_mps = 8.0;
+    agree.wheel_speed_mean_mps = 8.0;
+    EXPECT_EQ(h.step(agree), SafetyState::kEngaged);
+  }
+}
+
 TEST(MinimalRiskManeuver, StopsWithinTheDecelerationAndJerkBoundsThenHolds) {
   const StopProfileLimits lim;
   for (double a0 : {1.5, 0.0, -2.0}) {

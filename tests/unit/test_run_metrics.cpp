@@ -81,3 +81,44 @@ TEST(RunMetrics, PlansByTheBackupAndEmergencyStopsAreCounted) {
   EXPECT_EQ(m.lane_change_failures, 2);
   EXPECT_EQ(m.emergency_stop_plans, 1);
 }
+
+TEST(RunMetrics, StopsAndLaneChangesAreLocatedWhereTheyHappened) {
+  const auto m = f::compute_run_metrics(drive());
+  ASSERT_EQ(m.stops.size(), 1U);
+  EXPECT_NEAR(m.stops[0].t_s, 20.0, 0.11);        // the stop began at 20 s ...
+  EXPECT_NEAR(m.stops[0].s_m, 10.0 * 20.0, 1.5);  // ... at 200 m, where the ego then stood
+  ASSERT_EQ(m.lane_change_points.size(), 1U);
+  EXPECT_NEAR(m.lane_change_points[0].t_s, 50.0, 0.11);
+  EXPECT_EQ(m.lane_change_points[0].lane_index, 1);
+  EXPECT_NEAR(m.lane_change_points[0].s_m, 10.0 * 47.0, 1.5);  // 3 s of the first 50 at standstill
+}
+
+TEST(RunTrace, SamplesTheEgoAtThePeriodWithTheEnergySoFar) {
+  const auto trace = f::run_trace(drive(), 1.0);
+  ASSERT_EQ(trace.size(), 101U);  // 0, 1, ..., 100 s from 10 Hz samples
+  EXPECT_NEAR(trace[10].t_s, 10.0, 1e-9);
+  EXPECT_NEAR(trace[10].energy_kwh, 12'000.0 * 10.0 / 3.6e6, 1e-9);  // 12 kW for 10 s
+  EXPECT_NEAR(trace.back().energy_kwh, f::compute_run_metrics(drive()).energy_kwh, 1e-9);
+  EXPECT_EQ(trace[60].lane_index, 1);
+  for (std::size_t i = 1; i < trace.size(); ++i) EXPECT_GE(trace[i].s_m, trace[i - 1].s_m);
+}
+
+TEST(SignalIntervals, ConsecutiveSamplesInOnePhaseMakeOneIntervalPerSignal) {
+  std::vector<f::SignalSample> samples;
+  for (int k = 0; k < 100; ++k) {  // 10 s at 10 Hz; I1 red for its first 3 s, I2 green throughout
+    const double t = 0.1 * k;
+    samples.push_back({t, "I1/2", 300.0, t < 3.0 ? "red" : "green"});
+    samples.push_back({t, "I2/2", 800.0, "green"});
+  }
+  const auto intervals = f::signal_intervals(samples);
+  ASSERT_EQ(intervals.size(), 3U);
+  EXPECT_EQ(intervals[0].signal, "I1/2");
+  EXPECT_EQ(intervals[0].phase, "red");
+  EXPECT_NEAR(intervals[0].start_s, 0.0, 1e-9);
+  EXPECT_NEAR(intervals[0].end_s, 3.0, 1e-9) << "a phase lasts until the next sample shows another";
+  EXPECT_EQ(intervals[1].phase, "green");
+  EXPECT_NEAR(intervals[1].start_s, 3.0, 1e-9);
+  EXPECT_NEAR(intervals[1].end_s, 9.9, 1e-9);
+  EXPECT_EQ(intervals[2].signal, "I2/2");
+  EXPECT_DOUBLE_EQ(intervals[2].stop_line_s_m, 800.0);
+}

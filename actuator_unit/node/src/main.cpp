@@ -43,6 +43,8 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   c.limits.curvature_abs_max_1pm = r.number("curvature_abs_max_1pm", 0.0, 1.0);
   c.stop.decel_mps2 = r.number("failsafe_decel_mps2", 0.5, 8.0);
   c.stop.jerk_mps3 = r.number("failsafe_jerk_mps3", 0.5, 20.0);
+  c.limits.speed_disagreement_mps = r.number("speed_disagreement_mps", 0.1, 10.0);
+  c.limits.speed_disagreement_window_ns = vil::core::s_to_ns(r.number("speed_disagreement_window_s", 0.01, 5.0));
   return c;
 }
 
@@ -141,6 +143,7 @@ class ActuatorNode {
           vehicle_.wheel_speed_fr_mps(m.wheel_speed_fr_mps);
           vehicle_.wheel_speed_rl_mps(m.wheel_speed_rl_mps);
           vehicle_.wheel_speed_rr_mps(m.wheel_speed_rr_mps);
+          wheel_frame_seen_ = true;
         }
       } else if (f.id == dbc::SteerDriver::kId) {
         dbc::SteerDriver m;
@@ -204,6 +207,10 @@ class ActuatorNode {
     in.last_vehicle_frame_ns = last_vehicle_frame_ns_;
     in.brake_pedal = vehicle_.brake_pedal_pressed();
     in.vehicle_speed_mps = vehicle_.speed_mps();
+    if (wheel_frame_seen_) {
+      in.wheel_speed_mean_mps = 0.25 * (vehicle_.wheel_speed_fl_mps() + vehicle_.wheel_speed_fr_mps() +
+                                        vehicle_.wheel_speed_rl_mps() + vehicle_.wheel_speed_rr_mps());
+    }
     in.engage_request =
         engage_pending_ || (config_.auto_engage && fail_safe_.status().state == safety::SafetyState::kReady);
     in.reset_request = reset_pending_;
@@ -221,8 +228,8 @@ class ActuatorNode {
     if (!channel_) return;
     const bool failsafe = fail_safe_.status().state == safety::SafetyState::kFailsafe;
     const bool authority = fail_safe_.has_authority();
-    const bool sensors_trusted =
-        last_vehicle_frame_ns_ >= 0 && now_ns - last_vehicle_frame_ns_ <= config_.limits.can_rx_timeout_ns;
+    const bool sensors_trusted = fail_safe_.feedback_trusted() && last_vehicle_frame_ns_ >= 0 &&
+                                 now_ns - last_vehicle_frame_ns_ <= config_.limits.can_rx_timeout_ns;
     if (sensors_trusted) stop_.track(vehicle_.speed_mps());
     double accel = 0.0, kappa = 0.0;
     if (authority) {
@@ -274,6 +281,7 @@ class ActuatorNode {
   std::optional<safety::CommandSample> pending_command_;
   safety::CommandSample command_;
   std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
+  bool wheel_frame_seen_ = false;
   std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
   std::int64_t pending_vehicle_sensor_ns_ = -1, command_vehicle_sensor_ns_ = -1;
   vil::metrics::LatencyHistogram sensor_to_actuation_;

@@ -43,13 +43,27 @@ Reason check_can(const SafetyInputs& in, const SafetyLimits& lim) {
   return Reason::kNone;
 }
 
+Reason FailSafe::check_speed(const SafetyInputs& in) {
+  if (!in.wheel_speed_mean_mps) return Reason::kNone;
+  const double wheels = *in.wheel_speed_mean_mps;
+  const double bound = std::max(limits_.speed_disagreement_mps,
+                                limits_.speed_disagreement_ratio * std::max(in.vehicle_speed_mps, wheels));
+  if (std::fabs(in.vehicle_speed_mps - wheels) <= bound) {
+    speeds_apart_since_ns_ = -1;
+    return Reason::kNone;
+  }
+  if (speeds_apart_since_ns_ < 0) speeds_apart_since_ns_ = in.now_ns;
+  return in.now_ns - speeds_apart_since_ns_ >= limits_.speed_disagreement_window_ns ? Reason::kSpeedImplausible
+                                                                                    : Reason::kNone;
+}
+
 Reason FailSafe::first_fault(const SafetyInputs& in) {
   const Reason command = check_command(in, limits_, previous_stamp_ns_);
   if (in.command && command == Reason::kNone) {
     previous_stamp_ns_ = in.command->source_stamp_ns;
   }
-  for (const Reason r :
-       {command, check_command_stream(in, limits_), check_planner(in, limits_), check_can(in, limits_)}) {
+  for (const Reason r : {command, check_command_stream(in, limits_), check_planner(in, limits_), check_can(in, limits_),
+                         check_speed(in)}) {
     if (r != Reason::kNone) return r;
   }
   return Reason::kNone;
@@ -62,6 +76,10 @@ void FailSafe::go(SafetyState next, Reason why) {
     status_.reason = why;
     ++status_.transitions;
   }
+  const bool sensor_fault = why == Reason::kCanReceiveTimeout || why == Reason::kCanBadCounter ||
+                            why == Reason::kCanBadChecksum || why == Reason::kSpeedImplausible;
+  if (next == SafetyState::kFailsafe && sensor_fault) feedback_trusted_ = false;
+  if (why == Reason::kOperatorReset) feedback_trusted_ = true;
 }
 
 const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
@@ -150,6 +168,7 @@ const char* to_string(Reason r) {
     case Reason::kCanReceiveTimeout: return "CAN receive timeout";
     case Reason::kCanBadCounter: return "CAN bad alive counter";
     case Reason::kCanBadChecksum: return "CAN bad checksum";
+    case Reason::kSpeedImplausible: return "vehicle speed implausible";
     case Reason::kVehicleActuatorFault: return "vehicle actuator fault";
     case Reason::kDriverBrake: return "driver brake override";
     case Reason::kStreamsHealthy: return "all streams healthy";

@@ -23,7 +23,7 @@ const SignalSpec* find_signal(std::uint32_t id, const char* name) {
 
 std::optional<CanFault> can_fault_from_string(const std::string& name) {
   for (auto f : {CanFault::kNone, CanFault::kSilence, CanFault::kFrozenCounter, CanFault::kBadChecksum,
-                 CanFault::kWrongLength}) {
+                 CanFault::kWrongLength, CanFault::kStuckValues, CanFault::kDelay}) {
     if (name == to_string(f)) return f;
   }
   return std::nullopt;
@@ -36,11 +36,13 @@ const char* to_string(CanFault f) {
     case CanFault::kFrozenCounter: return "frozen_counter";
     case CanFault::kBadChecksum: return "bad_checksum";
     case CanFault::kWrongLength: return "wrong_length";
+    case CanFault::kStuckValues: return "stuck_values";
+    case CanFault::kDelay: return "delay";
   }
   return "?";
 }
 
-void CanFaultInjector::apply(std::vector<CanFrame>& frames) {
+void CanFaultInjector::apply(std::vector<CanFrame>& frames, std::int64_t now_ns) {
   auto keep = frames.begin();
   for (auto& f : frames) {
     const bool targeted = plan_.fault != CanFault::kNone && (plan_.id == 0 || plan_.id == f.id);
@@ -50,12 +52,36 @@ void CanFaultInjector::apply(std::vector<CanFrame>& frames) {
       continue;
     }
     ++altered_;
-    if (alter(f)) *keep++ = f;
+    if (alter(f, now_ns)) *keep++ = f;
   }
   frames.erase(keep, frames.end());
+  release_due(frames, now_ns);
 }
 
-bool CanFaultInjector::alter(CanFrame& f) {
+void CanFaultInjector::release_due(std::vector<CanFrame>& frames, std::int64_t now_ns) {
+  while (delayed_count_ > 0 && delayed_[delayed_head_].due_ns <= now_ns) {
+    frames.push_back(delayed_[delayed_head_].frame);
+    delayed_head_ = (delayed_head_ + 1) % delayed_.size();
+    --delayed_count_;
+  }
+}
+
+void CanFaultInjector::stick(CanFrame& f) {
+  auto held = std::find_if(stuck_.begin(), stuck_.end(), [&](const StuckPayload& s) { return s.held && s.id == f.id; });
+  if (held == stuck_.end()) {
+    auto free = std::find_if(stuck_.begin(), stuck_.end(), [](const StuckPayload& s) { return !s.held; });
+    if (free != stuck_.end()) *free = {f.id, true, f.data};  // the value the signals stick at
+    return;                                                  // (more ids than slots: those pass unaltered)
+  }
+  const SignalSpec* counter = find_signal(f.id, "Counter");
+  const SignalSpec* checksum = find_signal(f.id, "Checksum");
+  const auto live_counter = counter != nullptr ? unpack_signal(*counter, f) : 0;
+  f.data = held->data;
+  if (counter != nullptr) (void)pack_signal(*counter, live_counter, f);
+  if (checksum != nullptr) (void)pack_signal(*checksum, frame_checksum(f), f);
+}
+
+bool CanFaultInjector::alter(CanFrame& f, std::int64_t now_ns) {
   const SignalSpec* checksum = find_signal(f.id, "Checksum");
   switch (plan_.fault) {
     case CanFault::kNone: return true;
@@ -76,6 +102,15 @@ bool CanFaultInjector::alter(CanFrame& f) {
       if (checksum != nullptr) (void)pack_signal(*checksum, frame_checksum(f), f);
       return true;
     }
+    case CanFault::kStuckValues: stick(f); return true;
+    case CanFault::kDelay:
+      if (delayed_count_ == delayed_.size()) {
+        ++delay_overflows_;
+        return false;
+      }
+      delayed_[(delayed_head_ + delayed_count_) % delayed_.size()] = {f, now_ns + plan_.delay_ns};
+      ++delayed_count_;
+      return false;
   }
   return true;
 }

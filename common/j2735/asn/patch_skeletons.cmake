@@ -54,3 +54,11 @@ function(vil_patch_asn1c_shifts dir)
                           "accum = (((uint32_t)buf[0] << 24) + ((uint32_t)buf[1] << 16)")
   vil_replace_in_skeleton(${dir}/INTEGER.c "l = (l << 8) | *b" "l = (long)(((unsigned long)l << 8) | *b)")
 endfunction()
+
+# With debugging off, ASN_DEBUG is a function, so its arguments are still
+# evaluated: the PER bit reader's passes pd->buffer[0] after the buffer's
+# end (ASan, one byte). A macro that drops its arguments evaluates nothing.
+function(vil_patch_asn1c_debug_macro dir)
+  vil_replace_in_skeleton(${dir}/asn_internal.h "static void ASN_DEBUG(const char *fmt, ...) { (void)fmt; }"
+                          "#define ASN_DEBUG(...) do {} while(0)")
+endfunction()

@@ -24,6 +24,7 @@ enum class Reason {
   kCanReceiveTimeout,
   kCanBadCounter,
   kCanBadChecksum,
+  kSpeedImplausible,
   kVehicleActuatorFault,
   kDriverBrake,
   kStreamsHealthy,
@@ -44,6 +45,11 @@ struct SafetyLimits {
   double accel_min_mps2 = -8.0, accel_max_mps2 = 4.0;
   double curvature_abs_max_1pm = 0.2;
   double standstill_speed_mps = 0.1;
+  // Vehicle speed against the mean wheel speed: apart by more than the larger
+  // of these for the window, one of them is wrong (a stuck sensor, say).
+  double speed_disagreement_mps = 1.0;
+  double speed_disagreement_ratio = 0.15;
+  std::int64_t speed_disagreement_window_ns = 100'000'000;
 };
 
 // A command that arrived in this step (already the newest one).
@@ -67,6 +73,7 @@ struct SafetyInputs {
   bool engage_request = false;  // operator's engage edge
   bool reset_request = false;   // operator's reset
   double vehicle_speed_mps = 0.0;
+  std::optional<double> wheel_speed_mean_mps;  // of the four wheels; none before the first frame
 };
 
 // Each returns the fault it detects, or kNone.
@@ -91,15 +98,22 @@ class FailSafe {
   bool has_authority() const {
     return status_.state == SafetyState::kEngaged || status_.state == SafetyState::kDegraded;
   }
+  // False from a FAILSAFE on a sensor-side CAN fault (silence, corrupt
+  // frames, an implausible speed) until the operator reset: frames that
+  // failed once (late, stuck) are not fit to close the stop's loop on.
+  bool feedback_trusted() const { return feedback_trusted_; }
 
  private:
   Reason first_fault(const SafetyInputs& in);
+  Reason check_speed(const SafetyInputs& in);
   void go(SafetyState next, Reason why);
 
   SafetyLimits limits_;
   SafetyStatus status_;
   std::int64_t previous_stamp_ns_ = -1;
   std::int64_t degraded_since_ns_ = -1;
+  std::int64_t speeds_apart_since_ns_ = -1;
+  bool feedback_trusted_ = true;
 };
 
 // Minimal-risk manoeuvre: a controlled stop with bounded deceleration and
