@@ -182,6 +182,23 @@ def demand(sc):
     return out + ["</routes>"]
 
 
+def slow_truck_case(sc):
+    """The case of issue 7 on this corridor: no random traffic; a truck held
+    to 6 m/s in the right lane, 40 m ahead of the ego when the ego enters at
+    the first light's green onset (scenarios/case_slow_truck.yaml, warm-up
+    160 s = two 80 s cycles). Behind the truck the ego reaches the light
+    after its green; in the free left lane, before it."""
+    out = header("routes")
+    out += [line for line in demand(sc)[len(out):] if "<vType" in line or "<route id" in line]
+    out += [
+        '    <vType id="slow_truck" vClass="truck" length="12.0" width="2.5" accel="1.0" decel="4.0"'
+        ' emergencyDecel="7" sigma="0" maxSpeed="6.0" lcSpeedGain="0" lcKeepRight="0"/>',
+        '    <vehicle id="slow_truck" type="slow_truck" route="through" depart="150" departLane="0"'
+        ' departPos="130" departSpeed="6"/>',
+    ]
+    return out + ["</routes>"]
+
+
 def signal_plan(sc):
     """The same programmes as tllogics(), for vil-rsu: the roadside unit that
     broadcasts the "actual" lights' SPaT (J2735 intersection id = i)."""
@@ -217,6 +234,8 @@ def main():
         write(d / "signal_plan.yaml", signal_plan(sc))
         write(d / "busstops.add.xml", bus_stops(sc))
         write(d / "demand.rou.xml", demand(sc))
+        if name == "corridor_1km":
+            write(d / "slow_truck.rou.xml", slow_truck_case(sc))
 
 
 if __name__ == "__main__":

@@ -126,7 +126,7 @@ def figure_time_space(medians, out):
         ax.plot([e["t_s"] - t0 for e in stops], [e["s_m"] for e in stops], "kx", label=f"full stops ({len(stops)})")
         ax.set_title(f"{strategy}, seed {run['seed']} (median MPGe {run['mpge']:.1f})")
         ax.set_xlabel("time [s]")
-        ax.legend(loc="upper left")
+        ax.legend(loc="lower right")
         ax.set_xlim(left=0)
     axes[0][0].set_ylabel("distance along the route [m]; bars: red and yellow at each stop line")
     save(fig, out)

@@ -88,3 +88,26 @@ TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
   std::filesystem::remove(report + "/lane_distance.png");
   EXPECT_EQ(figure_check(report + "/index.html"), "bad: figures loaded: 4 of 5 (missing: lane_distance.png)");
 }
+
+// The short case of issue 7 (scenarios/case_slow_truck.yaml): a truck at
+// 6 m/s ahead in the right lane would bring the ego to the first light
+// (stop line at 412.8 m, the ego from 150 m) after its green.
+TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPassesTheLight) {
+  const auto dir = vil::test::temp_file("experiment_case", "");
+  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/case_slow_truck.yaml --runs 1 " +
+                                        "--duration-s 45 --record " + dir + " --json " + dir + ".json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = vil::test::read_file(dir + ".json");
+  constexpr int kBaseline = 0, kProposed = 1;
+  constexpr double kStopLineFromStartM = 412.8 - 150.0;
+  EXPECT_EQ(number(json, "full_stops", kBaseline), 1.0) << json;
+  EXPECT_EQ(number(json, "lane_changes", kBaseline), 0.0) << json;
+  EXPECT_LT(number(json, "distance_m", kBaseline), kStopLineFromStartM) << "the baseline waits at the red";
+  EXPECT_EQ(number(json, "full_stops", kProposed), 0.0) << json;
+  EXPECT_EQ(number(json, "lane_changes", kProposed), 1.0) << json;
+  EXPECT_GT(number(json, "distance_m", kProposed), kStopLineFromStartM + 100.0) << "the proposed strategy passed";
+  for (int run : {kBaseline, kProposed}) {
+    EXPECT_EQ(number(json, "ego_collisions", run), 0.0) << json;
+    EXPECT_EQ(number(json, "failsafe_activations", run), 0.0) << json;
+  }
+}
