@@ -7,6 +7,6 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/deploy/setup.sh"
-"$root/deploy/build.sh"
+VIL_SANITIZE=0 "$root/deploy/build.sh"  # the sanitizer tree is for the tests
 mkdir -p "$root/build/runs"
 exec "$root/build/bin/vil" experiment --duration-s "${VIL_DURATION_S:-1500}" "$@"

@@ -281,6 +281,15 @@ int cmd_report(const std::string& dir, const std::string& out, const std::string
   return status == 0 ? 0 : 1;
 }
 
+namespace {
+
+bool write_report(const ExperimentArgs& args, const std::string& dir) {
+  if (args.no_report) return true;
+  return cmd_report(dir, args.report.empty() ? dir + "/report" : args.report, command_line(args)) == 0;
+}
+
+}  // namespace
+
 int cmd_experiment(const ExperimentArgs& args) {
   const std::string dir = args.dir.empty() ? default_dir() : args.dir;
   ::mkdir(dir.c_str(), 0755);
@@ -290,6 +299,12 @@ int cmd_experiment(const ExperimentArgs& args) {
       const int seed = args.first_seed + k;
       plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
     }
+  }
+  const int last_domain = args.first_domain + static_cast<int>(std::min<std::size_t>(plans.size(), 80)) - 1;
+  if (last_domain > 232) {
+    spdlog::error("experiment: --first-domain {}: {} runs need domains up to {}, beyond DDS's 232", args.first_domain,
+                  plans.size(), last_domain);
+    return 2;
   }
   std::vector<RunResult> results(plans.size());
   if (args.measure_only) {
@@ -302,8 +317,7 @@ int cmd_experiment(const ExperimentArgs& args) {
     if (!args.json.empty()) write_json(args.json, results);
     write_json(dir + "/experiment.json", results);
     const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
-    const int report = args.report.empty() ? 0 : cmd_report(dir, args.report, command_line(args));
-    return ok && report == 0 ? 0 : 1;
+    return ok && write_report(args, dir) ? 0 : 1;
   }
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
@@ -316,13 +330,14 @@ int cmd_experiment(const ExperimentArgs& args) {
     for (std::size_t next = sup.children().size(); next < plans.size() && next - done < std::size_t(args.jobs);
          ++next) {
       const auto& p = plans[next];
-      ChildSpec spec{"vil",
-                     {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed),
-                      "--record", p.stem + ".db", "--summary", p.stem + ".json", "--duration-s",
-                      std::to_string(args.duration_s), "--domain", std::to_string(150 + static_cast<int>(next) % 80)},
-                     p.stem + ".log",
-                     "",
-                     {}};
+      ChildSpec spec{
+          "vil",
+          {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed), "--record",
+           p.stem + ".db", "--summary", p.stem + ".json", "--duration-s", std::to_string(args.duration_s), "--domain",
+           std::to_string(args.first_domain + static_cast<int>(next) % 80)},
+          p.stem + ".log",
+          "",
+          {}};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {
@@ -368,8 +383,7 @@ int cmd_experiment(const ExperimentArgs& args) {
   write_json(dir + "/experiment.json", results);
   bool ok = true;
   for (const auto& r : results) ok = ok && r.error.empty();
-  const int report = args.report.empty() ? 0 : cmd_report(dir, args.report, command_line(args));
-  return ok && report == 0 ? 0 : 1;
+  return ok && write_report(args, dir) ? 0 : 1;
 }
 
 }  // namespace vil::front

@@ -16,12 +16,14 @@ struct ExperimentArgs {
   int runs = 4;
   int first_seed = 1;
   std::vector<std::string> strategies = {"baseline", "proposed"};
-  std::string dir;   // recordings, summaries and logs; empty: build/runs/experiment-<time>
-  std::string json;  // also write the table here
-  int jobs = 2;      // runs at once
+  std::string dir;         // recordings, summaries and logs; empty: build/runs/experiment-<time>
+  std::string json;        // also write the table here
+  int jobs = 2;            // runs at once
+  int first_domain = 150;  // run k uses DDS domain first_domain + k % 80
   double duration_s = 1500.0;
   bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
-  std::string report;         // also write the HTML report into this folder
+  std::string report;         // the HTML report's folder; empty: DIR/report
+  bool no_report = false;
 };
 
 int cmd_experiment(const ExperimentArgs& args);

@@ -462,10 +462,14 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("--measure-only", exp.measure_only,
                     "measure the runs already recorded in --record DIR again, without running them");
   exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16))->capture_default_str();
+  exp_cmd->add_option("--first-domain", exp.first_domain, "run k uses DDS domain first-domain + k % 80")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  exp_cmd->add_option("--report", exp.report, "write the HTML report (figures and tables) into this folder");
+  exp_cmd->add_option("--report", exp.report, "the HTML report's folder (figures and tables; default DIR/report)");
+  exp_cmd->add_flag("--no-report", exp.no_report, "no HTML report");
 
   std::string report_dir, report_out, report_command = "vil experiment";
   auto* report_cmd = app.add_subcommand("report", "the HTML report of an experiment recorded with --record DIR");

@@ -13,11 +13,13 @@ using vil::test::bin;
 
 namespace {
 
-std::string experiment(const std::string& tag) {
+// The tests of this file may run at once: each experiment has DDS domains of its own.
+std::string experiment(const std::string& tag, int first_domain) {
   const auto dir = vil::test::temp_file(tag, "");
   const auto json = dir + ".json";
   const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
-                                        "--duration-s 30 --record " + dir + " --json " + json);
+                                        "--duration-s 30 --first-domain " + std::to_string(first_domain) +
+                                        " --record " + dir + " --json " + json);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("vs baseline: MPGe"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("x real time"), std::string::npos) << r.output;
@@ -40,7 +42,7 @@ double number(const std::string& json, const std::string& key, int nth) {
 }  // namespace
 
 TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
-  const auto first = experiment("experiment_a");
+  const auto first = experiment("experiment_a", 150);
   ASSERT_NE(first.find("\"strategy\":\"baseline\""), std::string::npos) << first;
   ASSERT_NE(first.find("\"strategy\":\"proposed\""), std::string::npos) << first;
   for (int run = 0; run < 2; ++run) {
@@ -51,7 +53,7 @@ TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
     EXPECT_EQ(number(first, "ego_collisions", run), 0.0) << first;
     EXPECT_EQ(number(first, "failsafe_activations", run), 0.0) << first;
   }
-  EXPECT_EQ(figures(experiment("experiment_b")), figures(first)) << "the same seeds gave another table";
+  EXPECT_EQ(figures(experiment("experiment_b", 150)), figures(first)) << "the same seeds gave another table";
 }
 
 namespace {
@@ -73,7 +75,7 @@ TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
   const auto dir = vil::test::temp_file("experiment_report", "");
   const auto report = dir + "/report";
   const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
-                                        "--duration-s 30 --record " + dir + " --report " + report);
+                                        "--duration-s 30 --first-domain 160 --record " + dir + " --report " + report);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto page = vil::test::read_file(report + "/index.html");
   for (const char* figure :
@@ -94,8 +96,9 @@ TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
 // (stop line at 412.8 m, the ego from 150 m) after its green.
 TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPassesTheLight) {
   const auto dir = vil::test::temp_file("experiment_case", "");
-  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/case_slow_truck.yaml --runs 1 " +
-                                        "--duration-s 45 --record " + dir + " --json " + dir + ".json");
+  const auto r =
+      vil::test::run_command(bin("vil") + " experiment --scenario scenarios/case_slow_truck.yaml --runs 1 " +
+                             "--duration-s 45 --first-domain 170 --record " + dir + " --json " + dir + ".json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = vil::test::read_file(dir + ".json");
   constexpr int kBaseline = 0, kProposed = 1;

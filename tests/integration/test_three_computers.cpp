@@ -24,11 +24,14 @@ bool namespaces_left() {
 
 }  // namespace
 
+// 40 s of run for at least 20 s ENGAGED: the start (SUMO's warm-up, discovery
+// across the bridge) takes a few seconds, many more in the sanitizer tier.
 TEST(ThreeComputers, ClosedLoopAcrossThreeNamespacesForTwentySeconds) {
   const auto db = vil::test::temp_file("three_computers", ".db");
   vil::test::remove_recording(db);
   const auto r = vil::test::run_command(
-      "env VIL_BIN_DIR=" + std::string(VIL_BIN_DIR) + " " + kScript + " --duration-s 22 --domain 79 --record " + db, 120);
+      "env VIL_BIN_DIR=" + std::string(VIL_BIN_DIR) + " " + kScript + " --duration-s 40 --domain 79 --record " + db,
+      120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("three_computers: completed"), std::string::npos) << r.output;
   EXPECT_FALSE(namespaces_left()) << "the script left its namespaces or bridge behind";
@@ -70,9 +73,13 @@ TEST(ThreeComputers, ClosedLoopAcrossThreeNamespacesForTwentySeconds) {
     EXPECT_GE(samples[stream], n) << stream;
   }
   ASSERT_GE(first_engaged, 0) << "the actuator unit never engaged";
-  EXPECT_LT(left_engaged, 0) << "left ENGAGED (" << left_for << ") "
-                             << 1e-9 * static_cast<double>(left_engaged - first_engaged) << " s after engaging";
-  EXPECT_GE(1e-9 * static_cast<double>(last_stamp - first_engaged), 18.0) << "ENGAGED for too short a time";
+  // The processes' ends are not simultaneous (the twin going first is a CAN
+  // timeout for the actuator unit): judged are the 20 s from engagement.
+  constexpr std::int64_t kEngagedWindowNs = 20'000'000'000;
+  EXPECT_TRUE(left_engaged < 0 || left_engaged - first_engaged > kEngagedWindowNs)
+      << "left ENGAGED (" << left_for << ") " << 1e-9 * static_cast<double>(left_engaged - first_engaged)
+      << " s after engaging";
+  EXPECT_GE(last_stamp - first_engaged, kEngagedWindowNs) << "the run ended less than 20 s after engaging";
   vil::test::remove_recording(db);
 }
 

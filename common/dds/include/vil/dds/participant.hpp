@@ -146,6 +146,10 @@ class WriterBase {
   WriterBase(const TopicSpec& spec, std::size_t topic_index, eprosima::fastdds::dds::DataWriter* writer,
              PublicationLog& log)
       : spec_(spec), topic_index_(topic_index), writer_(writer), log_(log) {}
+  // The participant owns its writers as WriterBase; each is a Writer<T>.
+  virtual ~WriterBase() = default;
+  WriterBase(const WriterBase&) = delete;
+  WriterBase& operator=(const WriterBase&) = delete;
   const TopicSpec& spec() const { return spec_; }
   int matched_readers() const;
   std::uint64_t last_sequence() const { return sequence_; }
