@@ -72,6 +72,13 @@ target_link_libraries(bench_planner PRIVATE vil_planner_core benchmark::benchmar
 vil_target_defaults(bench_planner)
 add_test(NAME bench_planner COMMAND bench_planner)
 set_tests_properties(bench_planner PROPERTIES LABELS bench)
+add_executable(bench_time_split bench/bench_time_split.cpp)
+target_link_libraries(bench_time_split PRIVATE benchmark::benchmark)
+target_compile_definitions(bench_time_split PRIVATE VIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(bench_time_split vil vil-twin vil-planner vil-actuator vil-recorder)
+vil_target_defaults(bench_time_split)
+add_test(NAME bench_time_split COMMAND bench_time_split)
+set_tests_properties(bench_time_split PROPERTIES LABELS bench)
 
 # J2735 codec; reads the interoperability vectors from ../shared/vectors when that folder exists.
 vil_unit_test(test_j2735 vil_j2735)

@@ -45,6 +45,7 @@ struct RunResult {
   int ego_collisions = -1;
   bool route_complete = false;
   std::string error;
+  std::vector<std::pair<std::string, double>> cpu_s;  // per process of the run, from its `vil run` log
 };
 
 double seconds(std::int64_t ns) {
@@ -80,6 +81,25 @@ void write_run_trace(const std::string& stem, const MetricsInputs& in, const std
   phases << "signal,stop_line_s_m,phase,start_s,end_s\n" << std::setprecision(10);
   for (const auto& i : signal_intervals(signals)) {
     phases << i.signal << ',' << i.stop_line_s_m << ',' << i.phase << ',' << i.start_s << ',' << i.end_s << '\n';
+  }
+}
+
+// The CPU seconds of each process, from `vil run`'s "run: cpu_s a=1.0 b=2.0" line.
+void read_cpu_split(RunResult& r) {
+  std::ifstream log(r.plan.stem + ".log");
+  std::string line;
+  while (std::getline(log, line)) {
+    const auto at = line.find("run: cpu_s ");
+    if (at == std::string::npos) continue;
+    std::istringstream fields(line.substr(at + 11));
+    std::string field;
+    r.cpu_s.clear();
+    while (fields >> field) {
+      const auto eq = field.find('=');
+      if (eq != std::string::npos && field.compare(0, eq, "wall_s") != 0) {
+        r.cpu_s.emplace_back(field.substr(0, eq), std::strtod(field.c_str() + eq + 1, nullptr));
+      }
+    }
   }
 }
 
@@ -140,6 +160,7 @@ void read_run(RunResult& r) {
   std::smatch m;
   if (std::regex_search(text, m, std::regex("\"ego_collisions\":([0-9]+)"))) r.ego_collisions = std::stoi(m[1]);
   r.route_complete = text.find("\"route_complete\":true") != std::string::npos;
+  read_cpu_split(r);
 }
 
 struct Spread {
@@ -164,6 +185,26 @@ std::string fixed(double v, int digits) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(digits) << v;
   return o.str();
+}
+
+// Where the experiment's CPU went, summed over its runs.
+void print_cpu_split(const std::vector<RunResult>& runs) {
+  std::vector<std::pair<std::string, double>> total;
+  double all = 0.0;
+  for (const auto& r : runs) {
+    for (const auto& [process, s] : r.cpu_s) {
+      auto it = std::find_if(total.begin(), total.end(), [&](const auto& t) { return t.first == process; });
+      if (it == total.end()) it = total.insert(total.end(), {process, 0.0});
+      it->second += s;
+      all += s;
+    }
+  }
+  if (all <= 0.0) return;
+  std::cout << "CPU time per process, all runs:";
+  for (const auto& [process, s] : total) {
+    std::cout << "  " << process << " " << fixed(s, 0) << " s (" << fixed(100.0 * s / all, 0) << " %)";
+  }
+  std::cout << "\n";
 }
 
 void print_table(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
@@ -377,6 +418,7 @@ int cmd_experiment(const ExperimentArgs& args) {
   double simulated = 0.0;
   for (const auto& r : results) simulated += r.metrics.travel_time_s;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  print_cpu_split(results);
   std::cout << "\nwall time " << fixed(wall, 0) << " s for " << fixed(simulated, 0)
             << " s simulated: " << fixed(simulated / std::max(wall, 1e-9), 1) << "x real time\n";
   if (!args.json.empty()) write_json(args.json, results);

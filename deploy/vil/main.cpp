@@ -154,6 +154,10 @@ int cmd_run(const RunArgs& a) {
     code = c.exit_code == 0 ? code : 1;
   }
   spdlog::info("run: {} after {:.1f} s wall time", code == 0 && !failed ? "completed" : "FAILED", elapsed_s());
+  // One line, read by `vil experiment` and bench_time_split: CPU seconds per process.
+  std::string split;
+  for (const auto& c : sup.children()) split += fmt::format(" {}={:.2f}", c.spec.name, c.cpu_s);
+  spdlog::info("run: cpu_s{} wall_s={:.2f}", split, elapsed_s());
   return failed ? 1 : code;
 }
 

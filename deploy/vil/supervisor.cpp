@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -77,9 +78,12 @@ bool Supervisor::poll() {
       continue;
     }
     int status = 0;
-    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+    rusage usage{};
+    if (wait4(c.pid, &status, WNOHANG, &usage) == c.pid) {
       c.exited = true;
       changed = true;
+      c.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
       if (WIFEXITED(status)) {
         c.exit_code = WEXITSTATUS(status);
         c.how = "exit " + std::to_string(c.exit_code);

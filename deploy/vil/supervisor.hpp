@@ -20,7 +20,8 @@ struct Child {
   pid_t pid = -1;
   bool exited = false;
   int exit_code = 0;
-  std::string how;  // "exit 0", "signal 9", ...
+  std::string how;     // "exit 0", "signal 9", ...
+  double cpu_s = 0.0;  // user + system CPU time, once exited (with its own children)
 };
 
 // Starts and watches the processes of a run. Only launching and supervision
