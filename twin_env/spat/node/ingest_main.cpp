@@ -114,12 +114,28 @@ class IngestNode {
     const auto now = vil::j2735::utc_from_unix_ns(utc_.now_ns());
     const auto r = core_.ingest(packet.data(), packet.size(), now);
     if (r.kind == vil::spat::IngestResult::Kind::kRejected) {
-      spdlog::warn("dropped a {}-byte packet ({}): {}", packet.size(), vil::spat::to_string(r.rejection), r.detail);
+      log_rejection(packet.size(), r);
       return;
     }
     if (r.kind == vil::spat::IngestResult::Kind::kSpat) {
       publish();
     }
+  }
+
+  // At most one line a second: a burst of bad packets must not flood the log
+  // (every packet is counted by the core and reported on the heartbeat).
+  void log_rejection(std::size_t bytes, const vil::spat::IngestResult& r) {
+    const std::int64_t now_ns = steady_.now_ns();
+    if (last_rejection_log_ns_ >= 0 && now_ns - last_rejection_log_ns_ < vil::core::kNanosPerSecond) {
+      ++rejections_not_logged_;
+      return;
+    }
+    spdlog::warn("dropped a {}-byte packet ({}): {}{}", bytes, vil::spat::to_string(r.rejection), r.detail,
+                 rejections_not_logged_ == 0
+                     ? std::string()
+                     : fmt::format(" (and {} more since the last such line)", rejections_not_logged_));
+    rejections_not_logged_ = 0;
+    last_rejection_log_ns_ = now_ns;
   }
 
   void publish() {
@@ -146,6 +162,9 @@ class IngestNode {
   IngestNodeConfig config_;
   vil::spat::SpatIngest core_{config_.ingest};
   const vil::core::UtcClock utc_;
+  const vil::core::SteadyClock steady_;
+  std::int64_t last_rejection_log_ns_ = -1;
+  std::uint64_t rejections_not_logged_ = 0;
   std::optional<vil::spat::UdpSocket> socket_;
   std::vector<std::vector<std::uint8_t>> replay_;
   std::size_t next_replay_ = 0;
