@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "actuator.h"
+#include "cpu_split.hpp"
 #include "localization.h"
 #include "plan.h"
 #include "run_metrics.hpp"
@@ -84,22 +85,13 @@ void write_run_trace(const std::string& stem, const MetricsInputs& in, const std
   }
 }
 
-// The CPU seconds of each process, from `vil run`'s "run: cpu_s a=1.0 b=2.0" line.
+// The CPU seconds of each process, from the run's `vil run` log.
 void read_cpu_split(RunResult& r) {
   std::ifstream log(r.plan.stem + ".log");
-  std::string line;
-  while (std::getline(log, line)) {
-    const auto at = line.find("run: cpu_s ");
-    if (at == std::string::npos) continue;
-    std::istringstream fields(line.substr(at + 11));
-    std::string field;
-    r.cpu_s.clear();
-    while (fields >> field) {
-      const auto eq = field.find('=');
-      if (eq != std::string::npos && field.compare(0, eq, "wall_s") != 0) {
-        r.cpu_s.emplace_back(field.substr(0, eq), std::strtod(field.c_str() + eq + 1, nullptr));
-      }
-    }
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  r.cpu_s.clear();
+  for (auto& [name, value] : parse_cpu_split(text)) {
+    if (name != "wall_s") r.cpu_s.emplace_back(std::move(name), value);
   }
 }
 

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "actuator.h"
+#include "cpu_split.hpp"
 #include "drill.hpp"
 #include "experiment.hpp"
 #include "latency.hpp"
@@ -157,7 +158,7 @@ int cmd_run(const RunArgs& a) {
   // One line, read by `vil experiment` and bench_time_split: CPU seconds per process.
   std::string split;
   for (const auto& c : sup.children()) split += fmt::format(" {}={:.2f}", c.spec.name, c.cpu_s);
-  spdlog::info("run: cpu_s{} wall_s={:.2f}", split, elapsed_s());
+  spdlog::info("{}{} wall_s={:.2f}", vil::front::kCpuSplitTag, split.empty() ? split : split.substr(1), elapsed_s());
   return failed ? 1 : code;
 }
 

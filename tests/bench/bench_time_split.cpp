@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <sstream>
 #include <string>
+
+#include "cpu_split.hpp"
 
 namespace {
 
@@ -29,18 +29,12 @@ void BM_LockstepRunTimeSplit(benchmark::State& state) {
                               std::to_string(kSimulatedS) + " --domain 97 2>&1";
   for (auto _ : state) {
     const std::string out = run_and_capture(command);
-    const auto at = out.rfind("run: cpu_s ");
-    if (at == std::string::npos) {
+    const auto split = vil::front::parse_cpu_split(out);
+    if (split.empty()) {
       state.SkipWithError(("no CPU split in vil run's output: " + out.substr(0, 2000)).c_str());
       return;
     }
-    std::istringstream fields(out.substr(at + 11, out.find('\n', at) - at - 11));
-    std::string field;
-    while (fields >> field) {
-      const auto eq = field.find('=');
-      if (eq == std::string::npos) continue;
-      const double value = std::strtod(field.c_str() + eq + 1, nullptr);
-      const std::string name = field.substr(0, eq);
+    for (const auto& [name, value] : split) {
       state.counters[name == "wall_s" ? "wall_s" : name + "_cpu_s"] = value;
       if (name == "wall_s") state.counters["real_time_factor"] = kSimulatedS / value;
     }
