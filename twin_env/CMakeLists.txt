@@ -1,5 +1,6 @@
 add_library(vil_twin_core STATIC core/src/signal_plan.cpp core/src/signal_programme.cpp core/src/route_frame.cpp core/src/phev_powertrain.cpp
-                                 core/src/scenario.cpp core/src/virtual_vehicle.cpp core/src/vehicle_can_link.cpp)
+                                 core/src/scenario.cpp core/src/virtual_vehicle.cpp core/src/vehicle_can_link.cpp
+                                 core/src/ego_insertion.cpp)
 target_include_directories(vil_twin_core PUBLIC core/include)
 target_link_libraries(vil_twin_core PUBLIC vil_core vil_config vil_can)
 vil_target_defaults(vil_twin_core)

@@ -237,3 +237,30 @@ TEST(SumoWorld, TrafficWaitsBehindAStandingEgoAndNeverDrivesThroughIt) {
   EXPECT_GT(waiting_steps, 10) << "no vehicle waited behind the standing ego in lane 0";
   EXPECT_EQ(world->counters().ego_collisions, 0u);
 }
+
+// Seeds 6 and 10 of the default scenario once had the ego dropped onto a
+// car (or just ahead of a faster one) at its entry point after the warm-up.
+TEST(SumoWorld, EgoEntersOnlyWhereTheTrafficAroundItNeedNotBrakeHard) {
+  double waited_s = 0.0;
+  for (std::uint64_t seed : {6u, 10u}) {
+    auto world = open_world(load_scenario("default.yaml", 600.0), seed);
+    ASSERT_TRUE(world);
+    waited_s += world->entry_wait_s();
+    const double y = (world->scenario().ego.lane + 0.5) * world->frame().lane_width_m;
+    double s = world->scenario().ego.start_s_m;
+    for (int k = 0; k < 30; ++k) {
+      s += world->scenario().ego.speed_mps * world->step_s();
+      world->set_ego_pose(s, y, 0.0);
+      ASSERT_TRUE(world->step().ok());
+      for (const auto& v : world->vehicles()) {
+        const double gap = std::fabs(v.s_m - s) - 0.5 * (4.5 + v.length_m);
+        EXPECT_FALSE(v.lane_index == world->scenario().ego.lane && gap < 2.0)
+            << "seed " << seed << ": " << v.id << " " << gap << " m from the ego at step " << k;
+      }
+    }
+    EXPECT_EQ(world->counters().ego_collisions, 0u) << "seed " << seed;
+    // Twin time starts when the ego enters; start() takes the first step.
+    EXPECT_NEAR(world->time_s(), 31 * world->step_s(), 1e-9) << "seed " << seed;
+  }
+  EXPECT_GT(waited_s, 0.0) << "neither seed needed to wait for a gap: the test no longer covers the case";
+}

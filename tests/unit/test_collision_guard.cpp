@@ -47,3 +47,60 @@ TEST(CollisionGuard, ACarInTheLaneTheEgoIsDriftingIntoCounts) {
   EXPECT_TRUE(d.intervened);
   EXPECT_LT(d.accel_mps2, -3.0);
 }
+
+TEST(CollisionGuard, ABrakingLeaderIsPredictedToStop) {
+  const CollisionGuardParams p;
+  // Same speed, 19 m bumper gap: silent while the leader cruises...
+  const ObservedVehicle cruising{0, 0.5 * (4.6 + p.ego_length_m) + 19.0, 0.0, 11.5, 4.6, 1.8, 0.0};
+  EXPECT_FALSE(guard_acceleration(p, ego_at(0, 11.5), {cruising}, 0.0).intervened);
+  // ... but at 4.5 m/s2 the leader stands 14.7 m on: 11.5^2 / (2 (19 + 14.69 - 3)) = 2.15 m/s2, still comfortable.
+  ObservedVehicle braking = cruising;
+  braking.accel_mps2 = -4.5;
+  EXPECT_FALSE(guard_acceleration(p, ego_at(0, 11.5), {braking}, 0.0).intervened);
+  // Later, 14 m behind it at 7 m/s: its stop 5.4 m on leaves 16.4 m, 4.0 m/s2 (matching its speed needs only 3.8).
+  braking.s_m = 0.5 * (4.6 + p.ego_length_m) + 14.0;
+  braking.speed_mps = 7.0;
+  const auto d = guard_acceleration(p, ego_at(0, 11.5), {braking}, 0.0);
+  EXPECT_TRUE(d.intervened);
+  EXPECT_NEAR(d.accel_mps2, -11.5 * 11.5 / (2.0 * (14.0 + 49.0 / 9.0 - 3.0)), 1e-9);
+}
+
+namespace {
+
+// The ego follows a stale plan (constant speed) behind a leader that brakes
+// at 4.5 m/s2 to a stop, as in default-scenario seed 6 at t = 593 s; its
+// acceleration follows the command through a first-order lag standing in
+// for the powertrain. Returns the bumper gap at standstill.
+double standstill_gap_behind_braking_leader(const CollisionGuardParams& p, double* peak_decel_mps2) {
+  constexpr double kDt = 0.05, kLag = 0.3;
+  double ego_s = 0.0, ego_v = 11.5, ego_a = 0.0;
+  const double half_lengths_m = 0.5 * (4.6 + p.ego_length_m);
+  double lead_s = 19.0 + half_lengths_m, lead_v = 11.5;
+  *peak_decel_mps2 = 0.0;
+  for (int k = 0; k < 400 && ego_v > 0.0; ++k) {
+    const double lead_a = lead_v > 0.0 ? -4.5 : 0.0;
+    const ObservedVehicle lead{0, lead_s, 0.0, lead_v, 4.6, 1.8, lead_a};
+    const double cmd = guard_acceleration(p, ego_at(ego_s, ego_v), {lead}, 0.0).accel_mps2;
+    ego_a += (cmd - ego_a) * kDt / kLag;
+    *peak_decel_mps2 = std::max(*peak_decel_mps2, -ego_a);
+    ego_v = std::max(0.0, ego_v + ego_a * kDt);
+    ego_s += ego_v * kDt;
+    lead_v = std::max(0.0, lead_v + lead_a * kDt);
+    lead_s += lead_v * kDt;
+  }
+  return lead_s - ego_s - half_lengths_m;
+}
+
+}  // namespace
+
+TEST(CollisionGuard, StopsOutsideTheTwinsCollisionThresholdBehindAHardBrakingLeader) {
+  double peak = 0.0;
+  const double gap = standstill_gap_behind_braking_leader(CollisionGuardParams{}, &peak);
+  EXPECT_GE(gap, 2.5);
+  EXPECT_LE(peak, 6.0);
+  // The former guard (leader predicted at constant speed, 2 m margin) ends inside SUMO's minGap.
+  CollisionGuardParams former;
+  former.margin_m = 2.0;
+  former.leader_braking_mps2 = 1e9;
+  EXPECT_LT(standstill_gap_behind_braking_leader(former, &peak), 2.5);
+}

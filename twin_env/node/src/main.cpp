@@ -137,9 +137,11 @@ class TwinNode {
       return world.error();
     }
     world_ = std::move(world.value());
-    spdlog::info("SUMO ({}) network '{}': {} lanes, {} signal groups on the route, ego in after {:.0f} s warm-up",
-                 launch.backend, scenario_.network, world_->frame().lane_count, world_->signals().size(),
-                 scenario_.warmup_s);
+    spdlog::info(
+        "SUMO ({}) network '{}': {} lanes, {} signal groups on the route, ego in after {:.0f} s warm-up and {:.1f} s "
+        "waiting for a gap",
+        launch.backend, scenario_.network, world_->frame().lane_count, world_->signals().size(), scenario_.warmup_s,
+        world_->entry_wait_s());
     return vil::core::Ok{};
   }
 

@@ -147,6 +147,16 @@ class Backend final : public SumoBridge {
     });
   }
 
+  core::Status lane_occupants(const std::string& lane_id, std::vector<LaneOccupant>& out) override {
+    return guarded_status("vehicles on lane '" + lane_id + "'", [&] {
+      out.clear();
+      for (const auto& vid : api::Lane::getLastStepVehicleIDs(lane_id)) {
+        out.push_back({vid, api::Vehicle::getLanePosition(vid), api::Vehicle::getSpeed(vid),
+                       api::Vehicle::getLength(vid)});
+      }
+    });
+  }
+
   core::Result<std::vector<double>> lane_shape_xy(const std::string& lane_id) override {
     return guarded("shape of lane '" + lane_id + "'", [&] {
       std::vector<double> xy;

@@ -185,6 +185,10 @@ core::Status SumoWorld::warm_up_and_insert_ego() {
       return core::make_error("stopped during the SUMO warm-up");
     }
   }
+  if (auto ok = wait_for_entry_gap(); !ok) {
+    return ok;
+  }
+  entry_sumo_s_ = sumo_->time_s();
   const auto& ego = scenario_.ego;
   const double front_s = ego.start_s_m + 0.5 * options_.ego_length_m;
   if (auto ok = sumo_->add_vehicle(options_.ego_id, ego.route_id, ego.type_id, ego.lane, front_s, ego.speed_mps); !ok) {
@@ -198,6 +202,36 @@ core::Status SumoWorld::warm_up_and_insert_ego() {
     return ok;
   }
   return sumo_->subscribe_around(options_.ego_id, options_.vehicle_range_m);
+}
+
+core::Status SumoWorld::wait_for_entry_gap() {
+  const auto& ego = scenario_.ego;
+  const std::string lane_id = route_edges_.front() + "_" + std::to_string(ego.lane);
+  const double front_s = ego.start_s_m + 0.5 * options_.ego_length_m;
+  const double give_up_s = sumo_->time_s() + options_.entry_wait_max_s;
+  for (;;) {
+    if (auto ok = sumo_->lane_occupants(lane_id, entry_lane_); !ok) {
+      return ok;
+    }
+    const auto block =
+        ego_insertion_block(entry_lane_, front_s, options_.ego_length_m, ego.speed_mps, options_.entry_gap);
+    if (!block) {
+      return core::Ok{};
+    }
+    if (sumo_->time_s() >= give_up_s) {
+      return core::make_error("no gap for the ego to enter lane '" + lane_id + "' at s = " +
+                              std::to_string(ego.start_s_m) + " m within " + std::to_string(options_.entry_wait_max_s) +
+                              " s after the warm-up: '" + block->vehicle_id + "' leaves " +
+                              std::to_string(block->gap_m) + " m of the " + std::to_string(block->needed_m) +
+                              " m needed");
+    }
+    if (auto ok = sumo_->step(); !ok) {
+      return ok;
+    }
+    if (options_.stop_requested && options_.stop_requested()) {
+      return core::make_error("stopped while waiting for a gap to insert the ego");
+    }
+  }
 }
 
 void SumoWorld::set_ego_pose(double s_m, double y_route_m, double heading_rad) {
@@ -223,7 +257,7 @@ core::Status SumoWorld::step() {
   }
   ++counters_.steps;
   sumo_time_s_ = sumo_->time_s();
-  time_s_ = sumo_time_s_ - scenario_.warmup_s;
+  time_s_ = sumo_time_s_ - entry_sumo_s_;
   for (auto stage : {&SumoWorld::count_collisions, &SumoWorld::refresh_vehicles, &SumoWorld::refresh_signals}) {
     if (auto ok = (this->*stage)(); !ok) {
       return ok;

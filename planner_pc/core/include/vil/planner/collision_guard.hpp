@@ -9,11 +9,15 @@ namespace vil::planner {
 // A last line of defence in the control loop, between the 1 Hz plans: when
 // a vehicle that overlaps the ego laterally is closer ahead than the ego can
 // stop behind comfortably (a cut-in, a queue that stopped sooner than the
-// plan assumed), it brakes at the deceleration that still stops the ego
-// `margin_m` behind it, up to `max_decel_mps2`. It only ever lowers the
-// commanded acceleration.
+// plan assumed, a leader braking hard), it brakes at the deceleration that
+// still stops the ego `margin_m` behind it, up to `max_decel_mps2`. A
+// braking leader is predicted to keep its deceleration until it stands. It
+// only ever lowers the commanded acceleration.
 struct CollisionGuardParams {
-  double margin_m = 2.0;            // bumper gap left at standstill
+  // Bumper gap left at standstill: above the twin's collision threshold
+  // (SUMO registers a collision below the follower's minGap, 2.5 m).
+  double margin_m = 3.0;
+  double leader_braking_mps2 = 0.5;  // a leader decelerating harder than this is predicted to stop
   double comfort_decel_mps2 = 3.0;  // the guard stays silent while the plan needs no more than this
   double max_decel_mps2 = 6.0;
   double ego_length_m = kEgoLengthM;

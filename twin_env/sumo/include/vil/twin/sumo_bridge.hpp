@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "vil/core/result.hpp"
+#include "vil/twin/ego_insertion.hpp"
 #include "vil/twin/signal_programme.hpp"
 
 namespace vil::twin {
@@ -57,6 +58,8 @@ class SumoBridge {
   // Vehicles within range of `id` (not `id` itself), written into `out`.
   virtual core::Status subscribe_around(const std::string& id, double range_m) = 0;
   virtual core::Status vehicles_around(const std::string& id, std::vector<SumoVehicle>& out) = 0;
+  // Every vehicle on a lane now, front bumper along the lane.
+  virtual core::Status lane_occupants(const std::string& lane_id, std::vector<LaneOccupant>& out) = 0;
 
   virtual core::Result<std::vector<double>> lane_shape_xy(const std::string& lane_id) = 0;  // x0,y0,x1,y1,...
   virtual core::Result<std::vector<std::string>> route_edges(const std::string& route_id) = 0;

@@ -52,6 +52,10 @@ struct SumoWorldOptions {
   std::string ego_id = "ego";
   double vehicle_range_m = 150.0;
   double ego_length_m = 4.5;
+  // After the warm-up the ego enters only where no traffic has to brake
+  // hard for it, waiting up to entry_wait_max_s of traffic for such a gap.
+  InsertionGap entry_gap;
+  double entry_wait_max_s = 300.0;
   // Polled during the warm-up, which can take seconds of wall time: true stops it.
   std::function<bool()> stop_requested;
 };
@@ -77,7 +81,8 @@ class SumoWorld {
   // One SUMO step: ego moved, simulation advanced, vehicles and signals refreshed.
   core::Status step();
 
-  double time_s() const { return time_s_; }  // since the ego entered (SUMO time minus the warm-up)
+  double time_s() const { return time_s_; }  // since the ego entered
+  double entry_wait_s() const { return entry_sumo_s_ - scenario_.warmup_s; }  // waited for a gap after the warm-up
   double step_s() const { return step_s_; }
   const RouteFrame& frame() const { return frame_; }
   const Scenario& scenario() const { return scenario_; }
@@ -94,6 +99,7 @@ class SumoWorld {
   core::Status resolve_route();
   core::Status resolve_signals();
   core::Status warm_up_and_insert_ego();
+  core::Status wait_for_entry_gap();
   core::Status refresh_vehicles();
   core::Status refresh_signals();
   core::Status count_collisions();
@@ -111,6 +117,8 @@ class SumoWorld {
   double step_s_ = 0.1;
   double time_s_ = 0.0;
   double sumo_time_s_ = 0.0;
+  double entry_sumo_s_ = 0.0;  // SUMO time when the ego entered: the twin's time origin
+  std::vector<LaneOccupant> entry_lane_;
   SumoPose ego_pose_;
   int ego_lane_ = 0;
   bool ego_finished_ = false;

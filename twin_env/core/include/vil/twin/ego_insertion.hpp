@@ -1,0 +1,41 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vil::twin {
+
+// A vehicle on the lane the ego enters, as SUMO reports it: the front
+// bumper's position along the lane.
+struct LaneOccupant {
+  std::string id;
+  double front_m = 0.0;
+  double speed_mps = 0.0;
+  double length_m = 0.0;
+};
+
+// How much room the ego needs around its entry point. The leader must be
+// at least min_gap_m + headway_s * v_ego ahead; a follower at least
+// min_gap_m + headway_s * v_follower behind, plus the distance it needs to
+// come down to the ego's speed at comfort_decel_mps2.
+struct InsertionGap {
+  double min_gap_m = 10.0;  // the planner's d_safe
+  double headway_s = 1.5;
+  double comfort_decel_mps2 = 3.0;
+};
+
+// Why the ego cannot enter now: the vehicle in the way and the gap it leaves.
+struct InsertionBlock {
+  std::string vehicle_id;
+  double gap_m = 0.0;
+  double needed_m = 0.0;
+};
+
+// nullopt when the ego (front bumper at ego_front_m, moving at
+// ego_speed_mps) can enter among the occupants without anyone braking
+// harder than the comfort deceleration; otherwise the first vehicle in the way.
+std::optional<InsertionBlock> ego_insertion_block(const std::vector<LaneOccupant>& occupants, double ego_front_m,
+                                                  double ego_length_m, double ego_speed_mps, const InsertionGap& gap);
+
+}  // namespace vil::twin
