@@ -12,6 +12,7 @@ endfunction()
 
 vil_unit_test(test_latency_histogram vil_core)
 vil_unit_test(test_loop_timing vil_core)
+vil_unit_test(test_event_pacer vil_core)
 vil_unit_test(test_config_reader vil_config)
 vil_unit_test(test_signal_plan vil_twin_core)
 vil_unit_test(test_signal_programme vil_twin_core)

@@ -9,6 +9,7 @@ runtime:
   # realtime: {scheduler: fifo, priority: 80, cpus: [1], lock_memory: true}
 actuator:
   loop_rate_hz: 100           # MicroAutoBox-like actuator loop
+  actuation_offset_s: 0.0035    # actuate 3.5 ms into each period: a command computed from its vehicle/state is applied in it
   can_bus: auto               # none | auto (CAN over UDP on loopback, ports from the domain) | socketcan:<if> | udp:...
   auto_engage: true           # engage as soon as READY (simulation); false: wait for an operator engage
   command_timeout_s: 0.2      # fail-safe limits

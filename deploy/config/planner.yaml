@@ -7,6 +7,7 @@ runtime:
 planner:
   planner_rate_hz: 1        # paper: trajectory planner at 1 Hz
   control_rate_hz: 20       # tracking MPC
+  mpc_trigger: vehicle_state  # real time: MPC on vehicle/state arrival (at most control_rate_hz) | clock
   strategy: proposed        # proposed | baseline | selector_only | energy_only
   lane_count: 2             # road geometry of the corridor
   lane_width_m: 3.5

@@ -95,7 +95,10 @@ def main():
             s = c["latency"]["summary"]
             chains.append({"chain": c["chain"], "process": p, **{k: s[k] for k in
                            ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
-                           "goal_p99_us": CHAIN_GOAL_US, "buckets_us": c["latency"]["buckets_us"]})
+                           "buckets_us": c["latency"]["buckets_us"]})
+            # sensor_to_command is the part of the chain before the actuator unit's actuation task.
+            if c["chain"] == "sensor_to_actuation":
+                chains[-1]["goal_p99_us"] = CHAIN_GOAL_US
 
     rt = ping.get("round_trip", {}).get("summary", {})
     report = {"setup": a.setup, "transport": stack["vil-actuator"]["transport"],
@@ -122,7 +125,8 @@ def print_table(r):
               f" {t['ratio_p99']:>6}")
     for c in r["chains"]:
         print(f"\nend-to-end chain {c['chain']}: {c['count']} cycles, p50 {c['p50_us']:.0f} us, p90 {c['p90_us']:.0f},"
-              f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f} (goal p99 < {CHAIN_GOAL_US:.0f})")
+              f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f}"
+              + (f" (goal p99 < {c['goal_p99_us']:.0f})" if "goal_p99_us" in c else ""))
     rt = r["baselines"]["dds_round_trip"]
     if rt.get("count"):
         print(f"DDS ping-pong round trip: p50 {rt['p50_us']:.0f} us, p99 {rt['p99_us']:.0f} us")

@@ -29,8 +29,7 @@ class LatencyRun {
       spdlog::error("latency: {} up failed", three_computers::kScript);
       return 2;
     }
-    if (!run_stack() || !run_pingpong()) return 1;
-    run_cyclictest();
+    if (!run_stack()) return 1;
     return report();
   }
 
@@ -46,18 +45,27 @@ class LatencyRun {
     return false;
   }
 
-  void wait_for(double seconds, bool stop_when_one_exits) {
+  // Waits, returning early when a process of the stack exits (the baselines may end first).
+  void wait_for(double seconds) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < until && !node::stop_requested()) {
-      if (sup_.poll() && stop_when_one_exits) return;
+      if (sup_.poll() && stack_exited()) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
 
+  bool stack_exited() const {
+    for (const auto& c : sup_.children()) {
+      if (c.exited && c.spec.name.rfind("vil-dds-", 0) != 0) return true;
+    }
+    return false;
+  }
+
+  std::string transport() const { return a_.three_computers ? "udp" : a_.transport; }
+
   bool run_stack() {
-    const std::string transport = a_.three_computers ? "udp" : a_.transport;
     const std::vector<std::string> common = {"--domain", std::to_string(a_.domain), "--mode", "realtime", "--transport",
-                                             transport};
+                                             transport()};
     std::string twin_can = "auto", actuator_can = "auto";
     if (a_.three_computers) {
       twin_can = three_computers::kTwinCan;
@@ -74,44 +82,51 @@ class LatencyRun {
         !start("vil-actuator", with("vil-actuator", {"--can-bus", actuator_can}), "vil-actuator")) {
       return false;
     }
-    spdlog::info("latency: the stack runs {} s in real time ({}{})", a_.duration_s, transport,
+    spdlog::info("latency: the stack runs {} s in real time ({}{})", a_.duration_s, transport(),
                  a_.three_computers ? ", three computers" : ", one host");
-    wait_for(a_.duration_s, true);
+    // The baselines run beside the stack, once it is up, so that they see the same load.
+    const double settle_s = std::min(5.0, 0.2 * a_.duration_s);
+    const double rest_s = a_.duration_s - settle_s;
+    const double baseline_s = a_.baseline_s > 0.0 ? std::min(a_.baseline_s, rest_s) : rest_s;
+    wait_for(settle_s);
+    if (stack_exited() || !start_pingpong(baseline_s)) return stop_stack();
+    std::thread cyclic([this, baseline_s] { run_cyclictest(baseline_s); });
+    wait_for(a_.duration_s - settle_s);
+    cyclic.join();
+    return stop_stack();
+  }
+
+  bool stop_stack() {
     sup_.stop_all(3.0);
+    bool ok = true;
     for (const auto& c : sup_.children()) {
       if (c.exit_code != 0) {
         spdlog::error("latency: {} {} (log: {}/{}.log)", c.spec.name, c.how, a_.dir, c.spec.name);
-        return false;
+        ok = false;
       }
     }
-    return true;
+    return ok;
   }
 
-  bool run_pingpong() {
-    const std::string transport = a_.three_computers ? "udp" : a_.transport;
+  bool start_pingpong(double baseline_s) {
     const std::string d = std::to_string(a_.domain + 1);
-    const std::string s = std::to_string(a_.baseline_s);
-    spdlog::info("latency: raw Fast DDS ping-pong, {} s", a_.baseline_s);
-    if (!start("vil-dds-pingpong",
-               {"pong", "--domain", d, "--transport", transport, "--duration-s", std::to_string(a_.baseline_s + 5),
-                "--metrics", a_.dir + "/vil-dds-pong.json"},
-               "vil-dds-pong") ||
-        !start("vil-dds-pingpong",
-               {"ping", "--domain", d, "--transport", transport, "--duration-s", s, "--metrics",
-                a_.dir + "/vil-dds-ping.json"},
-               "vil-dds-ping")) {
-      return false;
-    }
-    wait_for(a_.baseline_s + 10, false);
-    sup_.stop_all(2.0);
-    return true;
+    spdlog::info("latency: raw Fast DDS ping-pong beside the stack, {} s", baseline_s);
+    return start("vil-dds-pingpong",
+                 {"pong", "--domain", d, "--transport", transport(), "--duration-s", std::to_string(baseline_s + 5),
+                  "--metrics", a_.dir + "/vil-dds-pong.json"},
+                 "vil-dds-pong") &&
+           start("vil-dds-pingpong",
+                 {"ping", "--domain", d, "--transport", transport(), "--duration-s", std::to_string(baseline_s),
+                  "--metrics", a_.dir + "/vil-dds-ping.json"},
+                 "vil-dds-ping");
   }
 
-  void run_cyclictest() {
-    spdlog::info("latency: cyclictest at the actuator loop's period ({} us), {} s", kActuatorLoopUs, a_.baseline_s);
+  void run_cyclictest(double baseline_s) {
+    spdlog::info("latency: cyclictest at the actuator loop's period ({} us) beside the stack, {} s", kActuatorLoopUs,
+                 baseline_s);
     const std::string netns = a_.three_computers ? "ip netns exec mabx " : "";
     const int code = shell(netns + "cyclictest -q -t1 -i " + std::to_string(kActuatorLoopUs) + " -D " +
-                           std::to_string(static_cast<int>(a_.baseline_s)) + " -h 100000 --json=" + a_.dir +
+                           std::to_string(static_cast<int>(baseline_s)) + " -h 100000 --json=" + a_.dir +
                            "/cyclictest.json > " + a_.dir + "/cyclictest.log 2>&1");
     if (code != 0) spdlog::warn("latency: cyclictest failed ({}): the report goes without that baseline", code);
   }

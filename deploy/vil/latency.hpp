@@ -6,7 +6,7 @@ namespace vil::front {
 
 struct LatencyArgs {
   double duration_s = 60.0;
-  double baseline_s = 20.0;  // ping-pong and cyclictest, after the stack
+  double baseline_s = 0.0;  // ping-pong and cyclictest beside the stack (same load); 0: all of its run after settling
   std::string transport = "shm";
   bool three_computers = false;  // laptop / rugged-pc / mabx namespaces, DDS over UDP
   std::string dir;               // the processes' metrics, logs, cyclictest's output
@@ -15,9 +15,9 @@ struct LatencyArgs {
   int domain = 88;
 };
 
-// Runs the stack in real time, then the two baselines (raw Fast DDS
-// ping-pong with the closed loop's types, QoS and transport; cyclictest at
-// the actuator loop's period), and reports every figure with its ratio to
+// Runs the stack in real time and, beside it under the same load, the two
+// baselines (raw Fast DDS ping-pong with the closed loop's types, QoS and
+// transport; cyclictest at the actuator loop's period), and reports every figure with its ratio to
 // its baseline (deploy/tools/latency_report.py).
 int cmd_latency(const LatencyArgs& args);
 

@@ -503,9 +503,10 @@ int main(int argc, char** argv) {
   lat_cmd->add_option("--duration-s", lat.duration_s, "how long the stack runs")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  lat_cmd->add_option("--baseline-s", lat.baseline_s, "how long each baseline runs")
-      ->check(CLI::Range(2.0, 600.0))
-      ->capture_default_str();
+  lat_cmd
+      ->add_option("--baseline-s", lat.baseline_s,
+                   "how long each baseline runs beside the stack (default: all of the run after its first 5 s)")
+      ->check(CLI::Range(2.0, 600.0));
   lat_cmd->add_option("--transport", lat.transport, "one host: shm|udp|default")
       ->check(CLI::IsMember({"default", "shm", "udp"}))
       ->capture_default_str();

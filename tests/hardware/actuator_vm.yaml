@@ -8,6 +8,7 @@ runtime:
   discovery_timeout_s: 20
 actuator:
   loop_rate_hz: 100
+  actuation_offset_s: 0.0035    # actuate 3.5 ms into each period: a command computed from its vehicle/state is applied in it
   can_bus: auto
   auto_engage: true
   command_timeout_s: 0.5

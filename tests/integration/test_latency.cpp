@@ -1,6 +1,6 @@
-// Integration: `vil latency` runs the stack in real time, then its two
-// baselines, and writes the report (JSON, PNG) with every figure beside its
-// baseline.
+// Integration: `vil latency` runs the stack in real time with its two
+// baselines beside it, and writes the report (JSON, PNG) with every figure
+// beside its baseline.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -36,6 +36,20 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const auto chain_p99_us = number_after(json.substr(json.find("\"chains\"")), "p99_us");
   EXPECT_GT(chain_p99_us, 0.0);
   EXPECT_LT(chain_p99_us, 1e6) << "a chain longer than a second is a broken measurement";
+  // The MPC runs on vehicle/state's arrival and the actuator unit actuates
+  // actuation_offset_s into the same period: the chain's median is that
+  // offset, not the actuator's period (10 ms) as when both ran on their clocks.
+  std::smatch offset;
+  const std::string actuator_yaml = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/actuator.yaml");
+  ASSERT_TRUE(std::regex_search(actuator_yaml, offset, std::regex("actuation_offset_s: ([0-9.]+)")));
+  const double offset_us = std::stod(offset[1]) * 1e6;
+  const std::string chains = json.substr(json.find("\"chains\""));
+  const auto chain_p50_us = number_after(chains.substr(chains.find("\"chain\": \"sensor_to_actuation\"")), "p50_us");
+  EXPECT_GE(chain_p50_us, 0.95 * offset_us);
+  EXPECT_LT(chain_p50_us, offset_us + 2500.0);
+  const auto to_command = chains.find("\"chain\": \"sensor_to_command\"");
+  ASSERT_NE(to_command, std::string::npos);
+  EXPECT_LT(number_after(chains.substr(to_command), "p50_us"), offset_us) << "commands miss their period";
   EXPECT_GT(number_after(json.substr(json.find("\"dds_round_trip\"")), "count"), 100.0) << "ping-pong baseline";
   EXPECT_GT(number_after(json.substr(json.find("\"cyclictest\"")), "count"), 100.0) << "cyclictest baseline";
   EXPECT_NE(json.find("\"cyclictest_p99_us\""), std::string::npos) << "actuator loop set against cyclictest";

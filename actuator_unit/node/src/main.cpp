@@ -24,6 +24,11 @@ namespace safety = vil::safety;
 
 struct ActuatorConfig {
   double loop_rate_hz = 100.0;
+  // The loop reads the vehicle's CAN frames and publishes vehicle/state at
+  // the start of each period and actuates this much later, so that a
+  // command the planner computes from that vehicle/state is applied in the
+  // same period (the end-to-end chain) rather than one period later.
+  double actuation_offset_s = 0.0;
   std::string can_bus;
   bool auto_engage = true;
   safety::SafetyLimits limits;
@@ -33,6 +38,7 @@ struct ActuatorConfig {
 ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   ActuatorConfig c;
   c.loop_rate_hz = r.number("loop_rate_hz", 10.0, 2000.0);
+  c.actuation_offset_s = r.number("actuation_offset_s", 0.0, 0.9 / c.loop_rate_hz);
   c.can_bus = r.text("can_bus");
   c.auto_engage = r.flag("auto_engage");
   c.limits.command_timeout_ns = vil::core::s_to_ns(r.number("command_timeout_s", 0.01, 5.0));
@@ -84,6 +90,8 @@ class ActuatorNode {
       pending_command_ = safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()};
       pending_vehicle_sensor_ns_ = m.vehicle_sensor_ns();
       command_receive_ns_ = meta.receive_ns;
+      // How long after its sensor frame a command arrives: what actuation_offset_s must cover.
+      if (m.vehicle_sensor_ns() >= 0) sensor_to_command_.record(meta.receive_ns - m.vehicle_sensor_ns());
     });
     auto request = p.reader<vil::msg::OperatorRequest>(vil::dds::topic::kOperatorRequest);
     if (!request) return request.error();
@@ -112,11 +120,21 @@ class ActuatorNode {
     status_.state(vil::msg::ACTUATOR_INIT);
     status_.reason("start");
     runtime_.add_histogram("sensor_to_actuation", &sensor_to_actuation_);
-    runtime_.add_periodic("actuator", config_.loop_rate_hz, [this](std::int64_t now) { step(now); });
+    runtime_.add_histogram("sensor_to_command", &sensor_to_command_);
+    runtime_.add_periodic("sensor", config_.loop_rate_hz, [this](std::int64_t now) { sense(now); });
+    runtime_.add_periodic(
+        "actuator", config_.loop_rate_hz, [this](std::int64_t now) { step(now); },
+        vil::core::s_to_ns(config_.actuation_offset_s));
     return vil::core::Ok{};
   }
 
  private:
+  // The period's first half: the vehicle's frames in, vehicle/state out.
+  void sense(std::int64_t now_ns) {
+    read_vehicle(now_ns, sensed_);
+    if (state_writer_ != nullptr) state_writer_->publish(vehicle_);
+  }
+
   void read_vehicle(std::int64_t now_ns, safety::SafetyInputs& in) {
     if (!channel_) return;
     channel_->poll();
@@ -189,9 +207,9 @@ class ActuatorNode {
 
   void step(std::int64_t now_ns) {
     const double dt = 1.0 / config_.loop_rate_hz;
-    safety::SafetyInputs in;
+    safety::SafetyInputs in = sensed_;
+    sensed_ = safety::SafetyInputs{};
     in.now_ns = now_ns;
-    read_vehicle(now_ns, in);
     if (pending_command_) {
       in.command = pending_command_;
       if (safety::check_command(in, config_.limits, accepted_stamp_ns_) == safety::Reason::kNone) {
@@ -251,7 +269,6 @@ class ActuatorNode {
       sensor_to_actuation_.record(now_ns - command_vehicle_sensor_ns_);
       command_vehicle_sensor_ns_ = -1;  // once per command: the first frame that carries it
     }
-    state_writer_->publish(vehicle_);
   }
 
   void publish_status(std::int64_t now_ns, const safety::SafetyStatus& st) {
@@ -278,13 +295,14 @@ class ActuatorNode {
   std::unique_ptr<vil::node::CanChannel> channel_;
   bool engage_pending_ = false, reset_pending_ = false;
   vil::can::AliveCounterCheck dyn_counter_, wheel_counter_, steer_counter_, energy_counter_;
+  safety::SafetyInputs sensed_;  // CAN faults the sensor task saw since the last actuation
   std::optional<safety::CommandSample> pending_command_;
   safety::CommandSample command_;
   std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
   bool wheel_frame_seen_ = false;
   std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
   std::int64_t pending_vehicle_sensor_ns_ = -1, command_vehicle_sensor_ns_ = -1;
-  vil::metrics::LatencyHistogram sensor_to_actuation_;
+  vil::metrics::LatencyHistogram sensor_to_actuation_, sensor_to_command_;
   double torque_nm_ = 0.0, angle_rad_ = 0.0, energy_j_ = 0.0;
   std::uint8_t tx_counter_ = 0;
   std::uint64_t iteration_ = 0;

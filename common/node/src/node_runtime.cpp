@@ -174,10 +174,11 @@ core::Status NodeRuntime::wire() {
   return core::Ok{};
 }
 
-void NodeRuntime::add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t)> fn) {
+void NodeRuntime::add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t)> fn,
+                               std::int64_t phase_ns) {
   const std::int64_t period = period_ns_from_rate(rate_hz);
-  tasks_.push_back(
-      Task{std::move(name), core::PeriodicSchedule(period, 0), metrics::LoopTiming(period), std::move(fn)});
+  tasks_.push_back(Task{std::move(name), core::PeriodicSchedule(period, phase_ns), phase_ns,
+                        metrics::LoopTiming(period), std::move(fn)});
 }
 
 void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
@@ -321,7 +322,7 @@ std::string join_names(const std::vector<std::string>& names) {
 int NodeRuntime::run_realtime() {
   const std::int64_t start = clock_->now_ns();
   for (auto& task : tasks_) {
-    task.schedule = core::PeriodicSchedule(task.schedule.period_ns(), start);
+    task.schedule = core::PeriodicSchedule(task.schedule.period_ns(), start + task.phase_ns);
   }
   set_health(msg::HEALTH_OK, "");
   const std::int64_t duration = core::s_to_ns(options_.duration_s);

@@ -10,6 +10,10 @@ namespace vp = vil::planner;
 struct PlannerConfig {
   double planner_rate_hz = 1.0;
   double control_rate_hz = 20.0;
+  // Real time: the tracking MPC runs on the arrival of vehicle/state (at
+  // most at control_rate_hz) so its command meets the actuator unit's
+  // period; `clock` runs it on its own clock. Lockstep always uses the clock.
+  bool mpc_on_vehicle_state = true;
   vp::PlannerCoreParams core;
   vp::TrackingMpcParams mpc;
 };

@@ -7,6 +7,7 @@
 #include "planner_config.hpp"
 #include "spat.h"
 #include "vehicle.h"
+#include "vil/core/event_pacer.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/planner/collision_guard.hpp"
@@ -48,10 +49,18 @@ vil::msg::PassDecision to_msg(vp::CPass c) {
 class PlannerNode {
  public:
   PlannerNode(NodeRuntime& runtime, const PlannerConfig& config)
-      : runtime_(runtime), config_(config), core_(config.core), mpc_(config.mpc) {
+      : runtime_(runtime),
+        config_(config),
+        core_(config.core),
+        mpc_(config.mpc),
+        mpc_pacer_(mpc_interval_ns(config, 0.9), mpc_interval_ns(config, 1.5)) {
     guard_.lane_width_m = config.core.road.lane_width_m;
   }
   ~PlannerNode() {
+    if (mpc_pacer_.event_runs() > 0) {
+      spdlog::info("tracking MPC: {} steps on vehicle/state, {} on the clock", mpc_pacer_.event_runs(),
+                   mpc_pacer_.clock_runs());
+    }
     if (guard_interventions_ > 0) {
       spdlog::warn("collision guard braked in {} control cycles", guard_interventions_);
     }
@@ -68,9 +77,13 @@ class PlannerNode {
       return vehicle.error();
     }
     // The CAN speed sensor (via the actuator unit) is what the tracking MPC feeds back on.
+    mpc_event_driven_ = config_.mpc_on_vehicle_state && runtime_.options().mode == vil::node::TimeMode::kRealtime;
     vehicle.value().on_message([this](const vil::msg::VehicleState& m, const vil::dds::SampleMeta&) {
       sensor_speed_mps_ = m.speed_mps();
       vehicle_sensor_ns_ = m.sensor_receive_ns();
+      if (!mpc_event_driven_) return;
+      const std::int64_t now = runtime_.clock().now_ns();
+      if (mpc_pacer_.on_event(now)) control(now);
     });
     auto traj = p.writer<vil::msg::Trajectory>(vil::dds::topic::kTrajectory);
     auto decision = p.writer<vil::msg::LaneDecision>(vil::dds::topic::kLaneDecision);
@@ -116,11 +129,17 @@ class PlannerNode {
     if (runtime_.options().mode == vil::node::TimeMode::kRealtime)
       worker_ = std::make_unique<vil::planner_node::PlanWorker>(core_);
     runtime_.add_periodic("planner", config_.planner_rate_hz, [this](std::int64_t now) { plan(now); });
-    runtime_.add_periodic("mpc", config_.control_rate_hz, [this](std::int64_t now) { control(now); });
+    runtime_.add_periodic("mpc", config_.control_rate_hz, [this](std::int64_t now) {
+      if (!mpc_event_driven_ || mpc_pacer_.on_clock(now)) control(now);
+    });
     return vil::core::Ok{};
   }
 
  private:
+  static std::int64_t mpc_interval_ns(const PlannerConfig& c, double periods) {
+    return vil::core::s_to_ns(periods / c.control_rate_hz);
+  }
+
   void plan(std::int64_t now_ns) {
     if (!have_ego_) {
       return;
@@ -222,6 +241,8 @@ class PlannerNode {
   PlannerConfig config_;
   vp::PlannerCore core_;
   vp::TrackingMpc mpc_;
+  vil::core::EventPacer mpc_pacer_;
+  bool mpc_event_driven_ = false;
   vp::CollisionGuardParams guard_;
   std::uint64_t guard_interventions_ = 0;
   vp::PlannerInputs inputs_;

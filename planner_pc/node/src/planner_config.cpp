@@ -6,6 +6,7 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   PlannerConfig c;
   c.planner_rate_hz = r.number("planner_rate_hz", 0.1, 20.0);
   c.control_rate_hz = r.number("control_rate_hz", 1.0, 200.0);
+  c.mpc_on_vehicle_state = r.choice("mpc_trigger", {"vehicle_state", "clock"}) == "vehicle_state";
   const std::string strategy = r.choice("strategy", {"proposed", "baseline", "selector_only", "energy_only"});
   c.core.strategy = vp::parse_strategy(strategy).value_or(vp::Strategy::kProposed);
   c.core.road.lane_count = static_cast<int>(r.integer("lane_count", 1, 6));

@@ -79,7 +79,10 @@ class NodeRuntime {
   const RuntimeOptions& options() const { return options_; }
 
   // Registers a periodic task (configure time only; never from inside run()).
-  void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn);
+  // phase_ns delays its every period against the process's other tasks (a
+  // task that consumes in the same period what another one published).
+  void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn,
+                    std::int64_t phase_ns = 0);
   // A CAN link taking part in lockstep (configure time only).
   void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
   // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
@@ -122,6 +125,7 @@ class NodeRuntime {
   struct Task {
     std::string name;
     core::PeriodicSchedule schedule;
+    std::int64_t phase_ns;
     metrics::LoopTiming timing;
     std::function<void(std::int64_t)> fn;
   };

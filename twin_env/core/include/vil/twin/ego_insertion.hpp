@@ -15,13 +15,14 @@ struct LaneOccupant {
   double length_m = 0.0;
 };
 
-// How much room the ego needs around its entry point. The leader must be
-// at least min_gap_m + headway_s * v_ego ahead; a follower at least
-// min_gap_m + headway_s * v_follower behind, plus the distance it needs to
-// come down to the ego's speed at comfort_decel_mps2.
+// How much room the ego needs around its entry point: each vehicle of a
+// pair must be able to shed its excess speed over the one ahead at
+// comfort_decel_mps2 and still keep min_gap_m. A SUMO follower also needs
+// the distance it covers in its reaction time (Krauss' tau); the ego, under
+// the planner's 20 Hz control, is taken to react at once.
 struct InsertionGap {
   double min_gap_m = 10.0;  // the planner's d_safe
-  double headway_s = 1.5;
+  double follower_reaction_s = 1.0;
   double comfort_decel_mps2 = 3.0;
 };
 
