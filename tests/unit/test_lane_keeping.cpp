@@ -160,3 +160,42 @@ TEST(LaneKeeping, BrakeTorqueHeldAtStandstillStaysFeasible) {
   EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
   EXPECT_GT(sol.v_mps.back(), 2.0);
 }
+
+// Default-scenario seed 6 at t = 4 s: at the legal speed, with the torque
+// that holds it against drag as the fixed first input, the point-mass model
+// (no resistance) steps just above v_max; v_1 <= v_max made it infeasible.
+TEST(LaneKeeping, CruisingAtTheLegalSpeedWithAPositiveFirstInputStaysFeasible) {
+  Scenario sc{"at the limit", 13.89, 70.0, std::nullopt, 13.9};
+  const auto p = make_problem(sc, false);
+  ASSERT_GT(p.v0_mps + kHorizonDt_s / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m) * 70.0, p.v_max_mps);
+  LaneKeepingPlanner planner;
+  const auto sol = planner.solve_cold(p);
+  ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
+  EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
+  EXPECT_LE(sol.v_mps.back(), p.v_max_mps + 1e-6);
+}
+
+// Standing in a queue closer behind the car ahead than d_safe (the collision
+// guard stops 3 m behind; d_safe is 10 m): the paper's gap constraint cannot
+// hold at step 1, and the plan is to stay put rather than an emergency stop.
+TEST(LaneKeeping, StandingCloserThanDSafeBehindAStandingCarStaysFeasibleAndStill) {
+  Scenario sc{"queue", 0.0, -500.0, FrontVehiclePrediction{7.6, 0.0}, 13.9};
+  const auto p = make_problem(sc, true);
+  LaneKeepingPlanner planner;
+  const auto sol = planner.solve_cold(p);
+  ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
+  EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
+  for (double s : sol.s_m) EXPECT_LT(s, 1e-3);
+}
+
+// A cut-in 9 m ahead, 4 m/s slower: the plan brakes as hard as the model allows until the gap can be kept.
+TEST(LaneKeeping, ACutInCloserThanTheGapConstraintAllowsGivesAFullBrakingPlan) {
+  Scenario sc{"cut-in", 12.0, 0.0, FrontVehiclePrediction{9.0, 8.0}, 13.9};
+  const auto p = make_problem(sc, true);
+  LaneKeepingPlanner planner;
+  const auto sol = planner.solve_cold(p);
+  ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
+  EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
+  EXPECT_NEAR(sol.torque_nm[1], p.vehicle.torque_brake_min_nm, 1.0);
+  EXPECT_LT(sol.v_mps[10], 8.0 + 1e-3);
+}

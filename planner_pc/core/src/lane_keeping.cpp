@@ -26,13 +26,22 @@ int iE(int i) {
   return 2 * (N + 1) + N + i;
 }
 
-double front_bound(const LaneKeepingProblem& p, int i) {
+}  // namespace
+
+double gap_bound(const LaneKeepingProblem& p, int i) {
   // (s_front - s) >= d_safe + (v - v_front) t_gap   <=>   s + t_gap v <= s_front - d_safe + v_front t_gap
   const double s_front = p.front->s_m + p.front->speed_mps * kDt * i;
-  return s_front - p.d_safe_m + p.front->speed_mps * p.t_gap_s;
+  const double bound = s_front - p.d_safe_m + p.front->speed_mps * p.t_gap_s;
+  // Full braking from the initial state (after the fixed first input).
+  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  double s = p.s0_m, v = p.v0_mps;
+  for (int j = 0; j < i; ++j) {
+    const double t = (j == 0 && p.fix_first_input) ? first_torque(p) : p.vehicle.torque_brake_min_nm;
+    s += kDt * v;
+    v = std::max(0.0, v + k * t);
+  }
+  return std::max(bound, s + p.t_gap_s * v + 1e-6);
 }
-
-}  // namespace
 
 // u_{0|k} = u_k, except that a brake torque held at standstill does not move
 // the car backwards: the point-mass model would, so it is limited to v_1 >= 0.
@@ -43,8 +52,8 @@ double first_torque(const LaneKeepingProblem& p) {
 }
 
 double speed_upper_bound(const LaneKeepingProblem& p, int i) {
-  if (i == 0 || p.v0_mps <= p.v_max_mps) {
-    return i == 0 ? p.v0_mps : p.v_max_mps;
+  if (i == 0) {
+    return p.v0_mps;
   }
   const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
   const double t0 = p.fix_first_input ? first_torque(p) : p.vehicle.torque_brake_min_nm;
@@ -113,7 +122,7 @@ class LaneKeepingNlp final : public NlpProblem {
     }
     for (int i = 1; i <= n_gap_; ++i) {
       gl[2 * N + i - 1] = -kInf;
-      gu[2 * N + i - 1] = front_bound(p_, i);
+      gu[2 * N + i - 1] = gap_bound(p_, i);
     }
     for (int i = 0; i < n_epi_; ++i) {
       gl[2 * N + n_gap_ + i] = 0.0;
@@ -386,8 +395,7 @@ std::vector<std::string> check_lane_keeping_plan(const LaneKeepingProblem& p, co
     if (plan.v_mps[u] < -tol) fail("negative speed", i, plan.v_mps[u]);
     if (plan.v_mps[u] > speed_upper_bound(p, i) + tol) fail("speed above v_max", i, plan.v_mps[u]);
     if (p.front) {
-      const double s_front = p.front->s_m + p.front->speed_mps * kDt * i;
-      const double margin = (s_front - plan.s_m[u]) - (p.d_safe_m + (plan.v_mps[u] - p.front->speed_mps) * p.t_gap_s);
+      const double margin = gap_bound(p, i) - (plan.s_m[u] + p.t_gap_s * plan.v_mps[u]);
       if (margin < -tol) fail("front gap violated", i, margin);
     }
   }

@@ -57,9 +57,14 @@ struct LaneKeepingSolution {
 };
 
 // Upper speed bound at step i: v_max, relaxed (when the ego starts above it,
-// e.g. after the legal speed drops) to what full braking can reach, so the
-// problem stays feasible.
+// e.g. after the legal speed drops, or the fixed first input takes it over)
+// to what full braking can reach, so the problem stays feasible.
 double speed_upper_bound(const LaneKeepingProblem& p, int i);
+// The front-gap constraint's bound on s_i + t_gap v_i (needs p.front): the
+// gap the paper's constraint asks for, relaxed to what full braking from the
+// initial state reaches when the ego cannot do better (a cut-in, a queue that
+// stopped closer than d_safe), so the problem stays feasible and the plan brakes.
+double gap_bound(const LaneKeepingProblem& p, int i);
 // The fixed first input: the applied torque, limited so the model does not roll backwards at standstill.
 double first_torque(const LaneKeepingProblem& p);
 
