@@ -109,14 +109,30 @@ TEST(PlannerCore, MpcReferenceIsSampledFromThePlan) {
   EXPECT_NEAR(r.kappa_1pm[0], 0.01, 1e-12);
 }
 
-TEST(PlannerCore, InfeasibleLaneKeepingGivesAnEmergencyStopPlan) {
+TEST(PlannerCore, ACarTooCloseToStopForGivesAFullBrakingLaneKeepingPlan) {
   PlannerCore core(params(Strategy::kProposed));
   PlannerInputs in;
   in.time_s = 1.0;
   in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
   in.vehicles.push_back(ObservedVehicle{0, 3.0, 0.0, 0.0, 4.6, 1.8});  // standing car 3 m ahead
   const auto out = core.plan(in);
+  ASSERT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
+  ASSERT_EQ(out.trajectory.size(), 50u);
+  EXPECT_LT(out.trajectory[2].accel_mps2, -3.9);
+  EXPECT_LT(out.trajectory[5].speed_mps, 12.0 - 3.0);
+}
+
+TEST(PlannerCore, ALaneKeepingSolveThatFailsGivesAnEmergencyStopPlan) {
+  auto p = params(Strategy::kProposed);
+  p.nlp.max_iterations = 1;
+  PlannerCore core(p);
+  PlannerInputs in;
+  in.time_s = 1.0;
+  in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
+  in.vehicles.push_back(ObservedVehicle{0, 40.0, 0.0, 0.0, 4.6, 1.8});
+  const auto out = core.plan(in);
   ASSERT_EQ(out.planner, PlannerUsed::kEmergencyStop) << out.solver_status;
+  EXPECT_NE(out.solver_status.find("Maximum_Iterations_Exceeded"), std::string::npos) << out.solver_status;
   ASSERT_EQ(out.trajectory.size(), 50u);
   EXPECT_LT(out.trajectory.front().accel_mps2, -3.9);
   EXPECT_EQ(out.trajectory.back().speed_mps, 0.0);
