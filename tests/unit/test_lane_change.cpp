@@ -113,3 +113,24 @@ TEST(LaneChangePrediction, ABrakingVehicleIsPredictedToStopAndACruisingOneKeepsI
   cruising.accel_mps2 = 1.0;  // accelerating: constant speed, as the paper predicts
   EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(cruising, 5.0), 150.0);
 }
+
+// Default-scenario seeds 7 and 8 (proposed): the ego, a point in OBCA, came
+// out of a lane change less than SUMO's 2.5 m minGap behind a car in the
+// target lane, since the car's rectangle was not grown by the ego's own
+// half-length. Checked here on the bodies, independently of the polytopes.
+TEST(LaneChange, TheEgosBodyKeepsThreeMetresBumperToBumperFromEveryVehicle) {
+  auto p = base_problem(10.0);
+  p.vehicles = {car(16.0, 0, 7.0), car(25.0, 1, 11.0), car(-20.0, 1, 10.0)};
+  const auto sol = plan(p);
+  expect_valid(p, sol);
+  for (std::size_t i = 1; i < sol.s_m.size(); ++i) {
+    for (const auto& v : p.vehicles) {
+      const double s_v = predicted_s_m(v, kHorizonDt_s * static_cast<double>(i));
+      const bool side_by_side = std::fabs(sol.e_y_m[i] - v.e_y_m) < 0.5 * (v.width_m + p.ego_width_m);
+      const double bumper_gap = std::fabs(s_v - sol.s_m[i]) - 0.5 * (v.length_m + p.ego_length_m);
+      if (side_by_side) {
+        EXPECT_GE(bumper_gap, 3.0 - 1e-3) << "step " << i << " vehicle at " << v.s_m;
+      }
+    }
+  }
+}

@@ -45,8 +45,8 @@ namespace {
 Rect rect_of(const LaneChangeProblem& p, int m, int i) {
   const auto& v = p.vehicles[static_cast<std::size_t>(m)];
   const double sc = predicted_s_m(v, kDt * i);
-  const double hl = 0.5 * v.length_m + p.enlarge_m;
-  const double hw = 0.5 * v.width_m + p.enlarge_m;
+  const double hl = 0.5 * (v.length_m + p.ego_length_m) + p.enlarge_long_m;
+  const double hw = 0.5 * (v.width_m + p.ego_width_m) + p.enlarge_lat_m;
   return {sc - hl, sc + hl, v.e_y_m - hw, v.e_y_m + hw};
 }
 
@@ -361,7 +361,7 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ha
   for (int m = 0; m < static_cast<int>(p.vehicles.size()); ++m) {
     const auto& v = p.vehicles[static_cast<std::size_t>(m)];
     if (std::fabs(v.e_y_m - p.y_target_m) <= half_width) {
-      lane.push_back({predicted_s_m(v, N * kDt), 0.5 * v.length_m + p.enlarge_m + p.d_min_m, m});
+      lane.push_back({predicted_s_m(v, N * kDt), 0.5 * v.length_m + p.enlarge_long_m + p.d_min_m, m});
     }
   }
   std::sort(lane.begin(), lane.end(), [](const Slot& a, const Slot& b) { return a.s < b.s; });

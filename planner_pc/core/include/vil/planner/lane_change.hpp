@@ -54,11 +54,19 @@ struct LaneChangeProblem {
   double e_y_min_m = -1.75, e_y_max_m = 5.25;  // road bounds
   double v_max_mps = 13.9;
   double kappa_road_1pm = 0.0;
-  double e_psi_bound_rad = 1.5707963267948966;                // paper: pi/2
-  double kappa_bound_1pm = 0.1;                               // paper
-  double lateral_accel_bound_mps2 = 3.0;                      // paper
-  double d_min_m = 1.0;                                       // OBCA safety distance
-  double enlarge_m = 0.5;                                     // margin added to each half-extent
+  double e_psi_bound_rad = 1.5707963267948966;  // paper: pi/2
+  double kappa_bound_1pm = 0.1;                 // paper
+  double lateral_accel_bound_mps2 = 3.0;        // paper
+  double d_min_m = 1.0;                         // OBCA safety distance
+  // The ego is a point in the OBCA constraints, so each vehicle's rectangle
+  // is grown by the ego's half-extents (their Minkowski sum, exact at zero
+  // relative heading) and by a margin, longer along the road: with d_min the
+  // ego keeps 3 m bumper to bumper (SUMO registers a collision below its
+  // 2.5 m minGap) and 1 m side to side (neighbours in adjacent lanes leave
+  // 1.7 m, a truck 1.35 m).
+  double ego_length_m = 4.6, ego_width_m = 1.8;
+  double enlarge_long_m = 2.0;
+  double enlarge_lat_m = 0.0;
   double terminal_y_tol_m = 0.1, terminal_psi_tol_rad = 0.1;  // paper
   // Comfort limits that bound where the ego can be at the end of the horizon (free-space selection).
   double gap_accel_max_mps2 = 2.0, gap_decel_max_mps2 = 3.0;
