@@ -1,6 +1,9 @@
-// vil-recorder: records every sample of every topic of a domain into SQLite.
-// In lockstep mode it is a lockstep participant, so a recording is complete
-// and the same seed gives the same recording.
+// vil-recorder: records every sample of every topic of a domain into SQLite
+// (or of every topic but those given to --exclude). In lockstep mode it is a
+// lockstep participant, so a recording is complete and the same seed gives
+// the same recording.
+#include <algorithm>
+
 #include "vil/dds/topics.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
@@ -12,8 +15,20 @@ int main(int argc, char** argv) {
   vil::node::add_process_options(app, cli, "config/recorder.yaml");
   std::string output;
   app.add_option("--output,-o", output, "recording file to create")->required();
+  std::vector<std::string> excluded;
+  app.add_option("--exclude", excluded, "topics not to record (comma-separated or repeated)")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-recorder", cli.log_level);
+  const auto is_excluded = [&](std::string_view topic) {
+    return std::find(excluded.begin(), excluded.end(), topic) != excluded.end();
+  };
+  for (const auto& topic : excluded) {
+    const bool known = std::any_of(std::begin(vil::dds::kTopics), std::end(vil::dds::kTopics),
+                                   [&](const vil::dds::TopicSpec& t) { return t.name == topic; });
+    if (!known) {
+      return vil::node::refuse_to_start(vil::core::Error{"--exclude: '" + topic + "' is not a topic of this runtime"});
+    }
+  }
   auto options = vil::node::load_process_config(cli, "vil-recorder", "recorder", [](vil::config::ConfigReader&) {});
   if (!options) {
     return vil::node::refuse_to_start(options.error());
@@ -25,6 +40,9 @@ int main(int argc, char** argv) {
   auto& rec = *recording.value();
   (void)rec.set_metadata("mode", cli.mode);
   (void)rec.set_metadata("domain", std::to_string(cli.domain_id));
+  std::string excluded_list;
+  for (const auto& topic : excluded) excluded_list += (excluded_list.empty() ? "" : ",") + topic;
+  (void)rec.set_metadata("excluded_topics", excluded_list);
 
   vil::node::install_stop_signal_handlers();
   auto runtime = vil::node::NodeRuntime::create(options.value());
@@ -43,9 +61,15 @@ int main(int argc, char** argv) {
     if (!reader) {
       reader = participant.generic_reader(spec.name, "recorder");
     }
+    if (!reader) {
+      return vil::node::refuse_to_start(reader.error());
+    }
+    // An excluded topic is still read (every process of a run waits for the
+    // recorder to match each of its writers), not written.
+    if (is_excluded(spec.name)) continue;
     auto topic_id = rec.add_topic(std::string(spec.name), std::string(spec.type_name));
-    if (!reader || !topic_id) {
-      return vil::node::refuse_to_start(!reader ? reader.error() : topic_id.error());
+    if (!topic_id) {
+      return vil::node::refuse_to_start(topic_id.error());
     }
     vil::dds::ReaderBase* base = reader.value();
     const int id = topic_id.value();

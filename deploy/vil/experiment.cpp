@@ -32,6 +32,10 @@ namespace vil::front {
 
 namespace {
 
+// The lockstep protocol's own topics: about two thirds of a run's samples,
+// none of them read by the measurement or the report.
+constexpr std::string_view kUnmeasuredTopics = "clock/tick,clock/ack";
+
 struct RunPlan {
   std::string strategy;
   int seed = 0;
@@ -363,14 +367,14 @@ int cmd_experiment(const ExperimentArgs& args) {
     for (std::size_t next = sup.children().size(); next < plans.size() && next - done < std::size_t(args.jobs);
          ++next) {
       const auto& p = plans[next];
-      ChildSpec spec{
-          "vil",
-          {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed), "--record",
-           p.stem + ".db", "--summary", p.stem + ".json", "--duration-s", std::to_string(args.duration_s), "--domain",
-           std::to_string(args.first_domain + static_cast<int>(next) % 80)},
-          p.stem + ".log",
-          "",
-          {}};
+      ChildSpec spec{"vil",
+                     {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed),
+                      "--record", p.stem + ".db", "--record-exclude", std::string(kUnmeasuredTopics), "--summary",
+                      p.stem + ".json", "--duration-s", std::to_string(args.duration_s), "--domain",
+                      std::to_string(args.first_domain + static_cast<int>(next) % 80)},
+                     p.stem + ".log",
+                     "",
+                     {}};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {

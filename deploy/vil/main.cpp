@@ -43,6 +43,7 @@ struct RunArgs {
   double duration_s = 60.0;
   std::string mode = "lockstep";
   std::string record;
+  std::string record_exclude;  // topics the recorder leaves out, comma-separated
   std::int64_t seed = -1;
   int domain = -1;
   double discovery_timeout_s = 20.0;
@@ -109,6 +110,7 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
     }
     if (p == "vil-recorder") {
       s.args.insert(s.args.end(), {"--output", a.record});
+      if (!a.record_exclude.empty()) s.args.insert(s.args.end(), {"--exclude", a.record_exclude});
     }
     specs.push_back(std::move(s));
   }
@@ -388,6 +390,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"realtime", "lockstep"}))
       ->capture_default_str();
   run_cmd->add_option("--record", run.record, "record every topic into this SQLite file");
+  run_cmd->add_option("--record-exclude", run.record_exclude,
+                      "topics --record leaves out, comma-separated (for example clock/tick,clock/ack)");
   run_cmd->add_option("--seed", run.seed, "traffic seed")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--summary", run.summary, "write the twin's SUMO summary (collisions, ego trip) as JSON");
   run_cmd->add_option("--sumo-binary", run.sumo_binary,

@@ -16,12 +16,14 @@ using vil::test::run_command;
 
 namespace {
 
-std::string record_run(const std::string& tag, int domain, int seed, double duration_s) {
+std::string record_run(const std::string& tag, int domain, int seed, double duration_s,
+                       const std::string& extra_args = "") {
   const auto path = vil::test::temp_file(tag, ".db");
   vil::test::remove_recording(path);
   const auto r = run_command(bin("vil") + " run --mode lockstep --scenario " + VIL_DEPLOY_DIR +
                              "/scenarios/short.yaml --duration-s " + std::to_string(duration_s) + " --seed " +
-                             std::to_string(seed) + " --domain " + std::to_string(domain) + " --record " + path);
+                             std::to_string(seed) + " --domain " + std::to_string(domain) + " --record " + path + " " +
+                             extra_args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return path;
 }
@@ -89,6 +91,36 @@ TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessAndEveryTopicFlows) 
   EXPECT_EQ(count["clock/tick"], 1002u);  // handshake 0, ticks 1..1000, closing tick
   // 20 Hz: the first at tick 1 (0.01 s), then every 50 ms from 0.05 s to 10.0 s.
   EXPECT_EQ(count["control/command"], 201u);
+  vil::test::remove_recording(path);
+}
+
+TEST(LockstepRun, RecordExcludeLeavesOutTheNamedTopicsAndKeepsEveryOther) {
+  const auto path = record_run("exclude", 35, 1, 2.0, "--record-exclude clock/tick,clock/ack");
+  auto reader = vil::recording::RecordingReader::open(path);
+  ASSERT_TRUE(reader.ok());
+  std::map<std::string, std::uint64_t> count;
+  ASSERT_TRUE(reader.value()
+                  ->for_each("",
+                             [&](const vil::recording::RecordedSample& s) {
+                               ++count[s.topic];
+                               return true;
+                             })
+                  .ok());
+  EXPECT_EQ(count["clock/tick"], 0u);
+  EXPECT_EQ(count["clock/ack"], 0u);
+  // The lockstep still ran and the recorder was still its participant: every step's state is there.
+  EXPECT_EQ(count["control/command"], 41u);  // 20 Hz over 2 s, and the first at tick 1
+  EXPECT_GT(count["localization"], 0u);
+  EXPECT_GT(count["vehicle/state"] + count["actuator/status"], 0u);
+  vil::test::remove_recording(path);
+}
+
+TEST(LockstepRun, RecorderRefusesToExcludeATopicThatDoesNotExist) {
+  const auto path = vil::test::temp_file("exclude_bad", ".db");
+  vil::test::remove_recording(path);
+  const auto r = run_command(bin("vil-recorder") + " --domain 36 --mode lockstep --exclude clock/tock -o " + path, 20);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--exclude: 'clock/tock' is not a topic"), std::string::npos) << r.output;
   vil::test::remove_recording(path);
 }
 

@@ -29,13 +29,22 @@ SurroundingVehicleState car(double s, double lane, double v) {
   return c;
 }
 
+// These tests judge the plan, not its solve time (bench_planner measures
+// that): the CPU limit is lifted so that a slow build (the sanitizer tier)
+// still reaches the solution the limit would cut off.
+NlpSettings settings_without_time_limit() {
+  NlpSettings s;
+  s.max_cpu_time_s = 1e6;
+  return s;
+}
+
 LaneChangeSolution plan(LaneChangeProblem& p) {
   const auto fs = select_free_space(p, 0.5 * kLaneWidth, 4.6);
   EXPECT_TRUE(fs.has_value());
   if (fs) {
     p.free_space = *fs;
   }
-  return solve_lane_change(p, NlpSettings{});
+  return solve_lane_change(p, settings_without_time_limit());
 }
 
 void expect_valid(const LaneChangeProblem& p, const LaneChangeSolution& sol) {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <fstream>
+#include <thread>
 #include <tuple>
 
 #include "vil/log/log.hpp"
@@ -175,9 +177,9 @@ core::Status NodeRuntime::wire() {
 }
 
 void NodeRuntime::add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t)> fn,
-                               std::int64_t phase_ns) {
+                               std::int64_t phase_ns, std::string thread) {
   const std::int64_t period = period_ns_from_rate(rate_hz);
-  tasks_.push_back(Task{std::move(name), core::PeriodicSchedule(period, phase_ns), phase_ns,
+  tasks_.push_back(Task{std::move(name), core::PeriodicSchedule(period, phase_ns), phase_ns, std::move(thread),
                         metrics::LoopTiming(period), std::move(fn)});
 }
 
@@ -194,9 +196,9 @@ void NodeRuntime::publish_heartbeat(std::int64_t /*now_ns*/) {
   heartbeat_writer_->publish(heartbeat_);
 }
 
-void NodeRuntime::run_due_tasks(std::int64_t now_ns) {
+void NodeRuntime::run_due_tasks(std::int64_t now_ns, const std::string* thread) {
   for (auto& task : tasks_) {
-    if (!task.schedule.is_due(now_ns)) {
+    if ((thread != nullptr && task.thread != *thread) || !task.schedule.is_due(now_ns)) {
       continue;
     }
     task.timing.on_iteration(task.schedule.next_due_ns(), now_ns);
@@ -326,15 +328,28 @@ int NodeRuntime::run_realtime() {
   }
   set_health(msg::HEALTH_OK, "");
   const std::int64_t duration = core::s_to_ns(options_.duration_s);
+  std::vector<std::thread> task_threads;
+  std::vector<std::string> thread_names;
+  for (const auto& task : tasks_) {
+    if (!task.thread.empty() &&
+        std::find(thread_names.begin(), thread_names.end(), task.thread) == thread_names.end()) {
+      thread_names.push_back(task.thread);
+    }
+  }
+  task_threads_stop_ = false;
+  for (const auto& name : thread_names) {
+    task_threads.emplace_back([this, &name, start, duration] { run_task_thread(name, start, duration); });
+  }
+  const std::string main_thread;
   while (!stop_requested()) {
     const std::int64_t now = clock_->now_ns();
     if (duration > 0 && now - start >= duration) {
       break;
     }
-    run_due_tasks(now);
+    run_due_tasks(now, &main_thread);
     std::int64_t next = now + kWaitSliceNs;
     for (const auto& task : tasks_) {
-      next = std::min(next, task.schedule.next_due_ns());
+      if (task.thread.empty()) next = std::min(next, task.schedule.next_due_ns());
     }
     const std::int64_t timeout = next - clock_->now_ns();
     if (timeout > 0) {
@@ -342,7 +357,25 @@ int NodeRuntime::run_realtime() {
     }
     participant_->drain_readers();
   }
+  task_threads_stop_ = true;
+  for (auto& t : task_threads) t.join();
   return 0;
+}
+
+void NodeRuntime::run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns) {
+  while (!stop_requested() && !task_threads_stop_) {
+    const std::int64_t now = clock_->now_ns();
+    if (duration_ns > 0 && now - start_ns >= duration_ns) {
+      break;
+    }
+    run_due_tasks(now, &thread);
+    std::int64_t next = now + kWaitSliceNs;
+    for (const auto& task : tasks_) {
+      if (task.thread == thread) next = std::min(next, task.schedule.next_due_ns());
+    }
+    const std::int64_t timeout = next - clock_->now_ns();
+    if (timeout > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(timeout));
+  }
 }
 
 int NodeRuntime::run_lockstep_master() {

@@ -7,6 +7,7 @@
 
 #include "localization.h"
 #include "spat.h"
+#include "vil/core/latest_value.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/twin/scenario.hpp"
@@ -101,6 +102,8 @@ class TwinNode {
     spat_writer_ = spat.value();
     ego_ = {scenario_.ego.start_s_m, (scenario_.ego.lane + 0.5) * world_->frame().lane_width_m, 0.0,
             scenario_.ego.speed_mps};
+    world_ego_ = ego_;
+    ego_to_world_.publish(ego_);
     if (config_.vehicle_link == "can") {
       if (auto ok = wire_vehicle(); !ok) {
         return ok;
@@ -112,8 +115,10 @@ class TwinNode {
     }
     runtime_.add_periodic("world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); });
     runtime_.add_periodic("spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); });
-    runtime_.add_periodic("localization", config_.localization_rate_hz,
-                          [this](std::int64_t /*now*/) { publish_localization(); });
+    // Localization reads the virtual vehicle's truth: it runs where the vehicle does.
+    runtime_.add_periodic(
+        "localization", config_.localization_rate_hz, [this](std::int64_t /*now*/) { publish_localization(); }, 0,
+        channel_ ? kVehicleThread : "");
     return vil::core::Ok{};
   }
 
@@ -243,7 +248,10 @@ class TwinNode {
     link_.reset(start);
     received_.reserve(64);
     to_send_.reserve(8);
-    runtime_.add_periodic("vehicle", config_.vehicle_rate_hz, [this](std::int64_t now) { step_vehicle(now); });
+    // Its own thread in real time: a slow SUMO step must not hold back the
+    // vehicle's CAN frames (the actuator unit's receive timeout is 50 ms).
+    runtime_.add_periodic(
+        "vehicle", config_.vehicle_rate_hz, [this](std::int64_t now) { step_vehicle(now); }, 0, kVehicleThread);
     spdlog::info("virtual vehicle on CAN bus {}", uri);
     return vil::core::Ok{};
   }
@@ -260,16 +268,20 @@ class TwinNode {
     }
     const auto& truth = link_.truth();
     ego_ = {truth.x_m, truth.y_m, truth.heading_rad, truth.speed_mps};
+    ego_to_world_.publish(ego_);
   }
 
   void step_world(std::int64_t now_ns) {
-    if (!channel_ && started_) {
-      ego_.s_m += ego_.speed_mps * (vil::core::ns_to_s(now_ns) - last_step_s_);
+    if (channel_) {
+      world_ego_ = ego_to_world_.read();
+    } else {
+      if (started_) ego_.s_m += ego_.speed_mps * (vil::core::ns_to_s(now_ns) - last_step_s_);
+      world_ego_ = ego_;
     }
     started_ = true;
     last_step_s_ = vil::core::ns_to_s(now_ns);
     follow_actual_lights(now_ns);
-    world_->set_ego_pose(ego_.s_m, ego_.y_route_m, ego_.heading_rad);
+    world_->set_ego_pose(world_ego_.s_m, world_ego_.y_route_m, world_ego_.heading_rad);
     if (auto ok = world_->step(); !ok) {
       spdlog::error("SUMO: {}; stopping the run", ok.error().message);
       vil::node::request_stop();
@@ -277,7 +289,7 @@ class TwinNode {
     }
     if (world_->ego_finished() && !finish_logged_) {
       finish_logged_ = true;
-      spdlog::info("ego reached the end of its route (s = {:.0f} m) at t = {:.1f} s", ego_.s_m, last_step_s_);
+      spdlog::info("ego reached the end of its route (s = {:.0f} m) at t = {:.1f} s", world_ego_.s_m, last_step_s_);
       if (config_.end_run_at_route_end) {
         runtime_.request_finish();
       }
@@ -383,7 +395,12 @@ class TwinNode {
   TwinConfig config_;
   vil::twin::Scenario scenario_;
   std::unique_ptr<vil::twin::SumoWorld> world_;
+  static constexpr const char* kVehicleThread = "vehicle";
+  // The ego's pose where the vehicle is stepped (the vehicle thread with a
+  // CAN link, else the main one), and the copy the world step works from.
   EgoPose ego_{};
+  EgoPose world_ego_{};
+  vil::core::LatestValue<EgoPose> ego_to_world_;
   std::mt19937_64 noise_rng_{config_.seed ^ 0x9e3779b97f4a7c15ULL};
   std::normal_distribution<double> gauss_{0.0, 1.0};
   vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{}};

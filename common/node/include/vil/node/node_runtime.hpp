@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -81,8 +82,13 @@ class NodeRuntime {
   // Registers a periodic task (configure time only; never from inside run()).
   // phase_ns delays its every period against the process's other tasks (a
   // task that consumes in the same period what another one published).
+  // In real-time mode, tasks naming the same `thread` run on a thread of
+  // their own, so that a slow task of the main thread (a SUMO step) cannot
+  // delay them; they must share no unguarded state with the main thread and
+  // read no DDS topic (readers are served on the main thread). In lockstep
+  // every task runs on the main thread, in registration order.
   void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn,
-                    std::int64_t phase_ns = 0);
+                    std::int64_t phase_ns = 0, std::string thread = {});
   // A CAN link taking part in lockstep (configure time only).
   void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
   // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
@@ -110,7 +116,9 @@ class NodeRuntime {
   explicit NodeRuntime(RuntimeOptions options);
   core::Status wire();
   void publish_heartbeat(std::int64_t now_ns);
-  void run_due_tasks(std::int64_t now_ns);
+  // thread: only the tasks of that thread ("" the main one); nullptr: all of them.
+  void run_due_tasks(std::int64_t now_ns, const std::string* thread = nullptr);
+  void run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns);
   void release(const std::vector<msg::SampleRef>& manifest);
   void append_can_refs(std::vector<msg::SampleRef>& refs) const;
   void poll_can();
@@ -126,6 +134,7 @@ class NodeRuntime {
     std::string name;
     core::PeriodicSchedule schedule;
     std::int64_t phase_ns;
+    std::string thread;
     metrics::LoopTiming timing;
     std::function<void(std::int64_t)> fn;
   };
@@ -150,6 +159,7 @@ class NodeRuntime {
   std::uint64_t ticks_completed_ = 0;
   bool acked_any_ = false;
   bool finish_requested_ = false;
+  std::atomic<bool> task_threads_stop_{false};
   bool peers_ever_matched_ = false;
   std::vector<CanChannel*> can_channels_;
   std::vector<std::function<void(const msg::Heartbeat&, std::int64_t)>> heartbeat_callbacks_;
