@@ -234,7 +234,7 @@ bool NodeRuntime::manifest_satisfied(const std::vector<msg::SampleRef>& manifest
 }
 
 bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s,
-                             const std::function<std::string()>& what) {
+                             const std::function<std::string()>& what, bool can_frames) {
   const core::SteadyClock wall;
   const std::int64_t deadline = wall.now_ns() + core::s_to_ns(timeout_s);
   while (!done()) {
@@ -245,7 +245,7 @@ bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s
       spdlog::error("lockstep: gave up after {:.1f} s: {}", timeout_s, what());
       return false;
     }
-    participant_->wait(can_channels_.empty() ? kWaitSliceNs / 4 : 200'000);
+    participant_->wait(can_frames && !can_channels_.empty() ? 200'000 : kWaitSliceNs / 4);
     participant_->drain_readers();
     poll_can();
   }
@@ -407,7 +407,7 @@ int NodeRuntime::run_lockstep_master() {
   std::string unmatched;
   const bool ready = wait_until(
       [&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
-      options_.discovery_timeout_s, [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); });
+      options_.discovery_timeout_s, [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); }, false);
   if (!ready) {
     return stop_requested() ? 0 : kExitPeersNeverMatched;
   }
@@ -428,7 +428,7 @@ int NodeRuntime::run_lockstep_master() {
     const auto t = static_cast<std::int64_t>(k) * step;
     lockstep_clock_->set_ns(t);
     if (!wait_until([&] { return manifest_satisfied(peer_refs_, &waiting); }, options_.lockstep_timeout_s,
-                    [&] { return "tick " + std::to_string(k) + ": waiting for " + waiting; })) {
+                    [&] { return "tick " + std::to_string(k) + ": waiting for " + waiting; }, true)) {
       return stop_requested() ? 0 : kExitLockstepFailed;
     }
     release(peer_refs_);
@@ -465,7 +465,7 @@ int NodeRuntime::run_lockstep_master() {
     acked_by_.clear();
     tick_writer_->publish(tick_);
     participant_->publications().clear();
-    if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks)) {
+    if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks, false)) {
       return kExitLockstepFailed;
     }
     ticks_completed_ = k;
@@ -483,7 +483,9 @@ int NodeRuntime::run_lockstep_follower() {
   std::int64_t last_progress = wall.now_ns();
   std::string waiting;
   while (!stop_requested()) {
-    participant_->wait(can_channels_.empty() ? kWaitSliceNs : 200'000);
+    // A tick wakes the wait (DDS); CAN frames are not in the wait set, so
+    // they are polled for at 200 us only while a tick is held for them.
+    participant_->wait(pending_tick_ && !can_channels_.empty() ? 200'000 : kWaitSliceNs);
     participant_->drain_readers();
     poll_can();
     const double idle_s = core::ns_to_s(wall.now_ns() - last_progress);

@@ -126,7 +126,10 @@ class NodeRuntime {
   int run_realtime();
   int run_lockstep_master();
   int run_lockstep_follower();
-  bool wait_until(const std::function<bool()>& done, double timeout_s, const std::function<std::string()>& what);
+  // can_frames: what is waited for may include CAN frames, which the DDS
+  // wait set does not see: they are polled for every 200 us.
+  bool wait_until(const std::function<bool()>& done, double timeout_s, const std::function<std::string()>& what,
+                  bool can_frames);
   void print_summary() const;
   void write_metrics() const;
 
