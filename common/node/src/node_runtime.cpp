@@ -347,11 +347,7 @@ int NodeRuntime::run_realtime() {
       break;
     }
     run_due_tasks(now, &main_thread);
-    std::int64_t next = now + kWaitSliceNs;
-    for (const auto& task : tasks_) {
-      if (task.thread.empty()) next = std::min(next, task.schedule.next_due_ns());
-    }
-    const std::int64_t timeout = next - clock_->now_ns();
+    const std::int64_t timeout = next_due_ns(now, main_thread) - clock_->now_ns();
     if (timeout > 0) {
       participant_->wait(timeout);
     }
@@ -362,6 +358,14 @@ int NodeRuntime::run_realtime() {
   return 0;
 }
 
+std::int64_t NodeRuntime::next_due_ns(std::int64_t now_ns, const std::string& thread) const {
+  std::int64_t next = now_ns + kWaitSliceNs;
+  for (const auto& task : tasks_) {
+    if (task.thread == thread) next = std::min(next, task.schedule.next_due_ns());
+  }
+  return next;
+}
+
 void NodeRuntime::run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns) {
   while (!stop_requested() && !task_threads_stop_) {
     const std::int64_t now = clock_->now_ns();
@@ -369,11 +373,7 @@ void NodeRuntime::run_task_thread(const std::string& thread, std::int64_t start_
       break;
     }
     run_due_tasks(now, &thread);
-    std::int64_t next = now + kWaitSliceNs;
-    for (const auto& task : tasks_) {
-      if (task.thread == thread) next = std::min(next, task.schedule.next_due_ns());
-    }
-    const std::int64_t timeout = next - clock_->now_ns();
+    const std::int64_t timeout = next_due_ns(now, thread) - clock_->now_ns();
     if (timeout > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(timeout));
   }
 }

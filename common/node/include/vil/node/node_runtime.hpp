@@ -118,6 +118,8 @@ class NodeRuntime {
   void publish_heartbeat(std::int64_t now_ns);
   // thread: only the tasks of that thread ("" the main one); nullptr: all of them.
   void run_due_tasks(std::int64_t now_ns, const std::string* thread = nullptr);
+  // The next due time of the tasks of `thread`, at most one wait slice after now.
+  std::int64_t next_due_ns(std::int64_t now_ns, const std::string& thread) const;
   void run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns);
   void release(const std::vector<msg::SampleRef>& manifest);
   void append_can_refs(std::vector<msg::SampleRef>& refs) const;
