@@ -21,7 +21,10 @@ ASAN_OPTIONS="${ASAN_OPTIONS:-$asan}" \
 # Fast DDS 2.9.1 deletes a statistics object through a base pointer of
 # another size when a reader goes (RTPSReader's destructor, inside the
 # library): the integration tier, where the real participants run, cannot
-# check sized deletes. Everything else stays on.
+# check sized deletes. Everything else stays on. One test at a time: an
+# integration test runs up to four instrumented processes with real-time
+# loops, and two such tests at once overload two cores (stalls past the
+# actuator unit's timeouts, discovery late by seconds).
 ASAN_OPTIONS="${ASAN_OPTIONS:-$asan:new_delete_type_mismatch=0}" \
-  ctest --test-dir "$root/build/sanitize" --output-on-failure -L '^integration$' -j 2 "$@" || status=$?
+  ctest --test-dir "$root/build/sanitize" --output-on-failure -L '^integration$' -j 1 "$@" || status=$?
 exit $status

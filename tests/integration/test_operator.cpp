@@ -96,7 +96,10 @@ TEST(Operator, ALatchedFaultHoldsUntilTheOperatorResetsIt) {
   ASSERT_GE(engaged, 0);
   ASSERT_GT(failsafe, engaged);
   EXPECT_EQ(r.op.exit_code, 0) << r.op.output;
-  EXPECT_NE(r.op.output.find("FAILSAFE -> INIT"), std::string::npos) << r.op.output;
+  // The 10 Hz status may already show READY (INIT passes in one cycle when
+  // every stream is healthy): the reset is shown by leaving FAILSAFE.
+  EXPECT_NE(r.op.output.find("vil-actuator: FAILSAFE -> "), std::string::npos) << r.op.output;
+  EXPECT_EQ(r.op.output.find("-> FAILSAFE"), std::string::npos) << r.op.output;
   for (const auto& [t, s] : r.states) {
     if (t > failsafe && t < r.op_started_ns) {
       EXPECT_EQ(s, vil::msg::ACTUATOR_FAILSAFE) << "the fault did not stay latched";

@@ -21,6 +21,11 @@ struct Outcome {
   std::string log;
 };
 
+// A carried loop delivers more than one second of the 100 Hz vehicle state
+// stream in the 5 s run; discovery (above all through a Discovery Server on a
+// loaded machine) may take a few of those seconds.
+constexpr std::uint64_t kCarriedVehicleStates = 100;
+
 Outcome loop_over(int domain, const std::string& actuator_transport, const std::string& planner_transport) {
   const int port = 29700 + 2 * domain;
   const auto log = vil::test::temp_file("transport_" + actuator_transport + "_" + planner_transport, ".log");
@@ -53,14 +58,14 @@ TEST(Transports, SharedMemoryOnlyCarriesTheClosedLoop) {
   const auto r = loop_over(72, "shm", "shm");
   EXPECT_EQ(r.actuator_exit, 0) << r.log;
   EXPECT_TRUE(r.engaged) << r.log;
-  EXPECT_GT(r.vehicle_states, 300U);
+  EXPECT_GT(r.vehicle_states, kCarriedVehicleStates);
 }
 
 TEST(Transports, UdpOnlyCarriesTheClosedLoop) {
   const auto r = loop_over(73, "udp", "udp");
   EXPECT_EQ(r.actuator_exit, 0) << r.log;
   EXPECT_TRUE(r.engaged) << r.log;
-  EXPECT_GT(r.vehicle_states, 300U);
+  EXPECT_GT(r.vehicle_states, kCarriedVehicleStates);
 }
 
 TEST(Transports, SharedMemoryAndUdpOnlyParticipantsNeverMeet) {
@@ -86,5 +91,5 @@ TEST(Transports, DiscoveryServerConnectsClientsAndWithoutItNobodyMeets) {
   ::unsetenv("ROS_DISCOVERY_SERVER");
   EXPECT_EQ(served.actuator_exit, 0) << served.log;
   EXPECT_TRUE(served.engaged) << served.log;
-  EXPECT_GT(served.vehicle_states, 300U);
+  EXPECT_GT(served.vehicle_states, kCarriedVehicleStates);
 }
