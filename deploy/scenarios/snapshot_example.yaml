@@ -1,5 +1,6 @@
 # A planner snapshot for `vil plan` (or `build/bin/vil-plan`). Every key is
-# required. Coordinates are along the route: s in metres from the route start,
+# required but a signal's green_elapsed_s and a vehicle's turn_signal
+# (none | left | right | hazard; none when absent). Coordinates are along the route: s in metres from the route start,
 # lanes counted from the right (0), lateral offsets from the lane centre.
 # `vil dump RECORDING --snapshot-at T` writes one from a recording.
 time_s: 120.0
@@ -16,5 +17,6 @@ ego:
 vehicles:                     # surrounding vehicles, constant-speed prediction
   - {lane_index: 0, s_m: 1095.0, lateral_offset_m: 0.0, speed_mps: 0.0, length_m: 4.6, width_m: 1.8}
   - {lane_index: 1, s_m: 960.0, lateral_offset_m: 0.0, speed_mps: 10.0, length_m: 4.6, width_m: 1.8}
-signals:                      # SPaT per signal ahead
+signals:                      # SPaT per signal ahead; a GREEN may carry green_elapsed_s, the time since its
+                              # onset (the blocked-queue rule: a head standing at the line after lost time + headway)
   - {stop_line_s_m: 1120.0, lanes: ["0", "1"], phase: RED, remaining_s: 12.0}

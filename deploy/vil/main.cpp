@@ -199,11 +199,23 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
   vil::msg::Spat spat;
   vil::msg::ActuatorStatus status;
   bool have_loc = false;
+  // Per signal, the stamp of the SPaT that first showed its current green.
+  std::map<std::pair<std::string, int>, std::int64_t> green_since_ns;
+  const auto watch_greens = [&](std::int64_t stamp_ns) {
+    for (const auto& g : spat.signals()) {
+      const auto key = std::make_pair(g.intersection_id(), static_cast<int>(g.signal_group()));
+      if (g.phase() != vil::msg::PHASE_GREEN) {
+        green_since_ns[key] = -1;
+      } else if (green_since_ns.count(key) != 0 && green_since_ns[key] < 0) {
+        green_since_ns[key] = stamp_ns;
+      }
+    }
+  };
   auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
     if (s.source_stamp_ns > t_ns) return true;
     if (s.topic == vil::dds::topic::kLocalization) have_loc = vil::dds::from_cdr(s.data, loc) || have_loc;
     if (s.topic == vil::dds::topic::kWorldVehicles) (void)vil::dds::from_cdr(s.data, world);
-    if (s.topic == vil::dds::topic::kSpat) (void)vil::dds::from_cdr(s.data, spat);
+    if (s.topic == vil::dds::topic::kSpat && vil::dds::from_cdr(s.data, spat)) watch_greens(s.source_stamp_ns);
     if (s.topic == vil::dds::topic::kActuatorStatus) (void)vil::dds::from_cdr(s.data, status);
     return true;
   });
@@ -221,17 +233,27 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
       loc.s_m(), loc.speed_mps(), loc.e_y_m(), loc.e_psi_rad(), loc.lane_index(), status.wheel_torque_request_nm());
   std::printf("vehicles:%s\n", world.vehicles().empty() ? " []" : "");
   for (const auto& v : world.vehicles()) {
+    const char* turn = v.turn_signal() == vil::msg::TURN_SIGNAL_LEFT     ? "left"
+                       : v.turn_signal() == vil::msg::TURN_SIGNAL_RIGHT  ? "right"
+                       : v.turn_signal() == vil::msg::TURN_SIGNAL_HAZARD ? "hazard"
+                                                                         : "none";
     std::printf(
         "  - {lane_index: %d, s_m: %.6f, lateral_offset_m: %.6f, speed_mps: %.6f, length_m: %.3f, "
-        "width_m: %.3f}\n",
-        v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m());
+        "width_m: %.3f, turn_signal: %s}\n",
+        v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m(), turn);
   }
   std::printf("signals:%s\n", spat.signals().empty() ? " []" : "");
   for (const auto& s : spat.signals()) {
     std::string lanes;
     for (const auto l : s.lane_indices()) lanes += (lanes.empty() ? "\"" : ", \"") + std::to_string(l) + "\"";
-    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f}\n", s.stop_line_s_m(),
-                lanes.c_str(), vil::front::phase_name(s), s.remaining_s());
+    // A green whose onset the recording holds carries its age (the planner's blocked-queue rule needs it).
+    const auto since = green_since_ns.find(std::make_pair(s.intersection_id(), static_cast<int>(s.signal_group())));
+    const std::string elapsed =
+        s.phase() == vil::msg::PHASE_GREEN && since != green_since_ns.end() && since->second >= 0
+            ? fmt::format(", green_elapsed_s: {:.6f}", 1e-9 * static_cast<double>(t_ns - since->second))
+            : "";
+    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f%s}\n", s.stop_line_s_m(),
+                lanes.c_str(), vil::front::phase_name(s), s.remaining_s(), elapsed.c_str());
   }
   return 0;
 }

@@ -45,6 +45,13 @@ vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) 
                            v.number("s_m", -1e6, 1e6), v.number("lateral_offset_m", -5.0, 5.0),
                            v.number("speed_mps", 0.0, 60.0), v.number("length_m", 1.0, 30.0),
                            v.number("width_m", 0.5, 4.0)});
+    if (v.has("turn_signal")) {
+      const auto signal = v.choice("turn_signal", {"none", "left", "right", "hazard"});
+      in.vehicles.back().turn_signal = signal == "left"    ? vp::TurnSignal::kLeft
+                                       : signal == "right" ? vp::TurnSignal::kRight
+                                       : signal == "hazard" ? vp::TurnSignal::kHazard
+                                                            : vp::TurnSignal::kNone;
+    }
   }
   for (auto& s : r.section_list("signals")) {
     vp::ObservedSignal sig;
@@ -54,6 +61,9 @@ vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) 
     }
     sig.phase = read_phase(s);
     sig.remaining_s = s.number("remaining_s", 0.0, 600.0);
+    if (s.has("green_elapsed_s")) {
+      sig.green_elapsed_s = s.number("green_elapsed_s", 0.0, 600.0);
+    }
     in.signals.push_back(sig);
   }
   return in;

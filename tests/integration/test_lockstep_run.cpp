@@ -173,6 +173,38 @@ TEST(LockstepRun, ExampleSnapshotChangesLaneAwayFromTheQueue) {
   EXPECT_EQ(points, 50u) << "expected 50 trajectory points";
 }
 
+// A green 8 s old at 1120 m; in lane 0 a car stands 2 m before the line and
+// `lane_0_vehicle` is a second one (with its turn signal, if any).
+std::string green_snapshot(const std::string& lane_0_vehicle) {
+  const auto path = vil::test::temp_file("green_snapshot", ".yaml");
+  std::ofstream(path)
+      << "time_s: 100\nstrategy: proposed\n"
+      << "road: {lane_count: 2, lane_width_m: 3.5, speed_limit_mps: 13.9}\n"
+      << "ego: {s_m: 1000, speed_mps: 10, e_y_m: 0, e_psi_rad: 0, lane_index: 0, torque_nm: 0, "
+      << "curvature_1pm: 0}\n"
+      << "vehicles:\n"
+      << "  - {lane_index: 0, s_m: 1118, lateral_offset_m: 0, speed_mps: 0, length_m: 4.6, width_m: 1.8}\n"
+      << "  - " << lane_0_vehicle << "\n"
+      << "signals:\n"
+      << "  - {stop_line_s_m: 1120, lanes: [\"0\", \"1\"], phase: GREEN, remaining_s: 20, "
+      << "green_elapsed_s: 8}\n";
+  return path;
+}
+
+TEST(LockstepRun, ASnapshotsGreenAgeAndTurnSignalsReachTheLaneSelector) {
+  const std::string car = "{lane_index: 0, s_m: 1060, lateral_offset_m: 0, speed_mps: 0, length_m: 4.6, width_m: 1.8";
+  const auto blocked = run_command(bin("vil") + " plan " + green_snapshot(car + "}"));
+  ASSERT_EQ(blocked.exit_code, 0) << blocked.output;
+  EXPECT_NE(blocked.output.find("standing at the stop line in green: blocked"), std::string::npos) << blocked.output;
+  EXPECT_NE(blocked.output.find("\"target_lane\":1"), std::string::npos) << blocked.output;
+  const auto turner = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: left}"));
+  ASSERT_EQ(turner.exit_code, 0) << turner.output;
+  EXPECT_NE(turner.output.find("signals a left turn"), std::string::npos) << turner.output;
+  const auto bad = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: up}"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("'vehicles[1].turn_signal': value 'up' is not one of"), std::string::npos) << bad.output;
+}
+
 TEST(LockstepRun, BadSnapshotIsRefusedWithTheKey) {
   const auto snapshot = vil::test::temp_file("badsnap", ".yaml");
   std::ofstream(snapshot) << "time_s: 1\nstrategy: greedy\n";

@@ -264,3 +264,31 @@ TEST(SumoWorld, EgoEntersOnlyWhereTheTrafficAroundItNeedNotBrakeHard) {
   }
   EXPECT_GT(waited_s, 0.0) << "neither seed needed to wait for a gap: the test no longer covers the case";
 }
+
+// The planner's rule for a shared through/left lane relies on the world
+// reporting SUMO's indicators: a left-turning car waiting in lane 1 shows its
+// left blinker, a through car waiting there does not.
+TEST(SumoWorld, WaitingLeftTurnersShowTheirLeftIndicatorAndThroughCarsDoNot) {
+  auto world = open_world(load_scenario("short.yaml", 0.0), 2);
+  ASSERT_TRUE(world);
+  ASSERT_FALSE(world->signals().empty());
+  const double ego_s = world->signals().front().stop_line_s_m - 120.0;  // the first light's queue in range
+  int turners = 0, turners_blinking = 0, through = 0, through_blinking = 0;
+  for (int k = 0; k < 3000; ++k) {
+    world->set_ego_pose(ego_s, 1.75, 0.0);
+    ASSERT_TRUE(world->step().ok());
+    for (const auto& v : world->vehicles()) {
+      if (v.lane_index != 1 || v.speed_mps > 0.1) continue;
+      const bool blinking = v.turn_signal == vil::twin::TurnSignal::kLeft;
+      const bool turner = v.id.rfind("left_", 0) == 0;
+      turners += turner ? 1 : 0;
+      turners_blinking += turner && blinking ? 1 : 0;
+      through += turner ? 0 : 1;
+      through_blinking += !turner && blinking ? 1 : 0;
+    }
+  }
+  ASSERT_GT(turners, 50) << "no left-turner waited in lane 1: the test no longer covers the case";
+  ASSERT_GT(through, 50);
+  EXPECT_GT(turners_blinking, 0.9 * turners);
+  EXPECT_LT(through_blinking, 0.1 * through);
+}

@@ -143,3 +143,43 @@ TEST(LaneChange, TheEgosBodyKeepsThreeMetresBumperToBumperFromEveryVehicle) {
     }
   }
 }
+
+TEST(LaneChangeObstacles, KeepsTheNearestPerLaneAndSideAndTheFreeSpaceBounds) {
+  auto p = base_problem(10.0);
+  // A queue of six in the current lane ahead, three behind in each lane, and
+  // a gap far behind in the target lane that the free space is taken to use.
+  for (double s : {15.0, 25.0, 35.0, 45.0, 55.0, 65.0}) p.vehicles.push_back(car(s, 0, 5.0));
+  for (double s : {-10.0, -20.0, -30.0}) p.vehicles.push_back(car(s, 0, 5.0));
+  for (double s : {-12.0, -24.0, -36.0}) p.vehicles.push_back(car(s, 1, 5.0));
+  p.free_space.rear_vehicle = 11;   // target lane at -36 m
+  p.free_space.front_vehicle = 10;  // target lane at -24 m
+  keep_nearest_obstacles(p, kLaneWidth, 2);
+  std::vector<double> kept;
+  for (const auto& v : p.vehicles) kept.push_back(v.s_m + 1000.0 * std::round(v.e_y_m / kLaneWidth));
+  EXPECT_EQ(kept, (std::vector<double>{15.0, 25.0, -10.0, -20.0, 988.0, 976.0, 964.0}));
+  ASSERT_EQ(p.free_space.rear_vehicle, 6);
+  ASSERT_EQ(p.free_space.front_vehicle, 5);
+  EXPECT_DOUBLE_EQ(p.vehicles[6].s_m, -36.0);
+  EXPECT_DOUBLE_EQ(p.vehicles[5].s_m, -24.0);
+}
+
+TEST(LaneChangeObstacles, APlanAgainstTheNearestKeepsDminFromEveryVehicleOfADenseRoad) {
+  auto full = base_problem(10.0);
+  for (int k = -3; k <= 3; ++k) {
+    full.vehicles.push_back(car(25.0 * k + 12.5, 0, 10.0));
+  }
+  for (int k = -4; k <= 6; ++k) {
+    if (k < 0 || k > 2) full.vehicles.push_back(car(18.0 * k, 1, 10.0));  // a gap from -18 to 54 m
+  }
+  const auto fs = select_free_space(full, 0.5 * kLaneWidth, 4.6);
+  ASSERT_TRUE(fs);
+  full.free_space = *fs;
+  auto pruned = full;
+  keep_nearest_obstacles(pruned, kLaneWidth, 2);
+  EXPECT_LE(pruned.vehicles.size(), 8U);
+  const auto sol = solve_lane_change(pruned, settings_without_time_limit());
+  ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
+  for (const auto& v : check_lane_change_plan(full, sol, 1e-4)) {
+    ADD_FAILURE() << v;
+  }
+}

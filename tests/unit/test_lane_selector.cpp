@@ -231,3 +231,107 @@ TEST(TargetLane, RedQueueInTheCurrentLaneSendsTheEgoToTheFreeLane) {
   EXPECT_EQ(d.lanes[1].c_pass, CPass::kPass);
   EXPECT_EQ(d.target_lane, 1);
 }
+
+namespace {
+
+// Green at a stop line 100 m ahead; lane 1's queue head stands `head_gap_m`
+// before the line (speed `head_speed_mps`); the green is `elapsed_s` old.
+LaneSelectorInput green_with_head(double head_gap_m, double head_speed_mps, double elapsed_s) {
+  auto l0 = lane(0, LightPhase::kGreen, 25, 100);
+  auto l1 = lane(1, LightPhase::kGreen, 25, 100, FrontVehicle{60, head_speed_mps});
+  l1.queue_head = FrontVehicle{100 - head_gap_m, head_speed_mps};
+  l0.green_elapsed_s = l1.green_elapsed_s = elapsed_s;
+  return ego_at(0, 10, 1, {l0, l1});
+}
+
+}  // namespace
+
+TEST(BlockedQueueRule, AHeadStillStandingAtTheStopLineAfterLostTimeAndHeadwayBlocksTheLane) {
+  // 2 s lost time + 2 s headway: at 5 s the head should be moving.
+  const auto d = select_lane(green_with_head(3.0, 0.0, 5.0), kParams);
+  EXPECT_EQ(d.lanes[1].arrival_case, ArrivalCase::kBlockedQueue);
+  EXPECT_EQ(d.lanes[1].c_pass, CPass::kNonPass);
+  EXPECT_FALSE(std::isfinite(d.lanes[1].arrival_time_s));
+  EXPECT_EQ(d.lanes[0].c_pass, CPass::kPass);
+  EXPECT_EQ(d.rule, TargetRule::kOnlyOnePass);
+  EXPECT_EQ(d.target_lane, 0);
+  EXPECT_TRUE(d.lane_change);
+}
+
+TEST(BlockedQueueRule, AYoungGreenIsTheStartUpNotABlock) {
+  const auto a = assess_lane(green_with_head(3.0, 0.0, 3.9), green_with_head(3.0, 0.0, 3.9).lanes[1], kParams);
+  EXPECT_NE(a.arrival_case, ArrivalCase::kBlockedQueue);
+}
+
+TEST(BlockedQueueRule, AHeadAwayFromTheStopLineOrMovingIsNoBlock) {
+  for (const auto& in : {green_with_head(30.0, 0.0, 10.0), green_with_head(3.0, 2.0, 10.0)}) {
+    const auto a = assess_lane(in, in.lanes[1], kParams);
+    EXPECT_NE(a.arrival_case, ArrivalCase::kBlockedQueue);
+  }
+}
+
+TEST(BlockedQueueRule, AtRedAStandingHeadIsTheOrdinaryQueue) {
+  auto in = green_with_head(3.0, 0.0, 10.0);
+  in.lanes[1].phase = LightPhase::kRed;
+  in.lanes[1].green_elapsed_s = 0.0;
+  const auto a = assess_lane(in, in.lanes[1], kParams);
+  EXPECT_EQ(a.arrival_case, ArrivalCase::kQueue);
+}
+
+TEST(LeftTurnerRule, AVehicleAheadSignallingLeftMakesItsLaneNonPassAtEveryPhase) {
+  for (const auto phase : {LightPhase::kGreen, LightPhase::kRed}) {
+    const double remaining_s = phase == LightPhase::kGreen ? 25.0 : 5.0;  // lane 0 passes: green at arrival
+    auto l0 = lane(0, phase, remaining_s, 100);
+    auto l1 = lane(1, phase, remaining_s, 100, FrontVehicle{40, 8});
+    l1.left_turner = FrontVehicle{40, 8};
+    const auto d = select_lane(ego_at(0, 10, 1, {l0, l1}), kParams);
+    EXPECT_EQ(d.lanes[1].arrival_case, ArrivalCase::kBehindLeftTurner);
+    EXPECT_EQ(d.lanes[1].c_pass, CPass::kNonPass);
+    EXPECT_EQ(d.lanes[0].c_pass, CPass::kPass) << "phase " << static_cast<int>(phase);
+    EXPECT_EQ(d.target_lane, 0);
+  }
+}
+
+TEST(LeftTurnerRule, ATurnerBeyondTheLineOrBehindTheEgoOrTheRuleOffChangesNothing) {
+  auto l1 = lane(1, LightPhase::kGreen, 25, 100);
+  LaneSelectorParams off = kParams;
+  off.left_turner_blocks = false;
+  for (const auto& [turner_s, params] : {std::pair{105.0, kParams}, std::pair{-10.0, kParams}, std::pair{40.0, off}}) {
+    l1.left_turner = FrontVehicle{turner_s, 8};
+    const auto a = assess_lane(ego_at(0, 10, 1, {l1}), l1, params);
+    EXPECT_EQ(a.arrival_case, ArrivalCase::kFreeRoad) << turner_s;
+    EXPECT_EQ(a.c_pass, CPass::kPass) << turner_s;
+  }
+}
+
+TEST(LeftTurnerRule, WhenNoLanePassesTheEgoLeavesABlockedLaneForOneThatIsNot) {
+  // Red for 40 s more: nothing passes. Lane 1 waits behind a left-turner.
+  auto l0 = lane(0, LightPhase::kRed, 40, 100);
+  auto l1 = lane(1, LightPhase::kRed, 40, 100);
+  l1.left_turner = FrontVehicle{80, 0};
+  const auto d = select_lane(ego_at(0, 10, 1, {l0, l1}), kParams);
+  EXPECT_EQ(d.lanes[0].c_pass, CPass::kNonPass);
+  EXPECT_EQ(d.rule, TargetRule::kNonePassLeaveBlocked);
+  EXPECT_EQ(d.target_lane, 0);
+  EXPECT_TRUE(d.lane_change);
+  // Both blocked, or the blocked lane not the ego's: the paper's keep.
+  auto l0_blocked = l0;
+  l0_blocked.left_turner = FrontVehicle{70, 0};
+  EXPECT_EQ(select_lane(ego_at(0, 10, 1, {l0_blocked, l1}), kParams).rule, TargetRule::kNonePassKeep);
+  const auto from_free = select_lane(ego_at(0, 10, 0, {l0, l1}), kParams);
+  EXPECT_EQ(from_free.rule, TargetRule::kNonePassKeep);
+  EXPECT_EQ(from_free.target_lane, 0);
+}
+
+TEST(TargetLane, AnotherPassingLaneMustArriveTheChangeMarginEarlier) {
+  // Lane 0 (the ego's) arrives 5/3 s later than lane 1: 21.7 s against 20 s.
+  auto in = ego_at(0, 10, 0,
+                   {lane(0, LightPhase::kGreen, 60, 200, FrontVehicle{5, 9}), lane(1, LightPhase::kGreen, 60, 200)});
+  const auto d = select_lane(in, kParams);
+  ASSERT_NEAR(d.lanes[0].arrival_time_s - d.lanes[1].arrival_time_s, 5.0 / 3.0, 1e-9);
+  EXPECT_EQ(d.target_lane, 0);
+  EXPECT_FALSE(d.lane_change);
+  LaneSelectorParams paper = kParams;
+  paper.lane_change_margin_s = 0.0;
+  EXPECT_EQ(select_lane(in, paper).target_lane, 1);
+}

@@ -10,7 +10,7 @@ PlannerInputs approaching_red(double queue_gap_m) {
   PlannerInputs in;
   in.time_s = 10.0;
   in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
-  in.signals.push_back(ObservedSignal{120.0, {0, 1}, LightPhase::kRed, 12.0});
+  in.signals.push_back(ObservedSignal{120.0, {0, 1}, LightPhase::kRed, 12.0, std::nullopt});
   if (queue_gap_m > 0.0) {
     in.vehicles.push_back(ObservedVehicle{0, queue_gap_m, 0.0, 0.0, 4.6, 1.8});  // standing queue tail
   }
@@ -136,4 +136,57 @@ TEST(PlannerCore, ALaneKeepingSolveThatFailsGivesAnEmergencyStopPlan) {
   ASSERT_EQ(out.trajectory.size(), 50u);
   EXPECT_LT(out.trajectory.front().accel_mps2, -3.9);
   EXPECT_EQ(out.trajectory.back().speed_mps, 0.0);
+}
+
+namespace {
+
+// Ego in lane 1 at 10 m/s, 120 m before a light; in lane 1 a car stands 2 m
+// before the line, lane 0 is free.
+PlannerInputs head_standing_at_the_line(double time_s, LightPhase phase) {
+  PlannerInputs in;
+  in.time_s = time_s;
+  in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 1, 0.0, 0.0};
+  in.signals.push_back(ObservedSignal{120.0, {0, 1}, phase, 25.0, std::nullopt});
+  in.vehicles.push_back(ObservedVehicle{1, 118.0, 0.0, 0.0, 4.6, 1.8});
+  return in;
+}
+
+ArrivalCase lane_1_case(const PlannerOutput& out) {
+  return out.decision.lanes.at(1).arrival_case;
+}
+
+}  // namespace
+
+TEST(PlannerCore, TracksTheGreenOnsetForTheBlockedQueueRule) {
+  PlannerCore core(params(Strategy::kSelectorOnly));
+  EXPECT_EQ(lane_1_case(core.plan(head_standing_at_the_line(10.0, LightPhase::kRed))), ArrivalCase::kQueue);
+  // Green from t = 11 s: a head standing 2 s later is the start-up, 5 s later a block.
+  EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(11.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
+  EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(13.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
+  const auto out = core.plan(head_standing_at_the_line(16.0, LightPhase::kGreen));
+  EXPECT_EQ(lane_1_case(out), ArrivalCase::kBlockedQueue);
+  EXPECT_EQ(out.decision.target_lane, 0);
+}
+
+TEST(PlannerCore, AGreenFirstSeenIsTakenToStartThenAndASnapshotMayGiveItsAge) {
+  PlannerCore core(params(Strategy::kSelectorOnly));
+  EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(10.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
+  EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(12.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
+  EXPECT_EQ(lane_1_case(core.plan(head_standing_at_the_line(14.5, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
+  PlannerCore fresh(params(Strategy::kSelectorOnly));
+  auto snapshot = head_standing_at_the_line(10.0, LightPhase::kGreen);
+  snapshot.signals[0].green_elapsed_s = 6.0;
+  EXPECT_EQ(lane_1_case(fresh.plan(snapshot)), ArrivalCase::kBlockedQueue);
+}
+
+TEST(PlannerCore, OnlyALeftIndicatorAheadBeforeTheLineMarksTheLaneAsWaitingBehindATurner) {
+  PlannerCore core(params(Strategy::kSelectorOnly));
+  for (const auto signal : {TurnSignal::kLeft, TurnSignal::kRight, TurnSignal::kNone}) {
+    auto in = head_standing_at_the_line(10.0, LightPhase::kGreen);
+    in.vehicles.front().speed_mps = 6.0;
+    in.vehicles.front().s_m = 60.0;
+    in.vehicles.front().turn_signal = signal;
+    const bool waits = lane_1_case(core.plan(in)) == ArrivalCase::kBehindLeftTurner;
+    EXPECT_EQ(waits, signal == TurnSignal::kLeft) << static_cast<int>(signal);
+  }
 }

@@ -470,4 +470,28 @@ std::vector<std::string> check_lane_change_plan(const LaneChangeProblem& p, cons
   return out;
 }
 
+void keep_nearest_obstacles(LaneChangeProblem& p, double lane_width_m, int per_side) {
+  const auto lane_of = [&](const SurroundingVehicleState& v) { return std::lround(v.e_y_m / lane_width_m); };
+  const auto ahead = [&](const SurroundingVehicleState& v) { return v.s_m >= p.s0_m; };
+  std::vector<SurroundingVehicleState> kept;
+  FreeSpace fs = p.free_space;
+  for (std::size_t i = 0; i < p.vehicles.size(); ++i) {
+    const auto& v = p.vehicles[i];
+    int nearer = 0;
+    for (const auto& o : p.vehicles) {
+      nearer +=
+          lane_of(o) == lane_of(v) && ahead(o) == ahead(v) && std::fabs(o.s_m - p.s0_m) < std::fabs(v.s_m - p.s0_m);
+    }
+    const int index = static_cast<int>(i);
+    if (nearer >= per_side && index != p.free_space.rear_vehicle && index != p.free_space.front_vehicle) {
+      continue;
+    }
+    if (index == p.free_space.rear_vehicle) fs.rear_vehicle = static_cast<int>(kept.size());
+    if (index == p.free_space.front_vehicle) fs.front_vehicle = static_cast<int>(kept.size());
+    kept.push_back(v);
+  }
+  p.vehicles = std::move(kept);
+  p.free_space = fs;
+}
+
 }  // namespace vil::planner

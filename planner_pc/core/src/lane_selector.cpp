@@ -1,11 +1,46 @@
 #include "vil/planner/lane_selector.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 namespace vil::planner {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool queue_blocked_at_green(const LaneSelectorInput& input, const LaneObservation& lane,
+                            const LaneSelectorParams& params) {
+  const auto& head = lane.queue_head;
+  return lane.phase == LightPhase::kGreen && head && head->s_m > input.ego_s_m &&
+         head->speed_mps < params.standstill_speed_mps &&
+         lane.stop_line_s_m - head->s_m <= params.blocked_head_distance_m &&
+         lane.green_elapsed_s >= params.start_up_lost_time_s + params.saturation_headway_s;
+}
+
+bool blocked(const LaneAssessment& a) {
+  return a.arrival_case == ArrivalCase::kBlockedQueue || a.arrival_case == ArrivalCase::kBehindLeftTurner;
+}
+
+// The paper keeps the lane when none passes, which treats every NONPASS lane
+// alike; a blocked lane also misses the next green, so it is left for the
+// nearest lane that is not blocked (the least arrival time among equals).
+void leave_blocked_lane(const LaneSelectorInput& input, const LaneAssessment* current, LaneDecision& d) {
+  if (current == nullptr || !blocked(*current)) return;
+  const LaneAssessment* best = nullptr;
+  for (const auto& a : d.lanes) {
+    if (blocked(a)) continue;
+    const int distance = std::abs(a.lane_index - input.current_lane);
+    const int best_distance = best != nullptr ? std::abs(best->lane_index - input.current_lane) : 0;
+    if (best == nullptr || distance < best_distance ||
+        (distance == best_distance && a.arrival_time_s < best->arrival_time_s)) {
+      best = &a;
+    }
+  }
+  if (best == nullptr) return;
+  d.rule = TargetRule::kNonePassLeaveBlocked;
+  d.target_lane = best->lane_index;
+  d.lane_change = true;
+}
 }  // namespace
 
 double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
@@ -49,6 +84,18 @@ LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation
                            const LaneSelectorParams& params) {
   LaneAssessment a;
   a.lane_index = lane.lane_index;
+  if (params.left_turner_blocks && lane.left_turner && lane.left_turner->s_m > input.ego_s_m &&
+      lane.left_turner->s_m < lane.stop_line_s_m) {
+    a.arrival_case = ArrivalCase::kBehindLeftTurner;
+    a.c_pass = CPass::kNonPass;
+    return a;
+  }
+  if (queue_blocked_at_green(input, lane, params)) {
+    // Its head should have started by now: nothing behind it passes this green.
+    a.arrival_case = ArrivalCase::kBlockedQueue;
+    a.c_pass = CPass::kNonPass;
+    return a;
+  }
   const double d_light = lane.stop_line_s_m - input.ego_s_m;
   std::optional<FrontVehicle> front;
   if (lane.front && lane.front->s_m - input.ego_s_m < d_light) {
@@ -111,9 +158,12 @@ LaneDecision select_lane(const LaneSelectorInput& input, const LaneSelectorParam
       continue;
     }
     ++passing;
-    // Least arrival time; a tie keeps the current lane.
-    if (best == nullptr || a.arrival_time_s < best->arrival_time_s ||
-        (a.arrival_time_s == best->arrival_time_s && a.lane_index == input.current_lane)) {
+    // Least arrival time, another lane's counted with the change margin; a tie keeps the current lane.
+    const auto judged_s = [&](const LaneAssessment& l) {
+      return l.arrival_time_s + (l.lane_index == input.current_lane ? 0.0 : params.lane_change_margin_s);
+    };
+    if (best == nullptr || judged_s(a) < judged_s(*best) ||
+        (judged_s(a) == judged_s(*best) && a.lane_index == input.current_lane)) {
       best = &a;
     }
   }
@@ -121,6 +171,7 @@ LaneDecision select_lane(const LaneSelectorInput& input, const LaneSelectorParam
   if (passing == 0) {
     d.rule = TargetRule::kNonePassKeep;
     d.c_pass = current != nullptr ? current->c_pass : CPass::kNonPass;
+    leave_blocked_lane(input, current, d);
     return d;
   }
   // The paper states the cases "only one", "none" and "all"; with three or
@@ -138,6 +189,7 @@ const char* to_string(TargetRule rule) {
   switch (rule) {
     case TargetRule::kOnlyOnePass: return "only one lane PASS: take it";
     case TargetRule::kNonePassKeep: return "no lane PASS: keep the current lane";
+    case TargetRule::kNonePassLeaveBlocked: return "no lane PASS: leave the blocked lane for one that is not";
     case TargetRule::kAllPassLeastArrival: return "all lanes PASS: least arrival time";
     case TargetRule::kSomePassLeastArrival: return "several lanes PASS: least arrival time among them";
     case TargetRule::kNoLanes: return "no lanes observed: keep";
@@ -155,6 +207,8 @@ const char* to_string(ArrivalCase c) {
     case ArrivalCase::kCatchesUp: return "catches up the slower front vehicle";
     case ArrivalCase::kQueue: return "standing queue ahead";
     case ArrivalCase::kEgoStanding: return "ego standing";
+    case ArrivalCase::kBlockedQueue: return "queue head standing at the stop line in green: blocked";
+    case ArrivalCase::kBehindLeftTurner: return "a vehicle ahead signals a left turn: it waits at the line";
   }
   return "?";
 }

@@ -36,6 +36,28 @@ std::optional<FrontVehicle> nearest_ahead(const PlannerInputs& in, int lane) {
   return best;
 }
 
+// The vehicle in `lane` nearest the stop line, between the ego and the line.
+std::optional<FrontVehicle> queue_head(const PlannerInputs& in, int lane, double stop_line_s_m) {
+  std::optional<FrontVehicle> head;
+  for (const auto& v : in.vehicles) {
+    if (v.lane_index == lane && v.s_m > in.ego.s_m && v.s_m < stop_line_s_m && (!head || v.s_m > head->s_m)) {
+      head = FrontVehicle{v.s_m, v.speed_mps};
+    }
+  }
+  return head;
+}
+
+std::optional<FrontVehicle> nearest_left_turner(const PlannerInputs& in, int lane, double stop_line_s_m) {
+  std::optional<FrontVehicle> turner;
+  for (const auto& v : in.vehicles) {
+    if (v.lane_index == lane && v.turn_signal == TurnSignal::kLeft && v.s_m > in.ego.s_m && v.s_m < stop_line_s_m &&
+        (!turner || v.s_m < turner->s_m)) {
+      turner = FrontVehicle{v.s_m, v.speed_mps};
+    }
+  }
+  return turner;
+}
+
 }  // namespace
 
 std::optional<Strategy> parse_strategy(const std::string& text) {
@@ -91,6 +113,9 @@ LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const Obs
     obs.phase = controls_lane(signal, lane) ? signal.phase : LightPhase::kUnknown;
     obs.remaining_s = signal.remaining_s;
     obs.front = nearest_ahead(in, lane);
+    obs.queue_head = queue_head(in, lane, signal.stop_line_s_m);
+    obs.left_turner = nearest_left_turner(in, lane, signal.stop_line_s_m);
+    obs.green_elapsed_s = obs.phase == LightPhase::kGreen ? green_elapsed_s(in, signal) : 0.0;
     sel.lanes.push_back(obs);
   }
   return sel;
@@ -143,6 +168,7 @@ bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, con
     return false;
   }
   problem.free_space = *fs;
+  keep_nearest_obstacles(problem, params_.road.lane_width_m, params_.lc_vehicles_per_lane_side);
   auto sol = solve_lane_change(problem, params_.nlp);
   out.solver_status = sol.nlp.solver_status;
   out.solver_iterations = sol.nlp.iterations;
@@ -214,9 +240,36 @@ void PlannerCore::fill_from_lane_change(const LaneChangeSolution& sol, PlannerOu
   }
 }
 
+void PlannerCore::watch_green_onset(const PlannerInputs& in, const std::optional<ObservedSignal>& signal) {
+  if (!signal) {
+    green_watch_.reset();
+    return;
+  }
+  const bool green = signal->phase == LightPhase::kGreen;
+  if (!green_watch_ || green_watch_->stop_line_s_m != signal->stop_line_s_m) {
+    // A green already showing when the light comes into view is taken to
+    // start now: the blocked-queue rule then waits its full delay.
+    green_watch_ = GreenWatch{signal->stop_line_s_m, green, in.time_s};
+    return;
+  }
+  if (green && !green_watch_->green) {
+    green_watch_->green_since_s = in.time_s;
+  }
+  green_watch_->green = green;
+}
+
+double PlannerCore::green_elapsed_s(const PlannerInputs& in, const ObservedSignal& signal) const {
+  if (signal.green_elapsed_s) {
+    return *signal.green_elapsed_s;
+  }
+  const bool watched = green_watch_ && green_watch_->stop_line_s_m == signal.stop_line_s_m && green_watch_->green;
+  return watched ? in.time_s - green_watch_->green_since_s : 0.0;
+}
+
 PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
   PlannerOutput out;
   const auto signal = next_signal(in);
+  watch_green_onset(in, signal);
   if (!signal) {
     out.decision.rule = TargetRule::kNoSignalAhead;
     out.decision.target_lane = in.ego.lane_index;

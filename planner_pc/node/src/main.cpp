@@ -21,6 +21,16 @@ namespace vp = vil::planner;
 using vil::planner_node::PlannerConfig;
 using vil::planner_node::read_planner_config;
 
+vp::TurnSignal to_turn_signal(vil::msg::TurnSignal s) {
+  switch (s) {
+    case vil::msg::TURN_SIGNAL_LEFT: return vp::TurnSignal::kLeft;
+    case vil::msg::TURN_SIGNAL_RIGHT: return vp::TurnSignal::kRight;
+    case vil::msg::TURN_SIGNAL_HAZARD: return vp::TurnSignal::kHazard;
+    case vil::msg::TURN_SIGNAL_NONE: break;
+  }
+  return vp::TurnSignal::kNone;
+}
+
 vp::LightPhase to_phase(const vil::msg::SignalState& s) {
   if (!s.available()) return vp::LightPhase::kUnknown;
   switch (s.phase()) {
@@ -109,14 +119,14 @@ class PlannerNode {
       for (std::size_t i = 0; i < m.vehicles().size(); ++i) {
         const auto& v = m.vehicles()[i];
         inputs_.vehicles[i] = {v.lane_index(), v.s_m(),     v.lateral_offset_m(), v.speed_mps(),
-                               v.length_m(),   v.width_m(), v.accel_mps2()};
+                               v.length_m(),   v.width_m(), v.accel_mps2(),       to_turn_signal(v.turn_signal())};
       }
     });
     spat.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) {
       inputs_.signals.resize(m.signals().size());
       for (std::size_t i = 0; i < m.signals().size(); ++i) {
         const auto& s = m.signals()[i];
-        inputs_.signals[i] = {s.stop_line_s_m(), s.lane_indices(), to_phase(s), s.remaining_s()};
+        inputs_.signals[i] = {s.stop_line_s_m(), s.lane_indices(), to_phase(s), s.remaining_s(), std::nullopt};
       }
     });
     status.value().on_message([this](const vil::msg::ActuatorStatus& m, const vil::dds::SampleMeta&) {

@@ -19,6 +19,16 @@ namespace {
 
 using vil::node::NodeRuntime;
 
+vil::msg::TurnSignal to_msg(vil::twin::TurnSignal s) {
+  switch (s) {
+    case vil::twin::TurnSignal::kLeft: return vil::msg::TURN_SIGNAL_LEFT;
+    case vil::twin::TurnSignal::kRight: return vil::msg::TURN_SIGNAL_RIGHT;
+    case vil::twin::TurnSignal::kHazard: return vil::msg::TURN_SIGNAL_HAZARD;
+    case vil::twin::TurnSignal::kNone: break;
+  }
+  return vil::msg::TURN_SIGNAL_NONE;
+}
+
 struct TwinConfig {
   std::string scenario_path;
   std::uint64_t seed = 1;
@@ -337,6 +347,7 @@ class TwinNode {
       out[i].x_m(v.x_m);
       out[i].y_m(v.y_m);
       out[i].heading_rad(v.heading_rad);
+      out[i].turn_signal(to_msg(v.turn_signal));
     }
     world_writer_->publish(world_msg_);
   }

@@ -117,7 +117,7 @@ class Backend final : public SumoBridge {
       api::Vehicle::subscribeContext(
           id, libsumo::CMD_GET_VEHICLE_VARIABLE, range_m,
           {libsumo::VAR_POSITION, libsumo::VAR_ANGLE, libsumo::VAR_SPEED, libsumo::VAR_ACCELERATION, libsumo::VAR_DECEL,
-           libsumo::VAR_LENGTH, libsumo::VAR_WIDTH, libsumo::VAR_LANE_ID});
+           libsumo::VAR_LENGTH, libsumo::VAR_WIDTH, libsumo::VAR_LANE_ID, libsumo::VAR_SIGNALS});
     });
   }
   core::Status vehicles_around(const std::string& id, std::vector<SumoVehicle>& out) override {
@@ -142,6 +142,9 @@ class Backend final : public SumoBridge {
         v.decel_mps2 = double_of(r, libsumo::VAR_DECEL);
         v.length_m = double_of(r, libsumo::VAR_LENGTH);
         v.width_m = double_of(r, libsumo::VAR_WIDTH);
+        if (const auto* signals = result_as<libsumo::TraCIInt>(r, libsumo::VAR_SIGNALS)) {
+          v.signals = signals->value;
+        }
         out.push_back(std::move(v));
       }
     });

@@ -38,6 +38,14 @@ core::Status take(core::Result<T> r, T& into) {
 
 }  // namespace
 
+TurnSignal turn_signal_from_sumo_bits(int signals) {
+  const bool right = (signals & 1) != 0;   // VEH_SIGNAL_BLINKER_RIGHT
+  const bool left = (signals & 2) != 0;    // VEH_SIGNAL_BLINKER_LEFT
+  const bool hazard = (signals & 4) != 0;  // VEH_SIGNAL_BLINKER_EMERGENCY
+  if (hazard || (left && right)) return TurnSignal::kHazard;
+  return left ? TurnSignal::kLeft : (right ? TurnSignal::kRight : TurnSignal::kNone);
+}
+
 std::vector<std::string> sumo_options(const Scenario& sc, std::uint64_t seed, const std::string& scenario_dir,
                                       const std::string& network_dir) {
   const std::string inputs = scenario_dir + "/" + sc.network + "/";
@@ -219,11 +227,10 @@ core::Status SumoWorld::wait_for_entry_gap() {
       return core::Ok{};
     }
     if (sumo_->time_s() >= give_up_s) {
-      return core::make_error("no gap for the ego to enter lane '" + lane_id + "' at s = " +
-                              std::to_string(ego.start_s_m) + " m within " + std::to_string(options_.entry_wait_max_s) +
-                              " s after the warm-up: '" + block->vehicle_id + "' leaves " +
-                              std::to_string(block->gap_m) + " m of the " + std::to_string(block->needed_m) +
-                              " m needed");
+      return core::make_error(
+          "no gap for the ego to enter lane '" + lane_id + "' at s = " + std::to_string(ego.start_s_m) + " m within " +
+          std::to_string(options_.entry_wait_max_s) + " s after the warm-up: '" + block->vehicle_id + "' leaves " +
+          std::to_string(block->gap_m) + " m of the " + std::to_string(block->needed_m) + " m needed");
     }
     if (auto ok = sumo_->step(); !ok) {
       return ok;
@@ -315,6 +322,7 @@ core::Status SumoWorld::refresh_vehicles() {
     w.accel_mps2 = v.accel_mps2;
     w.length_m = v.length_m;
     w.width_m = v.width_m;
+    w.turn_signal = turn_signal_from_sumo_bits(v.signals);
     w.x_m = centre.x_m;
     w.y_m = centre.y_m;
     vehicles_.push_back(std::move(w));

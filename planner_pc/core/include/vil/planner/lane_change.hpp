@@ -93,6 +93,16 @@ struct LaneChangeSolution {
 std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double target_lane_half_width_m,
                                            double ego_length_m);
 
+// Keeps, of the lane change's obstacles, the `per_side` nearest ahead of the
+// ego and behind it in each lane, and the two that bound the free space, and
+// renumbers the free space's references. The ego cannot reach a vehicle of a
+// lane without passing the nearer ones first; one more than the nearest
+// covers a nearer vehicle that the constant-speed prediction lets run into a
+// slower one. Each obstacle adds a dual vector and its constraints to the
+// OBCA problem: in a dense queue, thirteen of them took Ipopt past its
+// one-second limit.
+void keep_nearest_obstacles(LaneChangeProblem& p, double lane_width_m, int per_side);
+
 LaneChangeSolution solve_lane_change(const LaneChangeProblem& problem, const NlpSettings& settings);
 
 // Independent check: dynamics, bounds, terminal set, and the distance of every

@@ -23,6 +23,12 @@ struct LaneObservation {
   double remaining_s = 0.0;           // T_tl: time left in the current phase
   double stop_line_s_m = 0.0;         // s of the stop line along the route
   std::optional<FrontVehicle> front;  // nearest vehicle ahead in this lane, before the stop line
+  // The vehicle nearest the stop line (ahead of the ego, before the line):
+  // the head of this lane's queue.
+  std::optional<FrontVehicle> queue_head;
+  // The nearest vehicle ahead, before the line, that signals a left turn.
+  std::optional<FrontVehicle> left_turner;
+  double green_elapsed_s = 0.0;  // how long the light has shown GREEN (0 when not green or not known)
 };
 
 struct LaneSelectorInput {
@@ -45,9 +51,31 @@ struct LaneSelectorParams {
   // standing ego arrives after the lost time, accelerating at start_up_accel.
   double min_ego_speed_mps = 0.5;
   double start_up_accel_mps2 = 1.5;
+  // A queue head standing within this of the stop line once the green is
+  // older than the lost time and one headway waits for another movement (a
+  // left turn in a shared lane, a blocked exit): the lane does not discharge.
+  double blocked_head_distance_m = 12.0;
+  // A vehicle ahead signalling a left turn waits at the line for its own
+  // phase or a gap in oncoming traffic (right-hand traffic): the through
+  // queue behind it does not discharge with the through green.
+  bool left_turner_blocks = true;
+  // Among several passing lanes, another lane is chosen only if it arrives
+  // this much earlier than the current one (0: the paper's least arrival).
+  // A lane change costs energy and exposure; estimates a second apart
+  // flip with every plan and made the ego change lanes back and forth.
+  double lane_change_margin_s = 2.0;
 };
 
-enum class ArrivalCase { kFreeRoad, kFrontNotSlower, kReachesLightFirst, kCatchesUp, kQueue, kEgoStanding };
+enum class ArrivalCase {
+  kFreeRoad,
+  kFrontNotSlower,
+  kReachesLightFirst,
+  kCatchesUp,
+  kQueue,
+  kEgoStanding,
+  kBlockedQueue,
+  kBehindLeftTurner
+};
 
 struct LaneAssessment {
   int lane_index = 0;
@@ -59,6 +87,7 @@ struct LaneAssessment {
 enum class TargetRule {
   kOnlyOnePass,
   kNonePassKeep,
+  kNonePassLeaveBlocked,
   kAllPassLeastArrival,
   kSomePassLeastArrival,
   kNoLanes,

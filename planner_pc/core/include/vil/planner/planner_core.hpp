@@ -36,10 +36,13 @@ struct EgoObservation {
   double curvature_1pm = 0.0;
 };
 
+enum class TurnSignal { kNone, kLeft, kRight, kHazard };
+
 struct ObservedVehicle {
   int lane_index = 0;
   double s_m = 0.0, lateral_offset_m = 0.0, speed_mps = 0.0, length_m = 4.6, width_m = 1.8;
   double accel_mps2 = 0.0;
+  TurnSignal turn_signal = TurnSignal::kNone;
 };
 
 struct ObservedSignal {
@@ -47,6 +50,9 @@ struct ObservedSignal {
   std::vector<int> lane_indices;
   LightPhase phase = LightPhase::kUnknown;  // kUnknown also when the SPaT is unavailable
   double remaining_s = 0.0;
+  // Time since the green began, where the source knows it (a snapshot); the
+  // planner core otherwise tracks the green onset itself.
+  std::optional<double> green_elapsed_s;
 };
 
 struct PlannerInputs {
@@ -84,6 +90,7 @@ struct PlannerCoreParams {
   double d_safe_m = 10.0;
   double follow_range_m = 150.0;
   double lc_vehicle_range_m = 80.0;
+  int lc_vehicles_per_lane_side = 2;  // the lane change avoids this many nearest ahead and behind, per lane
   double lc_d_min_m = 1.0;
   double lane_change_done_tol_m = 0.3;
   // No new lane change below this speed: squeezing into a crawling queue is
@@ -119,6 +126,8 @@ class PlannerCore {
   // Solves a lane change toward `target_lane` and fills `out`; false if there is no free space or no solution.
   bool plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
                         const std::optional<ObservedSignal>& signal, PlannerOutput& out);
+  void watch_green_onset(const PlannerInputs& in, const std::optional<ObservedSignal>& signal);
+  double green_elapsed_s(const PlannerInputs& in, const ObservedSignal& signal) const;
   void fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const;
   void fill_from_lane_keeping(const LaneKeepingSolution& sol, PlannerOutput& out) const;
   void fill_from_lane_change(const LaneChangeSolution& sol, PlannerOutput& out) const;
@@ -132,6 +141,12 @@ class PlannerCore {
     double start_time_s;
   };
   std::optional<ActiveLaneChange> active_lc_;
+  struct GreenWatch {
+    double stop_line_s_m;
+    bool green;
+    double green_since_s;
+  };
+  std::optional<GreenWatch> green_watch_;  // the next light's phase as last seen, and its green onset
   double last_lane_keeping_s_ = 0.0;
 };
 

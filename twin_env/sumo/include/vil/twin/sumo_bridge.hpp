@@ -28,6 +28,7 @@ struct SumoVehicle {
   double x_m = 0.0, y_m = 0.0, angle_deg = 0.0;
   double speed_mps = 0.0, accel_mps2 = 0.0, decel_mps2 = 0.0;
   double length_m = 0.0, width_m = 0.0;
+  int signals = 0;  // SUMO's signal bits (bit 0 right blinker, bit 1 left blinker)
 };
 
 struct SumoCollision {

@@ -14,10 +14,14 @@
 
 namespace vil::twin {
 
+enum class TurnSignal { kNone, kLeft, kRight, kHazard };
+TurnSignal turn_signal_from_sumo_bits(int signals);
+
 // A vehicle on the corridor near the ego, in the route frame. s_m is the
 // vehicle's centre (SUMO reports the front bumper).
 struct WorldVehicle {
   std::string id;
+  TurnSignal turn_signal = TurnSignal::kNone;
   int lane_index = 0;
   double s_m = 0.0, lateral_offset_m = 0.0, heading_rad = 0.0;
   double speed_mps = 0.0, accel_mps2 = 0.0, length_m = 0.0, width_m = 0.0;
@@ -81,7 +85,7 @@ class SumoWorld {
   // One SUMO step: ego moved, simulation advanced, vehicles and signals refreshed.
   core::Status step();
 
-  double time_s() const { return time_s_; }  // since the ego entered
+  double time_s() const { return time_s_; }                                   // since the ego entered
   double entry_wait_s() const { return entry_sumo_s_ - scenario_.warmup_s; }  // waited for a gap after the warm-up
   double step_s() const { return step_s_; }
   const RouteFrame& frame() const { return frame_; }
