@@ -22,5 +22,9 @@ planner:
   lane_change_d_min_m: 1.0  # OBCA safety distance
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue
   lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)
+  lane_change_obstacles_per_lane_side: 0  # LC avoids the N nearest ahead/behind per lane; 0: all within 80 m
+  left_turner_rule: false   # shared-lane rules (README): a lane behind a left indicator is NONPASS
+  blocked_queue_rule: false # a queue head standing at the line in an old green blocks its lane
+  lane_change_margin_s: 0   # another passing lane must arrive this much earlier (0: paper)
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

@@ -13,7 +13,7 @@ twin:
     rate_hz: 100
     position_noise_m: 0.0   # standard deviation of white noise on s and the lateral position
     heading_noise_rad: 0.0
-  vehicle_range_m: 300      # surrounding vehicles published within this distance of the ego (V2X range)
+  vehicle_range_m: 150      # surrounding vehicles published within this distance of the ego
   vehicle_link: can         # can: virtual vehicle driven by the actuator unit over CAN; none: ego at constant speed
   can_bus: auto             # auto: CAN over UDP on loopback, ports from the domain; or socketcan:vcan0, udp:...
   end_run_at_route_end: true  # the run ends when the ego has driven the scenario's route_length_m

@@ -453,10 +453,10 @@ int main(int argc, char** argv) {
   dump_cmd->add_option("--strategy", snapshot_strategy, "strategy written into the snapshot")
       ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
 
-  std::vector<std::string> plan_args;
+  std::string plan_snapshot, plan_config;
   auto* plan_cmd = app.add_subcommand("plan", "plan one snapshot offline (runs vil-plan)");
-  plan_cmd->add_option("args", plan_args, "SNAPSHOT [--config FILE]")->required();
-  plan_cmd->allow_extras();
+  plan_cmd->add_option("snapshot", plan_snapshot, "snapshot YAML or JSON")->required();
+  plan_cmd->add_option("--config", plan_config, "planner configuration (default: the shipped planner.yaml)");
 
   std::string spat_input = "-";
   auto* spat_cmd = app.add_subcommand("spat", "J2735 SPaT/MAP tools");
@@ -584,8 +584,8 @@ int main(int argc, char** argv) {
   }
   if (*plan_cmd) {
     const std::string path = vil::front::executable_dir() + "/vil-plan";
-    std::vector<std::string> all = plan_args;
-    for (const auto& extra : plan_cmd->remaining()) all.push_back(extra);
+    std::vector<std::string> all{plan_snapshot};
+    if (!plan_config.empty()) all.insert(all.end(), {"--config", plan_config});
     std::vector<char*> argv_plan{const_cast<char*>(path.c_str())};
     for (auto& a : all) argv_plan.push_back(const_cast<char*>(a.c_str()));
     argv_plan.push_back(nullptr);

@@ -191,13 +191,31 @@ std::string green_snapshot(const std::string& lane_0_vehicle) {
   return path;
 }
 
+// planner.yaml with the shared-lane rules on.
+std::string shared_lane_config() {
+  const auto path = vil::test::temp_file("planner_shared_lane", ".yaml");
+  std::ifstream in(std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml");
+  std::ofstream out(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("left_turner_rule:") != std::string::npos) line = "  left_turner_rule: true";
+    if (line.find("blocked_queue_rule:") != std::string::npos) line = "  blocked_queue_rule: true";
+    out << line << "\n";
+  }
+  return " --config " + path;
+}
+
 TEST(LockstepRun, ASnapshotsGreenAgeAndTurnSignalsReachTheLaneSelector) {
   const std::string car = "{lane_index: 0, s_m: 1060, lateral_offset_m: 0, speed_mps: 0, length_m: 4.6, width_m: 1.8";
-  const auto blocked = run_command(bin("vil") + " plan " + green_snapshot(car + "}"));
+  const auto config = shared_lane_config();
+  const auto off = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: left}"));
+  ASSERT_EQ(off.exit_code, 0) << off.output;
+  EXPECT_EQ(off.output.find("signals a left turn"), std::string::npos) << "the rules are off by default";
+  const auto blocked = run_command(bin("vil") + " plan " + green_snapshot(car + "}") + config);
   ASSERT_EQ(blocked.exit_code, 0) << blocked.output;
   EXPECT_NE(blocked.output.find("standing at the stop line in green: blocked"), std::string::npos) << blocked.output;
   EXPECT_NE(blocked.output.find("\"target_lane\":1"), std::string::npos) << blocked.output;
-  const auto turner = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: left}"));
+  const auto turner = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: left}") + config);
   ASSERT_EQ(turner.exit_code, 0) << turner.output;
   EXPECT_NE(turner.output.find("signals a left turn"), std::string::npos) << turner.output;
   const auto bad = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: up}"));

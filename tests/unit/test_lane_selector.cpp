@@ -10,6 +10,15 @@ namespace {
 
 const LaneSelectorParams kParams{};
 
+// The shared-lane rules on (they are off by default).
+LaneSelectorParams shared_lane_rules() {
+  LaneSelectorParams p;
+  p.blocked_queue_rule = true;
+  p.left_turner_blocks = true;
+  return p;
+}
+const LaneSelectorParams kShared = shared_lane_rules();
+
 // The paper's closed form, written independently of the implementation.
 double paper_arrival(double s_tl, double v, double s_front, double v_front) {
   const double t_catch = s_front / (v - v_front);
@@ -248,7 +257,7 @@ LaneSelectorInput green_with_head(double head_gap_m, double head_speed_mps, doub
 
 TEST(BlockedQueueRule, AHeadStillStandingAtTheStopLineAfterLostTimeAndHeadwayBlocksTheLane) {
   // 2 s lost time + 2 s headway: at 5 s the head should be moving.
-  const auto d = select_lane(green_with_head(3.0, 0.0, 5.0), kParams);
+  const auto d = select_lane(green_with_head(3.0, 0.0, 5.0), kShared);
   EXPECT_EQ(d.lanes[1].arrival_case, ArrivalCase::kBlockedQueue);
   EXPECT_EQ(d.lanes[1].c_pass, CPass::kNonPass);
   EXPECT_FALSE(std::isfinite(d.lanes[1].arrival_time_s));
@@ -259,13 +268,13 @@ TEST(BlockedQueueRule, AHeadStillStandingAtTheStopLineAfterLostTimeAndHeadwayBlo
 }
 
 TEST(BlockedQueueRule, AYoungGreenIsTheStartUpNotABlock) {
-  const auto a = assess_lane(green_with_head(3.0, 0.0, 3.9), green_with_head(3.0, 0.0, 3.9).lanes[1], kParams);
+  const auto a = assess_lane(green_with_head(3.0, 0.0, 3.9), green_with_head(3.0, 0.0, 3.9).lanes[1], kShared);
   EXPECT_NE(a.arrival_case, ArrivalCase::kBlockedQueue);
 }
 
 TEST(BlockedQueueRule, AHeadAwayFromTheStopLineOrMovingIsNoBlock) {
   for (const auto& in : {green_with_head(30.0, 0.0, 10.0), green_with_head(3.0, 2.0, 10.0)}) {
-    const auto a = assess_lane(in, in.lanes[1], kParams);
+    const auto a = assess_lane(in, in.lanes[1], kShared);
     EXPECT_NE(a.arrival_case, ArrivalCase::kBlockedQueue);
   }
 }
@@ -274,7 +283,7 @@ TEST(BlockedQueueRule, AtRedAStandingHeadIsTheOrdinaryQueue) {
   auto in = green_with_head(3.0, 0.0, 10.0);
   in.lanes[1].phase = LightPhase::kRed;
   in.lanes[1].green_elapsed_s = 0.0;
-  const auto a = assess_lane(in, in.lanes[1], kParams);
+  const auto a = assess_lane(in, in.lanes[1], kShared);
   EXPECT_EQ(a.arrival_case, ArrivalCase::kQueue);
 }
 
@@ -284,7 +293,7 @@ TEST(LeftTurnerRule, AVehicleAheadSignallingLeftMakesItsLaneNonPassAtEveryPhase)
     auto l0 = lane(0, phase, remaining_s, 100);
     auto l1 = lane(1, phase, remaining_s, 100, FrontVehicle{40, 8});
     l1.left_turner = FrontVehicle{40, 8};
-    const auto d = select_lane(ego_at(0, 10, 1, {l0, l1}), kParams);
+    const auto d = select_lane(ego_at(0, 10, 1, {l0, l1}), kShared);
     EXPECT_EQ(d.lanes[1].arrival_case, ArrivalCase::kBehindLeftTurner);
     EXPECT_EQ(d.lanes[1].c_pass, CPass::kNonPass);
     EXPECT_EQ(d.lanes[0].c_pass, CPass::kPass) << "phase " << static_cast<int>(phase);
@@ -294,9 +303,9 @@ TEST(LeftTurnerRule, AVehicleAheadSignallingLeftMakesItsLaneNonPassAtEveryPhase)
 
 TEST(LeftTurnerRule, ATurnerBeyondTheLineOrBehindTheEgoOrTheRuleOffChangesNothing) {
   auto l1 = lane(1, LightPhase::kGreen, 25, 100);
-  LaneSelectorParams off = kParams;
+  LaneSelectorParams off = kShared;
   off.left_turner_blocks = false;
-  for (const auto& [turner_s, params] : {std::pair{105.0, kParams}, std::pair{-10.0, kParams}, std::pair{40.0, off}}) {
+  for (const auto& [turner_s, params] : {std::pair{105.0, kShared}, std::pair{-10.0, kShared}, std::pair{40.0, off}}) {
     l1.left_turner = FrontVehicle{turner_s, 8};
     const auto a = assess_lane(ego_at(0, 10, 1, {l1}), l1, params);
     EXPECT_EQ(a.arrival_case, ArrivalCase::kFreeRoad) << turner_s;
@@ -309,7 +318,7 @@ TEST(LeftTurnerRule, WhenNoLanePassesTheEgoLeavesABlockedLaneForOneThatIsNot) {
   auto l0 = lane(0, LightPhase::kRed, 40, 100);
   auto l1 = lane(1, LightPhase::kRed, 40, 100);
   l1.left_turner = FrontVehicle{80, 0};
-  const auto d = select_lane(ego_at(0, 10, 1, {l0, l1}), kParams);
+  const auto d = select_lane(ego_at(0, 10, 1, {l0, l1}), kShared);
   EXPECT_EQ(d.lanes[0].c_pass, CPass::kNonPass);
   EXPECT_EQ(d.rule, TargetRule::kNonePassLeaveBlocked);
   EXPECT_EQ(d.target_lane, 0);
@@ -317,8 +326,8 @@ TEST(LeftTurnerRule, WhenNoLanePassesTheEgoLeavesABlockedLaneForOneThatIsNot) {
   // Both blocked, or the blocked lane not the ego's: the paper's keep.
   auto l0_blocked = l0;
   l0_blocked.left_turner = FrontVehicle{70, 0};
-  EXPECT_EQ(select_lane(ego_at(0, 10, 1, {l0_blocked, l1}), kParams).rule, TargetRule::kNonePassKeep);
-  const auto from_free = select_lane(ego_at(0, 10, 0, {l0, l1}), kParams);
+  EXPECT_EQ(select_lane(ego_at(0, 10, 1, {l0_blocked, l1}), kShared).rule, TargetRule::kNonePassKeep);
+  const auto from_free = select_lane(ego_at(0, 10, 0, {l0, l1}), kShared);
   EXPECT_EQ(from_free.rule, TargetRule::kNonePassKeep);
   EXPECT_EQ(from_free.target_lane, 0);
 }
@@ -327,11 +336,19 @@ TEST(TargetLane, AnotherPassingLaneMustArriveTheChangeMarginEarlier) {
   // Lane 0 (the ego's) arrives 5/3 s later than lane 1: 21.7 s against 20 s.
   auto in = ego_at(0, 10, 0,
                    {lane(0, LightPhase::kGreen, 60, 200, FrontVehicle{5, 9}), lane(1, LightPhase::kGreen, 60, 200)});
-  const auto d = select_lane(in, kParams);
+  LaneSelectorParams with_margin = kParams;
+  with_margin.lane_change_margin_s = 2.0;
+  const auto d = select_lane(in, with_margin);
   ASSERT_NEAR(d.lanes[0].arrival_time_s - d.lanes[1].arrival_time_s, 5.0 / 3.0, 1e-9);
   EXPECT_EQ(d.target_lane, 0);
   EXPECT_FALSE(d.lane_change);
-  LaneSelectorParams paper = kParams;
-  paper.lane_change_margin_s = 0.0;
-  EXPECT_EQ(select_lane(in, paper).target_lane, 1);
+  EXPECT_EQ(select_lane(in, kParams).target_lane, 1) << "the default is the paper's least arrival";
+}
+
+TEST(LeftTurnerRule, TheSharedLaneRulesAreOffByDefault) {
+  auto in = green_with_head(3.0, 0.0, 10.0);
+  in.lanes[1].left_turner = FrontVehicle{60, 0};
+  const auto a = assess_lane(in, in.lanes[1], kParams);
+  EXPECT_NE(a.arrival_case, ArrivalCase::kBehindLeftTurner);
+  EXPECT_NE(a.arrival_case, ArrivalCase::kBlockedQueue);
 }

@@ -23,6 +23,13 @@ PlannerCoreParams params(Strategy s) {
   return p;
 }
 
+PlannerCoreParams shared_lane_params(Strategy s) {
+  auto p = params(s);
+  p.selector.blocked_queue_rule = true;
+  p.selector.left_turner_blocks = true;
+  return p;
+}
+
 }  // namespace
 
 TEST(PlannerCore, BaselineStopsAtARedLightItCannotPass) {
@@ -158,7 +165,7 @@ ArrivalCase lane_1_case(const PlannerOutput& out) {
 }  // namespace
 
 TEST(PlannerCore, TracksTheGreenOnsetForTheBlockedQueueRule) {
-  PlannerCore core(params(Strategy::kSelectorOnly));
+  PlannerCore core(shared_lane_params(Strategy::kSelectorOnly));
   EXPECT_EQ(lane_1_case(core.plan(head_standing_at_the_line(10.0, LightPhase::kRed))), ArrivalCase::kQueue);
   // Green from t = 11 s: a head standing 2 s later is the start-up, 5 s later a block.
   EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(11.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
@@ -169,18 +176,18 @@ TEST(PlannerCore, TracksTheGreenOnsetForTheBlockedQueueRule) {
 }
 
 TEST(PlannerCore, AGreenFirstSeenIsTakenToStartThenAndASnapshotMayGiveItsAge) {
-  PlannerCore core(params(Strategy::kSelectorOnly));
+  PlannerCore core(shared_lane_params(Strategy::kSelectorOnly));
   EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(10.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
   EXPECT_NE(lane_1_case(core.plan(head_standing_at_the_line(12.0, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
   EXPECT_EQ(lane_1_case(core.plan(head_standing_at_the_line(14.5, LightPhase::kGreen))), ArrivalCase::kBlockedQueue);
-  PlannerCore fresh(params(Strategy::kSelectorOnly));
+  PlannerCore fresh(shared_lane_params(Strategy::kSelectorOnly));
   auto snapshot = head_standing_at_the_line(10.0, LightPhase::kGreen);
   snapshot.signals[0].green_elapsed_s = 6.0;
   EXPECT_EQ(lane_1_case(fresh.plan(snapshot)), ArrivalCase::kBlockedQueue);
 }
 
 TEST(PlannerCore, OnlyALeftIndicatorAheadBeforeTheLineMarksTheLaneAsWaitingBehindATurner) {
-  PlannerCore core(params(Strategy::kSelectorOnly));
+  PlannerCore core(shared_lane_params(Strategy::kSelectorOnly));
   for (const auto signal : {TurnSignal::kLeft, TurnSignal::kRight, TurnSignal::kNone}) {
     auto in = head_standing_at_the_line(10.0, LightPhase::kGreen);
     in.vehicles.front().speed_mps = 6.0;

@@ -11,7 +11,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 bool queue_blocked_at_green(const LaneSelectorInput& input, const LaneObservation& lane,
                             const LaneSelectorParams& params) {
   const auto& head = lane.queue_head;
-  return lane.phase == LightPhase::kGreen && head && head->s_m > input.ego_s_m &&
+  return params.blocked_queue_rule && lane.phase == LightPhase::kGreen && head && head->s_m > input.ego_s_m &&
          head->speed_mps < params.standstill_speed_mps &&
          lane.stop_line_s_m - head->s_m <= params.blocked_head_distance_m &&
          lane.green_elapsed_s >= params.start_up_lost_time_s + params.saturation_headway_s;

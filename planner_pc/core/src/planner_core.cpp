@@ -168,7 +168,9 @@ bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, con
     return false;
   }
   problem.free_space = *fs;
-  keep_nearest_obstacles(problem, params_.road.lane_width_m, params_.lc_vehicles_per_lane_side);
+  if (params_.lc_vehicles_per_lane_side > 0) {
+    keep_nearest_obstacles(problem, params_.road.lane_width_m, params_.lc_vehicles_per_lane_side);
+  }
   auto sol = solve_lane_change(problem, params_.nlp);
   out.solver_status = sol.nlp.solver_status;
   out.solver_iterations = sol.nlp.iterations;

@@ -22,6 +22,10 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.lc_d_min_m = r.number("lane_change_d_min_m", 0.0, 10.0);
   c.core.lane_change_min_speed_mps = r.number("lane_change_min_speed_mps", 0.0, 30.0);
   c.core.lane_change_heading_max_rad = r.number("lane_change_heading_max_rad", 0.05, 1.6);
+  c.core.lc_vehicles_per_lane_side = static_cast<int>(r.integer("lane_change_obstacles_per_lane_side", 0, 20));
+  c.core.selector.left_turner_blocks = r.flag("left_turner_rule");
+  c.core.selector.blocked_queue_rule = r.flag("blocked_queue_rule");
+  c.core.selector.lane_change_margin_s = r.number("lane_change_margin_s", 0.0, 30.0);
   c.mpc.dt_s = 1.0 / c.control_rate_hz;
   c.mpc.accel_min_mps2 = r.number("accel_min_mps2", -10.0, 0.0);
   c.mpc.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 5.0);

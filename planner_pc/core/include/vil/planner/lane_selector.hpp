@@ -51,19 +51,21 @@ struct LaneSelectorParams {
   // standing ego arrives after the lost time, accelerating at start_up_accel.
   double min_ego_speed_mps = 0.5;
   double start_up_accel_mps2 = 1.5;
+  // The shared-lane rules, off by default: with them on, ten seeds had one
+  // collision and less MPGe (README, "Shared through/left lane").
   // A queue head standing within this of the stop line once the green is
   // older than the lost time and one headway waits for another movement (a
   // left turn in a shared lane, a blocked exit): the lane does not discharge.
+  bool blocked_queue_rule = false;
   double blocked_head_distance_m = 12.0;
   // A vehicle ahead signalling a left turn waits at the line for its own
   // phase or a gap in oncoming traffic (right-hand traffic): the through
   // queue behind it does not discharge with the through green.
-  bool left_turner_blocks = true;
+  bool left_turner_blocks = false;
   // Among several passing lanes, another lane is chosen only if it arrives
   // this much earlier than the current one (0: the paper's least arrival).
-  // A lane change costs energy and exposure; estimates a second apart
-  // flip with every plan and made the ego change lanes back and forth.
-  double lane_change_margin_s = 2.0;
+  // Estimates a second apart flip between plans and change lanes back and forth.
+  double lane_change_margin_s = 0.0;
 };
 
 enum class ArrivalCase {

@@ -90,7 +90,9 @@ struct PlannerCoreParams {
   double d_safe_m = 10.0;
   double follow_range_m = 150.0;
   double lc_vehicle_range_m = 80.0;
-  int lc_vehicles_per_lane_side = 2;  // the lane change avoids this many nearest ahead and behind, per lane
+  // The lane change avoids this many nearest ahead and behind per lane (and
+  // the free space's bounds); 0: every vehicle within lc_vehicle_range_m.
+  int lc_vehicles_per_lane_side = 0;
   double lc_d_min_m = 1.0;
   double lane_change_done_tol_m = 0.3;
   // No new lane change below this speed: squeezing into a crawling queue is
