@@ -6,7 +6,6 @@
 namespace vil::planner {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool queue_blocked_at_green(const LaneSelectorInput& input, const LaneObservation& lane,
                             const LaneSelectorParams& params) {

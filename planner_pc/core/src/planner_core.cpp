@@ -36,26 +36,22 @@ std::optional<FrontVehicle> nearest_ahead(const PlannerInputs& in, int lane) {
   return best;
 }
 
-// The vehicle in `lane` nearest the stop line, between the ego and the line.
-std::optional<FrontVehicle> queue_head(const PlannerInputs& in, int lane, double stop_line_s_m) {
-  std::optional<FrontVehicle> head;
+// Between the ego and the stop line in `lane`: the vehicle nearest the line
+// (the queue head) and the nearest one showing its left indicator.
+struct BeforeTheLine {
+  std::optional<FrontVehicle> queue_head;
+  std::optional<FrontVehicle> left_turner;
+};
+BeforeTheLine before_the_line(const PlannerInputs& in, int lane, double stop_line_s_m) {
+  BeforeTheLine out;
   for (const auto& v : in.vehicles) {
-    if (v.lane_index == lane && v.s_m > in.ego.s_m && v.s_m < stop_line_s_m && (!head || v.s_m > head->s_m)) {
-      head = FrontVehicle{v.s_m, v.speed_mps};
+    if (v.lane_index != lane || v.s_m <= in.ego.s_m || v.s_m >= stop_line_s_m) continue;
+    if (!out.queue_head || v.s_m > out.queue_head->s_m) out.queue_head = FrontVehicle{v.s_m, v.speed_mps};
+    if (v.turn_signal == TurnSignal::kLeft && (!out.left_turner || v.s_m < out.left_turner->s_m)) {
+      out.left_turner = FrontVehicle{v.s_m, v.speed_mps};
     }
   }
-  return head;
-}
-
-std::optional<FrontVehicle> nearest_left_turner(const PlannerInputs& in, int lane, double stop_line_s_m) {
-  std::optional<FrontVehicle> turner;
-  for (const auto& v : in.vehicles) {
-    if (v.lane_index == lane && v.turn_signal == TurnSignal::kLeft && v.s_m > in.ego.s_m && v.s_m < stop_line_s_m &&
-        (!turner || v.s_m < turner->s_m)) {
-      turner = FrontVehicle{v.s_m, v.speed_mps};
-    }
-  }
-  return turner;
+  return out;
 }
 
 }  // namespace
@@ -113,8 +109,9 @@ LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const Obs
     obs.phase = controls_lane(signal, lane) ? signal.phase : LightPhase::kUnknown;
     obs.remaining_s = signal.remaining_s;
     obs.front = nearest_ahead(in, lane);
-    obs.queue_head = queue_head(in, lane, signal.stop_line_s_m);
-    obs.left_turner = nearest_left_turner(in, lane, signal.stop_line_s_m);
+    const auto ahead = before_the_line(in, lane, signal.stop_line_s_m);
+    obs.queue_head = ahead.queue_head;
+    obs.left_turner = ahead.left_turner;
     obs.green_elapsed_s = obs.phase == LightPhase::kGreen ? green_elapsed_s(in, signal) : 0.0;
     sel.lanes.push_back(obs);
   }
