@@ -39,6 +39,7 @@ void BM_LaneKeepingCold(benchmark::State& state) {
   for (auto _ : state) {
     auto sol = planner.solve_cold(lk_problem(0.0, 12.0, 60.0));
     benchmark::DoNotOptimize(sol);
+    state.counters["ipopt_iterations"] = sol.nlp.iterations;
     if (!sol.ok()) state.SkipWithError("LK cold solve failed");
   }
 }
@@ -53,6 +54,7 @@ void BM_LaneKeepingWarm(benchmark::State& state) {
     state.ResumeTiming();
     auto sol = planner.solve(next, 10);
     benchmark::DoNotOptimize(sol);
+    state.counters["ipopt_iterations"] = sol.nlp.iterations;
     if (!sol.ok()) state.SkipWithError("LK warm solve failed");
   }
 }
@@ -72,7 +74,32 @@ void BM_LaneChange(benchmark::State& state) {
   for (auto _ : state) {
     auto sol = solve_lane_change(p, NlpSettings{});
     benchmark::DoNotOptimize(sol);
+    state.counters["ipopt_iterations"] = sol.nlp.iterations;
+    state.counters["obca_pairs"] = sol.obca_pairs;
     if (!sol.ok()) state.SkipWithError("LC solve failed");
+  }
+}
+
+// Six vehicles within 30 m of the ego, three in each lane, so that most of
+// their (vehicle, step) pairs are within the ego's reach and keep their OBCA
+// constraints (in BM_LaneChange/6 three of the six are never reachable in
+// the 5 s horizon and add none).
+void BM_LaneChangeDense(benchmark::State& state) {
+  LaneChangeProblem p;
+  p.v0_mps = 11.0;
+  p.y_target_m = 3.5;
+  p.e_y_min_m = -1.75;
+  p.e_y_max_m = 5.25;
+  p.vehicles = {{14.0, 0.0, 9.0, 4.6, 1.8},   {28.0, 0.0, 9.0, 4.6, 1.8},  {-13.0, 0.0, 11.0, 4.6, 1.8},
+                {-16.0, 3.5, 11.0, 4.6, 1.8}, {30.0, 3.5, 12.0, 4.6, 1.8}, {-30.0, 3.5, 12.0, 4.6, 1.8}};
+  const auto fs = select_free_space(p, 1.75, 4.6);
+  if (fs) p.free_space = *fs;
+  for (auto _ : state) {
+    auto sol = solve_lane_change(p, NlpSettings{});
+    benchmark::DoNotOptimize(sol);
+    state.counters["ipopt_iterations"] = sol.nlp.iterations;
+    state.counters["obca_pairs"] = sol.obca_pairs;
+    if (!sol.ok()) state.SkipWithError("LC dense solve failed");
   }
 }
 
@@ -106,6 +133,7 @@ void BM_TrackingMpcStep(benchmark::State& state) {
 VIL_PER_SOLVE(BM_LaneKeepingCold, 100);
 VIL_PER_SOLVE(BM_LaneKeepingWarm, 100);
 VIL_PER_SOLVE(BM_LaneChange, 50)->Arg(0)->Arg(2)->Arg(6);
+VIL_PER_SOLVE(BM_LaneChangeDense, 50);
 BENCHMARK(BM_TrackingMpcStep)
     ->Iterations(200)
     ->Repetitions(100)

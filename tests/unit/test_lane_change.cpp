@@ -85,6 +85,30 @@ TEST(LaneChange, SixVehiclesInBothLanes) {
   }
 }
 
+TEST(LaneChange, VehiclesOutOfTheEgosReachAddNoConstraintsAndLeaveThePlanAsItWas) {
+  auto near = base_problem(10.0);
+  near.vehicles = {car(15.0, 0, 8.0), car(-25.0, 1, 10.0)};
+  const auto sol_near = plan(near);
+  expect_valid(near, sol_near);
+  // The car ahead is reachable from about 2 s on, the one behind the ego
+  // from about 3 s on: some of their steps are out of reach as well.
+  EXPECT_GT(sol_near.obca_pairs, 0);
+  EXPECT_LT(sol_near.obca_pairs, 2 * kHorizonSteps);
+
+  auto far = near;
+  // 300 m ahead and faster than the ego can go; 300 m behind and slower.
+  far.vehicles.push_back(car(300.0, 1, 14.0));
+  far.vehicles.push_back(car(-300.0, 0, 5.0));
+  const auto sol_far = plan(far);
+  expect_valid(far, sol_far);
+  EXPECT_EQ(sol_far.obca_pairs, sol_near.obca_pairs);
+  ASSERT_EQ(sol_far.s_m.size(), sol_near.s_m.size());
+  for (std::size_t i = 0; i < sol_near.s_m.size(); ++i) {
+    EXPECT_NEAR(sol_far.s_m[i], sol_near.s_m[i], 1e-9);
+    EXPECT_NEAR(sol_far.e_y_m[i], sol_near.e_y_m[i], 1e-9);
+  }
+}
+
 TEST(LaneChange, FreeSpaceSelectionPicksTheGapNearTheConstantSpeedEndPoint) {
   auto p = base_problem(10.0);  // ends near s = 50 m at constant speed
   // At the end of the horizon these are at 30, 70 and 140 m: the gap 30..70 holds 50 m.

@@ -12,6 +12,7 @@ namespace {
 constexpr int N = kHorizonSteps;
 constexpr double kDt = kHorizonDt_s;
 constexpr double kInf = 1e20;
+constexpr double kTorqueScale = 1e-3;  // Nm -> kNm
 
 enum State { kS = 0, kV = 1, kEy = 2, kEpsi = 3 };
 enum Input { kT = 0, kKappa = 1 };
@@ -22,8 +23,12 @@ int ix(int i, int j) {
 int iu(int i, int j) {
   return 4 * (N + 1) + 2 * i + j;
 }
-int il(int m, int i, int f) {
-  return 4 * (N + 1) + 2 * N + ((m * N) + (i - 1)) * 4 + f;
+// The duals of the k-th kept (vehicle, step) pair of the OBCA constraints.
+int il(int k, int f) {
+  return 4 * (N + 1) + 2 * N + 4 * k + f;
+}
+int num_lc_variables(int obca_pairs) {
+  return 4 * (N + 1) + 2 * N + 4 * obca_pairs;
 }
 
 struct Rect {
@@ -50,6 +55,66 @@ Rect rect_of(const LaneChangeProblem& p, int m, int i) {
   return {sc - hl, sc + hl, v.e_y_m - hw, v.e_y_m + hw};
 }
 
+// Where the NLP's bounds let the ego be at each step: s from the speed and
+// torque bounds (after the fixed first input), e_y within the road.
+struct Reach {
+  std::vector<double> s_lo, s_hi;
+  double y_lo, y_hi;
+};
+
+double torque_gain(const LaneChangeProblem& p) {
+  return kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+}
+
+// The first input is the one being applied. No rolling backwards at
+// standstill under a held brake torque.
+double fixed_first_torque(const LaneChangeProblem& p) {
+  return std::max(std::clamp(p.torque0_nm, p.vehicle.torque_brake_min_nm, p.vehicle.torque_motor_max_nm),
+                  -p.v0_mps / torque_gain(p));
+}
+
+Reach reach_of(const LaneChangeProblem& p) {
+  const double k = torque_gain(p);
+  const double v_hi = std::max(p.v_max_mps, p.v0_mps);
+  const double t0 = fixed_first_torque(p);
+  const double cos_min = std::cos(std::max(p.e_psi_bound_rad, std::fabs(p.e_psi0_rad)));
+  Reach r{std::vector<double>(N + 1, p.s0_m), std::vector<double>(N + 1, p.s0_m), std::min(p.e_y_min_m, p.e_y0_m),
+          std::max(p.e_y_max_m, p.e_y0_m)};
+  double v_lo = p.v0_mps, v_up = p.v0_mps;
+  for (int i = 0; i < N; ++i) {
+    r.s_lo[i + 1] = r.s_lo[i] + kDt * std::min(v_lo * cos_min, v_up * cos_min);  // cos_min < 0 past pi/2
+    r.s_hi[i + 1] = r.s_hi[i] + kDt * v_up;
+    v_lo = std::max(0.0, v_lo + k * (i == 0 ? t0 : p.vehicle.torque_brake_min_nm));
+    v_up = std::clamp(v_up + k * (i == 0 ? t0 : p.vehicle.torque_motor_max_nm), 0.0, v_hi);
+  }
+  return r;
+}
+
+struct ObcaPair {
+  int m, i;
+};
+
+// The (vehicle, step) pairs whose rectangle comes within d_min of where the
+// ego can be: for every other pair the constraint holds at every point the
+// bounds allow, so leaving it out changes neither the feasible set nor the
+// solution, only the size of the problem.
+std::vector<ObcaPair> obca_pairs(const LaneChangeProblem& p) {
+  const Reach reach = reach_of(p);
+  constexpr double kSlack_m = 0.1;
+  std::vector<ObcaPair> pairs;
+  for (int m = 0; m < static_cast<int>(p.vehicles.size()); ++m) {
+    for (int i = 1; i <= N; ++i) {
+      const Rect r = rect_of(p, m, i);
+      const double ds = std::max({r.s_lo - reach.s_hi[i], 0.0, reach.s_lo[i] - r.s_hi});
+      const double dy = std::max({r.y_lo - reach.y_hi, 0.0, reach.y_lo - r.y_hi});
+      if (std::hypot(ds, dy) <= p.d_min_m + kSlack_m) {
+        pairs.push_back({m, i});
+      }
+    }
+  }
+  return pairs;
+}
+
 // A weighted square w (sum c_k z_k + offset)^2 of the objective.
 struct Square {
   int idx[3];
@@ -61,8 +126,9 @@ struct Square {
 
 class LaneChangeNlp final : public NlpProblem {
  public:
-  LaneChangeNlp(const LaneChangeProblem& p, std::vector<double> start) : p_(p), start_(std::move(start)) {
-    m_ = static_cast<int>(p.vehicles.size());
+  LaneChangeNlp(const LaneChangeProblem& p, std::vector<ObcaPair> pairs, std::vector<double> start)
+      : p_(p), pairs_(std::move(pairs)), start_(std::move(start)) {
+    k_pairs_ = static_cast<int>(pairs_.size());
     k_torque_ = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
     const auto& w = p.weights;
     for (int i = 0; i + 2 <= N; ++i)
@@ -90,8 +156,8 @@ class LaneChangeNlp final : public NlpProblem {
     });
   }
 
-  int num_variables() const override { return 4 * (N + 1) + 2 * N + 4 * N * m_; }
-  int num_constraints() const override { return 5 * N + 2 * N * m_; }
+  int num_variables() const override { return num_lc_variables(k_pairs_); }
+  int num_constraints() const override { return 5 * N + 2 * k_pairs_; }
 
   void bounds(double* xl, double* xu, double* gl, double* gu) const override {
     const double v_hi = std::max(p_.v_max_mps, p_.v0_mps);
@@ -116,27 +182,31 @@ class LaneChangeNlp final : public NlpProblem {
       set(xl, xu, iu(i, kT), p_.vehicle.torque_brake_min_nm, p_.vehicle.torque_motor_max_nm);
       set(xl, xu, iu(i, kKappa), -p_.kappa_bound_1pm, p_.kappa_bound_1pm);
     }
-    const double k = kDt / (p_.vehicle.mass_kg * p_.vehicle.wheel_radius_m);
-    // No rolling backwards at standstill under a held brake torque.
-    const double t0 = std::max(
-        std::clamp(p_.torque0_nm, p_.vehicle.torque_brake_min_nm, p_.vehicle.torque_motor_max_nm), -p_.v0_mps / k);
+    const double t0 = fixed_first_torque(p_);
     const double k0 = std::clamp(p_.kappa0_1pm, -p_.kappa_bound_1pm, p_.kappa_bound_1pm);
     set(xl, xu, iu(0, kT), t0, t0);
     set(xl, xu, iu(0, kKappa), k0, k0);
-    for (int m = 0; m < m_; ++m)
-      for (int i = 1; i <= N; ++i)
-        for (int f = 0; f < 4; ++f) set(xl, xu, il(m, i, f), 0.0, kInf);
+    for (int k = 0; k < k_pairs_; ++k)
+      for (int f = 0; f < 4; ++f) set(xl, xu, il(k, f), 0.0, kInf);
     for (int r = 0; r < 4 * N; ++r) set(gl, gu, r, 0.0, 0.0);
     for (int i = 0; i < N; ++i) set(gl, gu, 4 * N + i, -p_.lateral_accel_bound_mps2, p_.lateral_accel_bound_mps2);
-    for (int m = 0; m < m_; ++m) {
-      for (int i = 1; i <= N; ++i) {
-        set(gl, gu, obca_row(m, i), p_.d_min_m, kInf);
-        set(gl, gu, obca_row(m, i) + 1, -kInf, 1.0);
-      }
+    for (int k = 0; k < k_pairs_; ++k) {
+      set(gl, gu, obca_row(k), p_.d_min_m, kInf);
+      set(gl, gu, obca_row(k) + 1, -kInf, 1.0);
     }
   }
 
   void starting_point(double* x) const override { std::copy(start_.begin(), start_.end(), x); }
+
+  // Torques are thousands of Nm against metres, m/s and radians: solved in kNm.
+  bool scaling(double* xs, double* gs) const override {
+    std::fill(xs, xs + num_variables(), 1.0);
+    std::fill(gs, gs + num_constraints(), 1.0);
+    for (int i = 0; i < N; ++i) {
+      xs[iu(i, kT)] = kTorqueScale;
+    }
+    return true;
+  }
 
   double objective(const double* x) const override {
     double j = 0.0;
@@ -165,14 +235,13 @@ class LaneChangeNlp final : public NlpProblem {
       g[4 * i + kEpsi] = x[ix(i + 1, kEpsi)] - e - kDt * v * c * (kap - p_.kappa_road_1pm);
       g[4 * N + i] = v * v * kap;
     }
-    for (int m = 0; m < m_; ++m) {
-      for (int i = 1; i <= N; ++i) {
-        const Rect r = rect_of(p_, m, i);
-        const double* l = x + il(m, i, 0);
-        const double s = x[ix(i, kS)], y = x[ix(i, kEy)];
-        g[obca_row(m, i)] = l[0] * (s - r.s_hi) + l[1] * (r.s_lo - s) + l[2] * (y - r.y_hi) + l[3] * (r.y_lo - y);
-        g[obca_row(m, i) + 1] = (l[0] - l[1]) * (l[0] - l[1]) + (l[2] - l[3]) * (l[2] - l[3]);
-      }
+    for (int k = 0; k < k_pairs_; ++k) {
+      const int i = pairs_[static_cast<std::size_t>(k)].i;
+      const Rect r = rect_of(p_, pairs_[static_cast<std::size_t>(k)].m, i);
+      const double* l = x + il(k, 0);
+      const double s = x[ix(i, kS)], y = x[ix(i, kEy)];
+      g[obca_row(k)] = l[0] * (s - r.s_hi) + l[1] * (r.s_lo - s) + l[2] * (y - r.y_hi) + l[3] * (r.y_lo - y);
+      g[obca_row(k) + 1] = (l[0] - l[1]) * (l[0] - l[1]) + (l[2] - l[3]) * (l[2] - l[3]);
     }
   }
 
@@ -205,7 +274,7 @@ class LaneChangeNlp final : public NlpProblem {
     lo[i] = l;
     hi[i] = h;
   }
-  int obca_row(int m, int i) const { return 5 * N + 2 * (m * N + (i - 1)); }
+  static int obca_row(int k) { return 5 * N + 2 * k; }
   static double residual(const Square& q, const double* x) {
     double r = q.offset;
     for (int k = 0; k < q.n; ++k) r += q.coef[k] * x[q.idx[k]];
@@ -240,23 +309,22 @@ class LaneChangeNlp final : public NlpProblem {
       emit(r, ix(i, kV), 2.0 * v * x[iu(i, kKappa)]);
       emit(r, iu(i, kKappa), v * v);
     }
-    for (int m = 0; m < m_; ++m) {
-      for (int i = 1; i <= N; ++i) {
-        const Rect rc = rect_of(p_, m, i);
-        const double* l = x + il(m, i, 0);
-        const double s = x[ix(i, kS)], y = x[ix(i, kEy)];
-        const int r = obca_row(m, i);
-        emit(r, ix(i, kS), l[0] - l[1]);
-        emit(r, ix(i, kEy), l[2] - l[3]);
-        emit(r, il(m, i, 0), s - rc.s_hi);
-        emit(r, il(m, i, 1), rc.s_lo - s);
-        emit(r, il(m, i, 2), y - rc.y_hi);
-        emit(r, il(m, i, 3), rc.y_lo - y);
-        emit(r + 1, il(m, i, 0), 2.0 * (l[0] - l[1]));
-        emit(r + 1, il(m, i, 1), -2.0 * (l[0] - l[1]));
-        emit(r + 1, il(m, i, 2), 2.0 * (l[2] - l[3]));
-        emit(r + 1, il(m, i, 3), -2.0 * (l[2] - l[3]));
-      }
+    for (int k = 0; k < k_pairs_; ++k) {
+      const int i = pairs_[static_cast<std::size_t>(k)].i;
+      const Rect rc = rect_of(p_, pairs_[static_cast<std::size_t>(k)].m, i);
+      const double* l = x + il(k, 0);
+      const double s = x[ix(i, kS)], y = x[ix(i, kEy)];
+      const int r = obca_row(k);
+      emit(r, ix(i, kS), l[0] - l[1]);
+      emit(r, ix(i, kEy), l[2] - l[3]);
+      emit(r, il(k, 0), s - rc.s_hi);
+      emit(r, il(k, 1), rc.s_lo - s);
+      emit(r, il(k, 2), y - rc.y_hi);
+      emit(r, il(k, 3), rc.y_lo - y);
+      emit(r + 1, il(k, 0), 2.0 * (l[0] - l[1]));
+      emit(r + 1, il(k, 1), -2.0 * (l[0] - l[1]));
+      emit(r + 1, il(k, 2), 2.0 * (l[2] - l[3]));
+      emit(r + 1, il(k, 3), -2.0 * (l[2] - l[3]));
     }
   }
 
@@ -282,26 +350,26 @@ class LaneChangeNlp final : public NlpProblem {
       emit(iu(i, kKappa), ix(i, kEpsi), lp * kDt * v * s);
       emit(ix(i, kV), ix(i, kV), la * 2.0 * kap);  // v^2 kappa
     }
-    for (int m = 0; m < m_; ++m) {
-      for (int i = 1; i <= N; ++i) {
-        const double ld = lambda[obca_row(m, i)], ln = lambda[obca_row(m, i) + 1];
-        emit(il(m, i, 0), ix(i, kS), ld);
-        emit(il(m, i, 1), ix(i, kS), -ld);
-        emit(il(m, i, 2), ix(i, kEy), ld);
-        emit(il(m, i, 3), ix(i, kEy), -ld);
-        for (int pair = 0; pair < 2; ++pair) {
-          const int a = il(m, i, 2 * pair), b = il(m, i, 2 * pair + 1);
-          emit(a, a, 2.0 * ln);
-          emit(b, a, -2.0 * ln);
-          emit(b, b, 2.0 * ln);
-        }
+    for (int k = 0; k < k_pairs_; ++k) {
+      const int i = pairs_[static_cast<std::size_t>(k)].i;
+      const double ld = lambda[obca_row(k)], ln = lambda[obca_row(k) + 1];
+      emit(il(k, 0), ix(i, kS), ld);
+      emit(il(k, 1), ix(i, kS), -ld);
+      emit(il(k, 2), ix(i, kEy), ld);
+      emit(il(k, 3), ix(i, kEy), -ld);
+      for (int face = 0; face < 2; ++face) {
+        const int a = il(k, 2 * face), b = il(k, 2 * face + 1);
+        emit(a, a, 2.0 * ln);
+        emit(b, a, -2.0 * ln);
+        emit(b, b, 2.0 * ln);
       }
     }
   }
 
   const LaneChangeProblem& p_;
+  std::vector<ObcaPair> pairs_;
   std::vector<double> start_;
-  int m_ = 0;
+  int k_pairs_ = 0;
   double k_torque_ = 0.0;
   std::vector<Square> squares_;
   std::vector<int> hess_rows_, hess_cols_, emit_slot_;
@@ -310,9 +378,8 @@ class LaneChangeNlp final : public NlpProblem {
 // Initial guess: constant speed, a smooth (cubic) shift to the target lane,
 // and for each vehicle and step the dual of the rectangle face the point is
 // farthest outside of.
-std::vector<double> initial_guess(const LaneChangeProblem& p) {
-  const int m_count = static_cast<int>(p.vehicles.size());
-  std::vector<double> x(static_cast<std::size_t>(4 * (N + 1) + 2 * N + 4 * N * m_count), 0.0);
+std::vector<double> initial_guess(const LaneChangeProblem& p, const std::vector<ObcaPair>& pairs) {
+  std::vector<double> x(static_cast<std::size_t>(num_lc_variables(static_cast<int>(pairs.size()))), 0.0);
   double s = p.s0_m;
   double v = p.v0_mps;
   if (p.free_space.s_min_m > -1e8 || p.free_space.s_max_m < 1e8) {
@@ -330,14 +397,13 @@ std::vector<double> initial_guess(const LaneChangeProblem& p) {
   }
   x[static_cast<std::size_t>(iu(0, kT))] = p.torque0_nm;
   x[static_cast<std::size_t>(iu(0, kKappa))] = p.kappa0_1pm;
-  for (int m = 0; m < m_count; ++m) {
-    for (int i = 1; i <= N; ++i) {
-      const Rect r = rect_of(p, m, i);
-      const double ps = x[static_cast<std::size_t>(ix(i, kS))], py = x[static_cast<std::size_t>(ix(i, kEy))];
-      const double out[4] = {ps - r.s_hi, r.s_lo - ps, py - r.y_hi, r.y_lo - py};
-      const int face = static_cast<int>(std::max_element(out, out + 4) - out);
-      x[static_cast<std::size_t>(il(m, i, face))] = 1.0;
-    }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const int i = pairs[k].i;
+    const Rect r = rect_of(p, pairs[k].m, i);
+    const double ps = x[static_cast<std::size_t>(ix(i, kS))], py = x[static_cast<std::size_t>(ix(i, kEy))];
+    const double out[4] = {ps - r.s_hi, r.s_lo - ps, py - r.y_hi, r.y_lo - py};
+    const int face = static_cast<int>(std::max_element(out, out + 4) - out);
+    x[static_cast<std::size_t>(il(static_cast<int>(k), face))] = 1.0;
   }
   return x;
 }
@@ -403,8 +469,11 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ha
 }
 
 LaneChangeSolution solve_lane_change(const LaneChangeProblem& problem, const NlpSettings& settings) {
-  const LaneChangeNlp nlp(problem, initial_guess(problem));
+  auto pairs = obca_pairs(problem);
   LaneChangeSolution sol;
+  sol.obca_pairs = static_cast<int>(pairs.size());
+  auto start = initial_guess(problem, pairs);
+  const LaneChangeNlp nlp(problem, std::move(pairs), std::move(start));
   sol.nlp = solve_nlp(nlp, settings);
   if (sol.nlp.x.empty()) {
     return sol;

@@ -10,7 +10,9 @@ namespace {
 
 constexpr int N = kHorizonSteps;
 constexpr double kDt = kHorizonDt_s;
-constexpr double kInf = 1e20;  // Ipopt reads >= 1e19 as no bound
+constexpr double kInf = 1e20;          // Ipopt reads >= 1e19 as no bound
+constexpr double kTorqueScale = 1e-3;  // Nm -> kNm
+constexpr double kPowerScale = 1e-4;   // W -> 10 kW
 
 // Variable layout: s_0..s_N, v_0..v_N, T_0..T_{N-1}, then e_0..e_{N-1} when the energy term is on.
 int iS(int i) {
@@ -131,6 +133,21 @@ class LaneKeepingNlp final : public NlpProblem {
   }
 
   void starting_point(double* x) const override { std::copy(start_.begin(), start_.end(), x); }
+
+  // Torques are thousands of Nm and the epigraph's powers tens of kW against
+  // metres and m/s: solved in kNm and 10 kW, Ipopt's steps stay balanced.
+  bool scaling(double* xs, double* gs) const override {
+    std::fill(xs, xs + num_variables(), 1.0);
+    std::fill(gs, gs + num_constraints(), 1.0);
+    for (int i = 0; i < N; ++i) {
+      xs[iT(i)] = kTorqueScale;
+    }
+    for (int i = 0; i < n_epi_; ++i) {
+      xs[iE(i)] = kPowerScale;
+      gs[2 * N + n_gap_ + i] = kPowerScale;
+    }
+    return true;
+  }
 
   // The previous solution's multipliers, shifted in time like the primal start.
   bool starting_multipliers(double* zl, double* zu, double* lambda) const override {
@@ -309,13 +326,17 @@ std::vector<double> shifted_start(const LaneKeepingProblem& p, const LaneKeeping
   const auto at = [](const std::vector<double>& a, int i) {
     return a[static_cast<std::size_t>(std::min<int>(i, static_cast<int>(a.size()) - 1))];
   };
-  const double ds = p.s0_m - at(prev.s_m, shift);
-  for (int i = 0; i <= N; ++i) {
-    x[iS(i)] = at(prev.s_m, i + shift) + ds;
-    x[iV(i)] = i == 0 ? p.v0_mps : std::clamp(at(prev.v_mps, i + shift), 0.0, speed_upper_bound(p, i));
-  }
+  // The previous torques, shifted, rolled out from the present state: the
+  // start satisfies the dynamics and the speed bounds exactly.
+  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  x[iS(0)] = p.s0_m;
+  x[iV(0)] = p.v0_mps;
   for (int i = 0; i < N; ++i) {
-    x[iT(i)] = (i == 0 && p.fix_first_input) ? first_torque(p) : at(prev.torque_nm, i + shift);
+    const double t = (i == 0 && p.fix_first_input) ? first_torque(p) : at(prev.torque_nm, i + shift);
+    const double v_next = std::clamp(x[iV(i)] + k * t, 0.0, speed_upper_bound(p, i + 1));
+    x[iT(i)] = (i == 0 && p.fix_first_input) ? t : (v_next - x[iV(i)]) / k;
+    x[iS(i + 1)] = x[iS(i)] + kDt * x[iV(i)];
+    x[iV(i + 1)] = v_next;
   }
   for (int i = 0; p.energy_term && i < N; ++i) {
     x[iE(i)] = p.energy.clipped_power_w(x[iT(i)], x[iV(i)]) + 1.0;

@@ -39,6 +39,12 @@ class TnlpAdapter final : public Ipopt::TNLP {
     }
     return true;
   }
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index, Number* x_scaling, bool& use_g_scaling,
+                              Index, Number* g_scaling) override {
+    obj_scaling = 1.0;
+    use_x_scaling = use_g_scaling = p_.scaling(x_scaling, g_scaling);
+    return true;
+  }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
     f = p_.objective(x);
     return true;
@@ -141,6 +147,11 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
     app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
     app->Options()->SetStringValue("mu_strategy", "monotone");
+  }
+  std::vector<double> x_scale(static_cast<std::size_t>(problem.num_variables()));
+  std::vector<double> g_scale(static_cast<std::size_t>(problem.num_constraints()));
+  if (problem.scaling(x_scale.data(), g_scale.data())) {
+    app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   }
   NlpResult result;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {

@@ -80,6 +80,7 @@ struct LaneChangeSolution {
   NlpResult nlp;
   std::vector<double> s_m, v_mps, e_y_m, e_psi_rad;  // N + 1
   std::vector<double> torque_nm, kappa_1pm;          // N
+  int obca_pairs = 0;                                // (vehicle, step) pairs the ego can reach, each with its own duals
   bool ok() const { return nlp.ok(); }
 };
 

@@ -19,6 +19,10 @@ class NlpProblem {
   virtual bool starting_multipliers(double* /*z_lower*/, double* /*z_upper*/, double* /*lambda*/) const {
     return false;
   }
+  // Scale factors Ipopt applies to variables and constraints (solved in
+  // x * x_scale, g * g_scale), for formulations whose units differ by orders
+  // of magnitude; false: Ipopt's own gradient-based scaling.
+  virtual bool scaling(double* /*x_scale*/, double* /*g_scale*/) const { return false; }
   virtual double objective(const double* x) const = 0;
   virtual void objective_gradient(const double* x, double* grad) const = 0;
   virtual void constraints(const double* x, double* g) const = 0;
