@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "vil/planner/lane_change.hpp"
@@ -59,16 +60,17 @@ void BM_LaneKeepingWarm(benchmark::State& state) {
   }
 }
 
-void BM_LaneChange(benchmark::State& state) {
+LaneChangeProblem lc_problem(std::vector<SurroundingVehicleState> vehicles) {
   LaneChangeProblem p;
   p.v0_mps = 11.0;
   p.y_target_m = 3.5;
   p.e_y_min_m = -1.75;
   p.e_y_max_m = 5.25;
-  const std::vector<SurroundingVehicleState> pool = {{20.0, 0.0, 8.0, 4.6, 1.8},   {-40.0, 3.5, 11.0, 4.6, 1.8},
-                                                     {60.0, 0.0, 9.0, 4.6, 1.8},   {70.0, 3.5, 12.0, 4.6, 1.8},
-                                                     {-30.0, 0.0, 10.0, 4.6, 1.8}, {130.0, 3.5, 12.0, 4.6, 1.8}};
-  p.vehicles.assign(pool.begin(), pool.begin() + state.range(0));
+  p.vehicles = std::move(vehicles);
+  return p;
+}
+
+void solve_each_repetition(benchmark::State& state, LaneChangeProblem& p) {
   const auto fs = select_free_space(p, 1.75, 4.6);
   if (fs) p.free_space = *fs;
   for (auto _ : state) {
@@ -80,27 +82,26 @@ void BM_LaneChange(benchmark::State& state) {
   }
 }
 
+void BM_LaneChange(benchmark::State& state) {
+  const std::vector<SurroundingVehicleState> pool = {{20.0, 0.0, 8.0, 4.6, 1.8},   {-40.0, 3.5, 11.0, 4.6, 1.8},
+                                                     {60.0, 0.0, 9.0, 4.6, 1.8},   {70.0, 3.5, 12.0, 4.6, 1.8},
+                                                     {-30.0, 0.0, 10.0, 4.6, 1.8}, {130.0, 3.5, 12.0, 4.6, 1.8}};
+  auto p = lc_problem({pool.begin(), pool.begin() + state.range(0)});
+  solve_each_repetition(state, p);
+}
+
 // Six vehicles within 30 m of the ego, three in each lane, so that most of
 // their (vehicle, step) pairs are within the ego's reach and keep their OBCA
 // constraints (in BM_LaneChange/6 three of the six are never reachable in
 // the 5 s horizon and add none).
 void BM_LaneChangeDense(benchmark::State& state) {
-  LaneChangeProblem p;
-  p.v0_mps = 11.0;
-  p.y_target_m = 3.5;
-  p.e_y_min_m = -1.75;
-  p.e_y_max_m = 5.25;
-  p.vehicles = {{14.0, 0.0, 9.0, 4.6, 1.8},   {28.0, 0.0, 9.0, 4.6, 1.8},  {-13.0, 0.0, 11.0, 4.6, 1.8},
-                {-16.0, 3.5, 11.0, 4.6, 1.8}, {30.0, 3.5, 12.0, 4.6, 1.8}, {-30.0, 3.5, 12.0, 4.6, 1.8}};
-  const auto fs = select_free_space(p, 1.75, 4.6);
-  if (fs) p.free_space = *fs;
-  for (auto _ : state) {
-    auto sol = solve_lane_change(p, NlpSettings{});
-    benchmark::DoNotOptimize(sol);
-    state.counters["ipopt_iterations"] = sol.nlp.iterations;
-    state.counters["obca_pairs"] = sol.obca_pairs;
-    if (!sol.ok()) state.SkipWithError("LC dense solve failed");
-  }
+  auto p = lc_problem({{14.0, 0.0, 9.0, 4.6, 1.8},
+                       {28.0, 0.0, 9.0, 4.6, 1.8},
+                       {-13.0, 0.0, 11.0, 4.6, 1.8},
+                       {-16.0, 3.5, 11.0, 4.6, 1.8},
+                       {30.0, 3.5, 12.0, 4.6, 1.8},
+                       {-30.0, 3.5, 12.0, 4.6, 1.8}});
+  solve_each_repetition(state, p);
 }
 
 void BM_TrackingMpcStep(benchmark::State& state) {

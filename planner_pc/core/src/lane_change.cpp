@@ -129,7 +129,7 @@ class LaneChangeNlp final : public NlpProblem {
   LaneChangeNlp(const LaneChangeProblem& p, std::vector<ObcaPair> pairs, std::vector<double> start)
       : p_(p), pairs_(std::move(pairs)), start_(std::move(start)) {
     k_pairs_ = static_cast<int>(pairs_.size());
-    k_torque_ = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+    k_torque_ = torque_gain(p);
     const auto& w = p.weights;
     for (int i = 0; i + 2 <= N; ++i)
       squares_.push_back({{ix(i, kV), ix(i + 1, kV), ix(i + 2, kV)}, {1, -2, 1}, 3, 0, w.smooth_v});
@@ -505,7 +505,7 @@ std::vector<std::string> check_lane_change_plan(const LaneChangeProblem& p, cons
     out.emplace_back("plan has the wrong length");
     return out;
   }
-  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double k = torque_gain(p);
   for (int i = 0; i < N; ++i) {
     const auto u = static_cast<std::size_t>(i);
     const double v = plan.v_mps[u], e = plan.e_psi_rad[u], kap = plan.kappa_1pm[u];

@@ -14,10 +14,16 @@ using Ipopt::Number;
 
 class TnlpAdapter final : public Ipopt::TNLP {
  public:
-  explicit TnlpAdapter(const NlpProblem& p) : p_(p) {
+  explicit TnlpAdapter(const NlpProblem& p)
+      : p_(p),
+        x_scale_(static_cast<std::size_t>(p.num_variables())),
+        g_scale_(static_cast<std::size_t>(p.num_constraints())) {
     p_.jacobian_structure(jac_rows_, jac_cols_);
     p_.hessian_structure(hess_rows_, hess_cols_);
+    scaled_ = p_.scaling(x_scale_.data(), g_scale_.data());
   }
+
+  bool scaled() const { return scaled_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.num_variables();
@@ -42,7 +48,9 @@ class TnlpAdapter final : public Ipopt::TNLP {
   bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index, Number* x_scaling, bool& use_g_scaling,
                               Index, Number* g_scaling) override {
     obj_scaling = 1.0;
-    use_x_scaling = use_g_scaling = p_.scaling(x_scaling, g_scaling);
+    use_x_scaling = use_g_scaling = scaled_;
+    std::copy(x_scale_.begin(), x_scale_.end(), x_scaling);
+    std::copy(g_scale_.begin(), g_scale_.end(), g_scaling);
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
@@ -91,6 +99,8 @@ class TnlpAdapter final : public Ipopt::TNLP {
 
  private:
   const NlpProblem& p_;
+  std::vector<double> x_scale_, g_scale_;
+  bool scaled_ = false;
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
 };
 
@@ -148,9 +158,8 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
     app->Options()->SetStringValue("mu_strategy", "monotone");
   }
-  std::vector<double> x_scale(static_cast<std::size_t>(problem.num_variables()));
-  std::vector<double> g_scale(static_cast<std::size_t>(problem.num_constraints()));
-  if (problem.scaling(x_scale.data(), g_scale.data())) {
+  Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(problem);
+  if (tnlp->scaled()) {
     app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   }
   NlpResult result;
@@ -158,7 +167,6 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
     result.solver_status = "Ipopt initialization failed";
     return result;
   }
-  Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(problem);
   const auto status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
   result.status = classify(status);
   result.solver_status = ipopt_words(status);
