@@ -41,7 +41,7 @@ long commands_received(int domain, const std::function<void(int domain)>& publis
   const auto log = vil::test::temp_file("secure_actuator_" + std::to_string(domain), ".log");
   const pid_t actuator =
       vil::test::spawn({vil::test::bin("vil-actuator"), "--domain", std::to_string(domain), "--secure", pki(),
-                        "--can-bus", "none", "--peers", "vil-actuator", "--duration-s", "7", "--metrics", metrics},
+                        "--can-bus", "none", "--peers", "vil-actuator", "--duration-s", "12", "--metrics", metrics},
                        log);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   publisher(domain);
@@ -55,7 +55,9 @@ long commands_received(int domain, const std::function<void(int domain)>& publis
   return std::stol(m[1]);
 }
 
-// Publishes commands for 3 s as `process`, secured with `security_dir` (empty: no security).
+// Publishes commands for 3 s as `process`, secured with `security_dir` (empty: no security),
+// starting once the writer has matched a reader or after 5 s without a match: the secure
+// handshake takes seconds on a loaded machine, and a refused writer never matches.
 // Returns false when the participant or the writer could not be created.
 bool publish_commands(int domain, const std::string& process, const std::string& security_dir) {
   const vil::core::SteadyClock clock;
@@ -70,6 +72,9 @@ bool publish_commands(int domain, const std::string& process, const std::string&
   if (!w) return false;
   vil::msg::ControlCommand c;
   c.accel_mps2(0.5);
+  for (int i = 0; i < 250 && w.value()->matched_readers() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   for (int i = 0; i < 150; ++i) {
     w.value()->publish(c);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
