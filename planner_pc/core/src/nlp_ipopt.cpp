@@ -148,15 +148,27 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
   app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
   app->Options()->SetStringValue("hessian_approximation", "exact");
   // Measured on the planners' problems (bench_planner): the adaptive barrier
-  // update needs about a third fewer iterations than the monotone default, and
-  // MUMPS' default 1000 % workspace reserve costs time on these small systems.
+  // update needs about a third fewer iterations than the monotone default.
+  // On these small KKT systems MUMPS' per-call overhead dominates: its default
+  // 1000 % workspace reserve, its own row scaling (the problems scale
+  // themselves) and the automatic choice of ordering cost time, and plain AMD
+  // orders them as well. Ipopt's residual check after each step solve
+  // (fast_step_computation) cost about 15 % of an iteration without changing
+  // any iteration count.
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetIntegerValue("mumps_mem_percent", 10);
+  app->Options()->SetIntegerValue("mumps_pivot_order", 0);
+  app->Options()->SetIntegerValue("mumps_scaling", 0);
+  app->Options()->SetStringValue("fast_step_computation", "yes");
   if (settings.warm_start) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
     app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
-    app->Options()->SetStringValue("mu_strategy", "monotone");
+    // From a warm start, LOQO's centrality rule for the barrier parameter
+    // takes 11 iterations where the monotone update takes 14 and the default
+    // oracle 14 (bench_planner's warm lane keeping); from a cold start it
+    // gains nothing, and on the lane change it doubles the iterations.
+    app->Options()->SetStringValue("mu_oracle", "loqo");
   }
   Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(problem);
   if (tnlp->scaled()) {
