@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <optional>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -58,6 +60,101 @@ void BM_LaneKeepingWarm(benchmark::State& state) {
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
     if (!sol.ok()) state.SkipWithError("LK warm solve failed");
   }
+}
+
+// Closed-loop-like sequences: from each start, one cold solve and then 5 warm
+// solves one plan period (10 steps) apart, the front vehicle moved on at its
+// speed. Each repetition is one warm solve of the sequence, in turn, so p99
+// covers their spread in iterations.
+struct WarmStep {
+  LaneKeepingPlanner planner;  // as it stood before this solve
+  LaneKeepingProblem problem;
+};
+
+struct Start {
+  double v0_mps;
+  std::optional<FrontVehiclePrediction> front;
+};
+
+std::vector<WarmStep> warm_sequence(const std::vector<Start>& starts) {
+  constexpr int kPlanPeriodSteps = 10;
+  std::vector<WarmStep> steps;
+  for (const auto& start : starts) {
+    LaneKeepingPlanner planner;
+    LaneKeepingProblem p;
+    p.v0_mps = start.v0_mps;
+    p.front = start.front;
+    p.v_ref_mps = flow_speed_reference(13.9, p.front, 0.0, 150.0);
+    auto sol = planner.solve_cold(p);
+    for (int k = 0; k < 5 && sol.ok(); ++k) {
+      p.s0_m = sol.s_m[kPlanPeriodSteps];
+      p.v0_mps = sol.v_mps[kPlanPeriodSteps];
+      p.torque0_nm = sol.torque_nm[kPlanPeriodSteps];
+      if (p.front) p.front->s_m += p.front->speed_mps * 0.1 * kPlanPeriodSteps;
+      p.v_ref_mps = flow_speed_reference(13.9, p.front, p.s0_m, 150.0);
+      steps.push_back({planner, p});
+      sol = planner.solve(p, kPlanPeriodSteps);
+    }
+  }
+  return steps;
+}
+
+// Free road, slower, stopped and standing vehicles (a queue, a red stop line), slow and fast starts.
+std::vector<Start> scenario_starts() {
+  return {{12.0, std::nullopt},
+          {6.0, std::nullopt},
+          {12.0, FrontVehiclePrediction{40.0, 8.0}},
+          {13.0, FrontVehiclePrediction{70.0, 5.0}},
+          {10.0, FrontVehiclePrediction{60.0, 0.0}},
+          {13.9, FrontVehiclePrediction{120.0, 0.0}},
+          {4.0, FrontVehiclePrediction{25.0, 2.0}},
+          {11.0, FrontVehiclePrediction{35.0, 11.0}}};
+}
+
+// 16 starts drawn with a fixed seed: a quarter on a free road, a quarter
+// behind a standing vehicle, half behind a moving one.
+std::vector<Start> random_starts() {
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> speed(0.0, 13.9), gap(15.0, 150.0), front_speed(0.0, 12.0), pick(0.0, 1.0);
+  std::vector<Start> starts;
+  for (int i = 0; i < 16; ++i) {
+    const double v0 = speed(rng);
+    const double kind = pick(rng);
+    if (kind < 0.25) {
+      starts.push_back({v0, std::nullopt});
+    } else {
+      const double g = gap(rng);
+      starts.push_back({v0, FrontVehiclePrediction{g, kind < 0.5 ? 0.0 : front_speed(rng)}});
+    }
+  }
+  return starts;
+}
+
+void solve_warm_steps_in_turn(benchmark::State& state, const std::vector<WarmStep>& steps, std::size_t& next) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    const WarmStep& step = steps[next++ % steps.size()];
+    LaneKeepingPlanner planner = step.planner;
+    state.ResumeTiming();
+    auto sol = planner.solve(step.problem, 10);
+    benchmark::DoNotOptimize(sol);
+    state.counters["ipopt_iterations"] = sol.nlp.iterations;
+    if (!sol.ok()) state.SkipWithError("LK warm solve failed");
+  }
+  state.counters["warm_solves_in_sequence"] = static_cast<double>(steps.size());
+}
+
+// Each sequence is built once; each repetition (a new call) takes its next solve.
+void BM_LaneKeepingWarmSequence(benchmark::State& state) {
+  static const std::vector<WarmStep> steps = warm_sequence(scenario_starts());
+  static std::size_t next = 0;
+  solve_warm_steps_in_turn(state, steps, next);
+}
+
+void BM_LaneKeepingWarmRandomStarts(benchmark::State& state) {
+  static const std::vector<WarmStep> steps = warm_sequence(random_starts());
+  static std::size_t next = 0;
+  solve_warm_steps_in_turn(state, steps, next);
 }
 
 LaneChangeProblem lc_problem(std::vector<SurroundingVehicleState> vehicles) {
@@ -133,6 +230,8 @@ void BM_TrackingMpcStep(benchmark::State& state) {
 
 VIL_PER_SOLVE(BM_LaneKeepingCold, 100);
 VIL_PER_SOLVE(BM_LaneKeepingWarm, 100);
+VIL_PER_SOLVE(BM_LaneKeepingWarmSequence, 80);
+VIL_PER_SOLVE(BM_LaneKeepingWarmRandomStarts, 160);
 VIL_PER_SOLVE(BM_LaneChange, 50)->Arg(0)->Arg(2)->Arg(6);
 VIL_PER_SOLVE(BM_LaneChangeDense, 50);
 BENCHMARK(BM_TrackingMpcStep)

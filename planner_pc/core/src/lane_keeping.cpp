@@ -370,7 +370,11 @@ LaneKeepingSolution LaneKeepingPlanner::solve(const LaneKeepingProblem& problem,
     return solve_cold(problem);
   }
   NlpSettings warm = settings_;
-  warm.mu_init = 1e-4;
+  // The barrier starts near the previous solution's complementarity, a few
+  // times the tolerance. bench_planner's two warm sequences (40 solves from 8
+  // scenarios, 80 from 16 random starts) took at most 11 and 15 iterations at
+  // 3e-6, against 15 and 18 at 1e-4 and 15 and 17 at 1e-6.
+  warm.mu_init = 3e-6;
   warm.warm_start = true;
   auto sol = run(problem, shifted_start(problem, *previous_, elapsed_steps), warm, &previous_->nlp, elapsed_steps);
   if (!sol.ok()) {

@@ -164,11 +164,7 @@ NlpResult solve_nlp(const NlpProblem& problem, const NlpSettings& settings) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
     app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
-    // From a warm start, LOQO's centrality rule for the barrier parameter
-    // takes 11 iterations where the monotone update takes 14 and the default
-    // oracle 14 (bench_planner's warm lane keeping); from a cold start it
-    // gains nothing, and on the lane change it doubles the iterations.
-    app->Options()->SetStringValue("mu_oracle", "loqo");
+    app->Options()->SetStringValue("mu_strategy", "monotone");
   }
   Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(problem);
   if (tnlp->scaled()) {
