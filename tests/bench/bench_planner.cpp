@@ -28,12 +28,16 @@ double p99(const std::vector<double>& v) {
   return percentile(v, 0.99);
 }
 
+constexpr double kLegalSpeedMps = 13.9;
+constexpr double kFollowRangeM = 150.0;
+constexpr int kPlanPeriodSteps = 10;  // 1 Hz planner, 0.1 s steps
+
 LaneKeepingProblem lk_problem(double s0, double v0, double front_s) {
   LaneKeepingProblem p;
   p.s0_m = s0;
   p.v0_mps = v0;
   p.front = FrontVehiclePrediction{front_s, 8.0};
-  p.v_ref_mps = flow_speed_reference(13.9, p.front, s0, 150.0);
+  p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, s0, kFollowRangeM);
   return p;
 }
 
@@ -50,12 +54,12 @@ void BM_LaneKeepingCold(benchmark::State& state) {
 void BM_LaneKeepingWarm(benchmark::State& state) {
   LaneKeepingPlanner warmed;
   const auto first = warmed.solve_cold(lk_problem(0.0, 12.0, 60.0));
-  const auto next = lk_problem(first.s_m[10], first.v_mps[10], 60.0 + 8.0);
+  const auto next = lk_problem(first.s_m[kPlanPeriodSteps], first.v_mps[kPlanPeriodSteps], 60.0 + 8.0);
   for (auto _ : state) {
     state.PauseTiming();
     LaneKeepingPlanner planner = warmed;
     state.ResumeTiming();
-    auto sol = planner.solve(next, 10);
+    auto sol = planner.solve(next, kPlanPeriodSteps);
     benchmark::DoNotOptimize(sol);
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
     if (!sol.ok()) state.SkipWithError("LK warm solve failed");
@@ -77,21 +81,20 @@ struct Start {
 };
 
 std::vector<WarmStep> warm_sequence(const std::vector<Start>& starts) {
-  constexpr int kPlanPeriodSteps = 10;
   std::vector<WarmStep> steps;
   for (const auto& start : starts) {
     LaneKeepingPlanner planner;
     LaneKeepingProblem p;
     p.v0_mps = start.v0_mps;
     p.front = start.front;
-    p.v_ref_mps = flow_speed_reference(13.9, p.front, 0.0, 150.0);
+    p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, 0.0, kFollowRangeM);
     auto sol = planner.solve_cold(p);
     for (int k = 0; k < 5 && sol.ok(); ++k) {
       p.s0_m = sol.s_m[kPlanPeriodSteps];
       p.v0_mps = sol.v_mps[kPlanPeriodSteps];
       p.torque0_nm = sol.torque_nm[kPlanPeriodSteps];
-      if (p.front) p.front->s_m += p.front->speed_mps * 0.1 * kPlanPeriodSteps;
-      p.v_ref_mps = flow_speed_reference(13.9, p.front, p.s0_m, 150.0);
+      if (p.front) p.front->s_m += p.front->speed_mps * kHorizonDt_s * kPlanPeriodSteps;
+      p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, p.s0_m, kFollowRangeM);
       steps.push_back({planner, p});
       sol = planner.solve(p, kPlanPeriodSteps);
     }
@@ -115,7 +118,8 @@ std::vector<Start> scenario_starts() {
 // behind a standing vehicle, half behind a moving one.
 std::vector<Start> random_starts() {
   std::mt19937 rng(20261217);
-  std::uniform_real_distribution<double> speed(0.0, 13.9), gap(15.0, 150.0), front_speed(0.0, 12.0), pick(0.0, 1.0);
+  std::uniform_real_distribution<double> speed(0.0, kLegalSpeedMps), gap(15.0, 150.0), front_speed(0.0, 12.0),
+      pick(0.0, 1.0);
   std::vector<Start> starts;
   for (int i = 0; i < 16; ++i) {
     const double v0 = speed(rng);
@@ -136,7 +140,7 @@ void solve_warm_steps_in_turn(benchmark::State& state, const std::vector<WarmSte
     const WarmStep& step = steps[next++ % steps.size()];
     LaneKeepingPlanner planner = step.planner;
     state.ResumeTiming();
-    auto sol = planner.solve(step.problem, 10);
+    auto sol = planner.solve(step.problem, kPlanPeriodSteps);
     benchmark::DoNotOptimize(sol);
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
     if (!sol.ok()) state.SkipWithError("LK warm solve failed");
