@@ -18,6 +18,7 @@ twin:
   can_bus: auto             # auto: CAN over UDP on loopback, ports from the domain; or socketcan:vcan0, udp:...
   end_run_at_route_end: true  # the run ends when the ego has driven the scenario's route_length_m
   vehicle_rate_hz: 100      # CAN frame rate; the vehicle integrates at 1 ms inside each period
+  world_phase_s: 0.005      # real time: SUMO steps this far into the vehicle's period, apart from localization
   # SUMO steps at the scenario's sumo_step_s; localization and world/vehicles follow every step.
   sumo:
     backend: libsumo        # libsumo: SUMO inside vil-twin; libtraci: SUMO as its own process over TraCI

@@ -1,12 +1,11 @@
 #include "experiment.hpp"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -329,7 +328,12 @@ bool write_report(const ExperimentArgs& args, const std::string& dir) {
 
 int cmd_experiment(const ExperimentArgs& args) {
   const std::string dir = args.dir.empty() ? default_dir() : args.dir;
-  ::mkdir(dir.c_str(), 0755);
+  std::error_code made;
+  std::filesystem::create_directories(dir, made);
+  if (made) {
+    spdlog::error("experiment: cannot create the run folder '{}': {}", dir, made.message());
+    return 2;
+  }
   std::vector<RunPlan> plans;
   for (const auto& s : args.strategies) {
     for (int k = 0; k < args.runs; ++k) {

@@ -10,6 +10,7 @@
 #include "plan.h"
 #include "vehicle.h"
 #include "vil/control/actuator_controller.hpp"
+#include "vil/core/late_input_retry.hpp"
 #include "vil/log/log.hpp"
 #include "vil/metrics/latency_histogram.hpp"
 #include "vil/node/node_cli.hpp"
@@ -29,6 +30,11 @@ struct ActuatorConfig {
   // command the planner computes from that vehicle/state is applied in the
   // same period (the end-to-end chain) rather than one period later.
   double actuation_offset_s = 0.0;
+  // Real time: when the vehicle's dynamics frame has not arrived by the start
+  // of the period (the vehicle's clock is not the unit's), the unit reads
+  // again this much later and publishes vehicle/state then, rather than
+  // sending the last period's frame into the chain. 0: off.
+  double late_frame_retry_s = 0.0;
   std::string can_bus;
   bool auto_engage = true;
   safety::SafetyLimits limits;
@@ -39,6 +45,7 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   ActuatorConfig c;
   c.loop_rate_hz = r.number("loop_rate_hz", 10.0, 2000.0);
   c.actuation_offset_s = r.number("actuation_offset_s", 0.0, 0.9 / c.loop_rate_hz);
+  c.late_frame_retry_s = r.number("late_frame_retry_s", 0.0, c.actuation_offset_s);
   c.can_bus = r.text("can_bus");
   c.auto_engage = r.flag("auto_engage");
   c.limits.command_timeout_ns = vil::core::s_to_ns(r.number("command_timeout_s", 0.01, 5.0));
@@ -75,6 +82,12 @@ class ActuatorNode {
         stop_(config.stop),
         longitudinal_(vil::control::LongitudinalParams{}),
         lateral_(vil::control::LateralParams{}) {}
+  ~ActuatorNode() {
+    if (state_publication_.retried() > 0) {
+      spdlog::info("vehicle/state: {} periods on time, {} waited for a late dynamics frame",
+                   state_publication_.on_time(), state_publication_.retried());
+    }
+  }
 
   vil::core::Status wire() {
     auto& p = runtime_.participant();
@@ -122,6 +135,13 @@ class ActuatorNode {
     runtime_.add_histogram("sensor_to_actuation", &sensor_to_actuation_);
     runtime_.add_histogram("sensor_to_command", &sensor_to_command_);
     runtime_.add_periodic("sensor", config_.loop_rate_hz, [this](std::int64_t now) { sense(now); });
+    // Lockstep releases a tick's frames with the tick: there is nothing to wait for.
+    if (runtime_.options().mode == vil::node::TimeMode::kRealtime && config_.late_frame_retry_s > 0.0) {
+      state_publication_ = vil::core::LateInputRetry(true);
+      runtime_.add_periodic(
+          "sensor_retry", config_.loop_rate_hz, [this](std::int64_t now) { sense_late(now); },
+          vil::core::s_to_ns(config_.late_frame_retry_s));
+    }
     runtime_.add_periodic(
         "actuator", config_.loop_rate_hz, [this](std::int64_t now) { step(now); },
         vil::core::s_to_ns(config_.actuation_offset_s));
@@ -131,6 +151,15 @@ class ActuatorNode {
  private:
   // The period's first half: the vehicle's frames in, vehicle/state out.
   void sense(std::int64_t now_ns) {
+    const std::int64_t before = last_vehicle_frame_ns_;
+    read_vehicle(now_ns, sensed_);
+    if (state_publication_.at_start(last_vehicle_frame_ns_ != before) && state_writer_ != nullptr)
+      state_writer_->publish(vehicle_);
+  }
+
+  // One vehicle/state per period all the same: a silent vehicle is the fail-safe's to judge.
+  void sense_late(std::int64_t now_ns) {
+    if (!state_publication_.at_retry()) return;
     read_vehicle(now_ns, sensed_);
     if (state_writer_ != nullptr) state_writer_->publish(vehicle_);
   }
@@ -300,6 +329,7 @@ class ActuatorNode {
   safety::CommandSample command_;
   std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
   bool wheel_frame_seen_ = false;
+  vil::core::LateInputRetry state_publication_{false};
   std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
   std::int64_t pending_vehicle_sensor_ns_ = -1, command_vehicle_sensor_ns_ = -1;
   vil::metrics::LatencyHistogram sensor_to_actuation_, sensor_to_command_;

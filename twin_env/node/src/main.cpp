@@ -41,6 +41,10 @@ struct TwinConfig {
   std::string vehicle_link;  // "none": the twin drives the ego at constant speed; "can": virtual vehicle on CAN
   std::string can_bus;
   double vehicle_rate_hz = 100.0;
+  // Real time: the SUMO step (and its world/vehicles and spat) starts this far
+  // into the vehicle's period, so that localization, sent right after the
+  // vehicle step on its own thread, never competes with it for a core.
+  double world_phase_s = 0.0;
   vil::twin::SumoLaunch sumo;
   std::string summary_path;
   bool end_run_at_route_end = true;
@@ -62,6 +66,7 @@ TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   c.vehicle_link = twin.choice("vehicle_link", {"none", "can"});
   c.can_bus = twin.text("can_bus");
   c.vehicle_rate_hz = twin.number("vehicle_rate_hz", 10.0, 1000.0);
+  c.world_phase_s = twin.number("world_phase_s", 0.0, 0.9 / c.vehicle_rate_hz);
   c.end_run_at_route_end = twin.flag("end_run_at_route_end");
   auto sumo = twin.section("sumo");
   c.sumo.backend = sumo.choice("backend", {"libsumo", "libtraci"});
@@ -123,8 +128,13 @@ class TwinNode {
     if (auto ok = wire_actual_lights(); !ok) {
       return ok;
     }
-    runtime_.add_periodic("world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); });
-    runtime_.add_periodic("spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); });
+    // Lockstep runs a tick's tasks in registration order: a phase would move them to the next tick.
+    const std::int64_t world_phase_ns =
+        runtime_.options().mode == vil::node::TimeMode::kRealtime ? vil::core::s_to_ns(config_.world_phase_s) : 0;
+    runtime_.add_periodic(
+        "world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); }, world_phase_ns);
+    runtime_.add_periodic(
+        "spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); }, world_phase_ns);
     // Localization reads the virtual vehicle's truth: it runs where the vehicle does.
     runtime_.add_periodic(
         "localization", config_.localization_rate_hz, [this](std::int64_t /*now*/) { publish_localization(); }, 0,
