@@ -75,9 +75,9 @@ TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
   const auto dir = vil::test::temp_file("experiment_report", "");
   const auto report = dir + "/report";
   // The run folder's parent does not exist yet either: the experiment makes both.
-  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
-                                        "--duration-s 30 --first-domain 160 --record " + dir + "/runs --report " +
-                                        report);
+  const auto r =
+      vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
+                             "--duration-s 30 --first-domain 160 --record " + dir + "/runs --report " + report);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto page = vil::test::read_file(report + "/index.html");
   for (const char* figure :
