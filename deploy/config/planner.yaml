@@ -26,5 +26,6 @@ planner:
   left_turner_rule: false   # shared-lane rules (README): a lane behind a left indicator is NONPASS
   blocked_queue_rule: false # a queue head standing at the line in an old green blocks its lane
   lane_change_margin_s: 0   # another passing lane must arrive this much earlier (0: paper)
+  keep_right: false         # passing lanes arriving equally soon: the rightmost (true) or the current one (false)
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

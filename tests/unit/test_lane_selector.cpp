@@ -352,3 +352,42 @@ TEST(LeftTurnerRule, TheSharedLaneRulesAreOffByDefault) {
   EXPECT_NE(a.arrival_case, ArrivalCase::kBehindLeftTurner);
   EXPECT_NE(a.arrival_case, ArrivalCase::kBlockedQueue);
 }
+
+TEST(TargetLane, KeepRightTakesTheRightmostOfLanesArrivingEquallySoon) {
+  // Both lanes free and green: 20 s each. The ego is in the left lane.
+  const auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 200), lane(1, LightPhase::kGreen, 60, 200)});
+  LaneSelectorParams keep_right = kParams;
+  keep_right.keep_right = true;
+  const auto d = select_lane(in, keep_right);
+  EXPECT_EQ(d.rule, TargetRule::kAllPassLeastArrival);
+  EXPECT_EQ(d.target_lane, 0);
+  EXPECT_TRUE(d.lane_change);
+  const auto paper = select_lane(in, kParams);
+  EXPECT_EQ(paper.target_lane, 1) << "without the rule a tie keeps the current lane";
+  EXPECT_FALSE(paper.lane_change);
+}
+
+TEST(TargetLane, KeepRightStillPassesASlowerVehicleAndCountsNearArrivalsAsEqual) {
+  LaneSelectorParams keep_right = kParams;
+  keep_right.keep_right = true;
+  // The right lane 5/3 s later behind a slower car: the left lane wins, and the ego passes there.
+  const auto overtake = ego_at(
+      0, 10, 0, {lane(0, LightPhase::kGreen, 60, 200, FrontVehicle{5, 9}), lane(1, LightPhase::kGreen, 60, 200)});
+  EXPECT_EQ(select_lane(overtake, keep_right).target_lane, 1);
+  // Stop lines 1 m apart (0.1 s at 10 m/s) are within the tie: the right lane.
+  const auto near = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 201), lane(1, LightPhase::kGreen, 60, 200)});
+  EXPECT_EQ(select_lane(near, keep_right).target_lane, 0);
+  // Beyond the tie (0.5 s later), the earlier lane.
+  const auto later = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 205), lane(1, LightPhase::kGreen, 60, 200)});
+  EXPECT_EQ(select_lane(later, keep_right).target_lane, 1);
+}
+
+TEST(TargetLane, KeepRightDoesNotMoveAnEgoWhenNoLanePasses) {
+  LaneSelectorParams keep_right = kParams;
+  keep_right.keep_right = true;
+  // Red for 60 s, reached in 20 s: no lane passes, the paper keeps the lane.
+  const auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kRed, 60, 200), lane(1, LightPhase::kRed, 60, 200)});
+  const auto d = select_lane(in, keep_right);
+  EXPECT_EQ(d.rule, TargetRule::kNonePassKeep);
+  EXPECT_EQ(d.target_lane, 1);
+}

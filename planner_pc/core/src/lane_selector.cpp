@@ -40,6 +40,20 @@ void leave_blocked_lane(const LaneSelectorInput& input, const LaneAssessment* cu
   d.target_lane = best->lane_index;
   d.lane_change = true;
 }
+// Least arrival time, another lane's counted with the change margin. Arrivals
+// within the tie tolerance are equal: the rightmost lane wins them under the
+// keep-right rule, else the current lane.
+bool judged_earlier(const LaneAssessment& a, const LaneAssessment& best, int current_lane,
+                    const LaneSelectorParams& params) {
+  const auto judged_s = [&](const LaneAssessment& l) {
+    return l.arrival_time_s + (l.lane_index == current_lane ? 0.0 : params.lane_change_margin_s);
+  };
+  const double difference_s = judged_s(a) - judged_s(best);
+  const double tie_s = params.keep_right ? params.arrival_tie_s : 0.0;
+  if (difference_s < -tie_s) return true;
+  if (difference_s > tie_s) return false;
+  return params.keep_right ? a.lane_index < best.lane_index : a.lane_index == current_lane;
+}
 }  // namespace
 
 double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
@@ -157,12 +171,7 @@ LaneDecision select_lane(const LaneSelectorInput& input, const LaneSelectorParam
       continue;
     }
     ++passing;
-    // Least arrival time, another lane's counted with the change margin; a tie keeps the current lane.
-    const auto judged_s = [&](const LaneAssessment& l) {
-      return l.arrival_time_s + (l.lane_index == input.current_lane ? 0.0 : params.lane_change_margin_s);
-    };
-    if (best == nullptr || judged_s(a) < judged_s(*best) ||
-        (judged_s(a) == judged_s(*best) && a.lane_index == input.current_lane)) {
+    if (best == nullptr || judged_earlier(a, *best, input.current_lane, params)) {
       best = &a;
     }
   }

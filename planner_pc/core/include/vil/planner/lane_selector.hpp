@@ -66,6 +66,11 @@ struct LaneSelectorParams {
   // this much earlier than the current one (0: the paper's least arrival).
   // Estimates a second apart flip between plans and change lanes back and forth.
   double lane_change_margin_s = 0.0;
+  // Among passing lanes that arrive equally soon (within arrival_tie_s), the
+  // rightmost, as traffic law asks (keep right except to pass); off: the
+  // current lane. The paper leaves ties open. Lane 0 is the rightmost.
+  bool keep_right = false;
+  double arrival_tie_s = 0.25;
 };
 
 enum class ArrivalCase {
