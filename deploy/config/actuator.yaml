@@ -10,7 +10,7 @@ runtime:
 actuator:
   loop_rate_hz: 100           # MicroAutoBox-like actuator loop
   actuation_offset_s: 0.0035    # actuate 3.5 ms into each period: a command computed from its vehicle/state is applied in it
-  late_frame_retry_s: 0.001     # real time: the vehicle's frame not in at the period's start? read again 1 ms later (0: off)
+  late_frame_retry_s: 0.0015    # real time: the vehicle's frame not in at the period's start? read again every 0.5 ms for 1.5 ms (0: off)
   can_bus: auto               # none | auto (CAN over UDP on loopback, ports from the domain) | socketcan:<if> | udp:...
   auto_engage: true           # engage as soon as READY (simulation); false: wait for an operator engage
   command_timeout_s: 0.2      # fail-safe limits

@@ -9,7 +9,7 @@ runtime:
 actuator:
   loop_rate_hz: 100
   actuation_offset_s: 0.0035    # actuate 3.5 ms into each period: a command computed from its vehicle/state is applied in it
-  late_frame_retry_s: 0.001     # real time: the vehicle's frame not in at the period's start? read again 1 ms later (0: off)
+  late_frame_retry_s: 0.0015    # real time: the vehicle's frame not in at the period's start? read again every 0.5 ms for 1.5 ms (0: off)
   can_bus: auto
   auto_engage: true
   command_timeout_s: 0.5

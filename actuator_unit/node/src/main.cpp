@@ -1,7 +1,9 @@
 // vil-actuator: the MicroAutoBox II (paper Sec. V-A): actuator controller and
 // fail-safe logic, and the only process that talks CAN to the vehicle.
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include "actuator.h"
 #include "control.h"
@@ -32,8 +34,9 @@ struct ActuatorConfig {
   double actuation_offset_s = 0.0;
   // Real time: when the vehicle's dynamics frame has not arrived by the start
   // of the period (the vehicle's clock is not the unit's), the unit reads
-  // again this much later and publishes vehicle/state then, rather than
-  // sending the last period's frame into the chain. 0: off.
+  // again every kLateFrameRetryStep_s for up to this long and publishes
+  // vehicle/state when the frame is in, rather than sending the last
+  // period's frame into the chain. 0: off.
   double late_frame_retry_s = 0.0;
   std::string can_bus;
   bool auto_engage = true;
@@ -73,6 +76,8 @@ vil::msg::ActuatorState to_msg(safety::SafetyState s) {
   return vil::msg::ACTUATOR_INIT;
 }
 
+constexpr double kLateFrameRetryStep_s = 0.0005;
+
 class ActuatorNode {
  public:
   ActuatorNode(NodeRuntime& runtime, const ActuatorConfig& config)
@@ -83,9 +88,9 @@ class ActuatorNode {
         longitudinal_(vil::control::LongitudinalParams{}),
         lateral_(vil::control::LateralParams{}) {}
   ~ActuatorNode() {
-    if (state_publication_.retried() > 0) {
-      spdlog::info("vehicle/state: {} periods on time, {} waited for a late dynamics frame",
-                   state_publication_.on_time(), state_publication_.retried());
+    if (state_publication_.retried() + state_publication_.stale() > 0) {
+      spdlog::info("vehicle/state: {} periods on time, {} waited for a late dynamics frame, {} went without it",
+                   state_publication_.on_time(), state_publication_.retried(), state_publication_.stale());
     }
   }
 
@@ -138,9 +143,13 @@ class ActuatorNode {
     // Lockstep releases a tick's frames with the tick: there is nothing to wait for.
     if (runtime_.options().mode == vil::node::TimeMode::kRealtime && config_.late_frame_retry_s > 0.0) {
       state_publication_ = vil::core::LateInputRetry(true);
-      runtime_.add_periodic(
-          "sensor_retry", config_.loop_rate_hz, [this](std::int64_t now) { sense_late(now); },
-          vil::core::s_to_ns(config_.late_frame_retry_s));
+      const int retries = static_cast<int>(std::ceil(config_.late_frame_retry_s / kLateFrameRetryStep_s - 1e-9));
+      for (int k = 1; k <= retries; ++k) {
+        const double after_s = std::min(k * kLateFrameRetryStep_s, config_.late_frame_retry_s);
+        runtime_.add_periodic(
+            "sensor_retry_" + std::to_string(k), config_.loop_rate_hz,
+            [this, last = k == retries](std::int64_t now) { sense_late(now, last); }, vil::core::s_to_ns(after_s));
+      }
     }
     runtime_.add_periodic(
         "actuator", config_.loop_rate_hz, [this](std::int64_t now) { step(now); },
@@ -158,10 +167,12 @@ class ActuatorNode {
   }
 
   // One vehicle/state per period all the same: a silent vehicle is the fail-safe's to judge.
-  void sense_late(std::int64_t now_ns) {
-    if (!state_publication_.at_retry()) return;
+  void sense_late(std::int64_t now_ns, bool last_retry) {
+    if (!state_publication_.pending()) return;
+    const std::int64_t before = last_vehicle_frame_ns_;
     read_vehicle(now_ns, sensed_);
-    if (state_writer_ != nullptr) state_writer_->publish(vehicle_);
+    if (state_publication_.at_retry(last_vehicle_frame_ns_ != before, last_retry) && state_writer_ != nullptr)
+      state_writer_->publish(vehicle_);
   }
 
   void read_vehicle(std::int64_t now_ns, safety::SafetyInputs& in) {
