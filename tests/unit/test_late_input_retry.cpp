@@ -64,4 +64,25 @@ TEST(LateInputRetry, AStartHeldBackIsNotCarriedIntoTheNextPeriod) {
   EXPECT_FALSE(r.at_retry(true, true));
 }
 
+TEST(LateInputRetry, AdvisesAPhaseShiftOnceAfterAWindowWithTooManyLateInputs) {
+  LateInputRetry r(true, 10, 3);
+  for (int period = 0; period < 10; ++period) {
+    r.at_start(period >= 3);  // three late inputs in the window
+    EXPECT_EQ(r.phase_shift_advised(), period == 9) << period;
+    r.at_retry(false, true);
+  }
+  EXPECT_FALSE(r.phase_shift_advised()) << "said once";
+  for (int period = 0; period < 10; ++period) {
+    r.at_start(period >= 2);  // two: below the threshold
+    EXPECT_FALSE(r.phase_shift_advised()) << period;
+    r.at_retry(true, false);
+  }
+}
+
+TEST(LateInputRetry, AdvisesNoShiftWithoutRetries) {
+  LateInputRetry r(false, 10, 3);
+  for (int period = 0; period < 10; ++period) r.at_start(false);
+  EXPECT_FALSE(r.phase_shift_advised());
+}
+
 }  // namespace

@@ -26,6 +26,16 @@ TEST(LoopTiming, LateStartIsJitterAndAWholePeriodLateIsAMiss) {
   EXPECT_NEAR(static_cast<double>(t.start_lateness().summary().max_ns), 11e6, 11e6 * 0.03);
 }
 
+TEST(PeriodicSchedule, ADelayMovesEveryLaterPeriod) {
+  PeriodicSchedule s(10, 0);
+  s.mark_run(0);
+  s.delay(3);
+  EXPECT_FALSE(s.is_due(10));
+  EXPECT_TRUE(s.is_due(13));
+  EXPECT_EQ(s.mark_run(13), 0);
+  EXPECT_EQ(s.next_due_ns(), 23);
+}
+
 TEST(PeriodicSchedule, RunsOnceAPeriodAndCountsSkippedPeriods) {
   PeriodicSchedule s(100, 0);
   EXPECT_TRUE(s.is_due(0));

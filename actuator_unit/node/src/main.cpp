@@ -77,6 +77,9 @@ vil::msg::ActuatorState to_msg(safety::SafetyState s) {
 }
 
 constexpr double kLateFrameRetryStep_s = 0.0005;
+// Frames often late (0 to about 2 ms after the period's start): the unit's
+// periods move this much later, so that the frames come in before they start.
+constexpr double kLateFramePhaseShift_s = 0.003;
 
 class ActuatorNode {
  public:
@@ -89,8 +92,11 @@ class ActuatorNode {
         lateral_(vil::control::LateralParams{}) {}
   ~ActuatorNode() {
     if (state_publication_.retried() + state_publication_.stale() > 0) {
-      spdlog::info("vehicle/state: {} periods on time, {} waited for a late dynamics frame, {} went without it",
-                   state_publication_.on_time(), state_publication_.retried(), state_publication_.stale());
+      spdlog::info(
+          "vehicle/state: {} periods on time, {} waited for a late dynamics frame, {} went without it; the "
+          "periods moved {} times by {} ms",
+          state_publication_.on_time(), state_publication_.retried(), state_publication_.stale(), phase_shifts_,
+          kLateFramePhaseShift_s * 1e3);
     }
   }
 
@@ -162,8 +168,9 @@ class ActuatorNode {
   void sense(std::int64_t now_ns) {
     const std::int64_t before = last_vehicle_frame_ns_;
     read_vehicle(now_ns, sensed_);
-    if (state_publication_.at_start(last_vehicle_frame_ns_ != before) && state_writer_ != nullptr)
-      state_writer_->publish(vehicle_);
+    // Before the vehicle's first frame there is nothing to wait for.
+    const bool in = last_vehicle_frame_ns_ != before || last_vehicle_frame_ns_ < 0;
+    if (state_publication_.at_start(in) && state_writer_ != nullptr) state_writer_->publish(vehicle_);
   }
 
   // One vehicle/state per period all the same: a silent vehicle is the fail-safe's to judge.
@@ -280,6 +287,10 @@ class ActuatorNode {
     }
     command_vehicle(now_ns, dt);
     publish_status(now_ns, st);
+    if (state_publication_.phase_shift_advised()) {
+      runtime_.delay_main_thread_tasks(vil::core::s_to_ns(kLateFramePhaseShift_s));
+      ++phase_shifts_;
+    }
   }
 
   void command_vehicle(std::int64_t now_ns, double dt) {
@@ -341,6 +352,7 @@ class ActuatorNode {
   std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
   bool wheel_frame_seen_ = false;
   vil::core::LateInputRetry state_publication_{false};
+  int phase_shifts_ = 0;
   std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
   std::int64_t pending_vehicle_sensor_ns_ = -1, command_vehicle_sensor_ns_ = -1;
   vil::metrics::LatencyHistogram sensor_to_actuation_, sensor_to_command_;

@@ -183,6 +183,12 @@ void NodeRuntime::add_periodic(std::string name, double rate_hz, std::function<v
                         metrics::LoopTiming(period), std::move(fn)});
 }
 
+void NodeRuntime::delay_main_thread_tasks(std::int64_t delay_ns) {
+  for (auto& task : tasks_) {
+    if (task.thread.empty()) task.schedule.delay(delay_ns);
+  }
+}
+
 void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
   heartbeat_.state(state);
   if (heartbeat_.detail() != detail) {

@@ -16,6 +16,9 @@ class PeriodicSchedule {
   std::int64_t next_due_ns() const { return next_due_ns_; }
   bool is_due(std::int64_t now_ns) const { return now_ns >= next_due_ns_; }
 
+  // Moves every later period by delay_ns (a task locking its phase to an outside clock).
+  void delay(std::int64_t delay_ns) { next_due_ns_ += delay_ns; }
+
   // Marks the task run at now_ns; returns how many whole periods were skipped (overruns).
   std::int64_t mark_run(std::int64_t now_ns) {
     std::int64_t skipped = 0;

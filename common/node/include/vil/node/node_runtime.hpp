@@ -89,6 +89,9 @@ class NodeRuntime {
   // every task runs on the main thread, in registration order.
   void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn,
                     std::int64_t phase_ns = 0, std::string thread = {});
+  // Real time, from a task of the main thread: delays every task of that
+  // thread by delay_ns from its next period on, keeping their phases to each other.
+  void delay_main_thread_tasks(std::int64_t delay_ns);
   // A CAN link taking part in lockstep (configure time only).
   void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
   // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
