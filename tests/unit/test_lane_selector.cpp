@@ -19,6 +19,13 @@ LaneSelectorParams shared_lane_rules() {
 }
 const LaneSelectorParams kShared = shared_lane_rules();
 
+LaneSelectorParams keep_right_rule() {
+  LaneSelectorParams p;
+  p.keep_right = true;
+  return p;
+}
+const LaneSelectorParams kKeepRight = keep_right_rule();
+
 // The paper's closed form, written independently of the implementation.
 double paper_arrival(double s_tl, double v, double s_front, double v_front) {
   const double t_catch = s_front / (v - v_front);
@@ -356,9 +363,7 @@ TEST(LeftTurnerRule, TheSharedLaneRulesAreOffByDefault) {
 TEST(TargetLane, KeepRightTakesTheRightmostOfLanesArrivingEquallySoon) {
   // Both lanes free and green: 20 s each. The ego is in the left lane.
   const auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 200), lane(1, LightPhase::kGreen, 60, 200)});
-  LaneSelectorParams keep_right = kParams;
-  keep_right.keep_right = true;
-  const auto d = select_lane(in, keep_right);
+  const auto d = select_lane(in, kKeepRight);
   EXPECT_EQ(d.rule, TargetRule::kAllPassLeastArrival);
   EXPECT_EQ(d.target_lane, 0);
   EXPECT_TRUE(d.lane_change);
@@ -368,26 +373,22 @@ TEST(TargetLane, KeepRightTakesTheRightmostOfLanesArrivingEquallySoon) {
 }
 
 TEST(TargetLane, KeepRightStillPassesASlowerVehicleAndCountsNearArrivalsAsEqual) {
-  LaneSelectorParams keep_right = kParams;
-  keep_right.keep_right = true;
   // The right lane 5/3 s later behind a slower car: the left lane wins, and the ego passes there.
   const auto overtake = ego_at(
       0, 10, 0, {lane(0, LightPhase::kGreen, 60, 200, FrontVehicle{5, 9}), lane(1, LightPhase::kGreen, 60, 200)});
-  EXPECT_EQ(select_lane(overtake, keep_right).target_lane, 1);
+  EXPECT_EQ(select_lane(overtake, kKeepRight).target_lane, 1);
   // Stop lines 1 m apart (0.1 s at 10 m/s) are within the tie: the right lane.
   const auto near = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 201), lane(1, LightPhase::kGreen, 60, 200)});
-  EXPECT_EQ(select_lane(near, keep_right).target_lane, 0);
+  EXPECT_EQ(select_lane(near, kKeepRight).target_lane, 0);
   // Beyond the tie (0.5 s later), the earlier lane.
   const auto later = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 205), lane(1, LightPhase::kGreen, 60, 200)});
-  EXPECT_EQ(select_lane(later, keep_right).target_lane, 1);
+  EXPECT_EQ(select_lane(later, kKeepRight).target_lane, 1);
 }
 
 TEST(TargetLane, KeepRightDoesNotMoveAnEgoWhenNoLanePasses) {
-  LaneSelectorParams keep_right = kParams;
-  keep_right.keep_right = true;
   // Red for 60 s, reached in 20 s: no lane passes, the paper keeps the lane.
   const auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kRed, 60, 200), lane(1, LightPhase::kRed, 60, 200)});
-  const auto d = select_lane(in, keep_right);
+  const auto d = select_lane(in, kKeepRight);
   EXPECT_EQ(d.rule, TargetRule::kNonePassKeep);
   EXPECT_EQ(d.target_lane, 1);
 }

@@ -166,20 +166,24 @@ class ActuatorNode {
  private:
   // The period's first half: the vehicle's frames in, vehicle/state out.
   void sense(std::int64_t now_ns) {
-    const std::int64_t before = last_vehicle_frame_ns_;
-    read_vehicle(now_ns, sensed_);
+    const bool fresh = read_dynamics_frame(now_ns);
     // Before the vehicle's first frame there is nothing to wait for.
-    const bool in = last_vehicle_frame_ns_ != before || last_vehicle_frame_ns_ < 0;
-    if (state_publication_.at_start(in) && state_writer_ != nullptr) state_writer_->publish(vehicle_);
+    if (state_publication_.at_start(fresh || last_vehicle_frame_ns_ < 0) && state_writer_ != nullptr)
+      state_writer_->publish(vehicle_);
   }
 
   // One vehicle/state per period all the same: a silent vehicle is the fail-safe's to judge.
   void sense_late(std::int64_t now_ns, bool last_retry) {
     if (!state_publication_.pending()) return;
+    if (state_publication_.at_retry(read_dynamics_frame(now_ns), last_retry) && state_writer_ != nullptr)
+      state_writer_->publish(vehicle_);
+  }
+
+  // Reads the vehicle's frames; true when a new valid dynamics frame was among them.
+  bool read_dynamics_frame(std::int64_t now_ns) {
     const std::int64_t before = last_vehicle_frame_ns_;
     read_vehicle(now_ns, sensed_);
-    if (state_publication_.at_retry(last_vehicle_frame_ns_ != before, last_retry) && state_writer_ != nullptr)
-      state_writer_->publish(vehicle_);
+    return last_vehicle_frame_ns_ != before;
   }
 
   void read_vehicle(std::int64_t now_ns, safety::SafetyInputs& in) {
