@@ -14,6 +14,10 @@
   20 ms) instead of Fast DDS's default 3 s, so that a lost sample is
   repaired before the next one replaces it in a KEEP_LAST history: neither a
   reader nor the recording loses it (drill dds_loss_30).
+  No writer piggybacks a heartbeat on its samples: every reader would answer
+  each sample with an ACKNACK, which doubled the messages (and the thread
+  wake-ups) of a lockstep tick; the periodic heartbeats above still repair
+  losses. A lockstep run's processes used about 8 % less CPU without them.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -50,13 +54,16 @@
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
-    <!-- clock/tick: lockstep tick: late joiners must still see the start-up tick 0 -->
+    <!-- clock/tick: lockstep tick: late joiners must still see the start-up tick 0.
+         The depth keeps every tick for a process that skips ticks (the
+         recorder works on one in a hundred) and falls behind in receiving them. -->
     <data_writer profile_name="clock/tick">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
-        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos></topic>
         <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="clock/tick">
@@ -64,11 +71,12 @@
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
-        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos></topic>
     </data_reader>
     <!-- clock/ack: one ack per process per tick; depth covers every process of a run -->
     <data_writer profile_name="clock/ack">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
         </qos>
@@ -85,6 +93,7 @@
     <!-- localization: dGPS pose at 10 Hz; a 250 ms deadline flags a stalled twin -->
     <data_writer profile_name="localization">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
@@ -103,6 +112,7 @@
     <!-- world/vehicles: surrounding vehicles at 10 Hz; only the newest matters -->
     <data_writer profile_name="world/vehicles">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
@@ -121,6 +131,7 @@
     <!-- spat: SPaT at 10 Hz -->
     <data_writer profile_name="spat">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
@@ -139,6 +150,7 @@
     <!-- spat/actual: DSRC feed; a 1 s deadline is the stale-feed bound -->
     <data_writer profile_name="spat/actual">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
@@ -157,6 +169,7 @@
     <!-- plan/trajectory: 1 Hz plan; a late joiner gets the current plan -->
     <data_writer profile_name="plan/trajectory">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
           <deadline><period><sec>2</sec><nanosec>500000000</nanosec></period></deadline>
@@ -175,6 +188,7 @@
     <!-- plan/lane_decision: published on change and with every plan -->
     <data_writer profile_name="plan/lane_decision">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
@@ -191,6 +205,7 @@
     <!-- control/command: 20 Hz MPC output; deadline and liveliness feed the fail-safe -->
     <data_writer profile_name="control/command">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>0</sec><nanosec>150000000</nanosec></period></deadline>
@@ -213,6 +228,7 @@
     <!-- vehicle/state: 100 Hz sensor state from CAN -->
     <data_writer profile_name="vehicle/state">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
@@ -231,6 +247,7 @@
     <!-- energy/measurement: 10 Hz energy; every sample counts for the totals -->
     <data_writer profile_name="energy/measurement">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
@@ -249,6 +266,7 @@
     <!-- actuator/status: state machine status; a late joiner sees the current state -->
     <data_writer profile_name="actuator/status">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>TRANSIENT_LOCAL</kind></durability>
           <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
@@ -267,6 +285,7 @@
     <!-- health/heartbeat: 1 Hz per process; depth covers every process of a run -->
     <data_writer profile_name="health/heartbeat">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
           <deadline><period><sec>3</sec><nanosec>0</nanosec></period></deadline>
@@ -287,6 +306,7 @@
     <!-- fault/injection: drill requests; rare, none may be lost -->
     <data_writer profile_name="fault/injection">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
         </qos>
@@ -303,6 +323,7 @@
     <!-- operator/request: engage, disengage, reset; rare, none may be lost -->
     <data_writer profile_name="operator/request">
         <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
         </qos>

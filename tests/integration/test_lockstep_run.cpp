@@ -48,25 +48,42 @@ vil::msg::ClockAck decode_ack(const vil::recording::RecordedSample& s) {
 
 }  // namespace
 
-TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessAndEveryTopicFlows) {
+TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessThatWorksOnThemAndEveryTopicFlows) {
   const auto path = record_run("ticks", 31, 1, 10.0);  // 10 s at the 10 ms step: 1000 ticks
   auto reader = vil::recording::RecordingReader::open(path);
   ASSERT_TRUE(reader.ok());
 
-  std::map<std::string, std::set<std::uint64_t>> acked;  // process -> ticks
+  std::map<std::string, std::map<std::uint64_t, std::uint64_t>> acked;  // process -> tick -> its next tick
   ASSERT_TRUE(reader.value()
                   ->for_each("clock/ack",
                              [&](const vil::recording::RecordedSample& s) {
-                               acked[s.source].insert(decode_ack(s).tick());
+                               const auto ack = decode_ack(s);
+                               acked[s.source][ack.tick()] = ack.next_tick();
                                return true;
                              })
                   .ok());
-  for (const char* process : {"vil-planner", "vil-actuator", "vil-recorder"}) {
+  // The actuator unit (100 Hz loop, CAN link) works on every tick. (The
+  // recorder exits before the acks of the closing tick 1001 reach it.)
+  for (std::uint64_t k = 0; k <= 1000; ++k) {
+    ASSERT_TRUE(acked["vil-actuator"].count(k)) << "vil-actuator did not acknowledge tick " << k;
+  }
+  // The planner works when its 20 Hz MPC (or 1 Hz planner) is due: tick 1,
+  // then every fifth; the recorder at its 1 Hz heartbeat. Each says in its
+  // ack which tick it works on next, and that is the next one it acknowledges.
+  std::set<std::uint64_t> planner_ticks = {0, 1};
+  for (std::uint64_t k = 5; k <= 1000; k += 5) planner_ticks.insert(k);
+  std::set<std::uint64_t> got;
+  for (const auto& [tick, next] : acked["vil-planner"]) got.insert(tick);
+  EXPECT_EQ(got, planner_ticks);
+  for (const char* process : {"vil-planner", "vil-recorder"}) {
     const auto& ticks = acked[process];
-    for (std::uint64_t k = 0; k <= 1000; ++k) {
-      ASSERT_TRUE(ticks.count(k)) << process << " did not acknowledge tick " << k;
+    ASSERT_GE(ticks.size(), 3u) << process;
+    for (auto it = ticks.begin(); std::next(it) != ticks.end(); ++it) {
+      const std::uint64_t next_acked = std::next(it)->first;
+      EXPECT_EQ(it->second, next_acked) << process << " at tick " << it->first;
     }
   }
+  EXPECT_LE(acked["vil-recorder"].size(), 14u) << "the recorder worked on more ticks than its heartbeat needs";
 
   // Every topic that has a writer in this run carried samples, each writer's
   // sequence numbers strictly increasing with no gap.
@@ -95,7 +112,7 @@ TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessAndEveryTopicFlows) 
 }
 
 TEST(LockstepRun, RecordExcludeLeavesOutTheNamedTopicsAndKeepsEveryOther) {
-  const auto path = record_run("exclude", 35, 1, 2.0, "--record-exclude clock/tick,clock/ack");
+  const auto path = record_run("exclude", 37, 1, 2.0, "--record-exclude clock/tick,clock/ack");
   auto reader = vil::recording::RecordingReader::open(path);
   ASSERT_TRUE(reader.ok());
   std::map<std::string, std::uint64_t> count;
@@ -118,7 +135,7 @@ TEST(LockstepRun, RecordExcludeLeavesOutTheNamedTopicsAndKeepsEveryOther) {
 TEST(LockstepRun, RecorderRefusesToExcludeATopicThatDoesNotExist) {
   const auto path = vil::test::temp_file("exclude_bad", ".db");
   vil::test::remove_recording(path);
-  const auto r = run_command(bin("vil-recorder") + " --domain 36 --mode lockstep --exclude clock/tock -o " + path, 20);
+  const auto r = run_command(bin("vil-recorder") + " --domain 38 --mode lockstep --exclude clock/tock -o " + path, 20);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--exclude: 'clock/tock' is not a topic"), std::string::npos) << r.output;
   vil::test::remove_recording(path);

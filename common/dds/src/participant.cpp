@@ -267,6 +267,7 @@ Participant::~Participant() {
   for (const auto& writer : writers_) {
     (void)writer->wait_for_acknowledgments(kFlushTimeoutNs);
   }
+  reader_waitsets_.clear();
   waitset_.reset();  // detaches every condition before the entities go
   readers_.clear();
   writers_.clear();
@@ -382,6 +383,23 @@ void Participant::wait(std::int64_t timeout_ns) {
   const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
                                                       static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
   waitset_->wait(active, timeout);
+  guard_->set_trigger_value(false);
+}
+
+void Participant::wait_for(const ReaderBase& reader, std::int64_t timeout_ns) {
+  auto it = std::find_if(reader_waitsets_.begin(), reader_waitsets_.end(),
+                         [&](const auto& entry) { return entry.first == &reader; });
+  if (it == reader_waitsets_.end()) {
+    auto waitset = std::make_unique<fdds::WaitSet>();
+    waitset->attach_condition(*guard_);
+    waitset->attach_condition(reader.reader_->get_statuscondition());
+    reader_waitsets_.emplace_back(&reader, std::move(waitset));
+    it = std::prev(reader_waitsets_.end());
+  }
+  fdds::ConditionSeq active;
+  const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
+                                                      static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
+  it->second->wait(active, timeout);
   guard_->set_trigger_value(false);
 }
 

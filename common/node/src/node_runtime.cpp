@@ -9,6 +9,7 @@
 #include <thread>
 #include <tuple>
 
+#include "vil/core/lockstep_watermarks.hpp"
 #include "vil/log/log.hpp"
 
 namespace vil::node {
@@ -151,6 +152,13 @@ core::Status NodeRuntime::wire() {
         return;
       }
       acked_by_.push_back(ack.header().source());
+      auto peer = std::find_if(next_tick_of_peer_.begin(), next_tick_of_peer_.end(),
+                               [&](const auto& entry) { return entry.first == ack.header().source(); });
+      if (peer == next_tick_of_peer_.end()) {
+        next_tick_of_peer_.emplace_back(ack.header().source(), ack.next_tick());
+      } else {
+        peer->second = ack.next_tick();
+      }
       peer_refs_.insert(peer_refs_.end(), ack.published().begin(), ack.published().end());
       // The ack itself is listed too, so a recorder holds every ack but those of the closing tick.
       msg::SampleRef self_ref;
@@ -167,6 +175,7 @@ core::Status NodeRuntime::wire() {
     return core::make_error(!tick_reader ? tick_reader.error().message : ack_writer.error().message);
   }
   ack_writer_ = ack_writer.value();
+  protocol_reader_ = &tick_reader.value().base();
   tick_reader.value().on_message([this](const msg::ClockTick& tick, const dds::SampleMeta&) {
     const bool already_done = acked_any_ && tick.tick() <= ticks_completed_;
     if (!already_done && (!pending_tick_ || tick.tick() > pending_tick_->tick())) {
@@ -240,7 +249,7 @@ bool NodeRuntime::manifest_satisfied(const std::vector<msg::SampleRef>& manifest
 }
 
 bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s,
-                             const std::function<std::string()>& what, bool can_frames) {
+                             const std::function<std::string()>& what, WakeOn wake_on) {
   const core::SteadyClock wall;
   const std::int64_t deadline = wall.now_ns() + core::s_to_ns(timeout_s);
   while (!done()) {
@@ -251,7 +260,12 @@ bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s
       spdlog::error("lockstep: gave up after {:.1f} s: {}", timeout_s, what());
       return false;
     }
-    participant_->wait(can_frames && !can_channels_.empty() ? 200'000 : kWaitSliceNs / 4);
+    if (wake_on == WakeOn::kProtocolSample) {
+      participant_->wait_for(*protocol_reader_, kWaitSliceNs / 4);
+    } else {
+      participant_->wait(wake_on == WakeOn::kAnySampleOrCanFrame && !can_channels_.empty() ? 200'000
+                                                                                           : kWaitSliceNs / 4);
+    }
     participant_->drain_readers();
     poll_can();
   }
@@ -296,7 +310,7 @@ int NodeRuntime::run() {
   }
   if (options_.mode == TimeMode::kLockstep) {
     for (const auto& reader : participant_->readers()) {
-      reader->set_gated(reader->spec().name != dds::topic::kClockTick && reader.get() != protocol_reader_);
+      reader->set_gated(reader.get() != protocol_reader_);
     }
     for (CanChannel* channel : can_channels_) {
       channel->set_gated(true);
@@ -391,15 +405,14 @@ int NodeRuntime::run_lockstep_master() {
       peers.push_back(p);
     }
   }
-  const auto all_acked = [&] {
-    return std::all_of(peers.begin(), peers.end(), [&](const std::string& p) {
-      return std::find(acked_by_.begin(), acked_by_.end(), p) != acked_by_.end();
-    });
+  const auto acked = [&](const std::string& p) {
+    return !awaits_ack_from(p) || std::find(acked_by_.begin(), acked_by_.end(), p) != acked_by_.end();
   };
+  const auto all_acked = [&] { return std::all_of(peers.begin(), peers.end(), acked); };
   const auto missing_acks = [&] {
     std::string list;
     for (const auto& p : peers) {
-      if (std::find(acked_by_.begin(), acked_by_.end(), p) == acked_by_.end()) {
+      if (!acked(p)) {
         list += (list.empty() ? "" : ", ") + p;
       }
     }
@@ -411,9 +424,10 @@ int NodeRuntime::run_lockstep_master() {
   tick_.tick(0);
   tick_writer_->publish(tick_);
   std::string unmatched;
-  const bool ready = wait_until(
-      [&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
-      options_.discovery_timeout_s, [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); }, false);
+  const bool ready =
+      wait_until([&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
+                 options_.discovery_timeout_s, [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); },
+                 WakeOn::kAnySample);
   if (!ready) {
     return stop_requested() ? 0 : kExitPeersNeverMatched;
   }
@@ -434,7 +448,8 @@ int NodeRuntime::run_lockstep_master() {
     const auto t = static_cast<std::int64_t>(k) * step;
     lockstep_clock_->set_ns(t);
     if (!wait_until([&] { return manifest_satisfied(peer_refs_, &waiting); }, options_.lockstep_timeout_s,
-                    [&] { return "tick " + std::to_string(k) + ": waiting for " + waiting; }, true)) {
+                    [&] { return "tick " + std::to_string(k) + ": waiting for " + waiting; },
+                    WakeOn::kAnySampleOrCanFrame)) {
       return stop_requested() ? 0 : kExitLockstepFailed;
     }
     release(peer_refs_);
@@ -452,10 +467,9 @@ int NodeRuntime::run_lockstep_master() {
     });
     participant_->publications().clear();
     append_can_refs(manifest);
-    // Acknowledgements arrive in any order; a sorted manifest keeps runs bit-identical.
-    std::sort(manifest.begin(), manifest.end(), [](const msg::SampleRef& a, const msg::SampleRef& b) {
-      return std::tie(a.source(), a.topic()) < std::tie(b.source(), b.topic());
-    });
+    // Acknowledgements arrive in any order; the watermarks are sorted, which keeps runs bit-identical.
+    for (const auto& ref : manifest) core::raise_watermark(watermarks_, ref);
+    manifest = watermarks_;
     if ((stop_requested() || finish_requested_) && k < last_working_tick) {
       last_working_tick = k;
       last_tick = k + 1;
@@ -471,7 +485,7 @@ int NodeRuntime::run_lockstep_master() {
     acked_by_.clear();
     tick_writer_->publish(tick_);
     participant_->publications().clear();
-    if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks, false)) {
+    if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks, WakeOn::kProtocolSample)) {
       return kExitLockstepFailed;
     }
     ticks_completed_ = k;
@@ -484,14 +498,38 @@ int NodeRuntime::run_lockstep_master() {
   return 0;
 }
 
+bool NodeRuntime::awaits_ack_from(const std::string& peer) const {
+  if (tick_.final_tick()) return true;
+  const auto it = std::find_if(next_tick_of_peer_.begin(), next_tick_of_peer_.end(),
+                               [&](const auto& entry) { return entry.first == peer; });
+  return it == next_tick_of_peer_.end() || it->second <= awaited_ack_tick_;
+}
+
+// A process works on the ticks in which one of its tasks is due; the ticks
+// between, it skips: its samples wait in their readers, and the next tick's
+// watermarks release them all. A process with a CAN link works on every
+// tick, so that its frames are taken in the tick they arrive.
+std::uint64_t NodeRuntime::next_work_tick(const msg::ClockTick& tick) const {
+  const std::uint64_t next = tick.tick() + 1;
+  if (tick.step_ns() <= 0 || !can_channels_.empty() || tasks_.empty()) return next;
+  std::int64_t due_ns = tasks_.front().schedule.next_due_ns();
+  for (const auto& task : tasks_) due_ns = std::min(due_ns, task.schedule.next_due_ns());
+  return std::max(next, core::first_tick_at_or_after(due_ns, tick.step_ns()));
+}
+
 int NodeRuntime::run_lockstep_follower() {
   const core::SteadyClock wall;
   std::int64_t last_progress = wall.now_ns();
   std::string waiting;
   while (!stop_requested()) {
-    // A tick wakes the wait (DDS); CAN frames are not in the wait set, so
-    // they are polled for at 200 us only while a tick is held for them.
-    participant_->wait(pending_tick_ && !can_channels_.empty() ? 200'000 : kWaitSliceNs);
+    // Between ticks only a tick wakes the wait. While a tick is held for its
+    // manifest, any sample does, and CAN frames (not in the DDS wait set)
+    // are polled for at 200 us.
+    if (!pending_tick_) {
+      participant_->wait_for(*protocol_reader_, kWaitSliceNs);
+    } else {
+      participant_->wait(!can_channels_.empty() ? 200'000 : kWaitSliceNs);
+    }
     participant_->drain_readers();
     poll_can();
     const double idle_s = core::ns_to_s(wall.now_ns() - last_progress);
@@ -504,6 +542,12 @@ int NodeRuntime::run_lockstep_follower() {
     }
     const msg::ClockTick& tick = *pending_tick_;
     const bool handshake = tick.tick() == 0;
+    if (!handshake && !tick.final_tick() && tick.tick() < next_work_tick_) {
+      ticks_completed_ = tick.tick();
+      pending_tick_.reset();
+      last_progress = wall.now_ns();
+      continue;
+    }
     const bool ready = handshake ? participant_->writers_matched(options_.run_processes, &waiting)
                                  : manifest_satisfied(tick.manifest(), &waiting);
     if (!ready) {
@@ -532,6 +576,8 @@ int NodeRuntime::run_lockstep_follower() {
     });
     participant_->publications().clear();
     append_can_refs(ack_.published());
+    next_work_tick_ = next_work_tick(tick);
+    ack_.next_tick(next_work_tick_);
     ack_writer_->publish(ack_);
     participant_->publications().clear();
     const bool final_tick = tick.final_tick();

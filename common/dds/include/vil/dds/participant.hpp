@@ -101,6 +101,7 @@ class ReaderBase {
   std::function<void(const void* sample, const SampleMeta& meta)> tap;
 
  private:
+  friend class Participant;
   void deliver(const SampleMeta& meta);
   struct HeldSample {
     std::string source;
@@ -252,6 +253,9 @@ class Participant {
 
   // Blocks until a reader has data, wake() is called, or timeout_ns passes.
   void wait(std::int64_t timeout_ns);
+  // The same, but only `reader`'s data wakes it: the others' samples wait in
+  // their DDS histories for the next drain_readers().
+  void wait_for(const ReaderBase& reader, std::int64_t timeout_ns);
   void wake();
   // Takes every available sample on every reader; returns how many.
   std::size_t drain_readers();
@@ -291,6 +295,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::unique_ptr<eprosima::fastdds::dds::WaitSet> waitset_;
   std::unique_ptr<eprosima::fastdds::dds::GuardCondition> guard_;
+  std::vector<std::pair<const ReaderBase*, std::unique_ptr<eprosima::fastdds::dds::WaitSet>>> reader_waitsets_;
   std::vector<std::pair<std::string, eprosima::fastdds::dds::Topic*>> topics_;
   std::vector<std::unique_ptr<WriterBase>> writers_;
   std::vector<std::unique_ptr<ReaderBase>> readers_;

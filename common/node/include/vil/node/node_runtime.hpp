@@ -131,10 +131,15 @@ class NodeRuntime {
   int run_realtime();
   int run_lockstep_master();
   int run_lockstep_follower();
-  // can_frames: what is waited for may include CAN frames, which the DDS
-  // wait set does not see: they are polled for every 200 us.
+  bool awaits_ack_from(const std::string& peer) const;
+  std::uint64_t next_work_tick(const msg::ClockTick& tick) const;
+  // What wakes a lockstep wait. CAN frames are not in the DDS wait set: they
+  // are polled for every 200 us. A wait for the lockstep protocol's own
+  // messages (ticks, acks) leaves the other samples in DDS until it ends:
+  // each would wake the process for nothing.
+  enum class WakeOn { kAnySample, kAnySampleOrCanFrame, kProtocolSample };
   bool wait_until(const std::function<bool()>& done, double timeout_s, const std::function<std::string()>& what,
-                  bool can_frames);
+                  WakeOn wake_on);
   void print_summary() const;
   void write_metrics() const;
 
@@ -157,12 +162,16 @@ class NodeRuntime {
   msg::Heartbeat heartbeat_;
   dds::Writer<msg::ClockTick>* tick_writer_ = nullptr;
   dds::Writer<msg::ClockAck>* ack_writer_ = nullptr;
-  const dds::ReaderBase* protocol_reader_ = nullptr;  // the master's clock/ack reader: never gated
+  // The master's clock/ack reader (never gated), or a follower's clock/tick reader.
+  const dds::ReaderBase* protocol_reader_ = nullptr;
   msg::ClockTick tick_;
   msg::ClockAck ack_;
   std::optional<msg::ClockTick> pending_tick_;
   std::vector<std::string> acked_by_;
   std::vector<msg::SampleRef> peer_refs_;
+  std::vector<msg::SampleRef> watermarks_;                                // master: what every tick's manifest lists
+  std::vector<std::pair<std::string, std::uint64_t>> next_tick_of_peer_;  // master: from their acks
+  std::uint64_t next_work_tick_ = 0;                                      // follower: the first tick it works on again
   std::uint64_t awaited_ack_tick_ = 0;
   std::uint64_t ticks_completed_ = 0;
   bool acked_any_ = false;

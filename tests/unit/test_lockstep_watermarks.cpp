@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "vil/core/lockstep_watermarks.hpp"
+
+namespace {
+
+// The accessors of an IDL-generated SampleRef.
+class Ref {
+ public:
+  Ref(std::string topic, std::string source, std::uint64_t seq)
+      : topic_(std::move(topic)), source_(std::move(source)), seq_(seq) {}
+  const std::string& topic() const { return topic_; }
+  const std::string& source() const { return source_; }
+  std::uint64_t sequence_number() const { return seq_; }
+  void sequence_number(std::uint64_t seq) { seq_ = seq; }
+
+ private:
+  std::string topic_;
+  std::string source_;
+  std::uint64_t seq_;
+};
+
+using vil::core::first_tick_at_or_after;
+using vil::core::raise_watermark;
+
+TEST(LockstepWatermarks, KeepsTheNewestSampleOfEachSourceAndTopic) {
+  std::vector<Ref> marks;
+  raise_watermark(marks, Ref{"localization", "vil-twin", 4});
+  raise_watermark(marks, Ref{"localization", "vil-twin", 5});
+  raise_watermark(marks, Ref{"localization", "vil-twin", 3});  // an older ack arriving late changes nothing
+  ASSERT_EQ(marks.size(), 1u);
+  EXPECT_EQ(marks[0].sequence_number(), 5u);
+}
+
+TEST(LockstepWatermarks, IsSortedBySourceThenTopicWhateverTheOrderOfArrival) {
+  std::vector<Ref> a;
+  std::vector<Ref> b;
+  const std::vector<Ref> refs = {{"vehicle/state", "vil-actuator", 1},
+                                 {"localization", "vil-twin", 1},
+                                 {"health/heartbeat", "vil-actuator", 1},
+                                 {"control/command", "vil-planner", 1}};
+  for (const auto& r : refs) raise_watermark(a, r);
+  for (auto it = refs.rbegin(); it != refs.rend(); ++it) raise_watermark(b, *it);
+  ASSERT_EQ(a.size(), 4u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].source(), b[i].source());
+    EXPECT_EQ(a[i].topic(), b[i].topic());
+  }
+  EXPECT_EQ(a[0].topic(), "health/heartbeat");
+  EXPECT_EQ(a[1].topic(), "vehicle/state");
+  EXPECT_EQ(a[2].source(), "vil-planner");
+  EXPECT_EQ(a[3].source(), "vil-twin");
+}
+
+TEST(LockstepWatermarks, ATaskDueBetweenTicksRunsInTheNextTick) {
+  constexpr std::int64_t kStep = 10'000'000;
+  EXPECT_EQ(first_tick_at_or_after(0, kStep), 0u);
+  EXPECT_EQ(first_tick_at_or_after(50'000'000, kStep), 5u);  // exactly on a tick
+  EXPECT_EQ(first_tick_at_or_after(50'000'001, kStep), 6u);
+  EXPECT_EQ(first_tick_at_or_after(3'000'000, kStep), 1u);  // a phase inside the first period
+}
+
+}  // namespace
