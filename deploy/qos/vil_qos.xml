@@ -15,9 +15,9 @@
   repaired before the next one replaces it in a KEEP_LAST history: neither a
   reader nor the recording loses it (drill dds_loss_30).
   No writer piggybacks a heartbeat on its samples: every reader would answer
-  each sample with an ACKNACK, which doubled the messages (and the thread
-  wake-ups) of a lockstep tick; the periodic heartbeats above still repair
-  losses. A lockstep run's processes used about 8 % less CPU without them.
+  each sample with an ACKNACK, one more message (and thread wake-up) per
+  sample; the periodic heartbeats above still repair
+  losses. A 60 s lockstep run used 5-16 % less CPU without them (three pairs).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
