@@ -4,6 +4,8 @@ runtime:
   heartbeat_rate_hz: 1
   lockstep_timeout_s: 10
   discovery_timeout_s: 20
+  # Optional: start every period on a multiple of this on the steady clock (0 / absent: from the start).
+  # period_grid_s: 0.01
 twin:
   scenario: scenarios/default.yaml
   seed: 1

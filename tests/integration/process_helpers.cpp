@@ -1,6 +1,7 @@
 #include "process_helpers.hpp"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -77,6 +79,17 @@ std::string read_file(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::string write_config(const std::string& tag, const std::string& from, const std::string& pattern,
+                         const std::string& replacement) {
+  const std::string text = read_file(std::string(VIL_DEPLOY_DIR) + "/config/" + from);
+  const std::string changed =
+      std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
+  EXPECT_NE(text, changed) << "pattern did not match: " << pattern;
+  const auto path = temp_file(tag, ".yaml");
+  std::ofstream(path) << changed;
+  return path;
 }
 
 }  // namespace vil::test

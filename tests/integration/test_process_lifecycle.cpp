@@ -14,20 +14,7 @@
 
 using vil::test::bin;
 using vil::test::run_command;
-
-namespace {
-
-std::string write_config(const std::string& tag, const std::string& from, const std::string& pattern,
-                         const std::string& replacement) {
-  const std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/" + from);
-  const std::string changed = std::regex_replace(text, std::regex(pattern), replacement);
-  EXPECT_NE(text, changed) << "pattern did not match: " << pattern;
-  const auto path = vil::test::temp_file(tag, ".yaml");
-  std::ofstream(path) << changed;
-  return path;
-}
-
-}  // namespace
+using vil::test::write_config;
 
 TEST(ProcessLifecycle, EveryProcessPrintsHelp) {
   for (const char* p : {"vil", "vil-twin", "vil-planner", "vil-actuator", "vil-recorder"}) {

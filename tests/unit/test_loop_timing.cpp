@@ -45,3 +45,11 @@ TEST(PeriodicSchedule, RunsOnceAPeriodAndCountsSkippedPeriods) {
   EXPECT_EQ(s.mark_run(350), 2);  // 100 was due; 200 and 300 skipped
   EXPECT_EQ(s.next_due_ns(), 400);
 }
+
+TEST(PeriodGrid, PeriodsStartOnTheNextMultipleOfTheGrid) {
+  using vil::core::align_up_ns;
+  EXPECT_EQ(align_up_ns(1'234'567, 10'000'000), 10'000'000);
+  EXPECT_EQ(align_up_ns(20'000'000, 10'000'000), 20'000'000);  // already on the grid
+  EXPECT_EQ(align_up_ns(20'000'001, 10'000'000), 30'000'000);
+  EXPECT_EQ(align_up_ns(1'234'567, 0), 1'234'567);  // no grid: the start itself
+}

@@ -78,6 +78,9 @@ void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options
   if (runtime.has("transport")) {
     options.transport = runtime.choice("transport", {"default", "shm", "udp"});
   }
+  if (runtime.has("period_grid_s")) {
+    options.period_grid_s = runtime.number("period_grid_s", 0.0, 10.0);
+  }
 }
 
 NodeRuntime::NodeRuntime(RuntimeOptions options) : options_(std::move(options)) {}
@@ -342,7 +345,7 @@ std::string join_names(const std::vector<std::string>& names) {
 }
 
 int NodeRuntime::run_realtime() {
-  const std::int64_t start = clock_->now_ns();
+  const std::int64_t start = core::align_up_ns(clock_->now_ns(), core::s_to_ns(options_.period_grid_s));
   for (auto& task : tasks_) {
     task.schedule = core::PeriodicSchedule(task.schedule.period_ns(), start + task.phase_ns);
   }

@@ -35,4 +35,11 @@ class PeriodicSchedule {
   std::int64_t next_due_ns_;
 };
 
+// The first multiple of grid_ns at or after t_ns (t_ns itself when grid_ns <= 0).
+inline std::int64_t align_up_ns(std::int64_t t_ns, std::int64_t grid_ns) {
+  if (grid_ns <= 0) return t_ns;
+  const std::int64_t rest = t_ns % grid_ns;
+  return rest == 0 ? t_ns : t_ns + (grid_ns - rest);
+}
+
 }  // namespace vil::core

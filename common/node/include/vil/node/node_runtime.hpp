@@ -52,6 +52,10 @@ struct RuntimeOptions {
   double duration_s = 0.0;
   // Scheduling, affinity and memory locking of the thread that runs the loops.
   RealtimeSettings realtime;
+  // Real time: > 0 starts every period on a multiple of this on the steady
+  // clock (CLOCK_MONOTONIC), so the processes of one host keep their periods
+  // in a known phase to each other; 0: periods count from the process's start.
+  double period_grid_s = 0.0;
   // DDS transport: default (built-in SHM + UDPv4), shm or udp (participant profiles in the QoS file).
   std::string transport = "default";
   // Drills only: percentage of this process's outgoing DDS data dropped (see dds::ParticipantOptions).
@@ -69,7 +73,8 @@ void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options
 // the steady clock. Lockstep mode: the time master (vil-twin) publishes
 // clock/tick, every other process runs its due tasks for that tick once it
 // holds every sample the tick's manifest lists, then acknowledges with what
-// it published; the master advances only when all acknowledged.
+// it published and the next tick it has a task due in; the master advances
+// when every process due in the tick acknowledged.
 class NodeRuntime {
  public:
   static core::Result<std::unique_ptr<NodeRuntime>> create(RuntimeOptions options);
