@@ -163,6 +163,12 @@ int ReaderBase::matched_writers() const {
   return status.current_count;
 }
 
+std::optional<std::int64_t> ReaderBase::requested_deadline_ns() const {
+  const auto period = reader_->get_qos().deadline().period;
+  if (period == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
+  return static_cast<std::int64_t>(period.seconds) * core::kNanosPerSecond + period.nanosec;
+}
+
 bool ReaderBase::serialize_current(std::vector<std::uint8_t>& out) const {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type_->getSerializedSizeProvider(sample_)());
   if (!type_->serialize(sample_, &payload)) {
@@ -362,6 +368,7 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     return core::make_error(options_.qos_file + ": no data_reader profile '" + profile + "'");
   }
+  if (!options_.reader_deadlines) qos.deadline().period = eprosima::fastrtps::c_TimeInfinite;
   auto* reader = subscriber_->create_datareader(topic.value().topic, qos);
   if (reader == nullptr) {
     return core::make_error("cannot create the DDS reader for '" + std::string(spec->name) + "'");

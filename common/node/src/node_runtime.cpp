@@ -105,6 +105,7 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
   }
   participant_options.drop_data_percent = self->options_.dds_drop_percent;
   participant_options.security_dir = self->options_.security_dir;
+  participant_options.reader_deadlines = self->options_.mode == TimeMode::kRealtime;
   if (participant_options.drop_data_percent > 0) {
     spdlog::warn("drill: {} % of this process's outgoing DDS data is dropped (test UDPv4 transport)",
                  participant_options.drop_data_percent);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,6 +75,8 @@ class ReaderBase {
   const metrics::LatencyHistogram& latency() const { return latency_; }
   std::uint64_t sequence_gaps() const { return gaps_; }
   int matched_writers() const;
+  // The deadline this reader requests of its writers; nullopt: none.
+  std::optional<std::int64_t> requested_deadline_ns() const;
   // Serializes the sample currently in the buffer (valid inside on_sample).
   bool serialize_current(std::vector<std::uint8_t>& out) const;
 
@@ -209,6 +212,11 @@ struct ParticipantOptions {
   // permissions (Access-Permissions) and encrypts as the governance says
   // (AES-GCM-GMAC).
   std::string security_dir = {};
+  // false: readers request no deadline. The QoS file's deadlines are
+  // wall-clock bounds, which a lockstep run's simulated time does not keep;
+  // and each sample restarted the reader's deadline timer. Writers still
+  // offer theirs, so a reader in real time still matches them.
+  bool reader_deadlines = true;
 };
 
 // Owns the Fast DDS creation chain (participant, types, publisher,
