@@ -27,6 +27,11 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
+eprosima::fastrtps::Duration_t to_duration(std::int64_t ns) {
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / core::kNanosPerSecond),
+                                        static_cast<std::uint32_t>(ns % core::kNanosPerSecond));
+}
+
 std::size_t topic_index(const TopicSpec* spec) {
   return static_cast<std::size_t>(spec - &kTopics[0]);
 }
@@ -185,9 +190,7 @@ int WriterBase::matched_readers() const {
 }
 
 bool WriterBase::wait_for_acknowledgments(std::int64_t timeout_ns) {
-  const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
-                                                      static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
-  return writer_->wait_for_acknowledgments(timeout) == ReturnCode_t::RETCODE_OK;
+  return writer_->wait_for_acknowledgments(to_duration(timeout_ns)) == ReturnCode_t::RETCODE_OK;
 }
 
 bool WriterBase::write_raw(void* sample, std::uint64_t sequence_number) {
@@ -386,10 +389,12 @@ core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_nam
 }
 
 void Participant::wait(std::int64_t timeout_ns) {
+  wait_on(*waitset_, timeout_ns);
+}
+
+void Participant::wait_on(const fdds::WaitSet& waitset, std::int64_t timeout_ns) {
   fdds::ConditionSeq active;
-  const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
-                                                      static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
-  waitset_->wait(active, timeout);
+  waitset.wait(active, to_duration(timeout_ns));
   guard_->set_trigger_value(false);
 }
 
@@ -403,11 +408,7 @@ void Participant::wait_for(const ReaderBase& reader, std::int64_t timeout_ns) {
     reader_waitsets_.emplace_back(&reader, std::move(waitset));
     it = std::prev(reader_waitsets_.end());
   }
-  fdds::ConditionSeq active;
-  const auto timeout = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout_ns / core::kNanosPerSecond),
-                                                      static_cast<std::uint32_t>(timeout_ns % core::kNanosPerSecond));
-  it->second->wait(active, timeout);
-  guard_->set_trigger_value(false);
+  wait_on(*it->second, timeout_ns);
 }
 
 void Participant::wake() {

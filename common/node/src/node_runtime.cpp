@@ -291,7 +291,15 @@ void NodeRuntime::release(const std::vector<msg::SampleRef>& manifest) {
   }
 }
 
-void NodeRuntime::append_can_refs(std::vector<msg::SampleRef>& refs) const {
+void NodeRuntime::append_own_refs(std::vector<msg::SampleRef>& refs) {
+  participant_->publications().for_each([&](const dds::TopicSpec& spec, std::uint64_t seq) {
+    msg::SampleRef ref;
+    ref.topic(std::string(spec.name));
+    ref.source(options_.process);
+    ref.sequence_number(seq);
+    refs.push_back(std::move(ref));
+  });
+  participant_->publications().clear();
   for (const CanChannel* channel : can_channels_) {
     msg::SampleRef ref;
     ref.topic(channel->manifest_topic());
@@ -462,15 +470,7 @@ int NodeRuntime::run_lockstep_master() {
     }
     manifest.swap(peer_refs_);
     peer_refs_.clear();
-    participant_->publications().for_each([&](const dds::TopicSpec& spec, std::uint64_t seq) {
-      msg::SampleRef ref;
-      ref.topic(std::string(spec.name));
-      ref.source(options_.process);
-      ref.sequence_number(seq);
-      manifest.push_back(std::move(ref));
-    });
-    participant_->publications().clear();
-    append_can_refs(manifest);
+    append_own_refs(manifest);
     // Acknowledgements arrive in any order; the watermarks are sorted, which keeps runs bit-identical.
     for (const auto& ref : manifest) core::raise_watermark(watermarks_, ref);
     manifest = watermarks_;
@@ -571,15 +571,7 @@ int NodeRuntime::run_lockstep_follower() {
     }
     ack_.tick(tick.tick());
     ack_.published().clear();
-    participant_->publications().for_each([&](const dds::TopicSpec& spec, std::uint64_t seq) {
-      msg::SampleRef ref;
-      ref.topic(std::string(spec.name));
-      ref.source(options_.process);
-      ref.sequence_number(seq);
-      ack_.published().push_back(std::move(ref));
-    });
-    participant_->publications().clear();
-    append_can_refs(ack_.published());
+    append_own_refs(ack_.published());
     next_work_tick_ = next_work_tick(tick);
     ack_.next_tick(next_work_tick_);
     ack_writer_->publish(ack_);

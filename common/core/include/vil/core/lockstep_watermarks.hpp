@@ -5,6 +5,8 @@
 #include <tuple>
 #include <vector>
 
+#include "vil/core/periodic_schedule.hpp"
+
 namespace vil::core {
 
 // Lockstep bookkeeping that needs no middleware. `Ref` is any sample
@@ -31,7 +33,7 @@ void raise_watermark(std::vector<Ref>& marks, const Ref& ref) {
 // which a task next due at t_ns runs.
 inline std::uint64_t first_tick_at_or_after(std::int64_t t_ns, std::int64_t step_ns) {
   if (t_ns <= 0) return 0;
-  return static_cast<std::uint64_t>((t_ns + step_ns - 1) / step_ns);
+  return static_cast<std::uint64_t>(align_up_ns(t_ns, step_ns) / step_ns);
 }
 
 }  // namespace vil::core

@@ -295,6 +295,8 @@ class Participant {
   core::Result<ReaderBase*> create_reader(std::string_view topic_name, const std::string& type_name,
                                           const std::string& reader_profile = "");
   core::Result<eprosima::fastdds::dds::Topic*> topic_for(const TopicSpec& spec, const MessageTypeInfo& info);
+  // Waits on `waitset`, then clears the guard condition that wake() raised.
+  void wait_on(const eprosima::fastdds::dds::WaitSet& waitset, std::int64_t timeout_ns);
 
   ParticipantOptions options_;
   const core::Clock& clock_;

@@ -130,7 +130,9 @@ class NodeRuntime {
   std::int64_t next_due_ns(std::int64_t now_ns, const std::string& thread) const;
   void run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns);
   void release(const std::vector<msg::SampleRef>& manifest);
-  void append_can_refs(std::vector<msg::SampleRef>& refs) const;
+  // What this process published since the last call (DDS samples, then CAN
+  // frames sent), as manifest refs; the publication log starts again.
+  void append_own_refs(std::vector<msg::SampleRef>& refs);
   void poll_can();
   bool manifest_satisfied(const std::vector<msg::SampleRef>& manifest, std::string* waiting_for) const;
   int run_realtime();
