@@ -73,12 +73,16 @@
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos></topic>
     </data_reader>
-    <!-- clock/ack: one ack per process per tick; depth covers every process of a run -->
+    <!-- clock/ack: one ack per process per tick; depth covers every process of a run.
+         TRANSIENT_LOCAL for the start-up handshake: a process acknowledges tick 0
+         once its writers have matched their readers, but a reader may match the
+         writer only later, and DDS promises a VOLATILE reader nothing written
+         before that (like clock/tick's tick 0). -->
     <data_writer profile_name="clock/ack">
         <qos>
           <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
           <reliability><kind>RELIABLE</kind></reliability>
-          <durability><kind>VOLATILE</kind></durability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
         <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
@@ -86,7 +90,7 @@
     <data_reader profile_name="clock/ack">
         <qos>
           <reliability><kind>RELIABLE</kind></reliability>
-          <durability><kind>VOLATILE</kind></durability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
     </data_reader>
@@ -341,6 +345,13 @@
         <qos>
           <reliability><kind>RELIABLE</kind></reliability>
           <durability><kind>VOLATILE</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+    </data_reader>
+    <data_reader profile_name="recorder/clock/ack">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
         </qos>
         <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
     </data_reader>

@@ -85,6 +85,27 @@ TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessThatWorksOnThemAndEv
   }
   EXPECT_LE(acked["vil-recorder"].size(), 14u) << "the recorder worked on more ticks than its heartbeat needs";
 
+  // Tick 1's manifest lists each follower's handshake ack, and every follower
+  // works on tick 1: none acknowledges it before it holds them all (a recorder
+  // whose reader matched an ack's writer late waits for the repair).
+  std::set<std::string> listed_acks;
+  ASSERT_TRUE(reader.value()
+                  ->for_each("clock/tick",
+                             [&](const vil::recording::RecordedSample& s) {
+                               vil::msg::ClockTick tick;
+                               EXPECT_TRUE(vil::dds::from_cdr(s.data, tick));
+                               if (tick.tick() != 1) return true;
+                               for (const auto& ref : tick.manifest()) {
+                                 if (ref.topic() == "clock/ack") listed_acks.insert(ref.source());
+                               }
+                               return false;
+                             })
+                  .ok());
+  EXPECT_EQ(listed_acks, (std::set<std::string>{"vil-actuator", "vil-planner", "vil-recorder"}));
+  for (const char* process : {"vil-actuator", "vil-planner", "vil-recorder"}) {
+    EXPECT_TRUE(acked[process].count(1)) << process << " did not work on tick 1";
+  }
+
   // Every topic that has a writer in this run carried samples, each writer's
   // sequence numbers strictly increasing with no gap.
   const std::set<std::string> expected = {

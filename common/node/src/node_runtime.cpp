@@ -445,7 +445,8 @@ int NodeRuntime::run_lockstep_master() {
   }
   set_health(msg::HEALTH_OK, "");
   participant_->publications().clear();
-  peer_refs_.clear();
+  // peer_refs_ keeps the handshake's acks: tick 1's manifest lists them, so
+  // a recorder whose reader matched an ack's writer late holds it all the same.
   const std::int64_t step = core::s_to_ns(options_.step_s);
   // After the last working tick comes one closing tick: no work, but its
   // manifest lists what was published during the last working tick, so every
@@ -515,7 +516,8 @@ bool NodeRuntime::awaits_ack_from(const std::string& peer) const {
 // tick, so that its frames are taken in the tick they arrive.
 std::uint64_t NodeRuntime::next_work_tick(const msg::ClockTick& tick) const {
   const std::uint64_t next = tick.tick() + 1;
-  if (tick.step_ns() <= 0 || !can_channels_.empty() || tasks_.empty()) return next;
+  // Every process works on tick 1, whose manifest lists the handshake's acks.
+  if (tick.tick() == 0 || tick.step_ns() <= 0 || !can_channels_.empty() || tasks_.empty()) return next;
   std::int64_t due_ns = tasks_.front().schedule.next_due_ns();
   for (const auto& task : tasks_) due_ns = std::min(due_ns, task.schedule.next_due_ns());
   return std::max(next, core::first_tick_at_or_after(due_ns, tick.step_ns()));
