@@ -118,6 +118,7 @@ add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
 vil_integration_test(test_latency RUN_SERIAL TRUE)
 vil_integration_test(test_late_frames RUN_SERIAL TRUE)
 vil_integration_test(test_reader_deadlines)
+vil_integration_test(test_realtime_threads)
 vil_integration_test(test_security)
 add_dependencies(test_latency vil-dds-pingpong)
 # Three network namespaces with fixed names: never two at a time.

@@ -18,6 +18,8 @@
 
 namespace {
 
+constexpr std::int64_t kPongWaitSliceNs = 100'000'000;
+
 struct Args {
   std::string role;
   int domain = 0;
@@ -25,6 +27,7 @@ struct Args {
   double duration_s = 10.0;
   double rate_hz = 100.0;
   std::string metrics;
+  int sched_fifo_priority = 0;
   std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
 };
 
@@ -45,6 +48,12 @@ void write_metrics(const Args& a, vil::dds::Participant& p, const vil::metrics::
 
 int run(const Args& a) {
   const vil::core::SteadyClock clock;
+  vil::node::RealtimeSettings realtime;
+  if (a.sched_fifo_priority > 0) {
+    realtime.scheduler = vil::node::RealtimeSettings::Scheduler::kFifo;
+    realtime.priority = a.sched_fifo_priority;
+  }
+  for (const auto& warning : vil::node::apply_realtime_settings(realtime)) spdlog::warn("{}", warning);
   vil::dds::ParticipantOptions options{"vil-dds-" + a.role, a.domain, a.qos};
   if (a.transport != "default") options.participant_profile = "participant/" + a.transport;
   auto created = vil::dds::Participant::create(options, clock);
@@ -76,14 +85,20 @@ int run(const Args& a) {
   const auto end_ns = clock.now_ns() + vil::core::s_to_ns(a.duration_s);
   auto next_ns = clock.now_ns();
   vil::msg::VehicleState state;
+  // Both sleep in the wait set between samples: the pong until a sample (at
+  // most 100 ms, to see a stop request), the ping until its next period,
+  // also before the pong matched.
   while (clock.now_ns() < end_ns && !vil::node::stop_requested()) {
     const auto now = clock.now_ns();
-    if (ping && now >= next_ns && state_w.value()->matched_readers() > 0) {
-      state.sensor_receive_ns(now);
-      state_w.value()->publish(state);
+    if (ping && now >= next_ns) {
+      if (state_w.value()->matched_readers() > 0) {
+        state.sensor_receive_ns(now);
+        state_w.value()->publish(state);
+      }
       next_ns += period_ns;
     }
-    p.wait(std::max<std::int64_t>(0, std::min(next_ns, end_ns) - clock.now_ns()));
+    const auto wake_ns = std::min(ping ? next_ns : now + kPongWaitSliceNs, end_ns);
+    p.wait(std::max<std::int64_t>(0, wake_ns - clock.now_ns()));
     p.drain_readers();
   }
   write_metrics(a, p, ping ? &rtt : nullptr);
@@ -105,6 +120,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", a.duration_s, "how long")->check(CLI::PositiveNumber);
   app.add_option("--rate-hz", a.rate_hz, "ping's publication rate")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--metrics", a.metrics, "write the latency figures as JSON here");
+  app.add_option("--sched-fifo", a.sched_fifo_priority, "every thread SCHED_FIFO at this priority, as the stack's")
+      ->check(CLI::Range(1, 99));
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-dds-" + a.role, "info");
   vil::node::install_stop_signal_handlers();

@@ -115,14 +115,19 @@ def main():
     return 0
 
 
+def num(v, width):
+    """A figure right-aligned in width, or "-" where the run has none (a baseline that failed)."""
+    return f"{v:>{width}.0f}" if isinstance(v, (int, float)) else f"{'-':>{width}}"
+
+
 def print_table(r):
     print(f"\nvil latency: {r['setup']}")
     print(f"{'topic':<20} {'receiver':<13} {'count':>7} {'p50':>8} {'p90':>8} {'p99':>8} {'p99.9':>8} {'max':>8}"
           f" {'base p99':>9} {'ratio':>6}   (us)")
     for t in sorted(r["topics"], key=lambda t: (t["topic"], t["receiver"])):
-        print(f"{t['topic']:<20} {t['receiver']:<13} {t['count']:>7} {t['p50_us']:>8.0f} {t['p90_us']:>8.0f}"
-              f" {t['p99_us']:>8.0f} {t['p99_9_us']:>8.0f} {t['max_us']:>8.0f} {t['baseline_p99_us']:>9.0f}"
-              f" {t['ratio_p99']:>6}")
+        print(f"{t['topic']:<20} {t['receiver']:<13} {t['count']:>7} {num(t['p50_us'], 8)} {num(t['p90_us'], 8)}"
+              f" {num(t['p99_us'], 8)} {num(t['p99_9_us'], 8)} {num(t['max_us'], 8)} {num(t['baseline_p99_us'], 9)}"
+              f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}")
     for c in r["chains"]:
         print(f"\nend-to-end chain {c['chain']}: {c['count']} cycles, p50 {c['p50_us']:.0f} us, p90 {c['p90_us']:.0f},"
               f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f}"

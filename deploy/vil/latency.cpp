@@ -63,6 +63,16 @@ class LatencyRun {
 
   std::string transport() const { return a_.three_computers ? "udp" : a_.transport; }
 
+  std::vector<std::string> sched_fifo() const {
+    if (a_.sched_fifo_priority <= 0) return {};
+    return {"--sched-fifo", std::to_string(a_.sched_fifo_priority)};
+  }
+  std::vector<std::string> with_sched_fifo(std::vector<std::string> args) const {
+    const auto extra = sched_fifo();
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
+
   bool run_stack() {
     const std::vector<std::string> common = {"--domain", std::to_string(a_.domain), "--mode", "realtime", "--transport",
                                              transport()};
@@ -78,8 +88,8 @@ class LatencyRun {
     };
     if (!start("vil-twin", with("vil-twin", {"--scenario", "scenarios/short.yaml", "--can-bus", twin_can}),
                "vil-twin") ||
-        !start("vil-planner", with("vil-planner", {}), "vil-planner") ||
-        !start("vil-actuator", with("vil-actuator", {"--can-bus", actuator_can}), "vil-actuator")) {
+        !start("vil-planner", with("vil-planner", sched_fifo()), "vil-planner") ||
+        !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can})), "vil-actuator")) {
       return false;
     }
     spdlog::info("latency: the stack runs {} s in real time ({}{})", a_.duration_s, transport(),
@@ -112,12 +122,12 @@ class LatencyRun {
     const std::string d = std::to_string(a_.domain + 1);
     spdlog::info("latency: raw Fast DDS ping-pong beside the stack, {} s", baseline_s);
     return start("vil-dds-pingpong",
-                 {"pong", "--domain", d, "--transport", transport(), "--duration-s", std::to_string(baseline_s + 5),
-                  "--metrics", a_.dir + "/vil-dds-pong.json"},
+                 with_sched_fifo({"pong", "--domain", d, "--transport", transport(), "--duration-s",
+                                  std::to_string(baseline_s + 5), "--metrics", a_.dir + "/vil-dds-pong.json"}),
                  "vil-dds-pong") &&
            start("vil-dds-pingpong",
-                 {"ping", "--domain", d, "--transport", transport(), "--duration-s", std::to_string(baseline_s),
-                  "--metrics", a_.dir + "/vil-dds-ping.json"},
+                 with_sched_fifo({"ping", "--domain", d, "--transport", transport(), "--duration-s",
+                                  std::to_string(baseline_s), "--metrics", a_.dir + "/vil-dds-ping.json"}),
                  "vil-dds-ping");
   }
 
@@ -125,7 +135,9 @@ class LatencyRun {
     spdlog::info("latency: cyclictest at the actuator loop's period ({} us) beside the stack, {} s", kActuatorLoopUs,
                  baseline_s);
     const std::string netns = a_.three_computers ? "ip netns exec mabx " : "";
-    const int code = shell(netns + "cyclictest -q -t1 -i " + std::to_string(kActuatorLoopUs) + " -D " +
+    const std::string priority =
+        a_.sched_fifo_priority > 0 ? " -p " + std::to_string(a_.sched_fifo_priority) : std::string();
+    const int code = shell(netns + "cyclictest -q -t1" + priority + " -i " + std::to_string(kActuatorLoopUs) + " -D " +
                            std::to_string(static_cast<int>(baseline_s)) + " -h 100000 --json=" + a_.dir +
                            "/cyclictest.json > " + a_.dir + "/cyclictest.log 2>&1");
     if (code != 0) spdlog::warn("latency: cyclictest failed ({}): the report goes without that baseline", code);
@@ -137,7 +149,7 @@ class LatencyRun {
     return shell("/usr/bin/python3 " + std::string(VIL_DEPLOY_DIR) + "/tools/latency_report.py " + a_.dir + " --json " +
                  json + " --png " + png + " --setup '" +
                  (a_.three_computers ? "three computers (network namespaces), UDP" : "one host, " + a_.transport) +
-                 "'");
+                 (a_.sched_fifo_priority > 0 ? ", SCHED_FIFO " + std::to_string(a_.sched_fifo_priority) : "") + "'");
   }
 
   const LatencyArgs& a_;

@@ -13,6 +13,7 @@ struct LatencyArgs {
   std::string json;              // default: DIR/latency.json
   std::string png;               // default: DIR/latency.png
   int domain = 88;
+  int sched_fifo_priority = 0;  // 1..99: the planner, the actuator unit and both baselines SCHED_FIFO at it
 };
 
 // Runs the stack in real time and, beside it under the same load, the two

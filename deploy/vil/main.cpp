@@ -544,6 +544,11 @@ int main(int argc, char** argv) {
   lat_cmd->add_option("--domain", lat.domain, "DDS domain of the stack (the ping-pong uses the next)")
       ->check(CLI::Range(0, 231))
       ->capture_default_str();
+  lat_cmd
+      ->add_option("--sched-fifo", lat.sched_fifo_priority,
+                   "run the planner, the actuator unit, the ping-pong and cyclictest SCHED_FIFO at this priority "
+                   "(the twin, the environment, keeps the default)")
+      ->check(CLI::Range(1, 99));
 
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);

@@ -2,6 +2,8 @@
 // baselines beside it, and writes the report (JSON, PNG) with every figure
 // beside its baseline.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 
 #include <filesystem>
 #include <regex>
@@ -16,7 +18,39 @@ double number_after(const std::string& text, const std::string& key) {
   return std::regex_search(text, m, re) ? std::stod(m[1]) : -1.0;
 }
 
+// CPU seconds (user + system) the child used, once it has exited; -1 if it did not.
+double cpu_s_at_exit(pid_t pid) {
+  int status = 0;
+  rusage usage{};
+  if (wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status)) return -1.0;
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(usage.ru_utime) + s(usage.ru_stime);
+}
+
 }  // namespace
+
+// The baseline must not load the machine it measures beside the stack: both
+// ends sleep in DDS's wait set between samples (the pong once waited with a
+// zero timeout, in a loop, for the length of the baseline).
+TEST(Latency, ThePingPongSleepsBetweenSamples) {
+  const std::vector<std::string> common = {"--domain", "99", "--transport", "shm"};
+  auto args = [&](const char* role, const char* duration_s) {
+    std::vector<std::string> a = {vil::test::bin("vil-dds-pingpong"), role, "--duration-s", duration_s};
+    a.insert(a.end(), common.begin(), common.end());
+    return a;
+  };
+  const pid_t pong = vil::test::spawn(args("pong", "4"), vil::test::temp_file("pong", ".log"));
+  const auto ping_log = vil::test::temp_file("ping", ".log");
+  const pid_t ping = vil::test::spawn(args("ping", "3"), ping_log);
+  const double ping_cpu_s = cpu_s_at_exit(ping);
+  const double pong_cpu_s = cpu_s_at_exit(pong);
+  EXPECT_NE(vil::test::read_file(ping_log).find("round trip: "), std::string::npos);
+  EXPECT_GE(ping_cpu_s, 0.0);
+  EXPECT_GE(pong_cpu_s, 0.0);
+  // Measured: about 0.1 CPU s each; the spinning pong took 1.2.
+  EXPECT_LT(ping_cpu_s, 0.5) << "3 s of ping at 100 Hz";
+  EXPECT_LT(pong_cpu_s, 0.5) << "4 s of pong at 100 Hz";
+}
 
 TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const auto dir = vil::test::temp_file("latency", "");

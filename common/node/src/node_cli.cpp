@@ -30,6 +30,10 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
   app.add_option("--secure", cli.security_dir,
                  "DDS Security: authenticate, obey the signed permissions and encrypt, with the PKI in this folder "
                  "(deploy/security/make_pki.sh)");
+  app.add_option("--sched-fifo", cli.sched_fifo_priority,
+                 "run the process's threads SCHED_FIFO at this priority, its DDS threads included (overrides "
+                 "runtime.realtime's scheduler and priority)")
+      ->check(CLI::Range(1, 99));
   app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -61,6 +65,10 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   RuntimeOptions options = runtime_options_from_cli(cli, process);
   auto runtime = file.value().section("runtime");
   read_runtime_section(runtime, options);
+  if (cli.sched_fifo_priority > 0) {
+    options.realtime.scheduler = RealtimeSettings::Scheduler::kFifo;
+    options.realtime.priority = cli.sched_fifo_priority;
+  }
   options.transport = cli.transport.empty() ? options.transport : cli.transport;
   options.dds_drop_percent = cli.dds_drop_percent;
   options.metrics_path = cli.metrics_path;

@@ -110,6 +110,9 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
     spdlog::warn("drill: {} % of this process's outgoing DDS data is dropped (test UDPv4 transport)",
                  participant_options.drop_data_percent);
   }
+  for (const auto& warning : apply_realtime_settings(self->options_.realtime)) {
+    spdlog::warn("{}", warning);
+  }
   auto participant = dds::Participant::create(participant_options, *self->clock_);
   if (!participant) {
     return participant.error();
@@ -317,9 +320,6 @@ void NodeRuntime::poll_can() {
 
 int NodeRuntime::run() {
   spdlog::info("running in {} mode on domain {}", to_string(options_.mode), options_.domain_id);
-  for (const auto& warning : apply_realtime_settings(options_.realtime)) {
-    spdlog::warn("{}", warning);
-  }
   if (options_.mode == TimeMode::kLockstep) {
     for (const auto& reader : participant_->readers()) {
       reader->set_gated(reader.get() != protocol_reader_);

@@ -83,4 +83,10 @@ std::vector<std::string> apply_realtime_settings(const RealtimeSettings& s) {
   return warnings;
 }
 
+bool leave_realtime_scheduling() {
+  if (sched_getscheduler(0) == SCHED_OTHER) return true;
+  sched_param p{};
+  return sched_setscheduler(0, SCHED_OTHER, &p) == 0;
+}
+
 }  // namespace vil::node

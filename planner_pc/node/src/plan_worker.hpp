@@ -5,14 +5,18 @@
 // 20 Hz tracking MPC and the readers on the node's thread. One atomic state
 // hands the work over: the node's thread owns request and result while the
 // worker is idle or done; the worker owns them, and the core, while a request
-// is pending. No lock, no allocation once the buffers have grown. It is
-// started in wire(), before the runtime applies runtime.realtime to the node's
-// thread, so it keeps the default scheduling: a solve never preempts the MPC.
+// is pending. No lock, no allocation once the buffers have grown. The
+// process's threads inherit runtime.realtime (or --sched-fifo); the worker
+// leaves it for the default scheduling, so a solve never preempts the MPC
+// or the DDS receive threads.
+#include <pthread.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <thread>
 
+#include "vil/node/realtime.hpp"
 #include "vil/planner/planner_core.hpp"
 
 namespace vil::planner_node {
@@ -51,6 +55,8 @@ class PlanWorker {
  private:
   enum State { kIdle, kRequested, kDone };
   void run() {
+    pthread_setname_np(pthread_self(), "plan-worker");
+    (void)node::leave_realtime_scheduling();
     while (!stop_) {
       if (state_ != kRequested) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -22,9 +22,11 @@ struct ProcessCli {
   int dds_drop_percent = 0;
   std::string metrics_path;
   std::string security_dir;
+  int sched_fifo_priority = 0;  // 1..99: overrides runtime.realtime's scheduler and priority
 };
 
-// Adds --config, --domain, --mode, --peers, --duration-s, --log-level, --transport and --dds-drop-percent.
+// Adds the options every process takes: --config, --domain, --mode, --peers, --duration-s, --transport,
+// --dds-drop-percent, --metrics, --secure, --sched-fifo and --log-level.
 // default_config is relative to deploy/.
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config);
 

@@ -26,6 +26,13 @@ RealtimeSettings read_realtime_section(config::ConfigReader& runtime);
 
 // Applies them to the calling thread (affinity, scheduler) and the process
 // (memory lock); returns one warning per setting that could not be applied.
+// Threads started afterwards inherit the affinity and scheduler: applied
+// before the DDS participant exists, they reach Fast DDS's receive threads.
 std::vector<std::string> apply_realtime_settings(const RealtimeSettings& settings);
+
+// Moves the calling thread back to SCHED_OTHER, for a thread of a real-time
+// process that does no real-time work (the planner's 1 Hz solves). Lowering
+// needs no privilege; false only if the kernel refused.
+bool leave_realtime_scheduling();
 
 }  // namespace vil::node
