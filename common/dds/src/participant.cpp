@@ -440,6 +440,20 @@ bool Participant::writers_matched(const std::vector<std::string>& run_processes,
   return true;
 }
 
+bool Participant::readers_matched(const std::vector<std::string>& run_processes, std::string* missing) const {
+  for (const auto& reader : readers_) {
+    const int expected = writers_in_run(reader->spec(), run_processes);
+    if (reader->matched_writers() < expected) {
+      if (missing != nullptr) {
+        *missing = std::string(reader->spec().name) + " reader has matched " +
+                   std::to_string(reader->matched_writers()) + " of " + std::to_string(expected) + " writers";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
 ReaderBase* Participant::find_reader(std::string_view topic_name) const {
   for (const auto& reader : readers_) {
     if (reader->spec().name == topic_name) {

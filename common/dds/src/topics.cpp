@@ -1,5 +1,7 @@
 #include "vil/dds/topics.hpp"
 
+#include <algorithm>
+
 #include "vil/dds/message_registry.hpp"
 
 namespace vil::dds {
@@ -26,6 +28,17 @@ bool reads_topic(const TopicSpec& spec, std::string_view process) {
     rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
   }
   return false;
+}
+
+int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_processes) {
+  const auto in_run = [&](std::string_view process) {
+    return static_cast<int>(std::count(run_processes.begin(), run_processes.end(), process));
+  };
+  if (spec.writer != process::kAnyProcess) return in_run(spec.writer);
+  const int all = static_cast<int>(run_processes.size());
+  if (spec.name == topic::kHeartbeat) return all;
+  if (spec.name == topic::kClockAck) return all - in_run(process::kTwin);
+  return 0;
 }
 
 const MessageTypeInfo* find_message_type(const std::string& type_name) {

@@ -430,16 +430,16 @@ int NodeRuntime::run_lockstep_master() {
     }
     return "tick " + std::to_string(awaited_ack_tick_) + " not acknowledged by " + list;
   };
-  // Tick 0 is the start-up handshake: a process acknowledges it once all its
-  // writers have matched their readers, so no sample of the run is lost.
+  // Tick 0 is the start-up handshake: a process acknowledges it once its
+  // writers have matched their readers and its readers their writers, so no
+  // sample of the run is lost.
   awaited_ack_tick_ = 0;
   tick_.tick(0);
   tick_writer_->publish(tick_);
   std::string unmatched;
   const bool ready =
-      wait_until([&] { return all_acked() && participant_->writers_matched(options_.run_processes, &unmatched); },
-                 options_.discovery_timeout_s, [&] { return all_acked() ? "own writer " + unmatched : missing_acks(); },
-                 WakeOn::kAnySample);
+      wait_until([&] { return all_acked() && endpoints_matched(&unmatched); }, options_.discovery_timeout_s,
+                 [&] { return all_acked() ? "own " + unmatched : missing_acks(); }, WakeOn::kAnySample);
   if (!ready) {
     return stop_requested() ? 0 : kExitPeersNeverMatched;
   }
@@ -503,6 +503,15 @@ int NodeRuntime::run_lockstep_master() {
   return 0;
 }
 
+// Both ways: a writer's first samples reach a reader only once each has
+// matched the other, and a sample the reader missed meanwhile is repaired
+// only at the writer's next heartbeat, by when a KEEP_LAST history may
+// have dropped it (a follower skipping ticks would not notice).
+bool NodeRuntime::endpoints_matched(std::string* missing) const {
+  return participant_->writers_matched(options_.run_processes, missing) &&
+         participant_->readers_matched(options_.run_processes, missing);
+}
+
 bool NodeRuntime::awaits_ack_from(const std::string& peer) const {
   if (tick_.final_tick()) return true;
   const auto it = std::find_if(next_tick_of_peer_.begin(), next_tick_of_peer_.end(),
@@ -554,8 +563,7 @@ int NodeRuntime::run_lockstep_follower() {
       last_progress = wall.now_ns();
       continue;
     }
-    const bool ready = handshake ? participant_->writers_matched(options_.run_processes, &waiting)
-                                 : manifest_satisfied(tick.manifest(), &waiting);
+    const bool ready = handshake ? endpoints_matched(&waiting) : manifest_satisfied(tick.manifest(), &waiting);
     if (!ready) {
       if (idle_s > (handshake ? options_.discovery_timeout_s : options_.lockstep_timeout_s)) {
         spdlog::error("lockstep: tick {}: gave up waiting for {}", tick.tick(), waiting);

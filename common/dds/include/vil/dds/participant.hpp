@@ -271,6 +271,9 @@ class Participant {
   // True when every writer has matched all readers that `run_processes`
   // should have (topic table); `missing` names the first that has not.
   bool writers_matched(const std::vector<std::string>& run_processes, std::string* missing) const;
+  // True when every reader has matched the writers of all `run_processes`
+  // that write its topic (writers_in_run); `missing` names the first that has not.
+  bool readers_matched(const std::vector<std::string>& run_processes, std::string* missing) const;
   ReaderBase* find_reader(std::string_view topic_name) const;
   const std::vector<std::unique_ptr<ReaderBase>>& readers() const { return readers_; }
 

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace vil::dds {
 
@@ -67,5 +69,9 @@ inline constexpr TopicSpec kTopics[] = {
 const TopicSpec* find_topic(std::string_view name);
 // Does `process` read `spec` (the recorder reads every topic)?
 bool reads_topic(const TopicSpec& spec, std::string_view process);
+// How many of a lockstep run's processes write `spec`: its writer if it is
+// one of them; every one the heartbeat; every one but the time master
+// (the twin) clock/ack; none fault/injection, which comes from outside.
+int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_processes);
 
 }  // namespace vil::dds

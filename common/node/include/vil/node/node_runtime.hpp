@@ -140,6 +140,7 @@ class NodeRuntime {
   int run_lockstep_follower();
   bool awaits_ack_from(const std::string& peer) const;
   std::uint64_t next_work_tick(const msg::ClockTick& tick) const;
+  bool endpoints_matched(std::string* missing) const;
   // What wakes a lockstep wait. CAN frames are not in the DDS wait set: they
   // are polled for every 200 us. A wait for the lockstep protocol's own
   // messages (ticks, acks) leaves the other samples in DDS until it ends:

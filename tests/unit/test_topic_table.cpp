@@ -1,0 +1,44 @@
+// The topic table's count of writers per lockstep run, which the start-up
+// handshake waits for on every reader.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "vil/dds/topics.hpp"
+
+namespace {
+
+int writers(std::string_view topic, const std::vector<std::string>& run) {
+  const auto* spec = vil::dds::find_topic(topic);
+  EXPECT_NE(spec, nullptr) << topic;
+  return spec != nullptr ? vil::dds::writers_in_run(*spec, run) : -1;
+}
+
+const std::vector<std::string> kRun = {"vil-twin", "vil-planner", "vil-actuator", "vil-recorder"};
+
+}  // namespace
+
+TEST(TopicTable, EachTopicOfARunHasItsOneWriter) {
+  for (const char* topic :
+       {"clock/tick", "localization", "world/vehicles", "spat", "plan/trajectory", "plan/lane_decision",
+        "control/command", "vehicle/state", "energy/measurement", "actuator/status"}) {
+    EXPECT_EQ(writers(topic, kRun), 1) << topic;
+  }
+}
+
+TEST(TopicTable, EveryProcessSendsHeartbeatsAndEveryFollowerAcks) {
+  EXPECT_EQ(writers("health/heartbeat", kRun), 4);
+  EXPECT_EQ(writers("clock/ack", kRun), 3) << "all but the time master";
+  EXPECT_EQ(writers("clock/ack", {"vil-twin", "vil-actuator"}), 1);
+}
+
+TEST(TopicTable, WritersFromOutsideTheRunAreNotWaitedFor) {
+  EXPECT_EQ(writers("fault/injection", kRun), 0);
+  EXPECT_EQ(writers("operator/request", kRun), 0);
+  EXPECT_EQ(writers("spat/actual", kRun), 0);
+  auto with_ingest = kRun;
+  with_ingest.emplace_back("vil-spat-ingest");
+  EXPECT_EQ(writers("spat/actual", with_ingest), 1);
+  EXPECT_EQ(writers("control/command", {"vil-twin", "vil-actuator"}), 0) << "no planner in this run";
+}
