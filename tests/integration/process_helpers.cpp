@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -90,6 +91,17 @@ std::string write_config(const std::string& tag, const std::string& from, const 
   const auto path = temp_file(tag, ".yaml");
   std::ofstream(path) << changed;
   return path;
+}
+
+bool may_use_sched_fifo() {
+  bool ok = false;
+  std::thread probe([&ok] {
+    sched_param p{};
+    p.sched_priority = 1;
+    ok = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+  });
+  probe.join();
+  return ok;
 }
 
 }  // namespace vil::test

@@ -91,3 +91,24 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   ASSERT_TRUE(std::filesystem::exists(dir + "/latency.png"));
   EXPECT_GT(std::filesystem::file_size(dir + "/latency.png"), 10'000U);
 }
+
+// --sched-fifo reaches the stack's planner and actuator unit, both ends of
+// the ping-pong and cyclictest; without the privilege each process says so.
+TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
+  const auto dir = vil::test::temp_file("latency_fifo", "");
+  std::filesystem::remove_all(dir);
+  const auto r = vil::test::run_command(
+      vil::test::bin("vil") + " latency --duration-s 8 --baseline-s 3 --domain 94 --sched-fifo 20 --dir " + dir, 120);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("one host, shm, SCHED_FIFO 20"), std::string::npos) << r.output;
+  EXPECT_NE(vil::test::read_file(dir + "/cyclictest.json").find("cyclictest -q -t1 -p 20 "), std::string::npos);
+  const bool permitted = vil::test::may_use_sched_fifo();
+  for (const char* log : {"vil-planner", "vil-actuator", "vil-dds-ping", "vil-dds-pong"}) {
+    const bool warned =
+        vil::test::read_file(dir + "/" + log + ".log").find("realtime.scheduler: SCHED_FIFO priority 20") !=
+        std::string::npos;
+    EXPECT_EQ(warned, !permitted) << log;
+  }
+  EXPECT_EQ(vil::test::read_file(dir + "/vil-twin.log").find("realtime.scheduler"), std::string::npos)
+      << "the twin keeps the default scheduler";
+}

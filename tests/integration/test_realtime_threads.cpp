@@ -3,7 +3,6 @@
 // which does no real-time work. Without the privilege, the process warns
 // naming the setting and runs on the default scheduler.
 #include <gtest/gtest.h>
-#include <pthread.h>
 #include <sched.h>
 #include <signal.h>
 
@@ -15,18 +14,6 @@
 #include "process_helpers.hpp"
 
 namespace {
-
-// Can this process make a thread SCHED_FIFO (root or CAP_SYS_NICE)?
-bool may_use_fifo() {
-  bool ok = false;
-  std::thread probe([&ok] {
-    sched_param p{};
-    p.sched_priority = 1;
-    ok = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
-  });
-  probe.join();
-  return ok;
-}
 
 // Thread name -> scheduling policies of the threads with that name.
 std::multimap<std::string, int> thread_policies(pid_t pid) {
@@ -61,7 +48,7 @@ TEST(RealtimeThreads, SchedFifoReachesTheDdsThreadsAndSparesThePlanWorker) {
   ASSERT_EQ(policies.count("plan-worker"), 1U) << output;
   ASSERT_GE(policies.size(), 4U) << "the node's thread, the worker and Fast DDS's threads";
   EXPECT_EQ(policies.find("plan-worker")->second, SCHED_OTHER);
-  const bool permitted = may_use_fifo();
+  const bool permitted = vil::test::may_use_sched_fifo();
   for (const auto& [name, policy] : policies) {
     if (name == "plan-worker") continue;
     EXPECT_EQ(policy, permitted ? SCHED_FIFO : SCHED_OTHER) << "thread " << name;
