@@ -49,10 +49,7 @@ void write_metrics(const Args& a, vil::dds::Participant& p, const vil::metrics::
 int run(const Args& a) {
   const vil::core::SteadyClock clock;
   vil::node::RealtimeSettings realtime;
-  if (a.sched_fifo_priority > 0) {
-    realtime.scheduler = vil::node::RealtimeSettings::Scheduler::kFifo;
-    realtime.priority = a.sched_fifo_priority;
-  }
+  if (a.sched_fifo_priority > 0) realtime.set_fifo(a.sched_fifo_priority);
   for (const auto& warning : vil::node::apply_realtime_settings(realtime)) spdlog::warn("{}", warning);
   vil::dds::ParticipantOptions options{"vil-dds-" + a.role, a.domain, a.qos};
   if (a.transport != "default") options.participant_profile = "participant/" + a.transport;

@@ -63,13 +63,8 @@ class LatencyRun {
 
   std::string transport() const { return a_.three_computers ? "udp" : a_.transport; }
 
-  std::vector<std::string> sched_fifo() const {
-    if (a_.sched_fifo_priority <= 0) return {};
-    return {"--sched-fifo", std::to_string(a_.sched_fifo_priority)};
-  }
   std::vector<std::string> with_sched_fifo(std::vector<std::string> args) const {
-    const auto extra = sched_fifo();
-    args.insert(args.end(), extra.begin(), extra.end());
+    if (a_.sched_fifo_priority > 0) args.insert(args.end(), {"--sched-fifo", std::to_string(a_.sched_fifo_priority)});
     return args;
   }
 
@@ -88,7 +83,7 @@ class LatencyRun {
     };
     if (!start("vil-twin", with("vil-twin", {"--scenario", "scenarios/short.yaml", "--can-bus", twin_can}),
                "vil-twin") ||
-        !start("vil-planner", with("vil-planner", sched_fifo()), "vil-planner") ||
+        !start("vil-planner", with("vil-planner", with_sched_fifo({})), "vil-planner") ||
         !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can})), "vil-actuator")) {
       return false;
     }

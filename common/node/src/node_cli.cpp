@@ -65,10 +65,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   RuntimeOptions options = runtime_options_from_cli(cli, process);
   auto runtime = file.value().section("runtime");
   read_runtime_section(runtime, options);
-  if (cli.sched_fifo_priority > 0) {
-    options.realtime.scheduler = RealtimeSettings::Scheduler::kFifo;
-    options.realtime.priority = cli.sched_fifo_priority;
-  }
+  if (cli.sched_fifo_priority > 0) options.realtime.set_fifo(cli.sched_fifo_priority);
   options.transport = cli.transport.empty() ? options.transport : cli.transport;
   options.dds_drop_percent = cli.dds_drop_percent;
   options.metrics_path = cli.metrics_path;

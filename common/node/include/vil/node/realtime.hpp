@@ -18,6 +18,11 @@ struct RealtimeSettings {
   int priority = 0;       // 1..99 for fifo and rr
   std::vector<int> cpus;  // the thread's CPUs; empty: any
   bool lock_memory = false;
+  // --sched-fifo: SCHED_FIFO at `fifo_priority`, the rest unchanged.
+  void set_fifo(int fifo_priority) {
+    scheduler = Scheduler::kFifo;
+    priority = fifo_priority;
+  }
 };
 
 // runtime.realtime: {scheduler: other|fifo|rr, priority: 0..99, cpus: [..], lock_memory: bool}.
