@@ -22,10 +22,12 @@ planner:
   lane_change_d_min_m: 1.0  # OBCA safety distance
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue
   lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)
+  lane_change_confirm_plans: 1  # consecutive plans asking for a target before a lane change starts (1: paper; README)
+  abandon_called_off_lane_change: true  # a change the selector calls off near the lane centre (0.5 m) is abandoned
   lane_change_obstacles_per_lane_side: 0  # LC avoids the N nearest ahead/behind per lane; 0: all within 80 m
   left_turner_rule: false   # shared-lane rules (README): a lane behind a left indicator is NONPASS
   blocked_queue_rule: false # a queue head standing at the line in an old green blocks its lane
   lane_change_margin_s: 0   # another passing lane must arrive this much earlier (0: paper)
-  keep_right: false         # passing lanes arriving equally soon: the rightmost (true) or the current one (false)
+  keep_right: true          # passing lanes arriving equally soon: the rightmost (true) or the current one (false)
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

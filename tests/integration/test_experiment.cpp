@@ -109,7 +109,8 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
   EXPECT_EQ(number(json, "lane_changes", kBaseline), 0.0) << json;
   EXPECT_LT(number(json, "distance_m", kBaseline), kStopLineFromStartM) << "the baseline waits at the red";
   EXPECT_EQ(number(json, "full_stops", kProposed), 0.0) << json;
-  EXPECT_EQ(number(json, "lane_changes", kProposed), 1.0) << json;
+  // Out around the truck, and (keep_right) back in the right lane once past it.
+  EXPECT_GE(number(json, "lane_changes", kProposed), 1.0) << json;
   EXPECT_GT(number(json, "distance_m", kProposed), kStopLineFromStartM + 100.0) << "the proposed strategy passed";
   for (int run : {kBaseline, kProposed}) {
     EXPECT_EQ(number(json, "ego_collisions", run), 0.0) << json;

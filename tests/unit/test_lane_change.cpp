@@ -145,6 +145,11 @@ TEST(LaneChangePrediction, ABrakingVehicleIsPredictedToStopAndACruisingOneKeepsI
   vil::planner::SurroundingVehicleState cruising = braking;
   cruising.accel_mps2 = 1.0;  // accelerating: constant speed, as the paper predicts
   EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(cruising, 5.0), 150.0);
+  // With a speed cap it accelerates to the cap, then holds it: 2 s to 12 m/s (22 m), then 3 s at 12.
+  cruising.speed_cap_mps = 12.0;
+  EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(cruising, 5.0), 100.0 + 22.0 + 36.0);
+  cruising.speed_cap_mps = 8.0;  // already above it: constant speed
+  EXPECT_DOUBLE_EQ(vil::planner::predicted_s_m(cruising, 5.0), 150.0);
 }
 
 // Default-scenario seeds 7 and 8 (proposed): the ego, a point in OBCA, came

@@ -197,3 +197,126 @@ TEST(PlannerCore, OnlyALeftIndicatorAheadBeforeTheLineMarksTheLaneAsWaitingBehin
     EXPECT_EQ(waits, signal == TurnSignal::kLeft) << static_cast<int>(signal);
   }
 }
+
+TEST(PlannerCore, ALaneChangeStartsOnlyOnceConsecutivePlansAskForIt) {
+  auto p = params(Strategy::kProposed);
+  p.lane_change_confirm_plans = 2;
+  PlannerCore core(p);
+  auto in = approaching_red(95.0);
+  const auto first = core.plan(in);
+  EXPECT_TRUE(first.decision.lane_change);
+  EXPECT_EQ(first.planner, PlannerUsed::kLaneKeeping) << first.solver_status;
+  EXPECT_FALSE(first.lane_change_failed);
+  EXPECT_FALSE(core.lane_change_active());
+  // A plan in between that asks for no change starts the count again.
+  auto clear = approaching_red(0.0);
+  clear.time_s = 11.0;
+  EXPECT_FALSE(core.plan(clear).decision.lane_change);
+  in.time_s = 12.0;
+  EXPECT_EQ(core.plan(in).planner, PlannerUsed::kLaneKeeping);
+  in.time_s = 13.0;
+  const auto confirmed = core.plan(in);
+  EXPECT_EQ(confirmed.planner, PlannerUsed::kLaneChange) << confirmed.solver_status;
+  EXPECT_TRUE(core.lane_change_active());
+}
+
+namespace {
+
+// A lane change towards lane 1 has begun; the next plan sees no reason for it
+// any more (the queue in lane 0 is gone), with the ego `e_y_m` off its lane's centre.
+PlannerOutput called_off_at(double e_y_m, bool abandon) {
+  auto p = params(Strategy::kProposed);
+  p.abandon_called_off_lane_change = abandon;
+  PlannerCore core(p);
+  const auto started = core.plan(approaching_red(95.0));
+  EXPECT_EQ(started.planner, PlannerUsed::kLaneChange) << started.solver_status;
+  auto next = approaching_red(0.0);
+  next.time_s = 11.0;
+  next.ego.s_m = 10.0;
+  next.ego.e_y_m = e_y_m;
+  return core.plan(next);
+}
+
+}  // namespace
+
+TEST(PlannerCore, ALaneChangeCalledOffNearTheLaneCentreIsAbandoned) {
+  const auto out = called_off_at(0.3, true);
+  EXPECT_FALSE(out.decision.lane_change);
+  EXPECT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
+  EXPECT_EQ(out.target_lane, 0);
+  for (const auto& pt : out.trajectory) {
+    EXPECT_DOUBLE_EQ(pt.e_y_m, 0.0);  // back to the lane centre
+  }
+}
+
+TEST(PlannerCore, ALaneChangeCalledOffFurtherOutOrByThePapersRuleIsFollowedThrough) {
+  for (const auto& [e_y_m, abandon] : {std::pair{1.0, true}, std::pair{0.3, false}}) {
+    const auto out = called_off_at(e_y_m, abandon);
+    EXPECT_EQ(out.planner, PlannerUsed::kLaneChange) << e_y_m << " " << abandon << ": " << out.solver_status;
+    EXPECT_EQ(out.target_lane, 1);
+  }
+}
+
+TEST(PlannerCore, AVehicleBehindInTheTargetLaneIsNotCreditedWithItsBraking) {
+  // The ego brakes behind a queue in lane 0; in lane 1 a car just behind it
+  // at 10 m/s brakes lightly. Taken at its braking it would be predicted to
+  // stop within the horizon, which leaves room to merge in front of it.
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = approaching_red(95.0);
+  in.ego.speed_mps = 8.6;
+  ObservedVehicle behind{1, -4.5, 0.0, 10.0, 4.6, 1.8};
+  behind.accel_mps2 = -2.0;
+  in.vehicles.push_back(behind);
+  const auto out = core.plan(in);
+  ASSERT_TRUE(out.decision.lane_change);
+  ASSERT_EQ(out.planner, PlannerUsed::kLaneChange) << out.solver_status;  // behind it
+  for (const auto& pt : out.trajectory) {
+    if (pt.e_y_m < 1.75) continue;
+    // In lane 1 the ego stays behind where the car gets at constant speed.
+    EXPECT_LT(pt.s_m, -4.5 + 10.0 * pt.t_s - 4.6) << "t = " << pt.t_s;
+  }
+}
+
+TEST(PlannerCore, NoLaneChangeStartsWhosePlanCrawlsBetweenTheLanes) {
+  // Lane 0 ends in a standing queue (NONPASS); lane 1 moves at a crawl, so it
+  // arrives after the red (PASS). The only gap in lane 1 is between two
+  // crawling cars: the lane change would brake to their speed while the ego
+  // is still between the lanes.
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = approaching_red(40.0);
+  in.ego.speed_mps = 6.0;
+  in.vehicles.push_back(ObservedVehicle{1, 8.0, 0.0, 1.5, 4.6, 1.8});
+  in.vehicles.push_back(ObservedVehicle{1, 30.0, 0.0, 1.5, 4.6, 1.8});
+  in.signals[0].remaining_s = 60.0;
+  const auto out = core.plan(in);
+  ASSERT_TRUE(out.decision.lane_change);
+  ASSERT_EQ(out.decision.target_lane, 1);
+  EXPECT_TRUE(out.lane_change_failed);
+  EXPECT_EQ(out.planner, PlannerUsed::kLaneKeepingBackup) << out.solver_status;
+  EXPECT_NE(out.solver_status.find("lane_change_min_speed_mps"), std::string::npos) << out.solver_status;
+  EXPECT_FALSE(core.lane_change_active());
+  // Without the floor the same plan is taken.
+  auto no_floor = params(Strategy::kProposed);
+  no_floor.lane_change_min_speed_mps = 0.0;
+  PlannerCore paper(no_floor);
+  EXPECT_EQ(paper.plan(in).planner, PlannerUsed::kLaneChange);
+}
+
+TEST(PlannerCore, AVehicleBehindInTheTargetLaneIsPredictedToKeepAccelerating) {
+  // As above, but the car just behind in lane 1 is slower and accelerating:
+  // at constant speed it would fall back and leave room in front of it.
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = approaching_red(95.0);
+  in.ego.speed_mps = 8.6;
+  ObservedVehicle behind{1, -4.5, 0.0, 7.2, 4.6, 1.8};
+  behind.accel_mps2 = 2.5;
+  in.vehicles.push_back(behind);
+  const auto out = core.plan(in);
+  ASSERT_TRUE(out.decision.lane_change);
+  ASSERT_EQ(out.planner, PlannerUsed::kLaneChange) << out.solver_status;  // behind it
+  SurroundingVehicleState predicted{-4.5, 3.5, 7.2, 4.6, 1.8, 2.5, 13.9};
+  for (const auto& pt : out.trajectory) {
+    if (pt.e_y_m < 1.75) continue;
+    EXPECT_LT(pt.s_m, predicted_s_m(predicted, pt.t_s) - 4.6) << "t = " << pt.t_s;
+  }
+}

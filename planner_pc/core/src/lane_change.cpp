@@ -38,6 +38,10 @@ struct Rect {
 }  // namespace
 
 double predicted_s_m(const SurroundingVehicleState& v, double t_s) {
+  if (v.accel_mps2 > 0.0 && v.speed_cap_mps > v.speed_mps) {
+    const double t = std::min(t_s, (v.speed_cap_mps - v.speed_mps) / v.accel_mps2);
+    return v.s_m + v.speed_mps * t + 0.5 * v.accel_mps2 * t * t + v.speed_cap_mps * (t_s - t);
+  }
   if (v.accel_mps2 >= 0.0 || v.speed_mps <= 0.0) {
     return v.s_m + v.speed_mps * t_s;
   }

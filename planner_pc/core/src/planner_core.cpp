@@ -54,6 +54,17 @@ BeforeTheLine before_the_line(const PlannerInputs& in, int lane, double stop_lin
   return out;
 }
 
+// The least speed of a lane-change plan while the car is not yet wholly in the
+// target lane (its centre farther than `in_target_m` from the lane's centre).
+double straddling_min_speed_mps(const LaneChangeSolution& sol, double y_target_m, double in_target_m) {
+  double least = sol.v_mps.empty() ? 0.0 : sol.v_mps.front();
+  for (std::size_t i = 0; i < sol.v_mps.size() && i < sol.e_y_m.size(); ++i) {
+    if (std::fabs(sol.e_y_m[i] - y_target_m) <= in_target_m) break;
+    least = std::min(least, sol.v_mps[i]);
+  }
+  return least;
+}
+
 }  // namespace
 
 std::optional<Strategy> parse_strategy(const std::string& text) {
@@ -174,6 +185,12 @@ bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, con
   if (!sol.ok()) {
     return false;
   }
+  if (!active_lc_ &&
+      straddling_min_speed_mps(sol, problem.y_target_m, 0.5 * (params_.road.lane_width_m - problem.ego_width_m)) <
+          params_.lane_change_min_speed_mps) {
+    out.solver_status += "; rejected: slows below lane_change_min_speed_mps between the lanes";
+    return false;
+  }
   out.planner = PlannerUsed::kLaneChange;
   out.target_lane = target_lane;
   fill_from_lane_change(sol, out);
@@ -205,8 +222,14 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
   for (const auto& v : in.vehicles) {
     if ((v.lane_index == current || v.lane_index == target_lane) &&
         std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
-      p.vehicles.push_back(
-          {v.s_m, (v.lane_index - current) * w + v.lateral_offset_m, v.speed_mps, v.length_m, v.width_m, v.accel_mps2});
+      // A vehicle behind is predicted at no less than its present speed, and
+      // one accelerating goes on up to the speed limit: that it brakes now is
+      // no licence to merge in front of it (it may stop braking).
+      const bool behind = v.s_m < in.ego.s_m;
+      const double accel_mps2 = behind ? std::max(0.0, v.accel_mps2) : v.accel_mps2;
+      const double cap_mps = behind ? params_.road.speed_limit_mps : 0.0;
+      p.vehicles.push_back({v.s_m, (v.lane_index - current) * w + v.lateral_offset_m, v.speed_mps, v.length_m,
+                            v.width_m, accel_mps2, cap_mps});
     }
   }
   // A light the ego may not pass in a lane stands in that lane as an obstacle at the stop line.
@@ -286,12 +309,16 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
     }
   }
   out.target_lane = out.decision.target_lane;
+  const bool confirmed = lane_change_confirmed(out.decision);
 
   if (active_lc_) {
     const bool arrived =
         in.ego.lane_index == active_lc_->target_lane && std::fabs(in.ego.e_y_m) < params_.lane_change_done_tol_m;
     const bool overdue = in.time_s - active_lc_->start_time_s >= 2.0 * N * kDt;
-    if (!arrived && !overdue) {
+    const bool called_off = params_.abandon_called_off_lane_change && in.ego.lane_index == active_lc_->from_lane &&
+                            std::fabs(in.ego.e_y_m) < params_.abandon_lane_change_within_m &&
+                            out.decision.target_lane == active_lc_->from_lane;
+    if (!arrived && !overdue && !called_off) {
       // Re-planned every cycle from the present state and traffic: a stored
       // plan replayed open-loop does not see a queue that came into range.
       if (plan_lane_change(in, active_lc_->target_lane, out.decision, signal, out)) {
@@ -302,7 +329,8 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
     active_lc_.reset();
   }
 
-  const bool deferred = out.decision.lane_change && in.ego.speed_mps < params_.lane_change_min_speed_mps;
+  const bool deferred =
+      out.decision.lane_change && (in.ego.speed_mps < params_.lane_change_min_speed_mps || !confirmed);
   if (!out.lane_change_failed && !deferred && uses_selector(params_.strategy) && out.decision.lane_change) {
     const int step = out.decision.target_lane > in.ego.lane_index ? 1 : -1;
     if (plan_lane_change(in, in.ego.lane_index + step, out.decision, signal, out)) {
@@ -337,6 +365,18 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
     fill_emergency_stop(in, out);
   }
   return out;
+}
+
+bool PlannerCore::lane_change_confirmed(const LaneDecision& d) {
+  if (!d.lane_change) {
+    lc_request_ = {};
+    return false;
+  }
+  if (lc_request_.target_lane != d.target_lane) {
+    lc_request_ = {d.target_lane, 0};
+  }
+  ++lc_request_.plans;
+  return lc_request_.plans >= params_.lane_change_confirm_plans;
 }
 
 void PlannerCore::fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const {

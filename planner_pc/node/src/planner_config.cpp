@@ -22,6 +22,8 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.lc_d_min_m = r.number("lane_change_d_min_m", 0.0, 10.0);
   c.core.lane_change_min_speed_mps = r.number("lane_change_min_speed_mps", 0.0, 30.0);
   c.core.lane_change_heading_max_rad = r.number("lane_change_heading_max_rad", 0.05, 1.6);
+  c.core.lane_change_confirm_plans = static_cast<int>(r.integer("lane_change_confirm_plans", 1, 10));
+  c.core.abandon_called_off_lane_change = r.flag("abandon_called_off_lane_change");
   c.core.lc_vehicles_per_lane_side = static_cast<int>(r.integer("lane_change_obstacles_per_lane_side", 0, 20));
   c.core.selector.left_turner_blocks = r.flag("left_turner_rule");
   c.core.selector.blocked_queue_rule = r.flag("blocked_queue_rule");

@@ -25,11 +25,15 @@ struct SurroundingVehicleState {
   double length_m = 4.6;
   double width_m = 1.8;
   double accel_mps2 = 0.0;
+  // Above its speed: an accelerating vehicle keeps its acceleration up to this
+  // speed. 0: it is predicted at constant speed.
+  double speed_cap_mps = 0.0;
 };
 
 // Where a surrounding vehicle is predicted t_s from now: at constant speed,
 // as the paper predicts, except that a braking vehicle keeps its deceleration
-// until it stands (a car braking for a queue does not drive on at its speed).
+// until it stands (a car braking for a queue does not drive on at its speed),
+// and an accelerating one with a speed cap keeps accelerating up to it.
 double predicted_s_m(const SurroundingVehicleState& v, double t_s);
 
 struct LaneChangeWeights {

@@ -95,13 +95,26 @@ struct PlannerCoreParams {
   int lc_vehicles_per_lane_side = 0;
   double lc_d_min_m = 1.0;
   double lane_change_done_tol_m = 0.3;
-  // No new lane change below this speed: squeezing into a crawling queue is
-  // where cut-ins and merges of the surrounding traffic leave no margin.
+  // No new lane change below this speed, nor one whose plan slows below it
+  // before the car is wholly in the target lane: squeezing into a crawling
+  // queue is where cut-ins and merges of the surrounding traffic leave no
+  // margin, and a car left straddling the lanes at a crawl is hit from behind.
   double lane_change_min_speed_mps = 5.0;
   // Heading bound of the lane-change OCP. The paper's pi/2 lets a slow lane
   // change swing the car 25 degrees across the lane; a bound near what a
   // driver uses keeps the manoeuvre recoverable if it is abandoned.
   double lane_change_heading_max_rad = 0.25;
+  // A lane change starts once this many consecutive plans ask for the same
+  // target lane (1: at the first, as the paper). The queue estimates behind
+  // C_pass can flip from one plan to the next.
+  int lane_change_confirm_plans = 1;
+  // A lane change the selector calls off while the ego is still in its own
+  // lane (and near its centre, below) is abandoned for lane keeping, which steers back to the lane centre;
+  // false: every lane change is followed until done, as the paper.
+  bool abandon_called_off_lane_change = false;
+  // ... and only while it is this close to its lane's centre: further out, a
+  // swerve back in front of traffic in the target lane is the greater risk.
+  double abandon_lane_change_within_m = 0.5;
   double emergency_decel_mps2 = 4.0;
   PointMassParams vehicle;
   EnergyModel energy;
@@ -143,6 +156,12 @@ class PlannerCore {
     double start_time_s;
   };
   std::optional<ActiveLaneChange> active_lc_;
+  bool lane_change_confirmed(const LaneDecision& d);
+  struct LaneChangeRequest {
+    int target_lane = -1;
+    int plans = 0;  // consecutive plans that asked for it
+  };
+  LaneChangeRequest lc_request_;
   struct GreenWatch {
     double stop_line_s_m;
     bool green;
