@@ -109,11 +109,11 @@ struct PlannerCoreParams {
   // C_pass can flip from one plan to the next.
   int lane_change_confirm_plans = 1;
   // A lane change the selector calls off while the ego is still in its own
-  // lane (and near its centre, below) is abandoned for lane keeping, which steers back to the lane centre;
-  // false: every lane change is followed until done, as the paper.
+  // lane, within abandon_lane_change_within_m of its centre, is abandoned for
+  // lane keeping, which steers back to the centre; false: every lane change
+  // is followed to its end, as the paper. Further out, swerving back in front
+  // of the target lane's traffic is the greater risk.
   bool abandon_called_off_lane_change = false;
-  // ... and only while it is this close to its lane's centre: further out, a
-  // swerve back in front of traffic in the target lane is the greater risk.
   double abandon_lane_change_within_m = 0.5;
   double emergency_decel_mps2 = 4.0;
   PointMassParams vehicle;
