@@ -20,7 +20,7 @@ planner:
   t_gap_s: 1.5              # front-vehicle time gap
   d_safe_m: 10              # paper
   lane_change_d_min_m: 1.0  # OBCA safety distance
-  lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue
+  lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue, nor one whose plan crawls between the lanes
   lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)
   lane_change_confirm_plans: 1  # consecutive plans asking for a target before a lane change starts (1: paper; README)
   abandon_called_off_lane_change: true  # a change the selector calls off near the lane centre (0.5 m) is abandoned
