@@ -47,8 +47,8 @@ vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) 
                            v.number("width_m", 0.5, 4.0)});
     if (v.has("turn_signal")) {
       const auto signal = v.choice("turn_signal", {"none", "left", "right", "hazard"});
-      in.vehicles.back().turn_signal = signal == "left"    ? vp::TurnSignal::kLeft
-                                       : signal == "right" ? vp::TurnSignal::kRight
+      in.vehicles.back().turn_signal = signal == "left"     ? vp::TurnSignal::kLeft
+                                       : signal == "right"  ? vp::TurnSignal::kRight
                                        : signal == "hazard" ? vp::TurnSignal::kHazard
                                                             : vp::TurnSignal::kNone;
     }
@@ -164,6 +164,12 @@ int main(int argc, char** argv) {
   if (auto ok = snapshot.value().finish(); !ok) {
     std::fprintf(stderr, "vil-plan: %s\n", ok.error().message.c_str());
     return 2;
+  }
+  if (config.core.lane_change_confirm_plans > 1) {
+    // No plan came before the snapshot's: it is planned as the one that confirms a lane change.
+    std::fprintf(stderr, "vil-plan: lane_change_confirm_plans %d taken as 1 for a single snapshot\n",
+                 config.core.lane_change_confirm_plans);
+    config.core.lane_change_confirm_plans = 1;
   }
   vp::PlannerCore core(config.core);
   const auto start = std::chrono::steady_clock::now();

@@ -211,6 +211,20 @@ TEST(LockstepRun, ExampleSnapshotChangesLaneAwayFromTheQueue) {
   EXPECT_EQ(points, 50u) << "expected 50 trajectory points";
 }
 
+TEST(LockstepRun, ASnapshotIsPlannedAsTheOneThatConfirmsALaneChange) {
+  const auto config = vil::test::temp_file("planner_confirm", ".yaml");
+  std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml");
+  const std::string key = "lane_change_confirm_plans: 1";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "lane_change_confirm_plans: 3");
+  std::ofstream(config) << text;
+  const auto r =
+      run_command(bin("vil") + " plan --config " + config + " " + VIL_DEPLOY_DIR + "/scenarios/snapshot_example.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"planner\":\"lane_change\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lane_change_confirm_plans 3 taken as 1"), std::string::npos) << r.output;
+}
+
 // A green 8 s old at 1120 m; in lane 0 a car stands 2 m before the line and
 // `lane_0_vehicle` is a second one (with its turn signal, if any).
 std::string green_snapshot(const std::string& lane_0_vehicle) {
