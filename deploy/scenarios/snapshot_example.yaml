@@ -1,6 +1,7 @@
 # A planner snapshot for `vil plan` (or `build/bin/vil-plan`). Every key is
-# required but a signal's green_elapsed_s and a vehicle's turn_signal
-# (none | left | right | hazard; none when absent). Coordinates are along the route: s in metres from the route start,
+# required but a signal's green_elapsed_s, a vehicle's accel_mps2 (0 when
+# absent) and its turn_signal (none | left | right | hazard; none when
+# absent). Coordinates are along the route: s in metres from the route start,
 # lanes counted from the right (0), lateral offsets from the lane centre.
 # `vil dump RECORDING --snapshot-at T` writes one from a recording.
 time_s: 120.0
@@ -14,7 +15,7 @@ ego:
   lane_index: 0
   torque_nm: 0.0              # wheel torque being applied now (u_k)
   curvature_1pm: 0.0
-vehicles:                     # surrounding vehicles, constant-speed prediction
+vehicles:                     # surrounding vehicles; accel_mps2 feeds the lane change's prediction
   - {lane_index: 0, s_m: 1095.0, lateral_offset_m: 0.0, speed_mps: 0.0, length_m: 4.6, width_m: 1.8}
   - {lane_index: 1, s_m: 960.0, lateral_offset_m: 0.0, speed_mps: 10.0, length_m: 4.6, width_m: 1.8}
 signals:                      # SPaT per signal ahead; a GREEN may carry green_elapsed_s, the time since its

@@ -239,8 +239,8 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
                                                                          : "none";
     std::printf(
         "  - {lane_index: %d, s_m: %.6f, lateral_offset_m: %.6f, speed_mps: %.6f, length_m: %.3f, "
-        "width_m: %.3f, turn_signal: %s}\n",
-        v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m(), turn);
+        "width_m: %.3f, accel_mps2: %.6f, turn_signal: %s}\n",
+        v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m(), v.accel_mps2(), turn);
   }
   std::printf("signals:%s\n", spat.signals().empty() ? " []" : "");
   for (const auto& s : spat.signals()) {

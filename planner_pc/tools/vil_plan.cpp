@@ -45,6 +45,9 @@ vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) 
                            v.number("s_m", -1e6, 1e6), v.number("lateral_offset_m", -5.0, 5.0),
                            v.number("speed_mps", 0.0, 60.0), v.number("length_m", 1.0, 30.0),
                            v.number("width_m", 0.5, 4.0)});
+    if (v.has("accel_mps2")) {
+      in.vehicles.back().accel_mps2 = v.number("accel_mps2", -15.0, 15.0);
+    }
     if (v.has("turn_signal")) {
       const auto signal = v.choice("turn_signal", {"none", "left", "right", "hazard"});
       in.vehicles.back().turn_signal = signal == "left"     ? vp::TurnSignal::kLeft

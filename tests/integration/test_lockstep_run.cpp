@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "clock.h"
 #include "process_helpers.hpp"
@@ -196,6 +198,17 @@ TEST(LockstepRun, SnapshotExportedFromARecordingPlansOffline) {
   ASSERT_EQ(planned.exit_code, 0) << planned.output << vil::test::read_file(snapshot);
   EXPECT_NE(planned.output.find("\"lane_decision\":{"), std::string::npos) << planned.output;
   EXPECT_NE(planned.output.find("\"solver_status\":\"Solve_Succeeded\""), std::string::npos) << planned.output;
+  // Every vehicle carries its acceleration: the lane change's prediction uses it.
+  const auto text = vil::test::read_file(snapshot);
+  std::size_t vehicles = 0, accels = 0;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  - {lane_index:", 0) != 0) continue;
+    ++vehicles;
+    if (line.find("accel_mps2: ") != std::string::npos) ++accels;
+  }
+  EXPECT_GT(vehicles, 0u) << text;
+  EXPECT_EQ(accels, vehicles) << text;
   vil::test::remove_recording(path);
 }
 
@@ -273,6 +286,39 @@ TEST(LockstepRun, ASnapshotsGreenAgeAndTurnSignalsReachTheLaneSelector) {
   const auto bad = run_command(bin("vil") + " plan " + green_snapshot(car + ", turn_signal: up}"));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("'vehicles[1].turn_signal': value 'up' is not one of"), std::string::npos) << bad.output;
+}
+
+// The example's queue at red, with a car ahead in lane 1 at `accel_mps2`.
+std::string snapshot_with_lane_1_car_ahead(double accel_mps2) {
+  const auto path = vil::test::temp_file("accel_snapshot", ".yaml");
+  std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/snapshot_example.yaml");
+  const std::string key = "signals:";
+  text.insert(text.find(key),
+              "  - {lane_index: 1, s_m: 1030.0, lateral_offset_m: 0.0, speed_mps: 10.0, length_m: 4.6, "
+              "width_m: 1.8, accel_mps2: " +
+                  std::to_string(accel_mps2) + "}\n");
+  std::ofstream(path) << text;
+  return path;
+}
+
+double last_planned_s_m(const std::string& json) {
+  const auto at = json.rfind("\"s_m\":");
+  return at == std::string::npos ? -1.0 : std::stod(json.substr(at + 6));
+}
+
+TEST(LockstepRun, ASnapshotsAccelerationsReachTheLaneChangePrediction) {
+  const auto steady = run_command(bin("vil") + " plan " + snapshot_with_lane_1_car_ahead(0.0));
+  const auto braking = run_command(bin("vil") + " plan " + snapshot_with_lane_1_car_ahead(-3.0));
+  ASSERT_EQ(steady.exit_code, 0) << steady.output;
+  ASSERT_EQ(braking.exit_code, 0) << braking.output;
+  EXPECT_NE(steady.output.find("\"planner\":\"lane_change\""), std::string::npos) << steady.output;
+  EXPECT_NE(braking.output.find("\"planner\":\"lane_change\""), std::string::npos) << braking.output;
+  // A car that stops 17 m on is not one driving on at 10 m/s: the plans differ.
+  EXPECT_GT(std::fabs(last_planned_s_m(braking.output) - last_planned_s_m(steady.output)), 1.0) << steady.output << "\n"
+                                                                                                << braking.output;
+  const auto bad = run_command(bin("vil") + " plan " + snapshot_with_lane_1_car_ahead(-40.0));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("vehicles[2].accel_mps2"), std::string::npos) << bad.output;
 }
 
 TEST(LockstepRun, BadSnapshotIsRefusedWithTheKey) {
