@@ -212,3 +212,54 @@ TEST(LaneChangeObstacles, APlanAgainstTheNearestKeepsDminFromEveryVehicleOfADens
     ADD_FAILURE() << v;
   }
 }
+
+TEST(LaneChange, AGapAheadOfATargetLaneVehicleIsNotChosenWhenTheOwnLaneBlocksThePassing) {
+  // Both lanes brake for a queue (seed 1, t = 270 s): the gap between the
+  // second and third target-lane cars lies nearest the constant-speed end
+  // point, but reaching it means passing the first two in the ego's own lane,
+  // where a car brakes to a stop only metres beyond them.
+  auto p = base_problem(9.4);
+  p.e_psi_bound_rad = 0.25;  // planner.yaml's
+  const auto braking = [](double s, double lane, double v, double a) {
+    auto c = car(s, lane, v);
+    c.accel_mps2 = a;
+    return c;
+  };
+  p.vehicles = {braking(21.6, 1, 7.54, -1.42), braking(38.3, 1, 6.0, -2.18), braking(52.4, 1, 5.17, -1.27),
+                braking(36.9, 0, 6.66, -0.84)};
+  const auto fs = select_free_space(p, 0.5 * kLaneWidth, 4.6);
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->rear_vehicle, -1);
+  EXPECT_EQ(fs->front_vehicle, 0);
+  // With the own lane clear and the ego at the speed limit, it passes them,
+  // and the gap nearer its constant-speed end point is taken.
+  p.vehicles.pop_back();
+  p.v0_mps = 13.9;
+  const auto open = select_free_space(p, 0.5 * kLaneWidth, 4.6);
+  ASSERT_TRUE(open);
+  EXPECT_EQ(open->rear_vehicle, 1);
+}
+
+TEST(LaneChange, AGapBehindAFasterTargetLaneCarAlongsideIsOutOfReachWithACarCloseBehind) {
+  // A queue moving off after the green (seed 1, t = 669 s): to get behind the
+  // faster car alongside, the ego would brake in front of the car behind it.
+  auto p = base_problem(5.76);
+  p.e_psi_bound_rad = 0.25;  // planner.yaml's
+  const auto moving_off = [](double s, double lane, double v, double a, double cap) {
+    auto c = car(s, lane, v);
+    c.accel_mps2 = a;
+    c.speed_cap_mps = cap;
+    return c;
+  };
+  p.vehicles = {moving_off(-15.19, 1, 4.18, 2.38, 5.55), moving_off(-4.86, 1, 5.55, 2.53, 7.07),
+                moving_off(6.57, 1, 7.07, 0.0, 0.0),     moving_off(19.37, 1, 8.47, 0.0, 0.0),
+                moving_off(-10.39, 0, 4.21, 2.50, 5.76), moving_off(20.25, 0, 8.86, 0.0, 0.0)};
+  // Every other gap is too short or out of reach: the target lane is blocked.
+  EXPECT_FALSE(select_free_space(p, 0.5 * kLaneWidth, 4.6).has_value());
+  // Without the car behind the ego can drop back, and that gap is taken.
+  p.vehicles.erase(p.vehicles.begin() + 4);
+  const auto open = select_free_space(p, 0.5 * kLaneWidth, 4.6);
+  ASSERT_TRUE(open);
+  EXPECT_EQ(open->rear_vehicle, 0);
+  EXPECT_EQ(open->front_vehicle, 1);
+}

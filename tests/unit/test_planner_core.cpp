@@ -320,3 +320,22 @@ TEST(PlannerCore, AVehicleBehindInTheTargetLaneIsPredictedToKeepAccelerating) {
     EXPECT_LT(pt.s_m, predicted_s_m(predicted, pt.t_s) - 4.6) << "t = " << pt.t_s;
   }
 }
+
+TEST(PlannerCore, AVehicleBehindAcceleratesOnlyUpToItsLeadersSpeed) {
+  PlannerInputs in;
+  in.ego.s_m = 100.0;
+  in.ego.speed_mps = 8.0;
+  in.ego.lane_index = 0;
+  const ObservedVehicle rear{1, 90.0, 0.0, 7.0, 4.6, 1.8};
+  EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, rear, 13.9), 13.9) << "no leader: the speed limit";
+  in.vehicles = {ObservedVehicle{1, 140.0, 0.0, 12.0, 4.6, 1.8}, ObservedVehicle{1, 120.0, 0.0, 9.0, 4.6, 1.8}};
+  EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, rear, 13.9), 9.0) << "the nearest vehicle ahead in its lane";
+  in.vehicles[1].speed_mps = 5.0;
+  EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, rear, 13.9), 7.0) << "a slower leader: its own speed";
+  in.vehicles[1].speed_mps = 20.0;
+  EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, rear, 13.9), 13.9) << "never above the limit";
+  const ObservedVehicle own_lane{0, 90.0, 0.0, 7.0, 4.6, 1.8};
+  EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, own_lane, 13.9), 8.0) << "behind the ego: the ego leads it";
+  in.vehicles.push_back(ObservedVehicle{0, 95.0, 0.0, 10.0, 4.6, 1.8});
+  EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, own_lane, 13.9), 10.0) << "a vehicle between them leads it";
+}

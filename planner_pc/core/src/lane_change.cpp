@@ -421,6 +421,59 @@ double distance_to_vehicle_m(const LaneChangeProblem& p, int m, int i, double s_
   return std::hypot(ds, dy);
 }
 
+// Where the ego can be t_s from now within the comfort limits: braking to a
+// stop, or accelerating up to v_max.
+double comfort_reach_lo_m(const LaneChangeProblem& p, double t_s) {
+  const double t = std::min(t_s, p.v0_mps / p.gap_decel_max_mps2);
+  return p.s0_m + p.v0_mps * t - 0.5 * p.gap_decel_max_mps2 * t * t;
+}
+double comfort_reach_hi_m(const LaneChangeProblem& p, double t_s) {
+  const double t_up = std::clamp((p.v_max_mps - p.v0_mps) / p.gap_accel_max_mps2, 0.0, t_s);
+  return p.s0_m + p.v0_mps * t_s + p.gap_accel_max_mps2 * t_up * (t_s - 0.5 * t_up);
+}
+
+// The nearest vehicles ahead of and behind the ego in its own lane (-1: none).
+std::pair<int, int> own_lane_neighbours(const LaneChangeProblem& p, double half_width) {
+  int front = -1, rear = -1;
+  for (int m = 0; m < static_cast<int>(p.vehicles.size()); ++m) {
+    const auto& v = p.vehicles[static_cast<std::size_t>(m)];
+    if (std::fabs(v.e_y_m) > half_width) continue;
+    const auto s_of = [&](int k) { return p.vehicles[static_cast<std::size_t>(k)].s_m; };
+    if (v.s_m > p.s0_m && (front < 0 || v.s_m < s_of(front))) front = m;
+    if (v.s_m <= p.s0_m && (rear < 0 || v.s_m > s_of(rear))) rear = m;
+  }
+  return {front, rear};
+}
+
+// A gap behind a target-lane vehicle that is behind the ego now, or ahead of
+// one that is ahead of it, is reached by dropping back behind that vehicle,
+// or overtaking it, in the ego's own lane: within the comfort limits and
+// between the own lane's neighbours. That takes a window that stays open
+// while the ego crosses the band in which it is within d_min of both lanes'
+// rectangles, no faster than its heading bound lets it.
+bool reachable_from_own_lane(const LaneChangeProblem& p, const FreeSpace& fs, double half_width) {
+  const auto at = [&](int m) { return p.vehicles[static_cast<std::size_t>(m)].s_m; };
+  const bool overtakes = fs.rear_vehicle >= 0 && at(fs.rear_vehicle) > p.s0_m;
+  const bool drops_back = fs.front_vehicle >= 0 && at(fs.front_vehicle) < p.s0_m;
+  // A re-plan with the ego's centre in the target lane already has nothing left to pass.
+  if ((!overtakes && !drops_back) || std::fabs(p.y_target_m) < half_width) return true;
+  const auto [own_front, own_rear] = own_lane_neighbours(p, half_width);
+  const Rect target = rect_of(p, overtakes ? fs.rear_vehicle : fs.front_vehicle, 0);
+  const double band_m = target.y_hi - target.y_lo + 2.0 * p.d_min_m - std::fabs(p.y_target_m);
+  const double lateral_mps = std::max(p.v0_mps, 1.0) * std::sin(std::min(p.e_psi_bound_rad, 1.0));
+  const int crossing_steps = std::max(1, static_cast<int>(std::ceil(std::max(0.0, band_m) / lateral_mps / kDt)));
+  int open = 0;
+  for (int i = 1; i <= N && open < crossing_steps; ++i) {
+    double lower_m = comfort_reach_lo_m(p, i * kDt), upper_m = comfort_reach_hi_m(p, i * kDt);
+    if (own_front >= 0) upper_m = std::min(upper_m, rect_of(p, own_front, i).s_lo - p.d_min_m);
+    if (own_rear >= 0) lower_m = std::max(lower_m, rect_of(p, own_rear, i).s_hi + p.d_min_m);
+    if (overtakes) lower_m = std::max(lower_m, rect_of(p, fs.rear_vehicle, i).s_hi + p.d_min_m);
+    if (drops_back) upper_m = std::min(upper_m, rect_of(p, fs.front_vehicle, i).s_lo - p.d_min_m);
+    open = lower_m < upper_m ? open + 1 : 0;
+  }
+  return open >= crossing_steps;
+}
+
 std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double half_width, double ego_length_m) {
   struct Slot {
     double s;
@@ -459,7 +512,7 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ha
     }
     fs.s_min_m = std::max(fs.s_min_m, reach_lo);
     fs.s_max_m = std::min(fs.s_max_m, reach_hi);
-    if (fs.s_max_m <= fs.s_min_m) {
+    if (fs.s_max_m <= fs.s_min_m || !reachable_from_own_lane(p, fs, half_width)) {
       continue;
     }
     // Distance from the constant-speed end point to the admissible interval; behind preferred on ties.

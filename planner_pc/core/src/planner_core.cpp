@@ -96,6 +96,21 @@ const char* to_string(PlannerUsed p) {
   return "?";
 }
 
+double rear_vehicle_speed_cap_mps(const PlannerInputs& in, const ObservedVehicle& rear, double speed_limit_mps) {
+  std::optional<double> leader_s_m, leader_speed_mps;
+  if (in.ego.lane_index == rear.lane_index) {
+    leader_s_m = in.ego.s_m;
+    leader_speed_mps = in.ego.speed_mps;
+  }
+  for (const auto& v : in.vehicles) {
+    if (v.lane_index == rear.lane_index && v.s_m > rear.s_m && (!leader_s_m || v.s_m < *leader_s_m)) {
+      leader_s_m = v.s_m;
+      leader_speed_mps = v.speed_mps;
+    }
+  }
+  return std::min(speed_limit_mps, std::max(rear.speed_mps, leader_speed_mps.value_or(speed_limit_mps)));
+}
+
 PlannerCore::PlannerCore(const PlannerCoreParams& params) : params_(params), lane_keeping_(params.nlp) {}
 
 std::optional<ObservedSignal> PlannerCore::next_signal(const PlannerInputs& in) const {
@@ -227,7 +242,7 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
       // no licence to merge in front of it (it may stop braking).
       const bool behind = v.s_m < in.ego.s_m;
       const double accel_mps2 = behind ? std::max(0.0, v.accel_mps2) : v.accel_mps2;
-      const double cap_mps = behind ? params_.road.speed_limit_mps : 0.0;
+      const double cap_mps = behind ? rear_vehicle_speed_cap_mps(in, v, params_.road.speed_limit_mps) : 0.0;
       p.vehicles.push_back({v.s_m, (v.lane_index - current) * w + v.lateral_offset_m, v.speed_mps, v.length_m,
                             v.width_m, accel_mps2, cap_mps});
     }

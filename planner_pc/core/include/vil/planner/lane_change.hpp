@@ -94,7 +94,11 @@ struct LaneChangeSolution {
 // the ego plus margins and reachable within the comfort acceleration limits,
 // and choose the one whose admissible interval lies closest to where the ego
 // would be at constant speed; ties go to the gap behind (slowing down is
-// preferred to speeding up). Empty if no gap fits: the target lane is blocked.
+// preferred to speeding up). A gap that takes overtaking a target-lane
+// vehicle ahead of the ego, or dropping back behind one behind it, is kept
+// only if the ego's own lane leaves it room to do so within the comfort
+// limits for as long as the move across takes. Empty if no gap fits: the
+// target lane is blocked.
 std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double target_lane_half_width_m,
                                            double ego_length_m);
 

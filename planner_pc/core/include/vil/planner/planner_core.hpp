@@ -121,6 +121,12 @@ struct PlannerCoreParams {
   NlpSettings nlp;
 };
 
+// The speed a vehicle behind the ego is predicted to accelerate up to in a
+// lane change: its leader's (it follows it), at least its own, at most the
+// speed limit. The ego leads it when it is nearer than any vehicle ahead of
+// it in its lane.
+double rear_vehicle_speed_cap_mps(const PlannerInputs& in, const ObservedVehicle& rear, double speed_limit_mps);
+
 // The planner PC's logic without any middleware: lane selector -> lane change
 // (once per manoeuvre, followed until done) or lane keeping (receding horizon,
 // warm-started), with lane keeping as the backup when a lane change fails.
