@@ -67,7 +67,7 @@ struct Reach {
 };
 
 double torque_gain(const LaneChangeProblem& p) {
-  return kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  return p.vehicle.speed_gain_mps_per_nm(kDt);
 }
 
 // The first input is the one being applied. No rolling backwards at

@@ -35,7 +35,7 @@ double gap_bound(const LaneKeepingProblem& p, int i) {
   const double s_front = p.front->s_m + p.front->speed_mps * kDt * i;
   const double bound = s_front - p.d_safe_m + p.front->speed_mps * p.t_gap_s;
   // Full braking from the initial state (after the fixed first input).
-  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double k = p.vehicle.speed_gain_mps_per_nm(kDt);
   double s = p.s0_m, v = p.v0_mps;
   for (int j = 0; j < i; ++j) {
     const double t = (j == 0 && p.fix_first_input) ? first_torque(p) : p.vehicle.torque_brake_min_nm;
@@ -48,7 +48,7 @@ double gap_bound(const LaneKeepingProblem& p, int i) {
 // u_{0|k} = u_k, except that a brake torque held at standstill does not move
 // the car backwards: the point-mass model would, so it is limited to v_1 >= 0.
 double first_torque(const LaneKeepingProblem& p) {
-  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double k = p.vehicle.speed_gain_mps_per_nm(kDt);
   const double t = std::clamp(p.torque0_nm, p.vehicle.torque_brake_min_nm, p.vehicle.torque_motor_max_nm);
   return std::max(t, -p.v0_mps / k);
 }
@@ -57,7 +57,7 @@ double speed_upper_bound(const LaneKeepingProblem& p, int i) {
   if (i == 0) {
     return p.v0_mps;
   }
-  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double k = p.vehicle.speed_gain_mps_per_nm(kDt);
   const double t0 = p.fix_first_input ? first_torque(p) : p.vehicle.torque_brake_min_nm;
   const double reachable = p.v0_mps + k * (t0 + p.vehicle.torque_brake_min_nm * (i - 1));
   return std::max(p.v_max_mps, reachable);
@@ -70,7 +70,7 @@ class LaneKeepingNlp final : public NlpProblem {
   LaneKeepingNlp(const LaneKeepingProblem& p, const std::vector<double>& start, const NlpResult* warm = nullptr,
                  int shift = 0)
       : p_(p), start_(start), warm_(warm), shift_(shift) {
-    k_torque_ = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+    k_torque_ = p.vehicle.speed_gain_mps_per_nm(kDt);
     n_gap_ = p.front ? N : 0;
     n_epi_ = p.energy_term ? N : 0;
     band0_.assign(N + 1, 0.0);
@@ -328,7 +328,7 @@ std::vector<double> shifted_start(const LaneKeepingProblem& p, const LaneKeeping
   };
   // The previous torques, shifted, rolled out from the present state: the
   // start satisfies the dynamics and the speed bounds exactly.
-  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double k = p.vehicle.speed_gain_mps_per_nm(kDt);
   x[iS(0)] = p.s0_m;
   x[iV(0)] = p.v0_mps;
   for (int i = 0; i < N; ++i) {
@@ -402,7 +402,7 @@ std::vector<std::string> check_lane_keeping_plan(const LaneKeepingProblem& p, co
     out.emplace_back("plan has the wrong length");
     return out;
   }
-  const double k = kDt / (p.vehicle.mass_kg * p.vehicle.wheel_radius_m);
+  const double k = p.vehicle.speed_gain_mps_per_nm(kDt);
   if (std::fabs(plan.s_m[0] - p.s0_m) > tol || std::fabs(plan.v_mps[0] - p.v0_mps) > tol) {
     fail("initial state differs", 0, plan.v_mps[0] - p.v0_mps);
   }

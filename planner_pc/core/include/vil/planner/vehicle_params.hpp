@@ -8,6 +8,8 @@ struct PointMassParams {
   double wheel_radius_m = 0.317;         // 225/45 R17 tyre
   double torque_motor_max_nm = 2500.0;   // T_motor: traction limit at the wheels
   double torque_brake_min_nm = -6000.0;  // T_brake: braking limit at the wheels
+  // Speed gained over dt_s per newton-metre of wheel torque (eq. 1, forward Euler).
+  double speed_gain_mps_per_nm(double dt_s) const { return dt_s / (mass_kg * wheel_radius_m); }
 };
 
 // Energy stage cost l_e = c1 T_whl v + c2 v (paper eq. 2), identified by eq. 3.
