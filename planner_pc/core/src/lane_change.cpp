@@ -13,6 +13,7 @@ constexpr int N = kHorizonSteps;
 constexpr double kDt = kHorizonDt_s;
 constexpr double kInf = 1e20;
 constexpr double kTorqueScale = 1e-3;  // Nm -> kNm
+constexpr double kHalfPi = 1.5707963267948966;
 
 enum State { kS = 0, kV = 1, kEy = 2, kEpsi = 3 };
 enum Input { kT = 0, kKappa = 1 };
@@ -435,10 +436,10 @@ double comfort_reach_hi_m(const LaneChangeProblem& p, double t_s) {
 // The nearest vehicles ahead of and behind the ego in its own lane (-1: none).
 std::pair<int, int> own_lane_neighbours(const LaneChangeProblem& p, double half_width) {
   int front = -1, rear = -1;
+  const auto s_of = [&](int k) { return p.vehicles[static_cast<std::size_t>(k)].s_m; };
   for (int m = 0; m < static_cast<int>(p.vehicles.size()); ++m) {
     const auto& v = p.vehicles[static_cast<std::size_t>(m)];
     if (std::fabs(v.e_y_m) > half_width) continue;
-    const auto s_of = [&](int k) { return p.vehicles[static_cast<std::size_t>(k)].s_m; };
     if (v.s_m > p.s0_m && (front < 0 || v.s_m < s_of(front))) front = m;
     if (v.s_m <= p.s0_m && (rear < 0 || v.s_m > s_of(rear))) rear = m;
   }
@@ -460,7 +461,7 @@ bool reachable_from_own_lane(const LaneChangeProblem& p, const FreeSpace& fs, do
   const auto [own_front, own_rear] = own_lane_neighbours(p, half_width);
   const Rect target = rect_of(p, overtakes ? fs.rear_vehicle : fs.front_vehicle, 0);
   const double band_m = target.y_hi - target.y_lo + 2.0 * p.d_min_m - std::fabs(p.y_target_m);
-  const double lateral_mps = std::max(p.v0_mps, 1.0) * std::sin(std::min(p.e_psi_bound_rad, 1.0));
+  const double lateral_mps = std::max(p.v0_mps, 1.0) * std::sin(std::min(p.e_psi_bound_rad, kHalfPi));
   const int crossing_steps = std::max(1, static_cast<int>(std::ceil(std::max(0.0, band_m) / lateral_mps / kDt)));
   int open = 0;
   for (int i = 1; i <= N && open < crossing_steps; ++i) {
@@ -489,13 +490,8 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ha
   }
   std::sort(lane.begin(), lane.end(), [](const Slot& a, const Slot& b) { return a.s < b.s; });
   // Reachable s_N: braking to a stop at the comfort deceleration .. accelerating to v_max.
-  const double horizon = N * kDt;
-  const double d = p.gap_decel_max_mps2;
-  const double reach_lo = p.v0_mps / d < horizon ? p.s0_m + p.v0_mps * p.v0_mps / (2.0 * d)
-                                                 : p.s0_m + p.v0_mps * horizon - 0.5 * d * horizon * horizon;
-  const double t_up = std::clamp((p.v_max_mps - p.v0_mps) / p.gap_accel_max_mps2, 0.0, horizon);
-  const double reach_hi = p.s0_m + p.v0_mps * t_up + 0.5 * p.gap_accel_max_mps2 * t_up * t_up +
-                          std::max(p.v0_mps + p.gap_accel_max_mps2 * t_up, 0.0) * (horizon - t_up);
+  const double reach_lo = comfort_reach_lo_m(p, N * kDt);
+  const double reach_hi = comfort_reach_hi_m(p, N * kDt);
   const double ego_half = 0.5 * ego_length_m;
   const double want = p.s0_m + p.v0_mps * N * kDt;
   std::optional<FreeSpace> best;
