@@ -238,8 +238,8 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
     if ((v.lane_index == current || v.lane_index == target_lane) &&
         std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
       // A vehicle behind is predicted at no less than its present speed, and
-      // one accelerating goes on up to the speed limit: that it brakes now is
-      // no licence to merge in front of it (it may stop braking).
+      // one accelerating goes on up to its leader's speed: that it brakes now
+      // is no licence to merge in front of it (it may stop braking).
       const bool behind = v.s_m < in.ego.s_m;
       const double accel_mps2 = behind ? std::max(0.0, v.accel_mps2) : v.accel_mps2;
       const double cap_mps = behind ? rear_vehicle_speed_cap_mps(in, v, params_.road.speed_limit_mps) : 0.0;
