@@ -22,3 +22,4 @@ actuator:
   failsafe_jerk_mps3: 5.0
   speed_disagreement_mps: 1.0    # vehicle speed against the mean wheel speed: FAILSAFE when apart
   speed_disagreement_window_s: 0.1  # by more than this (or 15 %) for this long
+  drive_engage_torque_nm: 60

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "vil/control/actuator_controller.hpp"
+#include "vil/twin/phev_powertrain.hpp"
 #include "vil/twin/virtual_vehicle.hpp"
 
 using namespace vil;
@@ -118,4 +119,60 @@ TEST(ActuatorController, SteeringAngleIsRangeAndRateLimited) {
     EXPECT_LE(std::fabs(a - prev), p.angle_rate_radps * 0.01 + 1e-12);
     prev = a;
   }
+}
+
+namespace {
+
+struct HoverResult {
+  int engine_starts = 0;
+  double final_speed_mps = 0.0;
+};
+
+// 20 s of commands that hover at the coast-down line at 9 m/s, as re-plans
+// of a gentle slow-down do: -0.12 and -0.04 m/s^2 in turn every 0.5 s. The
+// truth powertrain counts the engine starts (any drive torque above 5.5 m/s).
+HoverResult hover_at_the_coast_down_line(double drive_engage_nm) {
+  twin::VirtualVehicle car(twin::VehicleParams{});
+  twin::VehicleTruth start;
+  start.speed_mps = 9.0;
+  car.reset(start);
+  control::LongitudinalParams p;
+  p.drive_engage_nm = drive_engage_nm;
+  control::LongitudinalController ctl(p);
+  twin::PhevPowertrain powertrain(twin::PowertrainParams{});
+  HoverResult r;
+  bool engine_on = false;
+  for (int k = 0; k < 2000; ++k) {
+    const double cmd = (k / 50) % 2 == 0 ? -0.12 : -0.04;
+    const double torque = ctl.step(0.01, cmd, car.state().accel_mps2, car.state().speed_mps);
+    for (int i = 0; i < 10; ++i) car.step(0.001, torque, 0.0);
+    const bool on = powertrain.step(0.01, car.state().wheel_torque_nm, car.state().speed_mps).engine_on;
+    r.engine_starts += on && !engine_on ? 1 : 0;
+    engine_on = on;
+  }
+  r.final_speed_mps = car.state().speed_mps;
+  return r;
+}
+
+}  // namespace
+
+TEST(ActuatorController, TheCoastBandKeepsACommandAtTheCoastDownLineFromTogglingTheEngine) {
+  const auto banded = hover_at_the_coast_down_line(control::LongitudinalParams{}.drive_engage_nm);
+  const auto unbanded = hover_at_the_coast_down_line(0.0);
+  EXPECT_GE(unbanded.engine_starts, 15);  // one per -0.04 half-period (measured: 20; 0 with the band)
+  EXPECT_EQ(banded.engine_starts, 0) << unbanded.engine_starts;
+  // Coasting through the -0.04 halves: the car is slower by the road load's share, well under 1 m/s.
+  EXPECT_LT(banded.final_speed_mps, unbanded.final_speed_mps);
+  EXPECT_GT(banded.final_speed_mps, unbanded.final_speed_mps - 1.0);
+}
+
+TEST(ActuatorController, ADriveDemandAboveTheCoastBandGoesThroughAndOnceDrivingAnyDoes) {
+  control::LongitudinalController ctl(control::LongitudinalParams{});
+  ctl.reset(0.0);
+  // At 9 m/s the road load is about 58 Nm: cruising (0 m/s^2) from a coast is within the band.
+  EXPECT_EQ(ctl.step(0.01, 0.0, 0.0, 9.0), 0.0);
+  EXPECT_GT(ctl.step(0.01, 0.2, 0.0, 9.0), 60.0);  // a real push engages
+  EXPECT_GT(ctl.step(0.01, 0.0, 0.0, 9.0), 0.0);   // driving: cruise torque goes through
+  EXPECT_LT(ctl.step(0.01, -1.0, 0.0, 9.0), 0.0);  // braking
+  EXPECT_EQ(ctl.step(0.01, 0.0, 0.0, 9.0), 0.0);   // and from braking, cruise coasts again
 }

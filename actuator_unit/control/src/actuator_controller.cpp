@@ -14,7 +14,14 @@ double LongitudinalController::step(double dt, double a_cmd, double a_meas, doub
   const double unclamped = feedforward + p_.kp_nm_per_mps2 * error + p_.ki_nm_per_mps2s * (integral_ + error * dt);
   const double lo = std::max(p_.torque_min_nm, last_torque_nm_ - p_.torque_rate_nmps * dt);
   const double hi = std::min(p_.torque_max_nm, last_torque_nm_ + p_.torque_rate_nmps * dt);
-  const double torque = std::clamp(unclamped, lo, hi);
+  double torque = std::clamp(unclamped, lo, hi);
+  // Drive only where the command itself asks for it (its feedforward above the
+  // coast-down line, by the band from coasting or braking): the feedback does
+  // not toggle the drive on the way into a slow-down.
+  const bool drive_demanded = feedforward > (last_torque_nm_ > 0.0 ? 0.0 : p_.drive_engage_nm);
+  if (!drive_demanded && torque > 0.0) {
+    torque = 0.0;
+  }
   if (torque == unclamped) {
     integral_ += error * dt;  // integrate only while the output is not limited
   }

@@ -42,6 +42,7 @@ struct ActuatorConfig {
   bool auto_engage = true;
   safety::SafetyLimits limits;
   safety::StopProfileLimits stop;
+  vil::control::LongitudinalParams longitudinal;
 };
 
 ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
@@ -61,6 +62,7 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   c.stop.jerk_mps3 = r.number("failsafe_jerk_mps3", 0.5, 20.0);
   c.limits.speed_disagreement_mps = r.number("speed_disagreement_mps", 0.1, 10.0);
   c.limits.speed_disagreement_window_ns = vil::core::s_to_ns(r.number("speed_disagreement_window_s", 0.01, 5.0));
+  c.longitudinal.drive_engage_nm = r.number("drive_engage_torque_nm", 0.0, 500.0);
   return c;
 }
 
@@ -88,7 +90,7 @@ class ActuatorNode {
         config_(config),
         fail_safe_(config.limits),
         stop_(config.stop),
-        longitudinal_(vil::control::LongitudinalParams{}),
+        longitudinal_(config.longitudinal),
         lateral_(vil::control::LateralParams{}) {}
   ~ActuatorNode() {
     if (state_publication_.retried() + state_publication_.stale() > 0) {

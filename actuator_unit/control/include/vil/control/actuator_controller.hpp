@@ -10,6 +10,15 @@ struct LongitudinalParams {
   double kp_nm_per_mps2 = 300.0, ki_nm_per_mps2s = 600.0;
   double torque_min_nm = -6000.0, torque_max_nm = 2500.0;
   double torque_rate_nmps = 8000.0;
+  // Drive/coast switching with hysteresis on the command's feedforward torque
+  // (Rajamani, Vehicle Dynamics and Control, sec. 5.5: throttle or brake by
+  // the desired acceleration against the coast-down line): from coasting or
+  // braking, the drive engages only when that torque exceeds this; once
+  // driving, while it stays positive. Otherwise the output is at most zero
+  // (the car coasts on its road load). A hybrid starts its engine for each
+  // switch to drive at speed: without the band a command at the coast-down
+  // line toggles it every few periods. 0: a positive feedforward drives.
+  double drive_engage_nm = 60.0;
 };
 
 struct LateralParams {
@@ -23,7 +32,8 @@ struct LateralParams {
 
 // Feedforward from the point-mass model (m r a + r * resistance) plus PI on
 // the acceleration error; the integrator stops when the output saturates
-// (clamping anti-windup); range and rate limits on the torque.
+// (clamping anti-windup, also while the coast band holds it); range and rate
+// limits on the torque.
 class LongitudinalController {
  public:
   explicit LongitudinalController(const LongitudinalParams& p) : p_(p) {}
