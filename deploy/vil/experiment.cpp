@@ -160,6 +160,7 @@ void read_run(RunResult& r) {
 
 struct Spread {
   double mean = 0.0, sd = 0.0;
+  std::size_t runs = 0;  // the runs measured: a failed run has no figures
 };
 
 template <class F>
@@ -169,6 +170,7 @@ Spread spread(const std::vector<RunResult>& runs, const std::string& strategy, F
     if (r.plan.strategy == strategy && r.error.empty()) v.push_back(value(r));
   }
   Spread s;
+  s.runs = v.size();
   if (v.empty()) return s;
   for (double x : v) s.mean += x / static_cast<double>(v.size());
   for (double x : v) s.sd += (x - s.mean) * (x - s.mean) / static_cast<double>(v.size() > 1 ? v.size() - 1 : 1);
@@ -234,11 +236,15 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
   for (const auto& s : strategies) {
     const auto a = spread(runs, s, mpge), b = spread(runs, s, stops), c = spread(runs, s, time),
                d = spread(runs, s, kwh);
+    if (a.runs == 0) {
+      std::cout << std::left << std::setw(14) << s << std::right << " no run measured\n";
+      continue;
+    }
     std::cout << std::left << std::setw(14) << s << std::right << " MPGe " << fixed(a.mean, 1) << " ± "
               << fixed(a.sd, 1) << "   kWh " << fixed(d.mean, 3) << " ± " << fixed(d.sd, 3) << "   stops "
               << fixed(b.mean, 1) << " ± " << fixed(b.sd, 1) << "   time " << fixed(c.mean, 0) << " ± "
-              << fixed(c.sd, 0) << " s";
-    if (s != base && spread(runs, base, mpge).mean > 0.0) {
+              << fixed(c.sd, 0) << " s (" << a.runs << " runs)";
+    if (s != base && spread(runs, base, mpge).runs > 0) {
       const auto pct = [](double x, double ref) {
         const double p = ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0;
         return (p >= 0.0 ? "+" : "") + fixed(p, 1);

@@ -117,3 +117,14 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
     EXPECT_EQ(number(json, "failsafe_activations", run), 0.0) << json;
   }
 }
+
+// Re-measuring a folder without recordings names each missing one, gives no
+// figures for a strategy that has none (not a mean of zeros), and fails.
+TEST(Experiment, MeasureOnlyWithoutRecordingsSaysSoAndFails) {
+  const auto dir = vil::test::temp_file("experiment_empty", "");
+  const auto r = vil::test::run_command(bin("vil") + " experiment --runs 1 --measure-only --no-report --record " + dir);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot open recording '" + dir + "/baseline-seed1.db'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("baseline       no run measured"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("MPGe 0.0"), std::string::npos) << r.output;
+}
