@@ -27,7 +27,7 @@ planner:
   lane_change_obstacles_per_lane_side: 0  # LC avoids the N nearest ahead/behind per lane; 0: all within 80 m
   left_turner_rule: false   # shared-lane rules (README): a lane behind a left indicator is NONPASS
   blocked_queue_rule: false # a queue head standing at the line in an old green blocks its lane
-  lane_change_margin_s: 0   # another passing lane must arrive this much earlier (0: paper)
+  lane_change_margin_s: 2   # another passing lane must arrive this much earlier (0: paper)
   keep_right: true          # passing lanes arriving equally soon: the rightmost (true) or the current one (false)
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

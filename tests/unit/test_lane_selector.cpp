@@ -385,10 +385,42 @@ TEST(TargetLane, KeepRightStillPassesASlowerVehicleAndCountsNearArrivalsAsEqual)
   EXPECT_EQ(select_lane(later, kKeepRight).target_lane, 1);
 }
 
-TEST(TargetLane, KeepRightDoesNotMoveAnEgoWhenNoLanePasses) {
-  // Red for 60 s, reached in 20 s: no lane passes, the paper keeps the lane.
+TEST(TargetLane, KeepRightMovesBackRightWhenNoLanePasses) {
+  // Red for 60 s, reached in 20 s: no lane passes. The paper keeps the lane;
+  // keep right returns to the lane to the right, unless that one is blocked.
   const auto in = ego_at(0, 10, 1, {lane(0, LightPhase::kRed, 60, 200), lane(1, LightPhase::kRed, 60, 200)});
   const auto d = select_lane(in, kKeepRight);
-  EXPECT_EQ(d.rule, TargetRule::kNonePassKeep);
-  EXPECT_EQ(d.target_lane, 1);
+  EXPECT_EQ(d.lanes[0].c_pass, CPass::kNonPass);
+  EXPECT_EQ(d.rule, TargetRule::kNonePassKeepRight);
+  EXPECT_EQ(d.target_lane, 0);
+  EXPECT_TRUE(d.lane_change);
+  const auto paper = select_lane(in, kParams);
+  EXPECT_EQ(paper.rule, TargetRule::kNonePassKeep);
+  EXPECT_EQ(paper.target_lane, 1);
+  const auto from_right = select_lane(ego_at(0, 10, 0, in.lanes), kKeepRight);
+  EXPECT_EQ(from_right.rule, TargetRule::kNonePassKeep);
+  EXPECT_FALSE(from_right.lane_change);
+  auto shared = kShared;
+  shared.keep_right = true;
+  auto behind_turner = in;
+  behind_turner.lanes[0].left_turner = FrontVehicle{80, 0};
+  const auto blocked_right = select_lane(behind_turner, shared);
+  EXPECT_EQ(blocked_right.rule, TargetRule::kNonePassKeep);
+  EXPECT_EQ(blocked_right.target_lane, 1);
+}
+
+TEST(TargetLane, UnderKeepRightTheChangeMarginGuardsOnlyAMoveToTheLeft) {
+  auto params = kKeepRight;
+  params.lane_change_margin_s = 2.0;
+  // Both free and green, 20 s each: from the left lane, back right at once.
+  const auto tie = ego_at(0, 10, 1, {lane(0, LightPhase::kGreen, 60, 200), lane(1, LightPhase::kGreen, 60, 200)});
+  EXPECT_EQ(select_lane(tie, params).target_lane, 0);
+  auto no_keep_right = params;
+  no_keep_right.keep_right = false;
+  EXPECT_EQ(select_lane(tie, no_keep_right).target_lane, 1);
+  // From the right lane, the left must be more than 2 s earlier: 1 s is not enough, 3 s is.
+  const auto one_s = ego_at(0, 10, 0, {lane(0, LightPhase::kGreen, 60, 210), lane(1, LightPhase::kGreen, 60, 200)});
+  EXPECT_EQ(select_lane(one_s, params).target_lane, 0);
+  const auto three_s = ego_at(0, 10, 0, {lane(0, LightPhase::kGreen, 60, 230), lane(1, LightPhase::kGreen, 60, 200)});
+  EXPECT_EQ(select_lane(three_s, params).target_lane, 1);
 }

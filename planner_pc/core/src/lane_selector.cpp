@@ -40,13 +40,28 @@ void leave_blocked_lane(const LaneSelectorInput& input, const LaneAssessment* cu
   d.target_lane = best->lane_index;
   d.lane_change = true;
 }
-// Least arrival time, another lane's counted with the change margin. Arrivals
+// Under keep right, no lane passing is no reason to stay left of the lane
+// to the right: the ego moves back to it unless it is blocked.
+void keep_right_when_none_pass(const LaneSelectorInput& input, const LaneSelectorParams& params, LaneDecision& d) {
+  if (!params.keep_right || d.lane_change || input.current_lane == 0) return;
+  for (const auto& a : d.lanes) {
+    if (a.lane_index == input.current_lane - 1 && !blocked(a)) {
+      d.rule = TargetRule::kNonePassKeepRight;
+      d.target_lane = a.lane_index;
+      d.lane_change = true;
+    }
+  }
+}
+
+// Least arrival time, another lane's counted with the change margin (under
+// keep right, not a lane to the right: returning there needs no gain). Arrivals
 // within the tie tolerance are equal: the rightmost lane wins them under the
 // keep-right rule, else the current lane.
 bool judged_earlier(const LaneAssessment& a, const LaneAssessment& best, int current_lane,
                     const LaneSelectorParams& params) {
   const auto judged_s = [&](const LaneAssessment& l) {
-    return l.arrival_time_s + (l.lane_index == current_lane ? 0.0 : params.lane_change_margin_s);
+    const bool margin = l.lane_index > current_lane || (l.lane_index < current_lane && !params.keep_right);
+    return l.arrival_time_s + (margin ? params.lane_change_margin_s : 0.0);
   };
   const double difference_s = judged_s(a) - judged_s(best);
   const double tie_s = params.keep_right ? params.arrival_tie_s : 0.0;
@@ -180,6 +195,7 @@ LaneDecision select_lane(const LaneSelectorInput& input, const LaneSelectorParam
     d.rule = TargetRule::kNonePassKeep;
     d.c_pass = current != nullptr ? current->c_pass : CPass::kNonPass;
     leave_blocked_lane(input, current, d);
+    keep_right_when_none_pass(input, params, d);
     return d;
   }
   // The paper states the cases "only one", "none" and "all"; with three or
@@ -198,6 +214,7 @@ const char* to_string(TargetRule rule) {
     case TargetRule::kOnlyOnePass: return "only one lane PASS: take it";
     case TargetRule::kNonePassKeep: return "no lane PASS: keep the current lane";
     case TargetRule::kNonePassLeaveBlocked: return "no lane PASS: leave the blocked lane for one that is not";
+    case TargetRule::kNonePassKeepRight: return "no lane PASS: keep right";
     case TargetRule::kAllPassLeastArrival: return "all lanes PASS: least arrival time";
     case TargetRule::kSomePassLeastArrival: return "several lanes PASS: least arrival time among them";
     case TargetRule::kNoLanes: return "no lanes observed: keep";

@@ -66,9 +66,12 @@ struct LaneSelectorParams {
   // this much earlier than the current one (0: the paper's least arrival).
   // Estimates a second apart flip between plans and change lanes back and forth.
   double lane_change_margin_s = 0.0;
-  // Among passing lanes that arrive equally soon (within arrival_tie_s), the
-  // rightmost, as traffic law asks (keep right except to pass); off: the
-  // current lane. The paper leaves ties open. Lane 0 is the rightmost.
+  // Keep right except to pass, as traffic law asks (lane 0 is the
+  // rightmost): among passing lanes that arrive equally soon (within
+  // arrival_tie_s), the rightmost; a passing lane to the right needs no
+  // lane_change_margin_s; and when no lane passes, the lane to the right
+  // unless it is blocked. Off: ties and no lane passing keep the current
+  // lane (the paper's keep; it leaves ties open).
   bool keep_right = false;
   double arrival_tie_s = 0.25;
 };
@@ -95,6 +98,7 @@ enum class TargetRule {
   kOnlyOnePass,
   kNonePassKeep,
   kNonePassLeaveBlocked,
+  kNonePassKeepRight,
   kAllPassLeastArrival,
   kSomePassLeastArrival,
   kNoLanes,
