@@ -46,6 +46,24 @@ TEST(PlannerCore, BaselineStopsAtARedLightItCannotPass) {
   }
 }
 
+TEST(PlannerCore, APlanStartsWithTheAccelerationBeingApplied) {
+  // u_k in the model's terms (torque_for_nm: no road load) is kept for the
+  // first step, so the tracking MPC's first feedforward continues a gentle
+  // slow-down instead of pushing (which would start a hybrid's engine).
+  for (const auto s : {Strategy::kBaseline, Strategy::kEnergyOnly}) {
+    const auto p = params(s);
+    PlannerCore core(p);
+    PlannerInputs in;
+    in.time_s = 10.0;
+    in.ego = EgoObservation{0.0, 9.0, 0.0, 0.0, 0, p.vehicle.torque_for_nm(-0.08), 0.0};
+    in.vehicles.push_back(ObservedVehicle{0, 40.0, 0.0, 7.0, 4.6, 1.8});
+    const auto out = core.plan(in);
+    ASSERT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
+    EXPECT_NEAR(out.trajectory.front().accel_mps2, -0.08, 1e-9);
+    EXPECT_NEAR(out.trajectory[1].speed_mps, 9.0 - 0.08 * kHorizonDt_s, 1e-6);
+  }
+}
+
 TEST(PlannerCore, ProposedChangesLaneAwayFromAQueueAtRed) {
   PlannerCore core(params(Strategy::kProposed));
   const auto out = core.plan(approaching_red(95.0));

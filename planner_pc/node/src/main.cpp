@@ -129,8 +129,14 @@ class PlannerNode {
         inputs_.signals[i] = {s.stop_line_s_m(), s.lane_indices(), to_phase(s), s.remaining_s(), std::nullopt};
       }
     });
+    // u_k, the input being applied, in the point-mass model's terms: while
+    // engaged, the commanded acceleration (control()); the wheel torque the
+    // unit requests includes the road load, which the model would read as
+    // acceleration (at 9 m/s about +0.11 m/s^2, enough to turn a gentle
+    // slow-down's first step into a push). Otherwise (fail-safe braking, manual) that request.
     status.value().on_message([this](const vil::msg::ActuatorStatus& m, const vil::dds::SampleMeta&) {
-      inputs_.ego.torque_nm = m.wheel_torque_request_nm();
+      actuator_engaged_ = m.state() == vil::msg::ACTUATOR_ENGAGED;
+      if (!actuator_engaged_) inputs_.ego.torque_nm = m.wheel_torque_request_nm();
     });
     trajectory_writer_ = traj.value();
     decision_writer_ = decision.value();
@@ -240,6 +246,7 @@ class PlannerNode {
     guard_interventions_ += guarded.intervened ? 1 : 0;
     inputs_.ego.curvature_1pm = cmd.curvature_1pm;
     command_.accel_mps2(guarded.accel_mps2);
+    if (actuator_engaged_) inputs_.ego.torque_nm = config_.core.vehicle.torque_for_nm(guarded.accel_mps2);
     command_.curvature_1pm(cmd.curvature_1pm);
     command_.yaw_rate_radps(cmd.yaw_rate_radps);
     command_.trajectory_sequence(trajectory_writer_->last_sequence());
@@ -258,6 +265,7 @@ class PlannerNode {
   vp::PlannerInputs inputs_;
   bool have_ego_ = false;
   std::optional<double> sensor_speed_mps_;
+  bool actuator_engaged_ = false;
   std::vector<vp::PlanPoint2> plan_;
   std::int64_t plan_start_ns_ = 0;
   int plan_lane_ = 0;

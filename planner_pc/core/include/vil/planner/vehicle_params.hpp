@@ -10,6 +10,9 @@ struct PointMassParams {
   double torque_brake_min_nm = -6000.0;  // T_brake: braking limit at the wheels
   // Speed gained over dt_s per newton-metre of wheel torque (eq. 1, forward Euler).
   double speed_gain_mps_per_nm(double dt_s) const { return dt_s / (mass_kg * wheel_radius_m); }
+  // The model's torque for an acceleration: no road load (eq. 1), which the
+  // actuator unit's feedforward adds to what it requests at the wheels.
+  double torque_for_nm(double accel_mps2) const { return mass_kg * wheel_radius_m * accel_mps2; }
 };
 
 // Energy stage cost l_e = c1 T_whl v + c2 v (paper eq. 2), identified by eq. 3.
