@@ -14,11 +14,17 @@ planner:
   speed_limit_mps: 13.9
   energy_c1: 4.47           # paper eq. 2/3 identified values (vil-energy-fit)
   energy_c2: 1522.23
-  weight_energy_per_kj: 1.0 # lane-keeping cost weights (energy term off in baseline)
+  weight_energy_per_kj: 3.0 # lane-keeping cost weights (energy term off in baseline)
   weight_smooth: 10
   weight_track: 1
   t_gap_s: 1.5              # front-vehicle time gap
   d_safe_m: 10              # paper
+  queue_restart_gap_m: 5    # standing behind a standing car: move up once the gap is this much over d_safe
+  timed_approach: false     # energy-aware strategies time their arrival at a red line or a standing queue (README)
+  timed_approach_min_arrival_mps: 3  # ... only where they arrive rolling at least this fast
+  timed_approach_decel_mps2: 0.67    # ... slowing at this rate to the crawl that arrives in time: c2 / (c1 m r_eff)
+  queue_start_wave_s_per_m: 0.09     # a queued car starts this long after the green per metre from the line (README)
+  queue_restart_margin_s: 2          # ... and its slot is clear to roll into this much later
   lane_change_d_min_m: 1.0  # OBCA safety distance
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue, nor one whose plan crawls between the lanes
   lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)

@@ -29,7 +29,7 @@ double p99(const std::vector<double>& v) {
 }
 
 constexpr double kLegalSpeedMps = 13.9;
-constexpr double kFollowRangeM = 150.0;
+const FlowSpeedParams kFlow{};
 constexpr int kPlanPeriodSteps = 10;  // 1 Hz planner, 0.1 s steps
 
 LaneKeepingProblem lk_problem(double s0, double v0, double front_s) {
@@ -37,7 +37,7 @@ LaneKeepingProblem lk_problem(double s0, double v0, double front_s) {
   p.s0_m = s0;
   p.v0_mps = v0;
   p.front = FrontVehiclePrediction{front_s, 8.0};
-  p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, s0, kFollowRangeM);
+  p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, s0, v0, kFlow);
   return p;
 }
 
@@ -87,14 +87,14 @@ std::vector<WarmStep> warm_sequence(const std::vector<Start>& starts) {
     LaneKeepingProblem p;
     p.v0_mps = start.v0_mps;
     p.front = start.front;
-    p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, 0.0, kFollowRangeM);
+    p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, 0.0, p.v0_mps, kFlow);
     auto sol = planner.solve_cold(p);
     for (int k = 0; k < 5 && sol.ok(); ++k) {
       p.s0_m = sol.s_m[kPlanPeriodSteps];
       p.v0_mps = sol.v_mps[kPlanPeriodSteps];
       p.torque0_nm = sol.torque_nm[kPlanPeriodSteps];
       if (p.front) p.front->s_m += p.front->speed_mps * kHorizonDt_s * kPlanPeriodSteps;
-      p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, p.s0_m, kFollowRangeM);
+      p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, p.s0_m, p.v0_mps, kFlow);
       steps.push_back({planner, p});
       sol = planner.solve(p, kPlanPeriodSteps);
     }

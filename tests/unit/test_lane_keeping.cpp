@@ -53,7 +53,7 @@ LaneKeepingProblem make_problem(const Scenario& sc, bool energy) {
   p.torque0_nm = sc.torque0_nm;
   p.v_max_mps = sc.v_legal_mps;
   p.front = sc.front;
-  p.v_ref_mps = flow_speed_reference(sc.v_legal_mps, sc.front, 0.0, 150.0);
+  p.v_ref_mps = flow_speed_reference(sc.v_legal_mps, sc.front, 0.0, sc.v0_mps, FlowSpeedParams{});
   p.energy_term = energy;
   return p;
 }
@@ -92,7 +92,11 @@ TEST(LaneKeeping, RedLightNonPassStopsBeforeTheStopLine) {
   for (const double s : sol.s_m) {
     EXPECT_LE(s, 60.0 + 1e-5);
   }
-  EXPECT_LT(sol.v_mps.back(), 3.0);
+  // It slows along the comfortable approach: from the horizon's end it can
+  // still stop at the line braking at the approach deceleration (+10 %).
+  const double v_end = sol.v_mps.back();
+  EXPECT_LT(v_end, sc.v0_mps - 4.0);
+  EXPECT_LE(v_end * v_end / (2.0 * 1.1 * FlowSpeedParams{}.approach_decel_mps2), 60.0 - sol.s_m.back());
 }
 
 TEST(LaneKeeping, FreeRoadAcceleratesTowardTheLegalSpeedAndFixesTheFirstInput) {
@@ -129,7 +133,7 @@ TEST(LaneKeeping, WarmStartFromTheShiftedPreviousPlanGivesTheSameAnswer) {
   next.v0_mps = first.v_mps[10];
   next.torque0_nm = first.torque_nm[10];
   next.front = FrontVehiclePrediction{50.0 + 8.0, 8.0};
-  next.v_ref_mps = flow_speed_reference(13.9, next.front, next.s0_m, 150.0);
+  next.v_ref_mps = flow_speed_reference(13.9, next.front, next.s0_m, next.v0_mps, FlowSpeedParams{});
   const auto warm = planner.solve(next, 10);
   LaneKeepingPlanner fresh;
   const auto cold = fresh.solve_cold(next);
@@ -153,7 +157,7 @@ TEST(LaneKeeping, BrakeTorqueHeldAtStandstillStaysFeasible) {
   LaneKeepingProblem p;
   p.v0_mps = 0.0;
   p.torque0_nm = -3000.0;  // the actuator unit still holds the brake
-  p.v_ref_mps = flow_speed_reference(13.9, std::nullopt, 0.0, 150.0);
+  p.v_ref_mps = flow_speed_reference(13.9, std::nullopt, 0.0, 0.0, FlowSpeedParams{});
   LaneKeepingPlanner planner;
   const auto sol = planner.solve_cold(p);
   ASSERT_TRUE(sol.ok()) << sol.nlp.solver_status;
@@ -198,4 +202,111 @@ TEST(LaneKeeping, ACutInCloserThanTheGapConstraintAllowsGivesAFullBrakingPlan) {
   EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
   EXPECT_NEAR(sol.torque_nm[1], p.vehicle.torque_brake_min_nm, 1.0);
   EXPECT_LT(sol.v_mps[10], 8.0 + 1e-3);
+}
+
+TEST(FlowSpeedReference, FreeRoadAndAFasterFrontVehicleGiveTheLegalSpeed) {
+  const FlowSpeedParams flow;
+  for (const auto& front : {std::optional<FrontVehiclePrediction>{}, std::optional(FrontVehiclePrediction{20.0, 14.0}),
+                            std::optional(FrontVehiclePrediction{200.0, 0.0})}) {
+    for (const double v : flow_speed_reference(13.9, front, 0.0, 10.0, flow)) {
+      EXPECT_DOUBLE_EQ(v, 13.9);
+    }
+  }
+}
+
+TEST(FlowSpeedReference, AStandingQueueIsApproachedToItsFollowingGapNotStoppedShortOf) {
+  // A standing car 60 m ahead: the old reference (its speed, 0, within the
+  // follow range) stopped the ego some 50 m short of the queue.
+  const FlowSpeedParams flow;
+  const auto from_rest = flow_speed_reference(13.9, FrontVehiclePrediction{60.0, 0.0}, 0.0, 0.0, flow);
+  EXPECT_NEAR(from_rest.front(), std::sqrt(2.0 * flow.approach_decel_mps2 * (60.0 - flow.d_safe_m)), 1e-9);
+  // Rolled out, the reference slows the way the comfortable deceleration does.
+  const auto cruising = flow_speed_reference(13.9, FrontVehiclePrediction{100.0, 0.0}, 0.0, 13.9, flow);
+  EXPECT_DOUBLE_EQ(cruising.front(), 13.9);
+  double s = 0.0;
+  for (std::size_t i = 0; i < cruising.size(); ++i) {
+    if (i > 0) {
+      EXPECT_LE(cruising[i], cruising[i - 1]) << i;
+    }
+    const double beyond = 100.0 - flow.d_safe_m - s;
+    EXPECT_NEAR(cruising[i], std::min(13.9, std::sqrt(2.0 * flow.approach_decel_mps2 * beyond)), 1e-9) << i;
+    s += kHorizonDt_s * cruising[i];
+  }
+  EXPECT_LT(cruising.back(), 11.0);
+}
+
+TEST(FlowSpeedReference, AtTheFollowingGapItIsTheFrontVehiclesSpeed) {
+  const FlowSpeedParams flow;
+  const double gap = flow.d_safe_m + flow.t_gap_s * 8.0;
+  for (const double v : flow_speed_reference(13.9, FrontVehiclePrediction{gap, 8.0}, 0.0, 8.0, flow)) {
+    EXPECT_NEAR(v, 8.0, 1e-9);
+  }
+}
+
+TEST(FlowSpeedReference, AStandingEgoDoesNotCreepUpAQueueThatClosesUp) {
+  const FlowSpeedParams flow;
+  const auto ref = [&](double gap_m, double ego_mps, double front_mps) {
+    return flow_speed_reference(13.9, FrontVehiclePrediction{gap_m, front_mps}, 0.0, ego_mps, flow).front();
+  };
+  const double inside = flow.d_safe_m + flow.restart_gap_m - 1.0;
+  const double beyond = flow.d_safe_m + flow.restart_gap_m + 1.0;
+  EXPECT_DOUBLE_EQ(ref(inside, 0.0, 0.0), 0.0);  // both standing, the gap opened a little
+  EXPECT_GT(ref(beyond, 0.0, 0.0), 3.0);         // opened far enough: move up
+  EXPECT_GT(ref(inside, 2.0, 0.0), 2.0);         // still rolling: it goes on to the following gap
+  EXPECT_GT(ref(inside, 0.0, 1.0), 1.0);         // the queue moves off: so does the ego
+}
+
+TEST(TimedApproach, SlowsAtItsRateToTheCrawlThatReachesTheHeldPointAsItClears) {
+  TimedApproachParams timed;
+  timed.decel_mps2 = 1.0;
+  // 100 m in 20 s from 8 m/s: 8 -> v at 1 m/s^2, then v, where
+  // v * 20 + (8 - v)^2 / 2 = 100: v = -12 + sqrt(280) = 4.73 m/s.
+  const auto ref = timed_approach_reference(13.9, 8.0, HeldPoint{100.0, 20.0}, timed);
+  ASSERT_TRUE(ref.has_value());
+  const double crawl_mps = -12.0 + std::sqrt(280.0);
+  for (std::size_t i = 0; i < ref->size(); ++i) {
+    const double t = kHorizonDt_s * static_cast<double>(i);
+    EXPECT_NEAR((*ref)[i], std::max(crawl_mps, 8.0 - t), 1e-9) << i;
+  }
+  timed.min_arrival_speed_mps = 5.0;
+  EXPECT_FALSE(timed_approach_reference(13.9, 8.0, HeldPoint{100.0, 20.0}, timed));
+}
+
+TEST(TimedApproach, FromBelowTheCrawlSpeedsUpToItAndHoldsIt) {
+  TimedApproachParams timed;
+  timed.decel_mps2 = 1.0;
+  // 100 m in 20 s from 3 m/s: v * 20 - (v - 3)^2 / 2 = 100, v = 23 - sqrt(320) = 5.11 m/s.
+  const auto ref = timed_approach_reference(13.9, 3.0, HeldPoint{100.0, 20.0}, timed);
+  ASSERT_TRUE(ref.has_value());
+  for (double v : *ref) EXPECT_NEAR(v, 23.0 - std::sqrt(320.0), 1e-9);
+}
+
+TEST(TimedApproach, NoneWhereTheLegalSpeedArrivesNoSoonerOrNoArrivalCanBeRolling) {
+  const TimedApproachParams timed;
+  EXPECT_FALSE(timed_approach_reference(13.9, 10.0, HeldPoint{300.0, 10.0}, timed));  // needs 30 m/s
+  EXPECT_FALSE(timed_approach_reference(13.9, 12.0, HeldPoint{50.0, 30.0}, timed));   // would stop on the way
+  EXPECT_FALSE(timed_approach_reference(13.9, 8.0, HeldPoint{30.0, 20.0}, timed));    // a crawl would stop too
+  EXPECT_FALSE(timed_approach_reference(13.9, 8.0, HeldPoint{100.0, 0.0}, timed));    // already clear
+  EXPECT_FALSE(timed_approach_reference(13.9, 8.0, HeldPoint{-1.0, 5.0}, timed));     // already there
+}
+
+TEST(LaneKeeping, AStandingEgoMovesUpToAQueueAheadButNotIntoAGapThatOpenedALittle) {
+  const FlowSpeedParams flow;
+  const auto plan = [&](double gap_m) {
+    LaneKeepingProblem p;
+    p.v0_mps = 0.0;
+    p.front = FrontVehiclePrediction{gap_m, 0.0};
+    p.v_ref_mps = flow_speed_reference(13.9, p.front, 0.0, 0.0, flow);
+    LaneKeepingPlanner planner;
+    auto sol = planner.solve_cold(p);
+    EXPECT_TRUE(sol.ok()) << sol.nlp.solver_status;
+    EXPECT_TRUE(check_lane_keeping_plan(p, sol, 1e-5).empty());
+    return sol;
+  };
+  const auto far = plan(60.0);
+  ASSERT_FALSE(far.s_m.empty());
+  EXPECT_GT(far.s_m.back(), 10.0);
+  const auto near = plan(flow.d_safe_m + flow.restart_gap_m - 1.0);
+  ASSERT_FALSE(near.s_m.empty());
+  EXPECT_LT(near.s_m.back(), 0.5);
 }

@@ -64,6 +64,66 @@ TEST(PlannerCore, APlanStartsWithTheAccelerationBeingApplied) {
   }
 }
 
+TEST(PlannerCore, EnergyAwareLaneKeepingTimesItsArrivalAtARedLineOnlyWithTheTimedApproach) {
+  // 150 m from a red line with 15 s of red left: at the legal speed the ego
+  // would arrive 4 s early and wait; timed, it slows at 0.67 m/s^2 to
+  // 1.95 + sqrt(1.95^2 - 144 + 201) = 9.75 m/s and arrives rolling.
+  const auto plan_end_mps = [](Strategy s, bool timed_approach) {
+    auto p = params(s);
+    p.timed_approach = timed_approach;
+    PlannerCore core(p);
+    PlannerInputs in;
+    in.time_s = 10.0;
+    in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
+    in.signals.push_back(ObservedSignal{150.0, {0, 1}, LightPhase::kRed, 15.0, std::nullopt});
+    const auto out = core.plan(in);
+    EXPECT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
+    return out.trajectory.back().speed_mps;
+  };
+  const double timed_mps = plan_end_mps(Strategy::kEnergyOnly, true);
+  EXPECT_LT(timed_mps, 11.5);
+  EXPECT_GT(timed_mps, 8.0);
+  EXPECT_GT(plan_end_mps(Strategy::kEnergyOnly, false), 12.0);
+  EXPECT_GT(plan_end_mps(Strategy::kBaseline, true), 12.0);  // the baseline has no energy term: the paper's
+}
+
+namespace {
+
+// A red light 250 m ahead with 20 s left, a standing queue from the line back
+// to 160 m (12 at 7.5 m), and a car at 8 m/s 100 m ahead that joins it.
+PlannerInputs behind_a_queue_at_red() {
+  PlannerInputs in;
+  in.time_s = 10.0;
+  in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
+  in.signals.push_back(ObservedSignal{250.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt});
+  for (double s_m = 250.0; s_m >= 160.0; s_m -= 7.5) {
+    in.vehicles.push_back(ObservedVehicle{0, s_m, 0.0, 0.0, 4.6, 1.8});
+  }
+  in.vehicles.push_back(ObservedVehicle{0, 100.0, 0.0, 8.0, 4.6, 1.8});
+  in.vehicles.push_back(ObservedVehicle{1, 60.0, 0.0, 13.0, 4.6, 1.8});  // another lane: not in the queue
+  return in;
+}
+
+}  // namespace
+
+TEST(PlannerCore, TheTimedApproachToAQueueAtRedAimsForItsSlotAsTheStartWaveReachesIt) {
+  // The car ahead will stand at 152.5 m, the ego 10 m (d_safe) behind it;
+  // the start wave reaches that slot 0.09 s/m * 97.5 m after the green, and
+  // it is clear 2 s later: 142.5 m in 30.8 s, at 1 m/s^2 from 12 m/s to a
+  // crawl of -18.775 + sqrt(18.775^2 - 144 + 285) = 3.44 m/s. At the horizon's
+  // end (5 s) the reference is 12 - 5 = 7 m/s.
+  auto p = params(Strategy::kEnergyOnly);
+  p.timed_approach = true;
+  p.timed.decel_mps2 = 1.0;  // at 0.67 the crawl would be 2.4 m/s, too slow to be worth it
+  PlannerCore core(p);
+  const auto timed = core.plan(behind_a_queue_at_red());
+  ASSERT_EQ(timed.planner, PlannerUsed::kLaneKeeping) << timed.solver_status;
+  EXPECT_NEAR(timed.trajectory.back().speed_mps, 7.0, 1.0);
+  p.timed_approach = false;
+  const auto untimed = PlannerCore(p).plan(behind_a_queue_at_red());
+  EXPECT_GT(untimed.trajectory.back().speed_mps, 9.0);
+}
+
 TEST(PlannerCore, ProposedChangesLaneAwayFromAQueueAtRed) {
   PlannerCore core(params(Strategy::kProposed));
   const auto out = core.plan(approaching_red(95.0));

@@ -432,12 +432,61 @@ FrontVehiclePrediction stop_line_as_front_vehicle(double stop_line_s_m, double d
 }
 
 std::vector<double> flow_speed_reference(double v_legal_mps, const std::optional<FrontVehiclePrediction>& front,
-                                         double ego_s_m, double follow_range_m) {
-  double v_ref = v_legal_mps;
-  if (front && front->s_m - ego_s_m < follow_range_m) {
-    v_ref = std::min(v_ref, front->speed_mps);
+                                         double ego_s_m, double ego_speed_mps, const FlowSpeedParams& params) {
+  std::vector<double> v_ref(static_cast<std::size_t>(N), v_legal_mps);
+  if (!front || front->s_m - ego_s_m >= params.follow_range_m || front->speed_mps >= v_legal_mps) {
+    return v_ref;
   }
-  return std::vector<double>(static_cast<std::size_t>(N), v_ref);
+  const double v_front = front->speed_mps;
+  const double following_gap_m = params.d_safe_m + params.t_gap_s * v_front;
+  const bool both_standing = ego_speed_mps < params.standstill_mps && v_front < params.standstill_mps;
+  if (both_standing && front->s_m - ego_s_m < following_gap_m + params.restart_gap_m) {
+    std::fill(v_ref.begin(), v_ref.end(), v_front);
+    return v_ref;
+  }
+  double s = ego_s_m;
+  for (int i = 0; i < N; ++i) {
+    const double beyond_m = std::max(0.0, front->s_m + v_front * kDt * i - s - following_gap_m);
+    const double v = std::min(v_legal_mps, std::sqrt(v_front * v_front + 2.0 * params.approach_decel_mps2 * beyond_m));
+    v_ref[static_cast<std::size_t>(i)] = v;
+    s += kDt * v;
+  }
+  return v_ref;
+}
+
+namespace {
+
+// The speed v that, reached at rate a from v0 and then held, covers d in T:
+// slowing, d = v T + (v0 - v)^2 / 2a; speeding up, d = v T - (v - v0)^2 / 2a.
+std::optional<double> crawl_speed_mps(double v0_mps, const HeldPoint& held, double a_mps2) {
+  const double d = held.distance_m, t = held.clears_in_s;
+  if (d <= v0_mps * t) {
+    const double b = a_mps2 * t - v0_mps;
+    const double disc = b * b - v0_mps * v0_mps + 2.0 * a_mps2 * d;
+    return disc < 0.0 ? std::nullopt : std::optional<double>(-b + std::sqrt(disc));
+  }
+  const double b = v0_mps + a_mps2 * t;
+  const double disc = b * b - v0_mps * v0_mps - 2.0 * a_mps2 * d;
+  return disc < 0.0 ? std::nullopt : std::optional<double>(b - std::sqrt(disc));
+}
+
+}  // namespace
+
+std::optional<std::vector<double>> timed_approach_reference(double v_legal_mps, double ego_speed_mps,
+                                                            const HeldPoint& held, const TimedApproachParams& params) {
+  if (held.distance_m <= 0.0 || held.clears_in_s <= 0.0 || params.decel_mps2 <= 0.0) {
+    return std::nullopt;
+  }
+  const auto crawl = crawl_speed_mps(ego_speed_mps, held, params.decel_mps2);
+  if (!crawl || *crawl < params.min_arrival_speed_mps || *crawl >= v_legal_mps) {
+    return std::nullopt;
+  }
+  // Slower than the crawl already (an approach under way, a queue moving off): up to it, and held.
+  std::vector<double> v_ref(static_cast<std::size_t>(N));
+  for (int i = 0; i < N; ++i) {
+    v_ref[static_cast<std::size_t>(i)] = std::max(*crawl, ego_speed_mps - params.decel_mps2 * kDt * i);
+  }
+  return v_ref;
 }
 
 double plan_energy_j(const EnergyModel& energy, const std::vector<double>& v_mps,

@@ -17,18 +17,28 @@ bool uses_energy(Strategy s) {
   return s == Strategy::kProposed || s == Strategy::kEnergyOnly;
 }
 
+void cap(std::vector<double>& speeds_mps, double cap_mps) {
+  for (auto& v : speeds_mps) {
+    v = std::min(v, cap_mps);
+  }
+}
+
 bool controls_lane(const ObservedSignal& s, int lane) {
   return s.lane_indices.empty() ||
          std::find(s.lane_indices.begin(), s.lane_indices.end(), lane) != s.lane_indices.end();
 }
 
-// The front vehicle's s as gaps use it: d_safe is centre to centre for two
-// cars of the ego's length, so a longer vehicle (bus, truck) has its
-// reference moved back by its extra half-length.
+// A vehicle's s as gaps use it: d_safe is centre to centre for two cars of
+// the ego's length, so a longer vehicle (bus, truck) has its reference moved
+// back by its extra half-length.
+double gap_reference_s_m(const ObservedVehicle& v) {
+  return v.s_m - 0.5 * std::max(0.0, v.length_m - kEgoLengthM);
+}
+
 std::optional<FrontVehicle> nearest_ahead(const PlannerInputs& in, int lane) {
   std::optional<FrontVehicle> best;
   for (const auto& v : in.vehicles) {
-    const double s = v.s_m - 0.5 * std::max(0.0, v.length_m - kEgoLengthM);
+    const double s = gap_reference_s_m(v);
     if (v.lane_index == lane && v.s_m > in.ego.s_m && (!best || s < best->s_m)) {
       best = FrontVehicle{s, v.speed_mps};
     }
@@ -63,6 +73,34 @@ double straddling_min_speed_mps(const LaneChangeSolution& sol, double y_target_m
     least = std::min(least, sol.v_mps[i]);
   }
   return least;
+}
+
+// The queue forming in the ego's lane before the stop line: the standing
+// vehicle farthest back, and how many moving ones are behind it (all of
+// them, with none standing).
+struct QueueAhead {
+  std::optional<double> standing_tail_s_m;
+  int moving_behind_tail = 0;
+};
+
+QueueAhead queue_before_the_line(const PlannerInputs& in, double stop_line_s_m, const LaneSelectorParams& q) {
+  const auto before_line = [&](const ObservedVehicle& v) {
+    return v.lane_index == in.ego.lane_index && v.s_m > in.ego.s_m && gap_reference_s_m(v) < stop_line_s_m;
+  };
+  QueueAhead queue;
+  for (const auto& v : in.vehicles) {
+    if (before_line(v) && v.speed_mps < q.standstill_speed_mps &&
+        (!queue.standing_tail_s_m || gap_reference_s_m(v) < *queue.standing_tail_s_m)) {
+      queue.standing_tail_s_m = gap_reference_s_m(v);
+    }
+  }
+  for (const auto& v : in.vehicles) {
+    if (before_line(v) && v.speed_mps >= q.standstill_speed_mps &&
+        (!queue.standing_tail_s_m || gap_reference_s_m(v) < *queue.standing_tail_s_m)) {
+      ++queue.moving_behind_tail;
+    }
+  }
+  return queue;
 }
 
 }  // namespace
@@ -144,6 +182,40 @@ LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const Obs
   return sel;
 }
 
+FlowSpeedParams PlannerCore::flow_speed_params() const {
+  FlowSpeedParams flow;
+  flow.follow_range_m = params_.follow_range_m;
+  flow.approach_decel_mps2 = params_.approach_decel_mps2;
+  flow.d_safe_m = params_.d_safe_m;
+  flow.t_gap_s = params_.t_gap_s;
+  flow.standstill_mps = params_.selector.standstill_speed_mps;
+  flow.restart_gap_m = params_.queue_restart_gap_m;
+  return flow;
+}
+
+// Where the ego's lane holds it before the next light, and until when: the
+// slot behind the queue that the vehicles ahead form at the stop line (a
+// standing tail, and every moving vehicle behind it joining it), until the
+// green's start wave reaches that slot; with no vehicle ahead, the stop line
+// until the green. None in yellow, nor in green once the queue ahead moves.
+std::optional<HeldPoint> PlannerCore::held_point(const PlannerInputs& in, const ObservedSignal& signal) const {
+  const bool red = signal.phase == LightPhase::kRed;
+  if (!red && signal.phase != LightPhase::kGreen) {
+    return std::nullopt;
+  }
+  const double green_in_s = red ? signal.remaining_s : -green_elapsed_s(in, signal);
+  const auto queue = queue_before_the_line(in, signal.stop_line_s_m, params_.selector);
+  if (!queue.standing_tail_s_m && (!red || queue.moving_behind_tail == 0)) {
+    return red ? std::optional<HeldPoint>(HeldPoint{signal.stop_line_s_m - in.ego.s_m, green_in_s}) : std::nullopt;
+  }
+  const double last_s_m = queue.standing_tail_s_m
+                              ? *queue.standing_tail_s_m - queue.moving_behind_tail * params_.selector.jam_spacing_m
+                              : signal.stop_line_s_m - (queue.moving_behind_tail - 1) * params_.selector.jam_spacing_m;
+  const double clears_in_s = green_in_s + params_.timed.start_wave_s_per_m * (signal.stop_line_s_m - last_s_m) +
+                             params_.timed.restart_margin_s;
+  return HeldPoint{last_s_m - params_.d_safe_m - in.ego.s_m, clears_in_s};
+}
+
 LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
                                                      const std::optional<ObservedSignal>& signal) const {
   LaneKeepingProblem p;
@@ -161,9 +233,18 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
     p.front = FrontVehiclePrediction{f->s_m, f->speed_mps};
   }
   // The flow speed follows real traffic; a stop line is approached at the
-  // speed from which a comfortable stop (1.5 m/s^2) still ends at it, and held
-  // there by the virtual vehicle's gap constraint.
-  p.v_ref_mps = flow_speed_reference(p.v_max_mps, p.front, p.s0_m, params_.follow_range_m);
+  // speed from which a comfortable stop (approach_decel_mps2) still ends at
+  // it, and held there by the virtual vehicle's gap constraint.
+  p.v_ref_mps = flow_speed_reference(p.v_max_mps, p.front, p.s0_m, p.v0_mps, flow_speed_params());
+  if (signal && p.energy_term && params_.timed_approach) {
+    if (const auto held = held_point(in, *signal)) {
+      if (const auto timed = timed_approach_reference(p.v_max_mps, p.v0_mps, *held, params_.timed)) {
+        for (std::size_t i = 0; i < p.v_ref_mps.size(); ++i) {
+          p.v_ref_mps[i] = std::min(p.v_ref_mps[i], (*timed)[i]);
+        }
+      }
+    }
+  }
   // NONPASS: hold at the stop line with a standing virtual vehicle, unless the
   // ego can no longer stop comfortably before it (then it clears the junction).
   if (signal && d.c_pass == CPass::kNonPass) {
@@ -173,10 +254,7 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
     const auto virtual_front = stop_line_as_front_vehicle(signal->stop_line_s_m, params_.d_safe_m);
     if (can_stop && (!p.front || virtual_front.s_m - params_.d_safe_m < p.front->s_m)) {
       p.front = virtual_front;
-      const double approach = std::sqrt(2.0 * 1.5 * std::max(0.0, distance - 2.0));
-      for (auto& v : p.v_ref_mps) {
-        v = std::min(v, approach);
-      }
+      cap(p.v_ref_mps, std::sqrt(2.0 * params_.approach_decel_mps2 * std::max(0.0, distance - 2.0)));
     }
   }
   return p;

@@ -19,6 +19,12 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.lk_weights.track = r.number("weight_track", 0.0, 1e4);
   c.core.t_gap_s = r.number("t_gap_s", 0.0, 5.0);
   c.core.d_safe_m = r.number("d_safe_m", 0.0, 50.0);
+  c.core.queue_restart_gap_m = r.number("queue_restart_gap_m", 0.0, 50.0);
+  c.core.timed_approach = r.flag("timed_approach");
+  c.core.timed.min_arrival_speed_mps = r.number("timed_approach_min_arrival_mps", 0.0, 30.0);
+  c.core.timed.decel_mps2 = r.number("timed_approach_decel_mps2", 0.1, 5.0);
+  c.core.timed.start_wave_s_per_m = r.number("queue_start_wave_s_per_m", 0.0, 1.0);
+  c.core.timed.restart_margin_s = r.number("queue_restart_margin_s", 0.0, 10.0);
   c.core.lc_d_min_m = r.number("lane_change_d_min_m", 0.0, 10.0);
   c.core.lane_change_min_speed_mps = r.number("lane_change_min_speed_mps", 0.0, 30.0);
   c.core.lane_change_heading_max_rad = r.number("lane_change_heading_max_rad", 0.05, 1.6);

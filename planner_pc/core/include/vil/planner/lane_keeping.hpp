@@ -72,10 +72,55 @@ double first_torque(const LaneKeepingProblem& p);
 // gap constraint holds the ego at the stop line: s_front - d_safe = stop line.
 FrontVehiclePrediction stop_line_as_front_vehicle(double stop_line_s_m, double d_safe_m);
 
-// Flow-speed reference (paper eq. 7): the legal speed, or the front vehicle's
-// speed when it is slower and within `follow_range_m`.
+// How the flow speed follows a slower vehicle ahead.
+struct FlowSpeedParams {
+  double follow_range_m = 150.0;     // a slower vehicle farther ahead is not followed
+  double approach_decel_mps2 = 1.5;  // comfortable: reaches the front's speed at the following gap
+  double d_safe_m = 10.0;
+  double t_gap_s = 1.5;  // following gap: d_safe + t_gap v_front
+  double standstill_mps = 0.5;
+  // A standing ego behind a standing vehicle stays until the gap has grown
+  // this far beyond the following gap: it does not creep up a queue that closes up.
+  double restart_gap_m = 5.0;
+};
+
+// Flow-speed reference (paper eq. 7): the legal speed, or, behind a slower
+// vehicle within the follow range, the speed from which a comfortable
+// deceleration reaches the front vehicle's speed at the following gap, rolled
+// out over the horizon against the front's constant-speed prediction. Far
+// back it is the legal speed; at the following gap, the front's speed.
 std::vector<double> flow_speed_reference(double v_legal_mps, const std::optional<FrontVehiclePrediction>& front,
-                                         double ego_s_m, double follow_range_m);
+                                         double ego_s_m, double ego_speed_mps, const FlowSpeedParams& params);
+
+// Timed approach (the eco-approach of SPaT-aware driving): where the ego's
+// way is held until a known time (the slot behind the queue at a red light
+// until the green's start wave reaches it, or a red stop line until the
+// green), the reference that slows from the ego's speed so as to reach the
+// held point as it clears, arriving rolling instead of stopping to wait.
+struct HeldPoint {
+  double distance_m = 0.0;   // from the ego to where it would stand
+  double clears_in_s = 0.0;  // until the way ahead of that point starts to move
+};
+struct TimedApproachParams {
+  // An approach that would arrive slower than this ends in a stop anyway:
+  // none is made, and the flow speed stops the ego as before.
+  double min_arrival_speed_mps = 3.0;
+  // The slow-down's rate: c2 / (c1 m r_eff), the steepest the paper's clipped
+  // energy stage cost prices above zero (with the defaults of EnergyModel and
+  // PointMassParams). A gentler one is planned as a coast and a late
+  // slow-down, and re-planned as the coast again.
+  double decel_mps2 = 0.67;
+  // When a queued vehicle starts after the green, per metre from the stop
+  // line, and how long after that its slot is clear to roll into.
+  double start_wave_s_per_m = 0.09;
+  double restart_margin_s = 2.0;
+};
+// The reference: a slow-down at decel_mps2 from the ego's speed to the crawl
+// speed that, then held, covers d in T (from below it, that speed). nullopt
+// when no approach is needed (the legal speed arrives no sooner) or none
+// arrives rolling.
+std::optional<std::vector<double>> timed_approach_reference(double v_legal_mps, double ego_speed_mps,
+                                                            const HeldPoint& held, const TimedApproachParams& params);
 
 class LaneKeepingPlanner {
  public:

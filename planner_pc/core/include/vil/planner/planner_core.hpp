@@ -89,6 +89,13 @@ struct PlannerCoreParams {
   double t_gap_s = 1.5;
   double d_safe_m = 10.0;
   double follow_range_m = 150.0;
+  double approach_decel_mps2 = 1.5;  // to a slower vehicle's following gap, and to a NONPASS stop line
+  double queue_restart_gap_m = 5.0;  // FlowSpeedParams::restart_gap_m
+  // Energy-aware strategies time their approach to a red stop line or to
+  // their slot behind the queue there (held_point, timed_approach_reference).
+  // Off: the paper's flow speed.
+  bool timed_approach = false;
+  TimedApproachParams timed;
   double lc_vehicle_range_m = 80.0;
   // The lane change avoids this many nearest ahead and behind per lane (and
   // the free space's bounds); 0: every vehicle within lc_vehicle_range_m.
@@ -140,6 +147,8 @@ class PlannerCore {
  private:
   std::optional<ObservedSignal> next_signal(const PlannerInputs& in) const;
   LaneSelectorInput selector_input(const PlannerInputs& in, const ObservedSignal& signal) const;
+  FlowSpeedParams flow_speed_params() const;
+  std::optional<HeldPoint> held_point(const PlannerInputs& in, const ObservedSignal& signal) const;
   LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
                                           const std::optional<ObservedSignal>& signal) const;
   LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
