@@ -208,9 +208,9 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
   std::cout << "\n"
             << std::left << std::setw(14) << "strategy" << std::right << std::setw(5) << "seed" << std::setw(8)
             << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7) << "stops"
-            << std::setw(8) << "time s" << std::setw(6) << "LCs" << std::setw(8) << "LC fail" << std::setw(8)
-            << "e-stop" << std::setw(10) << "gap ahead" << std::setw(9) << "min gap" << std::setw(7) << "coll."
-            << std::setw(7) << "f-safe" << std::setw(9) << "complete"
+            << std::setw(8) << "time s" << std::setw(8) << "starts" << std::setw(6) << "LCs" << std::setw(8)
+            << "LC fail" << std::setw(8) << "e-stop" << std::setw(10) << "gap ahead" << std::setw(9) << "min gap"
+            << std::setw(7) << "coll." << std::setw(7) << "f-safe" << std::setw(9) << "complete"
             << "\n";
   for (const auto& r : runs) {
     const auto& m = r.metrics;
@@ -221,8 +221,8 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
     }
     std::cout << std::setw(8) << fixed(m.mpge, 1) << std::setw(8) << fixed(m.energy_kwh, 3) << std::setw(10)
               << fixed(m.model_energy_kwh, 3) << std::setw(7) << m.full_stops << std::setw(8)
-              << fixed(m.travel_time_s, 0) << std::setw(6) << m.lane_changes << std::setw(8) << m.lane_change_failures
-              << std::setw(8) << m.emergency_stop_plans << std::setw(10)
+              << fixed(m.travel_time_s, 0) << std::setw(8) << m.engine_starts << std::setw(6) << m.lane_changes
+              << std::setw(8) << m.lane_change_failures << std::setw(8) << m.emergency_stop_plans << std::setw(10)
               << (m.min_gap_ahead_m < 0 ? std::string("-") : fixed(m.min_gap_ahead_m, 1)) << std::setw(9)
               << (m.min_gap_m < 0 ? std::string("-") : fixed(m.min_gap_m, 1)) << std::setw(7) << r.ego_collisions
               << std::setw(7) << m.failsafe_activations << std::setw(9) << (r.route_complete ? "yes" : "no") << "\n";
@@ -233,9 +233,10 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
   const auto stops = [](const RunResult& r) { return static_cast<double>(r.metrics.full_stops); };
   const auto time = [](const RunResult& r) { return r.metrics.travel_time_s; };
   const auto kwh = [](const RunResult& r) { return r.metrics.energy_kwh; };
+  const auto starts = [](const RunResult& r) { return static_cast<double>(r.metrics.engine_starts); };
   for (const auto& s : strategies) {
     const auto a = spread(runs, s, mpge), b = spread(runs, s, stops), c = spread(runs, s, time),
-               d = spread(runs, s, kwh);
+               d = spread(runs, s, kwh), e = spread(runs, s, starts);
     if (a.runs == 0) {
       std::cout << std::left << std::setw(14) << s << std::right << " no run measured\n";
       continue;
@@ -243,7 +244,8 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
     std::cout << std::left << std::setw(14) << s << std::right << " MPGe " << fixed(a.mean, 1) << " ± "
               << fixed(a.sd, 1) << "   kWh " << fixed(d.mean, 3) << " ± " << fixed(d.sd, 3) << "   stops "
               << fixed(b.mean, 1) << " ± " << fixed(b.sd, 1) << "   time " << fixed(c.mean, 0) << " ± "
-              << fixed(c.sd, 0) << " s (" << a.runs << " runs)";
+              << fixed(c.sd, 0) << " s   engine starts " << fixed(e.mean, 0) << " ± " << fixed(e.sd, 0) << " ("
+              << a.runs << " runs)";
     if (s != base && spread(runs, base, mpge).runs > 0) {
       const auto pct = [](double x, double ref) {
         const double p = ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0;
@@ -277,10 +279,11 @@ void write_json(const std::string& path, const std::vector<RunResult>& runs) {
     out << (i ? "," : "") << "{\"strategy\":\"" << r.plan.strategy << "\",\"seed\":" << r.plan.seed
         << ",\"exit_code\":" << r.exit_code << ",\"wall_s\":" << fixed(r.wall_s, 1) << ",\"mpge\":" << m.mpge
         << ",\"energy_kwh\":" << m.energy_kwh << ",\"model_energy_kwh\":" << m.model_energy_kwh
-        << ",\"full_stops\":" << m.full_stops << ",\"travel_time_s\":" << m.travel_time_s
-        << ",\"distance_m\":" << m.distance_m << ",\"lane_changes\":" << m.lane_changes
-        << ",\"min_gap_m\":" << m.min_gap_m << ",\"min_gap_ahead_m\":" << m.min_gap_ahead_m
-        << ",\"ego_collisions\":" << r.ego_collisions << ",\"failsafe_activations\":" << m.failsafe_activations
+        << ",\"engine_starts\":" << m.engine_starts << ",\"full_stops\":" << m.full_stops
+        << ",\"travel_time_s\":" << m.travel_time_s << ",\"distance_m\":" << m.distance_m
+        << ",\"lane_changes\":" << m.lane_changes << ",\"min_gap_m\":" << m.min_gap_m
+        << ",\"min_gap_ahead_m\":" << m.min_gap_ahead_m << ",\"ego_collisions\":" << r.ego_collisions
+        << ",\"failsafe_activations\":" << m.failsafe_activations
         << ",\"lane_change_failures\":" << m.lane_change_failures
         << ",\"emergency_stop_plans\":" << m.emergency_stop_plans << ",\"stops\":" << events_json(m.stops)
         << ",\"lane_change_points\":" << events_json(m.lane_change_points)

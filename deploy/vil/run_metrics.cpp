@@ -62,6 +62,14 @@ double measured_energy_j(const std::vector<EnergySample>& energy) {
   return j;
 }
 
+int engine_starts(const std::vector<EnergySample>& energy) {
+  int starts = 0;
+  for (std::size_t i = 0; i < energy.size(); ++i) {
+    starts += energy[i].fuel_power_w > 0.0 && (i == 0 || energy[i - 1].fuel_power_w <= 0.0) ? 1 : 0;
+  }
+  return starts;
+}
+
 // The ego's sample at (or just before) time t, by binary search.
 const EgoSample* ego_at(const std::vector<EgoSample>& ego, double t) {
   auto it = std::upper_bound(ego.begin(), ego.end(), t, [](double v, const EgoSample& e) { return v < e.t_s; });
@@ -108,6 +116,7 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
   m.full_stops = static_cast<int>(m.stops.size());
   m.lane_changes = static_cast<int>(m.lane_change_points.size());
   m.energy_kwh = measured_energy_j(in.energy) / kJoulesPerKwh;
+  m.engine_starts = engine_starts(in.energy);
   m.model_energy_kwh = model_energy_j(in.torque, in.c1, in.c2) / kJoulesPerKwh;
   m.mpge = m.energy_kwh > 0.0 ? (m.distance_m / kMetersPerMile) / (m.energy_kwh / kGallonEquivalentKwh) : 0.0;
   std::tie(m.min_gap_m, m.min_gap_ahead_m) = min_gaps_m(in);

@@ -60,6 +60,9 @@ struct RunMetrics {
   int failsafe_activations = 0;
   int lane_change_failures = 0;  // plans made by the lane-keeping backup
   int emergency_stop_plans = 0;
+  // Fuel flow on CAN rising from zero: the engine started (each start costs
+  // fuel of its own; an electric launch or glide burns none).
+  int engine_starts = 0;
   std::vector<RouteEvent> stops, lane_change_points;
 };
 

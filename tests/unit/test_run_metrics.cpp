@@ -39,6 +39,18 @@ TEST(RunMetrics, DistanceTimeEnergyAndMpgeFollowTheirDefinitions) {
   EXPECT_NEAR(m.mpge, (m.distance_m / 1609.344) / (m.energy_kwh / 33.7), 1e-9);
 }
 
+TEST(RunMetrics, AnEngineStartIsFuelFlowRisingFromZero) {
+  auto in = drive();
+  EXPECT_EQ(f::compute_run_metrics(in).engine_starts, 1);  // burning fuel from the first sample
+  for (auto& e : in.energy) {
+    const bool engine_off = (e.t_s > 10.0 && e.t_s < 30.0) || (e.t_s > 60.0 && e.t_s < 60.15);
+    e.fuel_power_w = engine_off ? 0.0 : e.fuel_power_w;
+  }
+  EXPECT_EQ(f::compute_run_metrics(in).engine_starts, 3);  // and after each of the two spells off
+  for (auto& e : in.energy) e.fuel_power_w = 0.0;
+  EXPECT_EQ(f::compute_run_metrics(in).engine_starts, 0);  // all electric
+}
+
 TEST(RunMetrics, ModelEnergyIsTheClippedTwoParameterCost) {
   // c1 T v + c2 v with T = 100 N m: 4.47 * 100 * 10 + 1522.23 * 10 W while moving; 0 at standstill.
   const double moving_w = 4.47 * 100.0 * 10.0 + 1522.23 * 10.0;
