@@ -87,6 +87,36 @@ TEST(PlannerCore, EnergyAwareLaneKeepingTimesItsArrivalAtARedLineOnlyWithTheTime
   EXPECT_GT(plan_end_mps(Strategy::kBaseline, true), 12.0);  // the baseline has no energy term: the paper's
 }
 
+TEST(PlannerCore, UnderTheTimedApproachALaneChangeThatPassesOnlyAtTheCrawlIsNotMade) {
+  // Red for 20 s more at 200 m; lane 0 queues from the line back to 150 m,
+  // lane 1 is free; the ego in lane 0 at 6 m/s. At 6 m/s lane 1 arrives after
+  // the red (33 s) and passes while lane 0's tail starts too late: the
+  // paper's selector changes lanes. At lane 0's flow speed (the legal
+  // 13.9 m/s) neither lane passes: under the timed approach it keeps its lane.
+  PlannerInputs in;
+  in.time_s = 10.0;
+  in.ego = EgoObservation{0.0, 6.0, 0.0, 0.0, 0, 0.0, 0.0};
+  in.signals.push_back(ObservedSignal{200.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt});
+  for (double s_m = 200.0; s_m >= 150.0; s_m -= 7.5) {
+    in.vehicles.push_back(ObservedVehicle{0, s_m, 0.0, 0.0, 4.6, 1.8});
+  }
+  const auto decision = [&in](Strategy s, bool timed_approach) {
+    auto p = params(s);
+    p.timed_approach = timed_approach;
+    PlannerCore core(p);
+    return core.plan(in).decision;
+  };
+  const auto paper = decision(Strategy::kProposed, false);
+  EXPECT_EQ(paper.target_lane, 1) << to_string(paper.rule);
+  EXPECT_EQ(paper.lanes[1].c_pass, CPass::kPass);
+  const auto timed = decision(Strategy::kProposed, true);
+  EXPECT_EQ(timed.rule, TargetRule::kCrawlOnlyPassKeep) << to_string(timed.rule);
+  EXPECT_EQ(timed.target_lane, 0);
+  EXPECT_FALSE(timed.lane_change);
+  EXPECT_EQ(timed.c_pass, CPass::kNonPass);  // its own lane as judged at its speed: held behind the queue
+  EXPECT_EQ(decision(Strategy::kSelectorOnly, true).target_lane, 1);  // no energy term, no timed approach
+}
+
 namespace {
 
 // A red light 250 m ahead with 20 s left, a standing queue from the line back

@@ -215,6 +215,7 @@ const char* to_string(TargetRule rule) {
     case TargetRule::kNonePassKeep: return "no lane PASS: keep the current lane";
     case TargetRule::kNonePassLeaveBlocked: return "no lane PASS: leave the blocked lane for one that is not";
     case TargetRule::kNonePassKeepRight: return "no lane PASS: keep right";
+    case TargetRule::kCrawlOnlyPassKeep: return "the change passes only at the timed approach's crawl: keep";
     case TargetRule::kAllPassLeastArrival: return "all lanes PASS: least arrival time";
     case TargetRule::kSomePassLeastArrival: return "several lanes PASS: least arrival time among them";
     case TargetRule::kNoLanes: return "no lanes observed: keep";

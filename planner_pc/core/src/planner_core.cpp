@@ -83,6 +83,15 @@ struct QueueAhead {
   int moving_behind_tail = 0;
 };
 
+void keep_lane(LaneDecision& d, int lane, TargetRule rule) {
+  d.rule = rule;
+  d.target_lane = lane;
+  d.lane_change = false;
+  for (const auto& a : d.lanes) {
+    if (a.lane_index == lane) d.c_pass = a.c_pass;
+  }
+}
+
 QueueAhead queue_before_the_line(const PlannerInputs& in, double stop_line_s_m, const LaneSelectorParams& q) {
   const auto before_line = [&](const ObservedVehicle& v) {
     return v.lane_index == in.ego.lane_index && v.s_m > in.ego.s_m && gap_reference_s_m(v) < stop_line_s_m;
@@ -180,6 +189,26 @@ LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const Obs
     sel.lanes.push_back(obs);
   }
   return sel;
+}
+
+// While the timed approach may be slowing the ego on purpose, a lane change
+// is kept only if the lanes judged at its own lane's flow speed (the speed it
+// would drive without the slow-down) ask for it too. Judged at the crawl, a
+// free lane beside a queue at red arrives after the red ends and "passes",
+// and the selector would leave a lane the timed approach passes without a
+// stop. The lanes' assessments stay those at the ego's speed.
+bool PlannerCore::change_passes_only_at_the_crawl(const PlannerInputs& in, LaneSelectorInput sel,
+                                                  const LaneDecision& d) const {
+  if (!params_.timed_approach || !uses_energy(params_.strategy) || !d.lane_change ||
+      in.ego.speed_mps < params_.selector.min_ego_speed_mps) {
+    return false;
+  }
+  std::optional<FrontVehiclePrediction> front;
+  if (const auto f = nearest_ahead(in, in.ego.lane_index)) front = FrontVehiclePrediction{f->s_m, f->speed_mps};
+  const auto flow =
+      flow_speed_reference(params_.road.speed_limit_mps, front, in.ego.s_m, in.ego.speed_mps, flow_speed_params());
+  sel.ego_speed_mps = std::max(in.ego.speed_mps, flow.empty() ? 0.0 : flow.front());
+  return select_lane(sel, params_.selector).target_lane != d.target_lane;
 }
 
 FlowSpeedParams PlannerCore::flow_speed_params() const {
@@ -393,6 +422,9 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
     const auto sel = selector_input(in, *signal);
     if (uses_selector(params_.strategy)) {
       out.decision = select_lane(sel, params_.selector);
+      if (change_passes_only_at_the_crawl(in, sel, out.decision)) {
+        keep_lane(out.decision, in.ego.lane_index, TargetRule::kCrawlOnlyPassKeep);
+      }
     } else {
       out.decision.target_lane = in.ego.lane_index;
       out.decision.rule = TargetRule::kSelectorDisabled;

@@ -99,6 +99,7 @@ enum class TargetRule {
   kNonePassKeep,
   kNonePassLeaveBlocked,
   kNonePassKeepRight,
+  kCrawlOnlyPassKeep,  // set by the planner core: the change passes only at the timed approach's crawl
   kAllPassLeastArrival,
   kSomePassLeastArrival,
   kNoLanes,

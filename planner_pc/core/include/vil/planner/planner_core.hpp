@@ -148,6 +148,7 @@ class PlannerCore {
   std::optional<ObservedSignal> next_signal(const PlannerInputs& in) const;
   LaneSelectorInput selector_input(const PlannerInputs& in, const ObservedSignal& signal) const;
   FlowSpeedParams flow_speed_params() const;
+  bool change_passes_only_at_the_crawl(const PlannerInputs& in, LaneSelectorInput sel, const LaneDecision& d) const;
   std::optional<HeldPoint> held_point(const PlannerInputs& in, const ObservedSignal& signal) const;
   LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
                                           const std::optional<ObservedSignal>& signal) const;
