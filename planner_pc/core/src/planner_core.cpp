@@ -83,6 +83,11 @@ struct QueueAhead {
   int moving_behind_tail = 0;
 };
 
+std::optional<FrontVehiclePrediction> own_lane_front(const PlannerInputs& in) {
+  if (const auto f = nearest_ahead(in, in.ego.lane_index)) return FrontVehiclePrediction{f->s_m, f->speed_mps};
+  return std::nullopt;
+}
+
 void keep_lane(LaneDecision& d, int lane, TargetRule rule) {
   d.rule = rule;
   d.target_lane = lane;
@@ -203,12 +208,14 @@ bool PlannerCore::change_passes_only_at_the_crawl(const PlannerInputs& in, LaneS
       in.ego.speed_mps < params_.selector.min_ego_speed_mps) {
     return false;
   }
-  std::optional<FrontVehiclePrediction> front;
-  if (const auto f = nearest_ahead(in, in.ego.lane_index)) front = FrontVehiclePrediction{f->s_m, f->speed_mps};
-  const auto flow =
-      flow_speed_reference(params_.road.speed_limit_mps, front, in.ego.s_m, in.ego.speed_mps, flow_speed_params());
+  const auto flow = own_lane_flow_speed_mps(in, own_lane_front(in));
   sel.ego_speed_mps = std::max(in.ego.speed_mps, flow.empty() ? 0.0 : flow.front());
   return select_lane(sel, params_.selector).target_lane != d.target_lane;
+}
+
+std::vector<double> PlannerCore::own_lane_flow_speed_mps(const PlannerInputs& in,
+                                                         const std::optional<FrontVehiclePrediction>& front) const {
+  return flow_speed_reference(params_.road.speed_limit_mps, front, in.ego.s_m, in.ego.speed_mps, flow_speed_params());
 }
 
 FlowSpeedParams PlannerCore::flow_speed_params() const {
@@ -258,13 +265,11 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   p.weights = params_.lk_weights;
   p.vehicle = params_.vehicle;
   p.energy = params_.energy;
-  if (const auto f = nearest_ahead(in, in.ego.lane_index)) {
-    p.front = FrontVehiclePrediction{f->s_m, f->speed_mps};
-  }
+  p.front = own_lane_front(in);
   // The flow speed follows real traffic; a stop line is approached at the
   // speed from which a comfortable stop (approach_decel_mps2) still ends at
   // it, and held there by the virtual vehicle's gap constraint.
-  p.v_ref_mps = flow_speed_reference(p.v_max_mps, p.front, p.s0_m, p.v0_mps, flow_speed_params());
+  p.v_ref_mps = own_lane_flow_speed_mps(in, p.front);
   if (signal && p.energy_term && params_.timed_approach) {
     if (const auto held = held_point(in, *signal)) {
       if (const auto timed = timed_approach_reference(p.v_max_mps, p.v0_mps, *held, params_.timed)) {

@@ -148,6 +148,8 @@ class PlannerCore {
   std::optional<ObservedSignal> next_signal(const PlannerInputs& in) const;
   LaneSelectorInput selector_input(const PlannerInputs& in, const ObservedSignal& signal) const;
   FlowSpeedParams flow_speed_params() const;
+  std::vector<double> own_lane_flow_speed_mps(const PlannerInputs& in,
+                                              const std::optional<FrontVehiclePrediction>& front) const;
   bool change_passes_only_at_the_crawl(const PlannerInputs& in, LaneSelectorInput sel, const LaneDecision& d) const;
   std::optional<HeldPoint> held_point(const PlannerInputs& in, const ObservedSignal& signal) const;
   LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
