@@ -15,6 +15,7 @@
 
 #include "actuator.h"
 #include "cpu_split.hpp"
+#include "domain_pick.hpp"
 #include "localization.h"
 #include "plan.h"
 #include "run_metrics.hpp"
@@ -34,6 +35,17 @@ namespace {
 // The lockstep protocol's own topics: about two thirds of a run's samples,
 // none of them read by the measurement or the report.
 constexpr std::string_view kUnmeasuredTopics = "clock/tick,clock/ack";
+constexpr int kDomainsPerExperiment = 80;
+constexpr int kLastDomain = 232;
+
+// The domains of the runs started and not yet measured.
+std::vector<int> domains_of_running(const std::vector<int>& domain_of_run, const std::vector<bool>& measured) {
+  std::vector<int> running;
+  for (std::size_t k = 0; k < domain_of_run.size(); ++k) {
+    if (domain_of_run[k] >= 0 && !measured[k]) running.push_back(domain_of_run[k]);
+  }
+  return running;
+}
 
 struct RunPlan {
   std::string strategy;
@@ -350,10 +362,10 @@ int cmd_experiment(const ExperimentArgs& args) {
       plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
     }
   }
-  const int last_domain = args.first_domain + static_cast<int>(std::min<std::size_t>(plans.size(), 80)) - 1;
-  if (last_domain > 232) {
-    spdlog::error("experiment: --first-domain {}: {} runs need domains up to {}, beyond DDS's 232", args.first_domain,
-                  plans.size(), last_domain);
+  const int domain_count = std::min(kDomainsPerExperiment, kLastDomain + 1 - args.first_domain);
+  if (domain_count < args.jobs) {
+    spdlog::error("experiment: --first-domain {}: {} runs at a time need domains up to {}, beyond DDS's {}",
+                  args.first_domain, args.jobs, args.first_domain + args.jobs - 1, kLastDomain);
     return 2;
   }
   std::vector<RunResult> results(plans.size());
@@ -374,20 +386,29 @@ int cmd_experiment(const ExperimentArgs& args) {
   Supervisor sup(executable_dir());  // child k is run k: they start in plan order
   std::vector<std::chrono::steady_clock::time_point> started(plans.size());
   std::vector<bool> measured(plans.size(), false);
+  std::vector<int> domain_of_run(plans.size(), -1);
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0;
   while (done < plans.size() && !node::stop_requested()) {
     for (std::size_t next = sup.children().size(); next < plans.size() && next - done < std::size_t(args.jobs);
          ++next) {
       const auto& p = plans[next];
-      ChildSpec spec{"vil",
-                     {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed),
-                      "--record", p.stem + ".db", "--record-exclude", std::string(kUnmeasuredTopics), "--summary",
-                      p.stem + ".json", "--duration-s", std::to_string(args.duration_s), "--domain",
-                      std::to_string(args.first_domain + static_cast<int>(next) % 80)},
-                     p.stem + ".log",
-                     "",
-                     {}};
+      const auto domain = pick_free_domain(args.first_domain, domain_count, static_cast<int>(next),
+                                           domains_of_running(domain_of_run, measured), domain_in_use_on_host);
+      if (!domain) {
+        spdlog::error("experiment: every DDS domain of {}-{} is in use on this host (another run or test?)",
+                      args.first_domain, args.first_domain + domain_count - 1);
+        return 2;
+      }
+      domain_of_run[next] = *domain;
+      ChildSpec spec{
+          "vil",
+          {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed), "--record",
+           p.stem + ".db", "--record-exclude", std::string(kUnmeasuredTopics), "--summary", p.stem + ".json",
+           "--duration-s", std::to_string(args.duration_s), "--domain", std::to_string(*domain)},
+          p.stem + ".log",
+          "",
+          {}};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {

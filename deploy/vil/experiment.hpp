@@ -19,7 +19,7 @@ struct ExperimentArgs {
   std::string dir;         // recordings, summaries and logs; empty: build/runs/experiment-<time>
   std::string json;        // also write the table here
   int jobs = 2;            // runs at once
-  int first_domain = 150;  // run k uses DDS domain first_domain + k % 80
+  int first_domain = 150;  // runs take free domains of first_domain to first_domain + 79
   double duration_s = 1500.0;
   bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
   std::string report;         // the HTML report's folder; empty: DIR/report

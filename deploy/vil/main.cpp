@@ -15,6 +15,7 @@
 
 #include "actuator.h"
 #include "cpu_split.hpp"
+#include "domain_pick.hpp"
 #include "drill.hpp"
 #include "experiment.hpp"
 #include "latency.hpp"
@@ -63,8 +64,10 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
-int private_domain() {
-  return 100 + static_cast<int>(getpid() % 100);
+// A free domain of 100-199, searched from one the process id picks.
+std::optional<int> private_domain() {
+  return vil::front::pick_free_domain(100, 100, static_cast<int>(getpid() % 100), {},
+                                      vil::front::domain_in_use_on_host);
 }
 
 std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
@@ -118,7 +121,12 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
 }
 
 int cmd_run(const RunArgs& a) {
-  const int domain = a.domain >= 0 ? a.domain : private_domain();
+  const std::optional<int> domain_pick = a.domain >= 0 ? std::optional<int>(a.domain) : private_domain();
+  if (!domain_pick) {
+    spdlog::error("run: every DDS domain of 100-199 is in use on this host; give one with --domain");
+    return 2;
+  }
+  const int domain = *domain_pick;
   Supervisor sup(vil::front::executable_dir());
   const auto specs = run_children(a, domain);
   for (const auto& s : specs) {
@@ -493,7 +501,9 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("--measure-only", exp.measure_only,
                     "measure the runs already recorded in --record DIR again, without running them");
   exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16))->capture_default_str();
-  exp_cmd->add_option("--first-domain", exp.first_domain, "run k uses DDS domain first-domain + k % 80")
+  exp_cmd
+      ->add_option("--first-domain", exp.first_domain,
+                   "runs take free DDS domains of first-domain to first-domain + 79 (at most 232)")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")

@@ -42,7 +42,7 @@ double number(const std::string& json, const std::string& key, int nth) {
 }  // namespace
 
 TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
-  const auto first = experiment("experiment_a", 150);
+  const auto first = experiment("experiment_a", 128);
   ASSERT_NE(first.find("\"strategy\":\"baseline\""), std::string::npos) << first;
   ASSERT_NE(first.find("\"strategy\":\"proposed\""), std::string::npos) << first;
   for (int run = 0; run < 2; ++run) {
@@ -53,7 +53,7 @@ TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
     EXPECT_EQ(number(first, "ego_collisions", run), 0.0) << first;
     EXPECT_EQ(number(first, "failsafe_activations", run), 0.0) << first;
   }
-  EXPECT_EQ(figures(experiment("experiment_b", 150)), figures(first)) << "the same seeds gave another table";
+  EXPECT_EQ(figures(experiment("experiment_b", 132)), figures(first)) << "the same seeds gave another table";
 }
 
 namespace {
@@ -77,7 +77,7 @@ TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
   // The run folder's parent does not exist yet either: the experiment makes both.
   const auto r =
       vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
-                             "--duration-s 30 --first-domain 160 --record " + dir + "/runs --report " + report);
+                             "--duration-s 30 --first-domain 120 --record " + dir + "/runs --report " + report);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto page = vil::test::read_file(report + "/index.html");
   for (const char* figure :
@@ -100,7 +100,7 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
   const auto dir = vil::test::temp_file("experiment_case", "");
   const auto r =
       vil::test::run_command(bin("vil") + " experiment --scenario scenarios/case_slow_truck.yaml --runs 1 " +
-                             "--duration-s 45 --first-domain 170 --record " + dir + " --json " + dir + ".json");
+                             "--duration-s 45 --first-domain 124 --record " + dir + " --json " + dir + ".json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = vil::test::read_file(dir + ".json");
   constexpr int kBaseline = 0, kProposed = 1;
