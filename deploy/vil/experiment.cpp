@@ -347,6 +347,20 @@ bool write_report(const ExperimentArgs& args, const std::string& dir) {
 
 }  // namespace
 
+namespace {
+
+// The planner YAML of the runs goes into their folder: the weights behind the table.
+bool keep_planner_config(const ExperimentArgs& args, const std::string& dir) {
+  const std::string used =
+      args.planner_config.empty() ? std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml" : args.planner_config;
+  std::error_code copied;
+  std::filesystem::copy_file(used, dir + "/planner.yaml", std::filesystem::copy_options::overwrite_existing, copied);
+  if (copied) spdlog::error("experiment: cannot copy the planner configuration '{}': {}", used, copied.message());
+  return !copied;
+}
+
+}  // namespace
+
 int cmd_experiment(const ExperimentArgs& args) {
   const std::string dir = args.dir.empty() ? default_dir() : args.dir;
   std::error_code made;
@@ -381,6 +395,7 @@ int cmd_experiment(const ExperimentArgs& args) {
     const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
     return ok && write_report(args, dir) ? 0 : 1;
   }
+  if (!keep_planner_config(args, dir)) return 2;
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
   Supervisor sup(executable_dir());  // child k is run k: they start in plan order
@@ -410,6 +425,7 @@ int cmd_experiment(const ExperimentArgs& args) {
           "",
           {}};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
+      if (!args.planner_config.empty()) spec.args.insert(spec.args.end(), {"--planner-config", args.planner_config});
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {
         spdlog::error("experiment: cannot start run {}", p.stem);

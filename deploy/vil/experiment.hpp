@@ -12,7 +12,8 @@
 namespace vil::front {
 
 struct ExperimentArgs {
-  std::string scenario;  // empty: the twin's configured scenario
+  std::string scenario;        // empty: the twin's configured scenario
+  std::string planner_config;  // empty: the planner's configured file (config/planner.yaml)
   int runs = 4;
   int first_seed = 1;
   std::vector<std::string> strategies = {"baseline", "proposed"};

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "domain_pick.hpp"
 #include "drill.hpp"
 #include "experiment.hpp"
+#include "experiment_config.hpp"
 #include "latency.hpp"
 #include "localization.h"
 #include "msg_names.hpp"
@@ -50,10 +52,11 @@ struct RunArgs {
   double discovery_timeout_s = 20.0;
   std::string vehicle;  // empty: as configured
   std::string strategy;
-  std::string summary;      // the twin's SUMO summary (JSON)
-  std::string sumo_binary;  // non-empty: SUMO over libtraci, started as this binary (sumo-gui to watch)
-  std::string transport;    // empty: as configured
-  std::string secure;       // DDS Security PKI folder; empty: off
+  std::string summary;         // the twin's SUMO summary (JSON)
+  std::string sumo_binary;     // non-empty: SUMO over libtraci, started as this binary (sumo-gui to watch)
+  std::string transport;       // empty: as configured
+  std::string secure;          // DDS Security PKI folder; empty: off
+  std::string planner_config;  // empty: the planner's default file
 };
 
 std::string join(const std::vector<std::string>& items) {
@@ -102,6 +105,9 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
         s.args.insert(s.args.end(), {"--sumo-backend", "libtraci", "--sumo-binary", a.sumo_binary});
       }
     }
+    if (p == "vil-planner" && !a.planner_config.empty()) {
+      s.args.insert(s.args.end(), {"--config", a.planner_config});
+    }
     if (p == "vil-twin" && !a.vehicle.empty()) {
       s.args.insert(s.args.end(), {"--vehicle-link", a.vehicle});
     }
@@ -118,6 +124,33 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
     specs.push_back(std::move(s));
   }
   return specs;
+}
+
+// The experiment's settings: its YAML, and over it each flag given.
+vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::string& path,
+                                                                  const vil::front::ExperimentArgs& flags,
+                                                                  const CLI::App& cmd) {
+  auto file = vil::config::ConfigReader::from_file(path);
+  if (!file) return file.error();
+  vil::front::ExperimentArgs e = flags;
+  if (auto ok = vil::front::read_experiment_config(file.value(), e); !ok) return ok.error();
+  const auto given = [&](const char* flag) { return cmd.count(flag) > 0; };
+  if (given("--runs")) e.runs = flags.runs;
+  if (given("--first-seed")) e.first_seed = flags.first_seed;
+  if (given("--strategies")) e.strategies = flags.strategies;
+  if (given("--scenario")) e.scenario = flags.scenario;
+  if (given("--planner-config")) e.planner_config = flags.planner_config;
+  if (given("--jobs")) e.jobs = flags.jobs;
+  if (given("--first-domain")) e.first_domain = flags.first_domain;
+  if (given("--duration-s")) e.duration_s = flags.duration_s;
+  if (!e.planner_config.empty()) {
+    e.planner_config = vil::front::resolve_config_path(e.planner_config, VIL_DEPLOY_DIR);
+    if (!std::ifstream(e.planner_config).good()) {
+      return vil::core::make_error("planner_config: no file '" + e.planner_config + "'");
+    }
+    e.planner_config = std::filesystem::absolute(e.planner_config).string();
+  }
+  return e;
 }
 
 int cmd_run(const RunArgs& a) {
@@ -435,6 +468,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"default", "shm", "udp"}));
   run_cmd->add_option("--secure", run.secure, "DDS Security for every process, with the PKI in this folder")
       ->check(CLI::ExistingDirectory);
+  run_cmd->add_option("--planner-config", run.planner_config, "the planner's YAML (default: config/planner.yaml)")
+      ->check(CLI::ExistingFile);
   run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
       ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
 
@@ -483,32 +518,31 @@ int main(int argc, char** argv) {
   op_cmd->add_option("--timeout-s", op_timeout_s, "how long to wait for the actuator unit")->capture_default_str();
   op_cmd->add_option("--name", op_name, "who asks (logged by the actuator unit)");
 
-  vil::front::ExperimentArgs exp;
+  vil::front::ExperimentArgs exp;  // the flags; apply_experiment_flags puts the given ones over the YAML's
+  std::string exp_config = std::string(VIL_DEPLOY_DIR) + "/config/experiment.yaml";
   auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: every strategy on the same traffic seeds");
-  exp_cmd->add_option("--runs", exp.runs, "traffic seeds per strategy")
-      ->check(CLI::PositiveNumber)
+  exp_cmd->add_option("--config", exp_config, "the experiment's YAML; each flag below overrides its key")
       ->capture_default_str();
+  exp_cmd->add_option("--runs", exp.runs, "traffic seeds per strategy")->check(CLI::PositiveNumber);
   exp_cmd->add_option("--first-seed", exp.first_seed, "seeds first-seed .. first-seed + runs - 1")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+      ->check(CLI::NonNegativeNumber);
   exp_cmd->add_option("--strategies", exp.strategies, "the first is the reference for the improvement")
       ->delimiter(',')
-      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
   exp_cmd->add_option("--scenario", exp.scenario, "scenario YAML (default: the twin's configured scenario)");
+  exp_cmd->add_option("--planner-config", exp.planner_config,
+                      "the planner YAML of every run: its strategy weights (default: config/planner.yaml)");
   exp_cmd->add_option("--record", exp.dir, "keep every run's recording, summary and log in this folder");
   exp_cmd->add_option("--json", exp.json, "write the table as JSON here too");
   exp_cmd->add_flag("--measure-only", exp.measure_only,
                     "measure the runs already recorded in --record DIR again, without running them");
-  exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16))->capture_default_str();
+  exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16));
   exp_cmd
       ->add_option("--first-domain", exp.first_domain,
                    "runs take free DDS domains of first-domain to first-domain + 79 (at most 232)")
-      ->check(CLI::Range(0, 232))
-      ->capture_default_str();
+      ->check(CLI::Range(0, 232));
   exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber);
   exp_cmd->add_option("--report", exp.report, "the HTML report's folder (figures and tables; default DIR/report)");
   exp_cmd->add_flag("--no-report", exp.no_report, "no HTML report");
 
@@ -578,8 +612,13 @@ int main(int argc, char** argv) {
     return vil::front::cmd_drill(drill);
   }
   if (*exp_cmd) {
+    auto settings = experiment_settings(exp_config, exp, *exp_cmd);
+    if (!settings) {
+      spdlog::error("experiment: {}", settings.error().message);
+      return 2;
+    }
     vil::node::install_stop_signal_handlers();
-    return vil::front::cmd_experiment(exp);
+    return vil::front::cmd_experiment(settings.value());
   }
   if (*report_cmd) {
     return vil::front::cmd_report(report_dir, report_out, report_command);

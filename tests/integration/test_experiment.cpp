@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "process_helpers.hpp"
@@ -127,4 +128,47 @@ TEST(Experiment, MeasureOnlyWithoutRecordingsSaysSoAndFails) {
   EXPECT_NE(r.output.find("cannot open recording '" + dir + "/baseline-seed1.db'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("baseline       no run measured"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("MPGe 0.0"), std::string::npos) << r.output;
+}
+
+namespace {
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+}  // namespace
+
+// The experiment's YAML sets the runs and seeds, and its planner YAML the
+// planner of every run: here a 5 m/s speed limit that holds the ego (from
+// 10 m/s) well short of the 150 m it drives in 15 s with the shipped file.
+TEST(ExperimentConfig, TheExperimentsYamlSetsTheRunsAndItsPlannerYamlReachesEveryRun) {
+  const auto dir = vil::test::temp_file("experiment_config", "");
+  std::filesystem::create_directories(dir);
+  const auto shipped = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml");
+  const auto limit = shipped.find("speed_limit_mps: 13.9");
+  ASSERT_NE(limit, std::string::npos);
+  auto slow = shipped;
+  slow.replace(limit, std::string("speed_limit_mps: 13.9").size(), "speed_limit_mps: 5.0");
+  write_text(dir + "/slow_planner.yaml", slow);
+  write_text(dir + "/experiment.yaml",
+             "experiment:\n  runs: 1\n  first_seed: 2\n  strategies: [baseline]\n  jobs: 1\n  duration_s: 15\n"
+             "  first_domain: 136\n  scenario: scenarios/short.yaml\n  planner_config: " +
+                 dir + "/slow_planner.yaml\n");
+  const auto r = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +
+                                        dir + "/runs --json " + dir + "/table.json --no-report");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = vil::test::read_file(dir + "/table.json");
+  EXPECT_EQ(number(json, "seed", 0), 2.0) << json;
+  EXPECT_EQ(number(json, "seed", 1), -1e9) << "one run only: " << json;
+  EXPECT_EQ(json.find("\"strategy\":\"proposed\""), std::string::npos) << json;
+  EXPECT_LT(number(json, "distance_m", 0), 110.0) << json;
+  EXPECT_EQ(vil::test::read_file(dir + "/runs/planner.yaml"), slow) << "the runs' planner YAML is kept beside them";
+
+  // A flag overrides its key: a planner YAML the planner refuses fails the run, naming the key.
+  slow.replace(slow.find("speed_limit_mps: 5.0"), std::string("speed_limit_mps: 5.0").size(), "speed_limit_mps: -1");
+  write_text(dir + "/bad_planner.yaml", slow);
+  const auto bad = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +
+                                          dir + "/bad_runs --no-report --planner-config " + dir + "/bad_planner.yaml");
+  EXPECT_NE(bad.exit_code, 0) << bad.output;
+  EXPECT_NE(vil::test::read_file(dir + "/bad_runs/baseline-seed2.log").find("speed_limit_mps"), std::string::npos);
 }

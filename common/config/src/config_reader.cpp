@@ -159,17 +159,39 @@ std::string ConfigReader::text(const std::string& key) {
   return node->Scalar();
 }
 
+namespace {
+
+std::string brace_list(const std::set<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) {
+    list += (list.empty() ? "" : ", ") + a;
+  }
+  return "{" + list + "}";
+}
+
+}  // namespace
+
 std::string ConfigReader::choice(const std::string& key, const std::set<std::string>& allowed) {
   const bool present = has(key);
   std::string value = text(key);
   if (present && allowed.count(value) == 0) {
-    std::string list;
-    for (const auto& a : allowed) {
-      list += (list.empty() ? "" : ", ") + a;
-    }
-    fail("key '" + key_path(key) + "': value '" + value + "' is not one of {" + list + "}");
+    fail("key '" + key_path(key) + "': value '" + value + "' is not one of " + brace_list(allowed));
   }
   return value;
+}
+
+std::vector<std::string> ConfigReader::choice_list(const std::string& key, const std::set<std::string>& allowed) {
+  std::vector<std::string> out;
+  const auto items = text_list(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (allowed.count(items[i]) == 0) {
+      fail("key '" + key_path(key) + "[" + std::to_string(i) + "]': value '" + items[i] + "' is not one of " +
+           brace_list(allowed));
+    } else {
+      out.push_back(items[i]);
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> ConfigReader::text_list(const std::string& key) {

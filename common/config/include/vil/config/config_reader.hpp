@@ -30,6 +30,8 @@ class ConfigReader {
   std::string text(const std::string& key);
   std::string choice(const std::string& key, const std::set<std::string>& allowed);
   std::vector<std::string> text_list(const std::string& key);
+  // A list of strings, each one of `allowed` ("key[i]" in messages).
+  std::vector<std::string> choice_list(const std::string& key, const std::set<std::string>& allowed);
   // A list of integers, each within [min, max] ("key[i]" in messages).
   std::vector<std::int64_t> integer_list(const std::string& key, std::int64_t min, std::int64_t max);
   // A list of mappings, each read like a section ("key[i].field" in messages).
@@ -45,6 +47,8 @@ class ConfigReader {
   core::Status finish();
 
   const std::string& path() const { return state_->path; }
+  // The file (or the origin given to from_string) the messages name.
+  const std::string& origin() const { return shared_->origin; }
 
  private:
   struct Shared {

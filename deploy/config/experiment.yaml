@@ -1,0 +1,13 @@
+# vil experiment: the paper's experiment (issue 7). Every key is required;
+# each has a flag of the same name (--runs, --first-seed, --strategies, ...)
+# that overrides it. Paths are absolute, relative to the working directory,
+# or else relative to deploy/.
+experiment:
+  runs: 4                   # traffic seeds per strategy (the paper: 4)
+  first_seed: 1             # the seeds are first_seed .. first_seed + runs - 1, the same for every strategy
+  strategies: [baseline, proposed]  # baseline | proposed | selector_only | energy_only; the first is the reference
+  jobs: 2                   # runs at a time (one per core)
+  duration_s: 1500          # simulated seconds at most per run; a run ends when the ego reaches its route end
+  first_domain: 150         # runs take free DDS domains of first_domain .. first_domain + 79
+  scenario: ""              # "" = the twin's configured scenario (config/twin.yaml)
+  planner_config: ""        # "" = config/planner.yaml: the strategy weights of every run

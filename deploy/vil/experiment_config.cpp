@@ -1,0 +1,44 @@
+#include "experiment_config.hpp"
+
+#include <fstream>
+#include <set>
+
+namespace vil::front {
+
+namespace {
+
+constexpr int kMaxSeeds = 1000;
+constexpr int kMaxJobs = 16;
+constexpr int kLastDomain = 232;
+const std::set<std::string> kStrategies = {"baseline", "proposed", "selector_only", "energy_only"};
+
+}  // namespace
+
+core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& args) {
+  auto e = file.section("experiment");
+  args.runs = static_cast<int>(e.integer("runs", 1, kMaxSeeds));
+  args.first_seed = static_cast<int>(e.integer("first_seed", 0, 1'000'000));
+  args.jobs = static_cast<int>(e.integer("jobs", 1, kMaxJobs));
+  args.duration_s = e.number("duration_s", 1.0, 86'400.0);
+  args.first_domain = static_cast<int>(e.integer("first_domain", 0, kLastDomain));
+  args.scenario = e.text("scenario");
+  args.planner_config = e.text("planner_config");
+  const bool listed = e.has("strategies");
+  const auto strategies = e.choice_list("strategies", kStrategies);
+  auto status = file.finish();
+  if (!status) return status;
+  if (listed && strategies.empty()) {
+    return core::make_error(
+        file.origin() +
+        ": invalid configuration:\n  - key 'experiment.strategies': the list is empty; name at least one");
+  }
+  args.strategies = strategies;
+  return status;
+}
+
+std::string resolve_config_path(const std::string& path, const std::string& deploy_dir) {
+  if (path.empty() || path.front() == '/' || std::ifstream(path).good()) return path;
+  return deploy_dir + "/" + path;
+}
+
+}  // namespace vil::front

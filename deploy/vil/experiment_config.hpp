@@ -1,0 +1,22 @@
+#pragma once
+
+// The settings of `vil experiment` from its YAML (deploy/config/experiment.yaml).
+
+#include <string>
+
+#include "experiment.hpp"
+#include "vil/config/config_reader.hpp"
+#include "vil/core/result.hpp"
+
+namespace vil::front {
+
+// Reads the `experiment` section into `args` (each key of the file; the
+// folders, the JSON path and the report stay as they are). Every bad key is
+// reported at once, by its path and value.
+core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& args);
+
+// A path as the configuration files take them: absolute, else relative to
+// the working directory if it names a file there, else relative to `deploy_dir`.
+std::string resolve_config_path(const std::string& path, const std::string& deploy_dir);
+
+}  // namespace vil::front
