@@ -9,4 +9,5 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/deploy/setup.sh"
 VIL_SANITIZE=0 "$root/deploy/build.sh"  # the sanitizer tree is for the tests
 mkdir -p "$root/build/runs"
-exec "$root/build/bin/vil" experiment --duration-s "${VIL_DURATION_S:-1500}" "$@"
+# The settings are deploy/config/experiment.yaml's; VIL_DURATION_S, if set, caps each run.
+exec "$root/build/bin/vil" experiment ${VIL_DURATION_S:+--duration-s "$VIL_DURATION_S"} "$@"

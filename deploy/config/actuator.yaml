@@ -25,4 +25,4 @@ actuator:
   failsafe_jerk_mps3: 5.0
   speed_disagreement_mps: 1.0    # vehicle speed against the mean wheel speed: FAILSAFE when apart
   speed_disagreement_window_s: 0.1  # by more than this (or 15 %) for this long
-  drive_engage_torque_nm: 60  # coasting or braking: a wheel torque request below this coasts (drive/coast hysteresis, README)
+  drive_engage_torque_nm: 60  # coasting or braking: a wheel torque request below this coasts (drive/coast hysteresis; docs/measurements.md, "Engine restarts")

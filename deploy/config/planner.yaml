@@ -20,10 +20,10 @@ planner:
   t_gap_s: 1.5              # front-vehicle time gap
   d_safe_m: 10              # paper
   queue_restart_gap_m: 5    # standing behind a standing car: move up once the gap is this much over d_safe
-  timed_approach: false     # energy-aware strategies time their arrival at a red line or a standing queue (README)
+  timed_approach: false     # energy-aware strategies time their arrival at a red line or a standing queue (README; docs/measurements.md, "Timed approach")
   timed_approach_min_arrival_mps: 3  # ... only where they arrive rolling at least this fast
   timed_approach_decel_mps2: 0.67    # ... slowing at this rate to the crawl that arrives in time: c2 / (c1 m r_eff)
-  queue_start_wave_s_per_m: 0.09     # a queued car starts this long after the green per metre from the line (README)
+  queue_start_wave_s_per_m: 0.09     # a queued car starts this long after the green per metre from the line (docs/measurements.md, "Timed approach")
   queue_restart_margin_s: 2          # ... and its slot is clear to roll into this much later
   lane_change_d_min_m: 1.0  # OBCA safety distance
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue, nor one whose plan crawls between the lanes
@@ -31,7 +31,7 @@ planner:
   lane_change_confirm_plans: 1  # consecutive plans asking for a target before a lane change starts (1: paper; README)
   abandon_called_off_lane_change: true  # a change the selector calls off near the lane centre (0.5 m) is abandoned
   lane_change_obstacles_per_lane_side: 0  # LC avoids the N nearest ahead/behind per lane; 0: all within 80 m
-  left_turner_rule: false   # shared-lane rules (README): a lane behind a left indicator is NONPASS
+  left_turner_rule: false   # shared-lane rules (docs/measurements.md, "Shared through/left lane"): a lane behind a left indicator is NONPASS
   blocked_queue_rule: false # a queue head standing at the line in an old green blocks its lane
   lane_change_margin_s: 2   # another passing lane must arrive this much earlier (0: paper)
   keep_right: true          # passing lanes arriving equally soon: the rightmost (true) or the current one (false)

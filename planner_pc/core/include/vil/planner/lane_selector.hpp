@@ -52,7 +52,7 @@ struct LaneSelectorParams {
   double min_ego_speed_mps = 0.5;
   double start_up_accel_mps2 = 1.5;
   // The shared-lane rules, off by default: with them on, ten seeds had one
-  // collision and less MPGe (README, "Shared through/left lane").
+  // collision and less MPGe (docs/measurements.md, "Shared through/left lane").
   // A queue head standing within this of the stop line once the green is
   // older than the lost time and one headway waits for another movement (a
   // left turn in a shared lane, a blocked exit): the lane does not discharge.
