@@ -183,7 +183,7 @@ add_executable(test_socketcan hardware/test_socketcan.cpp)
 target_link_libraries(test_socketcan PRIVATE GTest::gtest_main vil_node vil_twin_core)
 target_include_directories(test_socketcan PRIVATE support)
 target_compile_definitions(test_socketcan PRIVATE VIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-                                                  VIL_HW_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hardware")
+                                                  VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 add_dependencies(test_socketcan vil-actuator)
 vil_target_defaults(test_socketcan)
 add_test(NAME hardware_tier COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hardware/run_tier.sh ${PROJECT_BINARY_DIR}

@@ -45,7 +45,7 @@ copy_with_libs() {
 for f in "$(command -v ip)" "$(command -v candump)" "$bin/test_socketcan" "$bin/vil-actuator"; do
   copy_with_libs "$f"
 done
-cp --parents "$src/deploy/qos/vil_qos.xml" "$src/tests/hardware/actuator_vm.yaml" "$root"
+cp --parents "$src/deploy/qos/vil_qos.xml" "$src/deploy/config/actuator.yaml" "$root"
 for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do
   cp "$modules/kernel/$m" "$root/modules/"
 done

@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "planner_vehicle_stand_in.hpp"
 #include "vil/can/can_bus.hpp"
@@ -190,17 +191,38 @@ TEST(SocketCan, CandumpSeesEveryFrameTheBackendSends) {
   }
 }
 
+// The shipped actuator.yaml with its fail-safe timeouts widened for
+// software emulation (qemu without KVM runs about ten times slower than
+// the host; DESIGN.md); written to /tmp, its path returned.
+std::string emulation_config() {
+  std::ifstream in(std::string(VIL_DEPLOY_DIR) + "/config/actuator.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  for (const auto& [shipped, widened] :
+       {std::pair<std::string, std::string>{"command_timeout_s: 0.2", "command_timeout_s: 0.5"},
+        {"heartbeat_timeout_s: 1.5", "heartbeat_timeout_s: 3.0"},
+        {"can_rx_timeout_s: 0.05", "can_rx_timeout_s: 0.25"}}) {
+    const auto at = yaml.find(shipped);
+    EXPECT_NE(at, std::string::npos) << "actuator.yaml has no '" << shipped << "' to widen";
+    if (at != std::string::npos) yaml.replace(at, shipped.size(), widened);
+  }
+  const std::string path = "/tmp/vil_hw_actuator.yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
 TEST(VcanClosedLoop, ActuatorUnitStaysEngagedAndTracksTheCommandedSpeedForTenSeconds) {
   constexpr int kDomain = 68;
   constexpr std::int64_t kEngagedNs = 10'000'000'000;
   const std::string log = "/tmp/vil_hw_actuator.log";
+  const std::string config = emulation_config();
   const pid_t actuator = fork();
   if (actuator == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     const std::string bin = std::string(VIL_BIN_DIR) + "/vil-actuator";
-    const std::string config = std::string(VIL_HW_DIR) + "/actuator_vm.yaml";
     execl(bin.c_str(), bin.c_str(), "--domain", std::to_string(kDomain).c_str(), "--config", config.c_str(),
           "--can-bus", uri().c_str(), "--peers", "vil-planner,vil-actuator", "--duration-s", "13",
           static_cast<char*>(nullptr));
