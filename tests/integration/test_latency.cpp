@@ -93,7 +93,8 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
 }
 
 // --sched-fifo reaches the stack's planner and actuator unit, both ends of
-// the ping-pong and cyclictest; without the privilege each process says so.
+// the ping-pong and cyclictest, and the twin one priority below; without
+// the privilege each process says so.
 TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
   const auto dir = vil::test::temp_file("latency_fifo", "");
   std::filesystem::remove_all(dir);
@@ -109,6 +110,8 @@ TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
         std::string::npos;
     EXPECT_EQ(warned, !permitted) << log;
   }
-  EXPECT_EQ(vil::test::read_file(dir + "/vil-twin.log").find("realtime.scheduler"), std::string::npos)
-      << "the twin keeps the default scheduler";
+  const bool twin_warned =
+      vil::test::read_file(dir + "/vil-twin.log").find("realtime.scheduler: SCHED_FIFO priority 19") !=
+      std::string::npos;
+  EXPECT_EQ(twin_warned, !permitted) << "the twin runs one priority below the control chain";
 }

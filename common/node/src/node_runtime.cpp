@@ -113,6 +113,9 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
   for (const auto& warning : apply_realtime_settings(self->options_.realtime)) {
     spdlog::warn("{}", warning);
   }
+  if (self->options_.realtime.scheduler != RealtimeSettings::Scheduler::kOther) {
+    spdlog::info("realtime: running {}", scheduler_in_effect());
+  }
   auto participant = dds::Participant::create(participant_options, *self->clock_);
   if (!participant) {
     return participant.error();

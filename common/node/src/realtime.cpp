@@ -83,6 +83,14 @@ std::vector<std::string> apply_realtime_settings(const RealtimeSettings& s) {
   return warnings;
 }
 
+std::string scheduler_in_effect() {
+  const int policy = sched_getscheduler(0);
+  sched_param p{};
+  (void)sched_getparam(0, &p);
+  const char* name = policy == SCHED_FIFO ? "SCHED_FIFO" : policy == SCHED_RR ? "SCHED_RR" : "SCHED_OTHER";
+  return std::string(name) + " priority " + std::to_string(p.sched_priority);
+}
+
 bool leave_realtime_scheduling() {
   if (sched_getscheduler(0) == SCHED_OTHER) return true;
   sched_param p{};

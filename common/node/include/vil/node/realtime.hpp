@@ -35,6 +35,9 @@ RealtimeSettings read_realtime_section(config::ConfigReader& runtime);
 // before the DDS participant exists, they reach Fast DDS's receive threads.
 std::vector<std::string> apply_realtime_settings(const RealtimeSettings& settings);
 
+// The calling thread's scheduler and priority, as "SCHED_FIFO priority 80".
+std::string scheduler_in_effect();
+
 // Moves the calling thread back to SCHED_OTHER, for a thread of a real-time
 // process that does no real-time work (the planner's 1 Hz solves). Lowering
 // needs no privilege; false only if the kernel refused.
