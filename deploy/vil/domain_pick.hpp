@@ -10,6 +10,8 @@
 
 namespace vil::front {
 
+constexpr int kLastDdsDomain = 232;  // Fast DDS's highest domain id with the default port mapping
+
 // The UDP ports a run on `domain` binds on this host: Fast DDS's first
 // participant's metatraffic unicast port (7400 + 250 d + 10) and the
 // CAN-over-UDP pair of can_bus: auto (29000 + 2 d and the next).

@@ -36,7 +36,6 @@ namespace {
 // none of them read by the measurement or the report.
 constexpr std::string_view kUnmeasuredTopics = "clock/tick,clock/ack";
 constexpr int kDomainsPerExperiment = 80;
-constexpr int kLastDomain = 232;
 
 // The domains of the runs started and not yet measured.
 std::vector<int> domains_of_running(const std::vector<int>& domain_of_run, const std::vector<bool>& measured) {
@@ -376,10 +375,10 @@ int cmd_experiment(const ExperimentArgs& args) {
       plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
     }
   }
-  const int domain_count = std::min(kDomainsPerExperiment, kLastDomain + 1 - args.first_domain);
+  const int domain_count = std::min(kDomainsPerExperiment, kLastDdsDomain + 1 - args.first_domain);
   if (domain_count < args.jobs) {
     spdlog::error("experiment: --first-domain {}: {} runs at a time need domains up to {}, beyond DDS's {}",
-                  args.first_domain, args.jobs, args.first_domain + args.jobs - 1, kLastDomain);
+                  args.first_domain, args.jobs, args.first_domain + args.jobs - 1, kLastDdsDomain);
     return 2;
   }
   std::vector<RunResult> results(plans.size());

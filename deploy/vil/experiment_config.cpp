@@ -1,7 +1,8 @@
 #include "experiment_config.hpp"
 
 #include <fstream>
-#include <set>
+
+#include "domain_pick.hpp"
 
 namespace vil::front {
 
@@ -9,8 +10,6 @@ namespace {
 
 constexpr int kMaxSeeds = 1000;
 constexpr int kMaxJobs = 16;
-constexpr int kLastDomain = 232;
-const std::set<std::string> kStrategies = {"baseline", "proposed", "selector_only", "energy_only"};
 
 }  // namespace
 
@@ -20,11 +19,11 @@ core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& 
   args.first_seed = static_cast<int>(e.integer("first_seed", 0, 1'000'000));
   args.jobs = static_cast<int>(e.integer("jobs", 1, kMaxJobs));
   args.duration_s = e.number("duration_s", 1.0, 86'400.0);
-  args.first_domain = static_cast<int>(e.integer("first_domain", 0, kLastDomain));
+  args.first_domain = static_cast<int>(e.integer("first_domain", 0, kLastDdsDomain));
   args.scenario = e.text("scenario");
   args.planner_config = e.text("planner_config");
   const bool listed = e.has("strategies");
-  const auto strategies = e.choice_list("strategies", kStrategies);
+  const auto strategies = e.choice_list("strategies", kExperimentStrategies);
   auto status = file.finish();
   if (!status) return status;
   if (listed && strategies.empty()) {

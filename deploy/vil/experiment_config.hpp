@@ -2,6 +2,7 @@
 
 // The settings of `vil experiment` from its YAML (deploy/config/experiment.yaml).
 
+#include <set>
 #include <string>
 
 #include "experiment.hpp"
@@ -9,6 +10,9 @@
 #include "vil/core/result.hpp"
 
 namespace vil::front {
+
+// The strategies `vil experiment` can run (`vil-planner --strategy`).
+inline const std::set<std::string> kExperimentStrategies = {"baseline", "proposed", "selector_only", "energy_only"};
 
 // Reads the `experiment` section into `args` (each key of the file; the
 // folders, the JSON path and the report stay as they are). Every bad key is

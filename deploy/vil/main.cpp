@@ -471,7 +471,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--planner-config", run.planner_config, "the planner's YAML (default: config/planner.yaml)")
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
-      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
+      ->check(CLI::IsMember(vil::front::kExperimentStrategies));
 
   int rec_domain = 0;
   std::string rec_output;
@@ -494,7 +494,7 @@ int main(int argc, char** argv) {
   std::string snapshot_strategy = "proposed";
   dump_cmd->add_option("--snapshot-at", snapshot_at, "write the planner snapshot at this simulated time [s] instead");
   dump_cmd->add_option("--strategy", snapshot_strategy, "strategy written into the snapshot")
-      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
+      ->check(CLI::IsMember(vil::front::kExperimentStrategies));
 
   std::string plan_snapshot, plan_config;
   auto* plan_cmd = app.add_subcommand("plan", "plan one snapshot offline (runs vil-plan)");
@@ -528,7 +528,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   exp_cmd->add_option("--strategies", exp.strategies, "the first is the reference for the improvement")
       ->delimiter(',')
-      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
+      ->check(CLI::IsMember(vil::front::kExperimentStrategies));
   exp_cmd->add_option("--scenario", exp.scenario, "scenario YAML (default: the twin's configured scenario)");
   exp_cmd->add_option("--planner-config", exp.planner_config,
                       "the planner YAML of every run: its strategy weights (default: config/planner.yaml)");
