@@ -500,6 +500,9 @@ int main(int argc, char** argv) {
   auto* plan_cmd = app.add_subcommand("plan", "plan one snapshot offline (runs vil-plan)");
   plan_cmd->add_option("snapshot", plan_snapshot, "snapshot YAML or JSON")->required();
   plan_cmd->add_option("--config", plan_config, "planner configuration (default: the shipped planner.yaml)");
+  bool plan_no_cpu_limit = false;
+  plan_cmd->add_flag("--no-cpu-limit", plan_no_cpu_limit,
+                     "solve to convergence however long it takes (the planner gives each solve 1 s of CPU)");
 
   std::string spat_input = "-";
   auto* spat_cmd = app.add_subcommand("spat", "J2735 SPaT/MAP tools");
@@ -640,6 +643,7 @@ int main(int argc, char** argv) {
     const std::string path = vil::front::executable_dir() + "/vil-plan";
     std::vector<std::string> all{plan_snapshot};
     if (!plan_config.empty()) all.insert(all.end(), {"--config", plan_config});
+    if (plan_no_cpu_limit) all.emplace_back("--no-cpu-limit");
     std::vector<char*> argv_plan{const_cast<char*>(path.c_str())};
     for (auto& a : all) argv_plan.push_back(const_cast<char*>(a.c_str()));
     argv_plan.push_back(nullptr);

@@ -138,12 +138,18 @@ void write_output(const vp::PlannerOutput& out, double solve_ms, vp::Strategy st
 
 }  // namespace
 
+constexpr double kNoCpuLimitS = 1e6;
+
 int main(int argc, char** argv) {
   CLI::App app{"vil-plan: plan one snapshot offline and print the decision and trajectory as JSON"};
   std::string snapshot_path;
   std::string config_path = std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml";
   app.add_option("snapshot", snapshot_path, "snapshot YAML or JSON")->required();
   app.add_option("--config", config_path, "planner configuration (weights, limits)")->capture_default_str();
+  bool no_cpu_limit = false;
+  app.add_flag("--no-cpu-limit", no_cpu_limit,
+               "solve to convergence however long it takes (the planner gives each solve 1 s of CPU): a replay on a "
+               "slower machine or under the sanitizers");
   CLI11_PARSE(app, argc, argv);
 
   auto config_file = ConfigReader::from_file(config_path);
@@ -174,6 +180,7 @@ int main(int argc, char** argv) {
                  config.core.lane_change_confirm_plans);
     config.core.lane_change_confirm_plans = 1;
   }
+  if (no_cpu_limit) config.core.nlp.max_cpu_time_s = kNoCpuLimitS;
   vp::PlannerCore core(config.core);
   const auto start = std::chrono::steady_clock::now();
   const auto out = core.plan(inputs);

@@ -306,9 +306,11 @@ double last_planned_s_m(const std::string& json) {
   return at == std::string::npos ? -1.0 : std::stod(json.substr(at + 6));
 }
 
+// Without the planner's 1 s CPU budget per solve: the sanitizer tier, on a
+// loaded machine, once took 1.6 s of CPU for the lane change here.
 TEST(LockstepRun, ASnapshotsAccelerationsReachTheLaneChangePrediction) {
-  const auto steady = run_command(bin("vil") + " plan " + snapshot_with_lane_1_car_ahead(0.0));
-  const auto braking = run_command(bin("vil") + " plan " + snapshot_with_lane_1_car_ahead(-3.0));
+  const auto steady = run_command(bin("vil") + " plan --no-cpu-limit " + snapshot_with_lane_1_car_ahead(0.0));
+  const auto braking = run_command(bin("vil") + " plan --no-cpu-limit " + snapshot_with_lane_1_car_ahead(-3.0));
   ASSERT_EQ(steady.exit_code, 0) << steady.output;
   ASSERT_EQ(braking.exit_code, 0) << braking.output;
   EXPECT_NE(steady.output.find("\"planner\":\"lane_change\""), std::string::npos) << steady.output;
