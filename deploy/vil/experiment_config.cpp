@@ -1,7 +1,5 @@
 #include "experiment_config.hpp"
 
-#include <fstream>
-
 #include "domain_pick.hpp"
 
 namespace vil::front {
@@ -33,11 +31,6 @@ core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& 
   }
   args.strategies = strategies;
   return status;
-}
-
-std::string resolve_config_path(const std::string& path, const std::string& deploy_dir) {
-  if (path.empty() || path.front() == '/' || std::ifstream(path).good()) return path;
-  return deploy_dir + "/" + path;
 }
 
 }  // namespace vil::front

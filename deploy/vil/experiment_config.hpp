@@ -19,8 +19,4 @@ inline const std::set<std::string> kExperimentStrategies = {"baseline", "propose
 // reported at once, by its path and value.
 core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& args);
 
-// A path as the configuration files take them: absolute, else relative to
-// the working directory if it names a file there, else relative to `deploy_dir`.
-std::string resolve_config_path(const std::string& path, const std::string& deploy_dir);
-
 }  // namespace vil::front

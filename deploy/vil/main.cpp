@@ -144,7 +144,7 @@ vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::str
   if (given("--first-domain")) e.first_domain = flags.first_domain;
   if (given("--duration-s")) e.duration_s = flags.duration_s;
   if (!e.planner_config.empty()) {
-    e.planner_config = vil::front::resolve_config_path(e.planner_config, VIL_DEPLOY_DIR);
+    e.planner_config = vil::config::resolve_config_path(e.planner_config, VIL_DEPLOY_DIR);
     if (!std::ifstream(e.planner_config).good()) {
       return vil::core::make_error("planner_config: no file '" + e.planner_config + "'");
     }
@@ -521,7 +521,7 @@ int main(int argc, char** argv) {
   op_cmd->add_option("--timeout-s", op_timeout_s, "how long to wait for the actuator unit")->capture_default_str();
   op_cmd->add_option("--name", op_name, "who asks (logged by the actuator unit)");
 
-  vil::front::ExperimentArgs exp;  // the flags; apply_experiment_flags puts the given ones over the YAML's
+  vil::front::ExperimentArgs exp;  // the flags; experiment_settings puts the given ones over the YAML's
   std::string exp_config = std::string(VIL_DEPLOY_DIR) + "/config/experiment.yaml";
   auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: every strategy on the same traffic seeds");
   exp_cmd->add_option("--config", exp_config, "the experiment's YAML; each flag below overrides its key")

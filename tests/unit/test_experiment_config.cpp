@@ -72,7 +72,7 @@ TEST(ExperimentConfig, TheShippedFileIsThePapersExperiment) {
 }
 
 TEST(ExperimentConfig, APathIsAbsoluteOrHereOrUnderDeploy) {
-  EXPECT_EQ(f::resolve_config_path("/etc/x.yaml", "/d"), "/etc/x.yaml");
-  EXPECT_EQ(f::resolve_config_path("no/such/file.yaml", "/d"), "/d/no/such/file.yaml");
-  EXPECT_EQ(f::resolve_config_path("", "/d"), "");
+  EXPECT_EQ(vil::config::resolve_config_path("/etc/x.yaml", "/d"), "/etc/x.yaml");
+  EXPECT_EQ(vil::config::resolve_config_path("no/such/file.yaml", "/d"), "/d/no/such/file.yaml");
+  EXPECT_EQ(vil::config::resolve_config_path("", "/d"), "");
 }

@@ -1,6 +1,7 @@
 #include "vil/config/config_reader.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace vil::config {
@@ -285,6 +286,11 @@ core::Status ConfigReader::finish() {
     message += "\n  - " + e;
   }
   return core::make_error(message);
+}
+
+std::string resolve_config_path(const std::string& path, const std::string& deploy_dir) {
+  if (path.empty() || path.front() == '/' || std::ifstream(path).good()) return path;
+  return deploy_dir + "/" + path;
 }
 
 }  // namespace vil::config

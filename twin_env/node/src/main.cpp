@@ -472,9 +472,7 @@ int main(int argc, char** argv) {
     return vil::node::refuse_to_start(options.error());
   }
   if (!scenario_override.empty()) {
-    // A relative path is taken from the working directory, else from deploy/.
-    const bool here = scenario_override.front() == '/' || std::ifstream(scenario_override).good();
-    config.scenario_path = here ? scenario_override : std::string(VIL_DEPLOY_DIR) + "/" + scenario_override;
+    config.scenario_path = vil::config::resolve_config_path(scenario_override, VIL_DEPLOY_DIR);
   }
   if (!vehicle_link_override.empty()) {
     config.vehicle_link = vehicle_link_override;

@@ -74,4 +74,8 @@ class ConfigReader {
   std::shared_ptr<Shared> shared_;
 };
 
+// A path given on a command line: absolute, else relative to the working
+// directory if it names a file there, else relative to `deploy_dir`.
+std::string resolve_config_path(const std::string& path, const std::string& deploy_dir);
+
 }  // namespace vil::config
