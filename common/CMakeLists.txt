@@ -15,7 +15,7 @@ target_include_directories(vil_log PUBLIC log/include)
 target_link_libraries(vil_log PUBLIC spdlog::spdlog)
 vil_target_defaults(vil_log)
 
-add_library(vil_dds STATIC dds/src/json_writer.cpp dds/src/topics.cpp dds/src/participant.cpp dds/src/security_policy.cpp ${VIL_MSG_REFLECT_SOURCE})
+add_library(vil_dds STATIC dds/src/json_writer.cpp dds/src/topics.cpp dds/src/participant.cpp dds/src/content_filters.cpp dds/src/security_policy.cpp ${VIL_MSG_REFLECT_SOURCE})
 add_dependencies(vil_dds vil_msg_reflect_gen)
 set_source_files_properties(${VIL_MSG_REFLECT_SOURCE} PROPERTIES GENERATED TRUE)
 target_include_directories(vil_dds PUBLIC dds/include)

@@ -7,6 +7,7 @@ experiment:
   first_seed: 1             # the seeds are first_seed .. first_seed + runs - 1, the same for every strategy
   strategies: [baseline, proposed]  # baseline | proposed | selector_only | energy_only; the first is the reference
   jobs: 2                   # runs at a time (one per core)
+  cpu_per_run: true         # each of those runs on CPUs of its own (the allowed CPUs split into `jobs` groups)
   duration_s: 1500          # simulated seconds at most per run; a run ends when the ego reaches its route end
   first_domain: 150         # runs take free DDS domains of first_domain .. first_domain + 79
   scenario: ""              # "" = the twin's configured scenario (config/twin.yaml)

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   if (!options) {
     return vil::node::refuse_to_start(options.error());
   }
+  options.value().receive_every_tick = !is_excluded(vil::dds::topic::kClockTick);
   auto recording = vil::recording::RecordingWriter::create(output);
   if (!recording) {
     return vil::node::refuse_to_start(recording.error());
@@ -54,18 +55,21 @@ int main(int argc, char** argv) {
   for (const auto& spec : vil::dds::kTopics) {
     auto& participant = runtime.value()->participant();
     // Topics the runtime already reads (heartbeat, clock/tick) are tapped, not read twice.
+    // An excluded topic is still subscribed to (every process of a run waits
+    // for the recorder to match each of its writers), but its writers send
+    // the recorder none of its samples.
+    std::optional<vil::dds::ReaderFilter> no_sample;
+    if (is_excluded(spec.name)) no_sample = vil::dds::ReaderFilter{vil::dds::kNoSampleFilter, "excluded"};
     vil::core::Result<vil::dds::ReaderBase*> reader = participant.find_reader(spec.name);
     if (reader.value() == nullptr) {
-      reader = participant.generic_reader(spec.name, "recorder/" + std::string(spec.name));
+      reader = participant.generic_reader(spec.name, "recorder/" + std::string(spec.name), no_sample);
     }
     if (!reader) {
-      reader = participant.generic_reader(spec.name, "recorder");
+      reader = participant.generic_reader(spec.name, "recorder", no_sample);
     }
     if (!reader) {
       return vil::node::refuse_to_start(reader.error());
     }
-    // An excluded topic is still read (every process of a run waits for the
-    // recorder to match each of its writers), not written.
     if (is_excluded(spec.name)) continue;
     auto topic_id = rec.add_topic(std::string(spec.name), std::string(spec.type_name));
     if (!topic_id) {

@@ -225,6 +225,7 @@ class DrillRun {
                    std::move(args),
                    paths_.log_dir + "/" + spec_.name + "." + name + ".log",
                    spec_.three_computers ? three_computers::host_of(name) : "",
+                   {},
                    {}};
     if (!sup_.start(spec)) return core::make_error("cannot start " + name);
     return core::Ok{};
@@ -263,6 +264,7 @@ class DrillRun {
                      std::string(VIL_DEPLOY_DIR) + "/scenarios/corridor_1km/signal_plan.yaml", "--lights", "J1"},
                     paths_.log_dir + "/" + spec_.name + ".vil-rsu.log",
                     "",
+                    {},
                     {}};
       if (spec_.injection == Injection::kClockJump) rsu.env = faketime_env();
       if (!sup_.start(rsu)) return core::make_error("cannot start vil-rsu");

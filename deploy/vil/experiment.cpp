@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "actuator.h"
+#include "cpu_slots.hpp"
 #include "cpu_split.hpp"
 #include "domain_pick.hpp"
 #include "localization.h"
@@ -37,11 +38,11 @@ namespace {
 constexpr std::string_view kUnmeasuredTopics = "clock/tick,clock/ack";
 constexpr int kDomainsPerExperiment = 80;
 
-// The domains of the runs started and not yet measured.
-std::vector<int> domains_of_running(const std::vector<int>& domain_of_run, const std::vector<bool>& measured) {
+// What the runs started and not yet measured hold (their DDS domains, their CPU slots).
+std::vector<int> held_by_running(const std::vector<int>& held_by_run, const std::vector<bool>& measured) {
   std::vector<int> running;
-  for (std::size_t k = 0; k < domain_of_run.size(); ++k) {
-    if (domain_of_run[k] >= 0 && !measured[k]) running.push_back(domain_of_run[k]);
+  for (std::size_t k = 0; k < held_by_run.size(); ++k) {
+    if (held_by_run[k] >= 0 && !measured[k]) running.push_back(held_by_run[k]);
   }
   return running;
 }
@@ -401,6 +402,8 @@ int cmd_experiment(const ExperimentArgs& args) {
   std::vector<std::chrono::steady_clock::time_point> started(plans.size());
   std::vector<bool> measured(plans.size(), false);
   std::vector<int> domain_of_run(plans.size(), -1);
+  std::vector<int> slot_of_run(plans.size(), -1);
+  const std::vector<int> cpus = args.cpu_per_run ? allowed_cpus().value_or(std::vector<int>{}) : std::vector<int>{};
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0;
   while (done < plans.size() && !node::stop_requested()) {
@@ -408,13 +411,14 @@ int cmd_experiment(const ExperimentArgs& args) {
          ++next) {
       const auto& p = plans[next];
       const auto domain = pick_free_domain(args.first_domain, domain_count, static_cast<int>(next),
-                                           domains_of_running(domain_of_run, measured), domain_in_use_on_host);
+                                           held_by_running(domain_of_run, measured), domain_in_use_on_host);
       if (!domain) {
         spdlog::error("experiment: every DDS domain of {}-{} is in use on this host (another run or test?)",
                       args.first_domain, args.first_domain + domain_count - 1);
         return 2;
       }
       domain_of_run[next] = *domain;
+      slot_of_run[next] = free_slot(held_by_running(slot_of_run, measured), args.jobs).value_or(0);
       ChildSpec spec{
           "vil",
           {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed), "--record",
@@ -422,7 +426,8 @@ int cmd_experiment(const ExperimentArgs& args) {
            "--duration-s", std::to_string(args.duration_s), "--domain", std::to_string(*domain)},
           p.stem + ".log",
           "",
-          {}};
+          {},
+          cpus_of_slot(cpus, args.jobs, slot_of_run[next])};
       if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
       if (!args.planner_config.empty()) spec.args.insert(spec.args.end(), {"--planner-config", args.planner_config});
       std::remove((p.stem + ".db").c_str());
@@ -452,6 +457,12 @@ int cmd_experiment(const ExperimentArgs& args) {
                               " stops, " + fixed(r.metrics.mpge, 1) + " MPGe"
                         : r.error)
                 << " (" << fixed(r.wall_s, 0) << " s wall)" << std::endl;
+    }
+    if (!cpus.empty() && sup.children().size() == plans.size() && plans.size() - done < std::size_t(args.jobs)) {
+      for (std::size_t k = 0; k < plans.size(); ++k) {
+        if (measured[k] || sup.children()[k].exited) continue;
+        (void)move_tree_affinity(sup.children()[k].pid, cpus_of_slot(cpus, args.jobs, slot_of_run[k]), cpus);
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }

@@ -17,10 +17,11 @@ struct ExperimentArgs {
   int runs = 4;
   int first_seed = 1;
   std::vector<std::string> strategies = {"baseline", "proposed"};
-  std::string dir;         // recordings, summaries and logs; empty: build/runs/experiment-<time>
-  std::string json;        // also write the table here
-  int jobs = 2;            // runs at once
-  int first_domain = 150;  // runs take free domains of first_domain to first_domain + 79
+  std::string dir;          // recordings, summaries and logs; empty: build/runs/experiment-<time>
+  std::string json;         // also write the table here
+  int jobs = 2;             // runs at once
+  bool cpu_per_run = true;  // each of the `jobs` runs on CPUs of its own (cpus_of_slot)
+  int first_domain = 150;   // runs take free domains of first_domain to first_domain + 79
   double duration_s = 1500.0;
   bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
   std::string report;         // the HTML report's folder; empty: DIR/report

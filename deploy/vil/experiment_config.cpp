@@ -16,6 +16,7 @@ core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& 
   args.runs = static_cast<int>(e.integer("runs", 1, kMaxSeeds));
   args.first_seed = static_cast<int>(e.integer("first_seed", 0, 1'000'000));
   args.jobs = static_cast<int>(e.integer("jobs", 1, kMaxJobs));
+  args.cpu_per_run = e.flag("cpu_per_run");
   args.duration_s = e.number("duration_s", 1.0, 86'400.0);
   args.first_domain = static_cast<int>(e.integer("first_domain", 0, kLastDdsDomain));
   args.scenario = e.text("scenario");

@@ -39,6 +39,7 @@ class LatencyRun {
                 std::move(args),
                 a_.dir + "/" + tag + ".log",
                 a_.three_computers ? three_computers::host_of(tag) : "",
+                {},
                 {}};
     if (sup_.start(s)) return true;
     spdlog::error("latency: cannot start {}", process);

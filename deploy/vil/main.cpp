@@ -87,7 +87,7 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
   }
   std::vector<ChildSpec> specs;
   for (const auto& p : processes) {
-    ChildSpec s{p, common, "", "", {}};
+    ChildSpec s{p, common, "", "", {}, {}};
     if (p == "vil-twin") {
       if (a.mode == "lockstep") {
         s.args.insert(s.args.end(), {"--duration-s", std::to_string(a.duration_s)});
@@ -141,6 +141,7 @@ vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::str
   if (given("--scenario")) e.scenario = flags.scenario;
   if (given("--planner-config")) e.planner_config = flags.planner_config;
   if (given("--jobs")) e.jobs = flags.jobs;
+  if (given("--cpu-per-run")) e.cpu_per_run = flags.cpu_per_run;
   if (given("--first-domain")) e.first_domain = flags.first_domain;
   if (given("--duration-s")) e.duration_s = flags.duration_s;
   if (!e.planner_config.empty()) {
@@ -212,6 +213,7 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
                std::to_string(duration_s)},
               "",
               "",
+              {},
               {}};
   if (!sup.start(s)) {
     return 2;
@@ -540,6 +542,8 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("--measure-only", exp.measure_only,
                     "measure the runs already recorded in --record DIR again, without running them");
   exp_cmd->add_option("--jobs", exp.jobs, "runs at a time")->check(CLI::Range(1, 16));
+  exp_cmd->add_option("--cpu-per-run", exp.cpu_per_run,
+                      "true: each of the --jobs runs on CPUs of its own; false: every run on any CPU");
   exp_cmd
       ->add_option("--first-domain", exp.first_domain,
                    "runs take free DDS domains of first-domain to first-domain + 79 (at most 232)")

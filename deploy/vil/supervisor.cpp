@@ -1,6 +1,7 @@
 #include "supervisor.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -48,6 +49,9 @@ bool Supervisor::start(const ChildSpec& spec) {
   for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
   for (const auto& e : spec.env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  for (int cpu : spec.cpus) CPU_SET(cpu, &cpus);
   const pid_t pid = fork();
   if (pid < 0) {
     return false;
@@ -59,6 +63,10 @@ bool Supervisor::start(const ChildSpec& spec) {
         dup2(fd, STDOUT_FILENO);
         dup2(fd, STDERR_FILENO);
       }
+    }
+    if (!spec.cpus.empty() && sched_setaffinity(0, sizeof cpus, &cpus) != 0) {
+      std::fprintf(stderr, "vil: cannot hold %s to its CPUs (running on any): %s\n", path.c_str(),
+                   std::strerror(errno));
     }
     execve(path.c_str(), argv.data(), envp.data());
     std::fprintf(stderr, "vil: cannot execute %s: %s\n", path.c_str(), std::strerror(errno));

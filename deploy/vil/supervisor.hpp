@@ -13,6 +13,7 @@ struct ChildSpec {
   std::string log_path;          // stdout and stderr go here when set (else to ours)
   std::string netns;             // run inside this network namespace (`ip netns exec`) when set
   std::vector<std::string> env;  // "NAME=value" entries added to the inherited environment
+  std::vector<int> cpus;         // when set, the child and every process it starts run on these CPUs only
 };
 
 struct Child {

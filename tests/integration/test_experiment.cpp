@@ -151,7 +151,8 @@ TEST(ExperimentConfig, TheExperimentsYamlSetsTheRunsAndItsPlannerYamlReachesEver
   slow.replace(limit, std::string("speed_limit_mps: 13.9").size(), "speed_limit_mps: 5.0");
   write_text(dir + "/slow_planner.yaml", slow);
   write_text(dir + "/experiment.yaml",
-             "experiment:\n  runs: 1\n  first_seed: 2\n  strategies: [baseline]\n  jobs: 1\n  duration_s: 15\n"
+             "experiment:\n  runs: 1\n  first_seed: 2\n  strategies: [baseline]\n  jobs: 1\n  cpu_per_run: true\n  "
+             "duration_s: 15\n"
              "  first_domain: 136\n  scenario: scenarios/short.yaml\n  planner_config: " +
                  dir + "/slow_planner.yaml\n");
   const auto r = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -108,6 +109,28 @@ TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessThatWorksOnThemAndEv
     EXPECT_TRUE(acked[process].count(1)) << process << " did not work on tick 1";
   }
 
+  // Each tick lists as working exactly the processes that acknowledged it:
+  // the ones the master waits for, and the only ones its content filter lets
+  // the tick reach (a recorder that records clock/tick still gets them all).
+  std::size_t ticks_checked = 0;
+  ASSERT_TRUE(reader.value()
+                  ->for_each("clock/tick",
+                             [&](const vil::recording::RecordedSample& s) {
+                               vil::msg::ClockTick tick;
+                               EXPECT_TRUE(vil::dds::from_cdr(s.data, tick));
+                               if (tick.tick() < 2 || tick.tick() > 1000) return true;
+                               std::set<std::string> ackers;
+                               for (const auto& [process, ticks] : acked) {
+                                 if (ticks.count(tick.tick())) ackers.insert(process);
+                               }
+                               EXPECT_EQ(std::set<std::string>(tick.working().begin(), tick.working().end()), ackers)
+                                   << "tick " << tick.tick();
+                               ++ticks_checked;
+                               return true;
+                             })
+                  .ok());
+  EXPECT_EQ(ticks_checked, 999u);
+
   // Every topic that has a writer in this run carried samples, each writer's
   // sequence numbers strictly increasing with no gap.
   const std::set<std::string> expected = {
@@ -131,6 +154,35 @@ TEST(LockstepRun, ThousandTicksAreAcknowledgedByEveryProcessThatWorksOnThemAndEv
   EXPECT_EQ(count["clock/tick"], 1002u);  // handshake 0, ticks 1..1000, closing tick
   // 20 Hz: the first at tick 1 (0.01 s), then every 50 ms from 0.05 s to 10.0 s.
   EXPECT_EQ(count["control/command"], 201u);
+  vil::test::remove_recording(path);
+}
+
+namespace {
+
+// "topic <name> received <n>" from the summary `process` logs at exit.
+std::uint64_t received(const std::string& log, const std::string& process, const std::string& topic) {
+  std::smatch m;
+  const std::regex line("\\[" + process + "\\] \\[info\\] topic " + topic + " +received +([0-9]+)");
+  return std::regex_search(log, m, line) ? std::stoull(m[1]) : UINT64_MAX;
+}
+
+}  // namespace
+
+// A follower receives only the ticks it works on; the recorder, none of the
+// samples of a topic it leaves out (its readers still match their writers).
+TEST(LockstepRun, AFollowerReceivesOnlyTheTicksItWorksOnAndTheRecorderNoneOfAnExcludedTopic) {
+  const auto path = vil::test::temp_file("filtered", ".db");
+  vil::test::remove_recording(path);
+  const auto r = run_command(bin("vil") + " run --mode lockstep --scenario " + VIL_DEPLOY_DIR +
+                             "/scenarios/short.yaml --duration-s 2 --seed 1 --domain 39 --record " + path +
+                             " --record-exclude clock/tick,clock/ack");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(received(r.output, "vil-actuator", "clock/tick"), 202u) << "ticks 0..201: it works on every one";
+  // The handshake, tick 1, every fifth tick to 200 and the closing tick 201.
+  EXPECT_EQ(received(r.output, "vil-planner", "clock/tick"), 43u) << r.output;
+  EXPECT_LE(received(r.output, "vil-recorder", "clock/tick"), 6u) << r.output;
+  EXPECT_EQ(received(r.output, "vil-recorder", "clock/ack"), 0u) << r.output;
+  EXPECT_GT(received(r.output, "vil-twin", "clock/ack"), 202u) << "the master still hears every ack";
   vil::test::remove_recording(path);
 }
 

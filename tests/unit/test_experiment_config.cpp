@@ -13,7 +13,7 @@ namespace {
 
 std::string experiment_yaml(const std::string& strategies, const std::string& runs = "10") {
   return "experiment:\n  runs: " + runs + "\n  first_seed: 5\n  strategies: " + strategies +
-         "\n  jobs: 1\n  duration_s: 900\n  first_domain: 160\n  scenario: scenarios/short.yaml\n"
+         "\n  jobs: 1\n  cpu_per_run: false\n  duration_s: 900\n  first_domain: 160\n  scenario: scenarios/short.yaml\n"
          "  planner_config: weights.yaml\n";
 }
 
@@ -32,6 +32,7 @@ TEST(ExperimentConfig, EveryKeyOfTheFileSetsItsSetting) {
   EXPECT_EQ(args.first_seed, 5);
   EXPECT_EQ(args.strategies, (std::vector<std::string>{"energy_only", "proposed"}));
   EXPECT_EQ(args.jobs, 1);
+  EXPECT_FALSE(args.cpu_per_run);
   EXPECT_DOUBLE_EQ(args.duration_s, 900.0);
   EXPECT_EQ(args.first_domain, 160);
   EXPECT_EQ(args.scenario, "scenarios/short.yaml");
@@ -69,6 +70,7 @@ TEST(ExperimentConfig, TheShippedFileIsThePapersExperiment) {
   EXPECT_EQ(args.strategies, (std::vector<std::string>{"baseline", "proposed"}));
   EXPECT_EQ(args.scenario, "");
   EXPECT_EQ(args.planner_config, "");
+  EXPECT_TRUE(args.cpu_per_run);
 }
 
 TEST(ExperimentConfig, APathIsAbsoluteOrHereOrUnderDeploy) {

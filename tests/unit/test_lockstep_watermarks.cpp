@@ -23,8 +23,19 @@ class Ref {
   std::uint64_t seq_;
 };
 
+// The accessors of an IDL-generated ClockTick that works_on_tick reads.
+struct Tick {
+  std::uint64_t number = 0;
+  bool closing = false;
+  std::vector<std::string> listed;
+  std::uint64_t tick() const { return number; }
+  bool final_tick() const { return closing; }
+  const std::vector<std::string>& working() const { return listed; }
+};
+
 using vil::core::first_tick_at_or_after;
 using vil::core::raise_watermark;
+using vil::core::works_on_tick;
 
 TEST(LockstepWatermarks, KeepsTheNewestSampleOfEachSourceAndTopic) {
   std::vector<Ref> marks;
@@ -61,6 +72,15 @@ TEST(LockstepWatermarks, ATaskDueBetweenTicksRunsInTheNextTick) {
   EXPECT_EQ(first_tick_at_or_after(50'000'000, kStep), 5u);  // exactly on a tick
   EXPECT_EQ(first_tick_at_or_after(50'000'001, kStep), 6u);
   EXPECT_EQ(first_tick_at_or_after(3'000'000, kStep), 1u);  // a phase inside the first period
+}
+
+TEST(LockstepWatermarks, AProcessWorksOnTheTicksThatListItAndOnTheFirstAndLast) {
+  const std::string planner = "vil-planner";
+  EXPECT_TRUE(works_on_tick(Tick{7, false, {"vil-actuator", "vil-planner"}}, planner));
+  EXPECT_FALSE(works_on_tick(Tick{8, false, {"vil-actuator"}}, planner));
+  EXPECT_FALSE(works_on_tick(Tick{9, false, {}}, planner));
+  EXPECT_TRUE(works_on_tick(Tick{0, false, {}}, planner)) << "the start-up handshake is everyone's";
+  EXPECT_TRUE(works_on_tick(Tick{9, true, {}}, planner)) << "the closing tick is everyone's";
 }
 
 }  // namespace

@@ -14,10 +14,12 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fstream>
 #include <mutex>
 
+#include "content_filters.hpp"
 #include "vil/dds/cdr.hpp"
 
 namespace vil::dds {
@@ -142,7 +144,7 @@ void ReaderBase::deliver_released() {
 void ReaderBase::note_sequence(const msg::Header& header) {
   for (auto& [source, last] : last_sequence_by_source_) {
     if (source == header.source()) {
-      if (header.sequence_number() > last + 1) {
+      if (!filtered_ && header.sequence_number() > last + 1) {
         gaps_ += header.sequence_number() - last - 1;
       }
       last = std::max(last, header.sequence_number());
@@ -257,6 +259,12 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
   if (self->participant_ == nullptr) {
     return core::make_error("cannot create the DDS participant on domain " + std::to_string(options.domain_id));
   }
+  for (const char* filter_class : {kWorkingProcessFilter, kNoSampleFilter}) {
+    if (self->participant_->register_content_filter_factory(filter_class, &content_filter_factory()) !=
+        ReturnCode_t::RETCODE_OK) {
+      return core::make_error(std::string("cannot register the DDS content filter ") + filter_class);
+    }
+  }
   self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
@@ -360,7 +368,8 @@ core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::s
 }
 
 core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name, const std::string& type_name,
-                                                     const std::string& reader_profile) {
+                                                     const std::string& reader_profile,
+                                                     const std::optional<ReaderFilter>& filter) {
   auto topic = resolve_topic(topic_name, type_name);
   if (!topic) {
     return topic.error();
@@ -372,7 +381,17 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
     return core::make_error(options_.qos_file + ": no data_reader profile '" + profile + "'");
   }
   if (!options_.reader_deadlines) qos.deadline().period = eprosima::fastrtps::c_TimeInfinite;
-  auto* reader = subscriber_->create_datareader(topic.value().topic, qos);
+  fdds::TopicDescription* described = topic.value().topic;
+  if (filter) {
+    described = participant_->create_contentfilteredtopic(std::string(spec->name) + "|" + filter->expression,
+                                                          topic.value().topic, filter->expression, {},
+                                                          filter->class_name.c_str());
+    if (described == nullptr) {
+      return core::make_error("cannot create the DDS content filter " + filter->class_name + " '" + filter->expression +
+                              "' on '" + std::string(spec->name) + "'");
+    }
+  }
+  auto* reader = subscriber_->create_datareader(described, qos);
   if (reader == nullptr) {
     return core::make_error("cannot create the DDS reader for '" + std::string(spec->name) + "'");
   }
@@ -381,11 +400,13 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
   const MessageTypeInfo* info = topic.value().info;
   auto* type = participant_->find_type(info->type_name).get();
   readers_.push_back(std::make_unique<ReaderBase>(*spec, *info, type, reader, clock_));
+  readers_.back()->filtered_ = filter.has_value();
   return readers_.back().get();
 }
 
-core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_name, const std::string& reader_profile) {
-  return create_reader(topic_name, "", reader_profile);
+core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_name, const std::string& reader_profile,
+                                                      const std::optional<ReaderFilter>& filter) {
+  return create_reader(topic_name, "", reader_profile, filter);
 }
 
 void Participant::wait(std::int64_t timeout_ns) {

@@ -179,7 +179,10 @@ core::Status NodeRuntime::wire() {
     });
     return core::Ok{};
   }
-  auto tick_reader = participant_->reader<msg::ClockTick>(dds::topic::kClockTick);
+  std::optional<dds::ReaderFilter> only_working_ticks;
+  if (!options_.receive_every_tick)
+    only_working_ticks = dds::ReaderFilter{dds::kWorkingProcessFilter, options_.process};
+  auto tick_reader = participant_->reader<msg::ClockTick>(dds::topic::kClockTick, only_working_ticks);
   auto ack_writer = participant_->writer<msg::ClockAck>(dds::topic::kClockAck);
   if (!tick_reader || !ack_writer) {
     return core::make_error(!tick_reader ? tick_reader.error().message : ack_writer.error().message);
@@ -247,7 +250,8 @@ bool NodeRuntime::manifest_satisfied(const std::vector<msg::SampleRef>& manifest
     }
     // Every reader of the topic must hold the sample (the recorder has two on some topics).
     for (const auto& reader : participant_->readers()) {
-      if (reader->spec().name == ref.topic() && reader->last_sequence_from(ref.source()) < ref.sequence_number()) {
+      if (reader->spec().name == ref.topic() && !reader->filtered() &&
+          reader->last_sequence_from(ref.source()) < ref.sequence_number()) {
         if (waiting_for != nullptr) {
           *waiting_for = ref.topic() + " #" + std::to_string(ref.sequence_number()) + " from " + ref.source();
         }
@@ -491,6 +495,10 @@ int NodeRuntime::run_lockstep_master() {
     manifest.clear();
     awaited_ack_tick_ = k;
     acked_by_.clear();
+    tick_.working().clear();
+    for (const auto& p : peers) {
+      if (awaits_ack_from(p)) tick_.working().push_back(p);
+    }
     tick_writer_->publish(tick_);
     participant_->publications().clear();
     if (!wait_until(all_acked, options_.lockstep_timeout_s, missing_acks, WakeOn::kProtocolSample)) {

@@ -29,6 +29,15 @@ void raise_watermark(std::vector<Ref>& marks, const Ref& ref) {
   marks.insert(it, ref);
 }
 
+// Whether `process` works on `tick` (`Tick`: the IDL's ClockTick): every
+// process works on the start-up tick 0 and on the closing tick; between them,
+// those the master lists as working.
+template <class Tick, class Name>
+bool works_on_tick(const Tick& tick, const Name& process) {
+  if (tick.tick() == 0 || tick.final_tick()) return true;
+  return std::find(tick.working().begin(), tick.working().end(), process) != tick.working().end();
+}
+
 // The first tick whose time (tick * step_ns) is at or after t_ns: the tick in
 // which a task next due at t_ns runs.
 inline std::uint64_t first_tick_at_or_after(std::int64_t t_ns, std::int64_t step_ns) {

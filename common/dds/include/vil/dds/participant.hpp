@@ -73,6 +73,9 @@ class ReaderBase {
   // Highest sequence number received from the writer in process `source` (0: none yet).
   std::uint64_t last_sequence_from(std::string_view source) const;
   const metrics::LatencyHistogram& latency() const { return latency_; }
+  // A filtered reader holds only what its filter passes: no manifest waits for it.
+  bool filtered() const { return filtered_; }
+  // Samples missing between two received from one writer; 0 for a filtered reader, which misses them by design.
   std::uint64_t sequence_gaps() const { return gaps_; }
   int matched_writers() const;
   // The deadline this reader requests of its writers; nullopt: none.
@@ -127,6 +130,7 @@ class ReaderBase {
   std::vector<std::pair<std::string, std::uint64_t>> last_sequence_by_source_;
   metrics::LatencyHistogram latency_;
   bool gated_ = false;
+  bool filtered_ = false;
   std::deque<HeldSample> held_;
   std::vector<std::pair<std::string, std::uint64_t>> release_mark_by_source_;
 };
@@ -196,6 +200,22 @@ class Writer : public WriterBase {
   const core::Clock& clock_;
 };
 
+// A reader that receives only the samples of its topic that a content filter
+// passes. Fast DDS evaluates the filter in the writer where it can (between
+// participants over shared memory or UDP unicast), so a sample that fails it
+// is never sent to that reader.
+struct ReaderFilter {
+  std::string class_name;  // kWorkingProcessFilter, the one every participant registers
+  std::string expression;
+};
+// On clock/tick: the ticks on which the process named by the expression works
+// (core::works_on_tick).
+inline constexpr const char* kWorkingProcessFilter = "VIL_WORKING_PROCESS";
+// On any topic: no sample. The reader still matches every writer (a run's
+// start-up handshake counts them); the recorder's reader of a topic it does
+// not record.
+inline constexpr const char* kNoSampleFilter = "VIL_NO_SAMPLE";
+
 struct ParticipantOptions {
   std::string process;
   int domain_id = 0;
@@ -247,8 +267,8 @@ class Participant {
   }
 
   template <class T>
-  core::Result<Reader<T>> reader(std::string_view topic_name) {
-    auto r = create_reader(topic_name, std::string(msg_reflect::MessageTraits<T>::type_name));
+  core::Result<Reader<T>> reader(std::string_view topic_name, const std::optional<ReaderFilter>& filter = {}) {
+    auto r = create_reader(topic_name, std::string(msg_reflect::MessageTraits<T>::type_name), "", filter);
     if (!r) {
       return r.error();
     }
@@ -257,7 +277,8 @@ class Participant {
 
   // A reader of whatever type the topic table names, with the QoS of
   // `reader_profile` (the recorder uses its own KEEP_ALL profile).
-  core::Result<ReaderBase*> generic_reader(std::string_view topic_name, const std::string& reader_profile);
+  core::Result<ReaderBase*> generic_reader(std::string_view topic_name, const std::string& reader_profile,
+                                           const std::optional<ReaderFilter>& filter = {});
 
   // Blocks until a reader has data, wake() is called, or timeout_ns passes.
   void wait(std::int64_t timeout_ns);
@@ -296,7 +317,8 @@ class Participant {
   core::Result<ResolvedTopic> resolve_topic(std::string_view topic_name, const std::string& type_name);
   core::Result<WriterEntity> create_writer_entity(std::string_view topic_name, const std::string& type_name);
   core::Result<ReaderBase*> create_reader(std::string_view topic_name, const std::string& type_name,
-                                          const std::string& reader_profile = "");
+                                          const std::string& reader_profile = "",
+                                          const std::optional<ReaderFilter>& filter = {});
   core::Result<eprosima::fastdds::dds::Topic*> topic_for(const TopicSpec& spec, const MessageTypeInfo& info);
   // Waits on `waitset`, then clears the guard condition that wake() raised.
   void wait_on(const eprosima::fastdds::dds::WaitSet& waitset, std::int64_t timeout_ns);

@@ -46,6 +46,9 @@ struct RuntimeOptions {
   double heartbeat_rate_hz = 1.0;
   double lockstep_timeout_s = 10.0;
   double discovery_timeout_s = 10.0;
+  // Lockstep follower: also receive the ticks it skips (a recorder that
+  // records clock/tick); otherwise a content filter keeps them from it.
+  bool receive_every_tick = false;
   // Time master only: lockstep step and run length; 0 duration = until stopped.
   bool time_master = false;
   double step_s = 0.01;
