@@ -131,14 +131,18 @@ class TwinNode {
     // Lockstep runs a tick's tasks in registration order: a phase would move them to the next tick.
     const std::int64_t world_phase_ns =
         runtime_.options().mode == vil::node::TimeMode::kRealtime ? vil::core::s_to_ns(config_.world_phase_s) : 0;
+    // Real time: the SUMO step and its outputs run on a thread of their own,
+    // so that the main thread takes every sample (heartbeats, spat/actual)
+    // as it arrives, not after a step.
     runtime_.add_periodic(
-        "world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); }, world_phase_ns);
+        "world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); }, world_phase_ns, kWorldThread);
     runtime_.add_periodic(
-        "spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); }, world_phase_ns);
-    // Localization reads the virtual vehicle's truth: it runs where the vehicle does.
+        "spat", config_.spat_rate_hz, [this](std::int64_t now) { publish_spat(now); }, world_phase_ns, kWorldThread);
+    // Localization reads the ego's truth: it runs where the vehicle is stepped
+    // (without a CAN link, in the world step).
     runtime_.add_periodic(
         "localization", config_.localization_rate_hz, [this](std::int64_t /*now*/) { publish_localization(); }, 0,
-        channel_ ? kVehicleThread : "");
+        channel_ ? kVehicleThread : kWorldThread);
     return vil::core::Ok{};
   }
 
@@ -194,7 +198,11 @@ class TwinNode {
     if (!reader) {
       return reader.error();
     }
-    reader.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) { take_actual(m); });
+    reader.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) {
+      actual_received_.report = m;
+      ++actual_received_.count;
+      actual_feed_.publish(actual_received_);
+    });
     for (auto& a : actual_) {
       a.last_valid_ns = runtime_.clock().now_ns();  // one stale period of grace from the start
     }
@@ -226,6 +234,12 @@ class TwinNode {
   // Before each SUMO step: apply the latest report of every actual light, and
   // mark a light whose feed has been silent for kActualStaleNs unavailable.
   void follow_actual_lights(std::int64_t now_ns) {
+    if (actual_.empty()) return;
+    const auto& latest = actual_feed_.read();
+    if (latest.count != actual_taken_) {
+      actual_taken_ = latest.count;
+      take_actual(latest.report);
+    }
     for (auto& a : actual_) {
       if (a.has_pending) {
         a.has_pending = false;
@@ -417,8 +431,17 @@ class TwinNode {
   vil::twin::Scenario scenario_;
   std::unique_ptr<vil::twin::SumoWorld> world_;
   static constexpr const char* kVehicleThread = "vehicle";
+  static constexpr const char* kWorldThread = "world";
+  // spat/actual, from the main thread (its reader) to the world step's; count: reports received so far.
+  struct ActualReport {
+    std::uint64_t count = 0;
+    vil::msg::Spat report;
+  };
+  ActualReport actual_received_;
+  vil::core::LatestValue<ActualReport> actual_feed_;
+  std::uint64_t actual_taken_ = 0;
   // The ego's pose where the vehicle is stepped (the vehicle thread with a
-  // CAN link, else the main one), and the copy the world step works from.
+  // CAN link, else the world step), and the copy the world step works from.
   EgoPose ego_{};
   EgoPose world_ego_{};
   vil::core::LatestValue<EgoPose> ego_to_world_;

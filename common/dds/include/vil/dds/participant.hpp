@@ -205,7 +205,7 @@ class Writer : public WriterBase {
 // participants over shared memory or UDP unicast), so a sample that fails it
 // is never sent to that reader.
 struct ReaderFilter {
-  std::string class_name;  // kWorkingProcessFilter, the one every participant registers
+  std::string class_name;  // kWorkingProcessFilter or kNoSampleFilter: every participant registers both
   std::string expression;
 };
 // On clock/tick: the ticks on which the process named by the expression works
