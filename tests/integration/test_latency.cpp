@@ -47,9 +47,15 @@ TEST(Latency, ThePingPongSleepsBetweenSamples) {
   EXPECT_NE(vil::test::read_file(ping_log).find("round trip: "), std::string::npos);
   EXPECT_GE(ping_cpu_s, 0.0);
   EXPECT_GE(pong_cpu_s, 0.0);
-  // Measured: about 0.1 CPU s each; the spinning pong took 1.2.
-  EXPECT_LT(ping_cpu_s, 0.5) << "3 s of ping at 100 Hz";
-  EXPECT_LT(pong_cpu_s, 0.5) << "4 s of pong at 100 Hz";
+  // Measured: about 0.15 CPU s each (0.55-0.8 s under ASan, most of it
+  // start-up, on 21 December); the spinning pong took 1.2 uninstrumented.
+#ifdef __SANITIZE_ADDRESS__
+  constexpr double kBoundS = 1.5;
+#else
+  constexpr double kBoundS = 0.5;
+#endif
+  EXPECT_LT(ping_cpu_s, kBoundS) << "3 s of ping at 100 Hz";
+  EXPECT_LT(pong_cpu_s, kBoundS) << "4 s of pong at 100 Hz";
 }
 
 TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
