@@ -19,10 +19,10 @@ std::vector<int> cpus_of_slot(const std::vector<int>& allowed, int slots, int sl
   return {allowed.begin() + static_cast<std::ptrdiff_t>(begin), allowed.begin() + static_cast<std::ptrdiff_t>(end)};
 }
 
-std::optional<std::vector<int>> allowed_cpus() {
+std::optional<std::vector<int>> allowed_cpus(pid_t pid) {
   cpu_set_t set;
   CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return std::nullopt;
+  if (sched_getaffinity(pid, sizeof set, &set) != 0) return std::nullopt;
   std::vector<int> cpus;
   for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
     if (CPU_ISSET(cpu, &set)) cpus.push_back(cpu);

@@ -16,8 +16,8 @@ namespace vil::front {
 // need no cross-CPU wake-up.
 std::vector<int> cpus_of_slot(const std::vector<int>& allowed, int slots, int slot);
 
-// The CPUs this process may run on (its affinity mask); nullopt if unreadable.
-std::optional<std::vector<int>> allowed_cpus();
+// The CPUs process or thread `pid` (0: the caller) may run on, its affinity mask; nullopt if unreadable.
+std::optional<std::vector<int>> allowed_cpus(pid_t pid = 0);
 
 // Moves the threads of process `root` and of the processes it started (and
 // theirs) that are held to exactly the CPUs `from` onto `to`; a thread held

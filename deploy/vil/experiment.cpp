@@ -439,12 +439,14 @@ int cmd_experiment(const ExperimentArgs& args) {
       started[next] = std::chrono::steady_clock::now();
     }
     sup.poll();
+    bool run_ended = false;
     for (std::size_t k = 0; k < sup.children().size(); ++k) {
       const auto& child = sup.children()[k];
       if (!child.exited || measured[k]) {
         continue;
       }
       measured[k] = true;
+      run_ended = true;
       auto& r = results[k];
       r.exit_code = child.exit_code;
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[k]).count();
@@ -458,7 +460,8 @@ int cmd_experiment(const ExperimentArgs& args) {
                         : r.error)
                 << " (" << fixed(r.wall_s, 0) << " s wall)" << std::endl;
     }
-    if (!cpus.empty() && sup.children().size() == plans.size() && plans.size() - done < std::size_t(args.jobs)) {
+    if (run_ended && !cpus.empty() && sup.children().size() == plans.size() &&
+        plans.size() - done < std::size_t(args.jobs)) {
       for (std::size_t k = 0; k < plans.size(); ++k) {
         if (measured[k] || sup.children()[k].exited) continue;
         (void)move_tree_affinity(sup.children()[k].pid, cpus_of_slot(cpus, args.jobs, slot_of_run[k]), cpus);

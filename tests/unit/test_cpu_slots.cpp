@@ -47,14 +47,7 @@ TEST(CpuSlots, ThisProcessMayRunOnAtLeastOneCpu) {
 namespace {
 
 std::vector<int> affinity_of(pid_t pid) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(pid, sizeof set, &set) != 0) return {};
-  std::vector<int> cpus;
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-    if (CPU_ISSET(cpu, &set)) cpus.push_back(cpu);
-  }
-  return cpus;
+  return f::allowed_cpus(pid).value_or(std::vector<int>{});
 }
 
 // A child held to `cpus` that starts a grandchild (which inherits them);
