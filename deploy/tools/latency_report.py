@@ -9,6 +9,8 @@ Baselines, measured in the same run on the same machine:
   - loop jitter: cyclictest at the actuator loop's period (wake-up latency).
 Goals (issue 8): per-topic p99 <= 1.5 x the DDS baseline's p99; end-to-end
 chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's p99.
+A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute)
+is decided by its few largest samples, so it is marked as such.
 """
 import argparse
 import json
@@ -19,6 +21,7 @@ STACK = ["vil-twin", "vil-planner", "vil-actuator"]
 TOPIC_GOAL = 1.5
 CHAIN_GOAL_US = 5000.0
 JITTER_GOAL = 2.0
+P99_MIN_SAMPLES = 1000  # ten samples above the p99
 
 
 def load(path):
@@ -80,6 +83,7 @@ def main():
             topics.append({"topic": t["topic"], "receiver": p, **{k: s[k] for k in
                            ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
                            "baseline_p99_us": base["p99_us"], "ratio_p99": ratio(s["p99_us"], base["p99_us"]),
+                           "p99_few_samples": s["count"] < P99_MIN_SAMPLES,
                            "buckets_us": t["latency"]["buckets_us"]})
         for l in m["loops"]:
             s = l["period_jitter"]["summary"]
@@ -127,7 +131,10 @@ def print_table(r):
     for t in sorted(r["topics"], key=lambda t: (t["topic"], t["receiver"])):
         print(f"{t['topic']:<20} {t['receiver']:<13} {t['count']:>7} {num(t['p50_us'], 8)} {num(t['p90_us'], 8)}"
               f" {num(t['p99_us'], 8)} {num(t['p99_9_us'], 8)} {num(t['max_us'], 8)} {num(t['baseline_p99_us'], 9)}"
-              f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}")
+              f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}{'*' if t['p99_few_samples'] else ''}")
+    if any(t["p99_few_samples"] for t in r["topics"]):
+        print(f"* p99 of fewer than {P99_MIN_SAMPLES} samples: its few largest samples decide it"
+              " (a longer --duration-s reads it better)")
     for c in r["chains"]:
         print(f"\nend-to-end chain {c['chain']}: {c['count']} cycles, p50 {c['p50_us']:.0f} us, p90 {c['p90_us']:.0f},"
               f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f}"

@@ -82,14 +82,10 @@ class LatencyRun {
       extra.insert(extra.end(), {"--metrics", a_.dir + "/" + p + ".json"});
       return extra;
     };
-    std::vector<std::string> twin_args = {"--scenario", "scenarios/short.yaml", "--can-bus", twin_can};
-    // One step below the control chain: the twin's publishing threads are
-    // not preempted between stamping a sample and sending it, yet its SUMO
-    // step never holds the planner or the actuator unit off a core.
-    if (a_.sched_fifo_priority > 1) {
-      twin_args.insert(twin_args.end(), {"--sched-fifo", std::to_string(a_.sched_fifo_priority - 1)});
-    }
-    if (!start("vil-twin", with("vil-twin", twin_args), "vil-twin") ||
+    // The twin runs its SUMO step one priority below (vil-twin's world
+    // thread), so that step never holds the planner or the actuator unit off a core.
+    const std::vector<std::string> twin_args = {"--scenario", "scenarios/short.yaml", "--can-bus", twin_can};
+    if (!start("vil-twin", with("vil-twin", with_sched_fifo(twin_args)), "vil-twin") ||
         !start("vil-planner", with("vil-planner", with_sched_fifo({})), "vil-planner") ||
         !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can})), "vil-actuator")) {
       return false;

@@ -597,8 +597,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   lat_cmd
       ->add_option("--sched-fifo", lat.sched_fifo_priority,
-                   "run the planner, the actuator unit, the ping-pong and cyclictest SCHED_FIFO at this priority, "
-                   "and the twin one below")
+                   "run the stack, the ping-pong and cyclictest SCHED_FIFO at this priority (the twin's SUMO step "
+                   "one below)")
       ->check(CLI::Range(1, 99));
 
   CLI11_PARSE(app, argc, argv);

@@ -72,6 +72,20 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
     EXPECT_NE(json.find("\"topic\": \"" + std::string(topic) + "\""), std::string::npos) << topic;
   }
   EXPECT_NE(json.find("\"ratio_p99\""), std::string::npos);
+  // A p99 of fewer than 1000 samples is marked: the 1 Hz heartbeat's in 10 s always.
+  const std::string topics = json.substr(0, json.find("\"chains\""));
+  const std::string few_key = "\"p99_few_samples\": ";
+  int marked = 0;
+  for (auto at = topics.find("\"topic\": \""); at != std::string::npos; at = topics.find("\"topic\": \"", at + 1)) {
+    const std::string entry = topics.substr(at);
+    const auto flag = entry.find(few_key);
+    ASSERT_NE(flag, std::string::npos) << entry.substr(0, 200);
+    const bool few = entry.compare(flag + few_key.size(), 4, "true") == 0;
+    EXPECT_EQ(few, number_after(entry, "count") < 1000.0) << entry.substr(0, 200);
+    marked += few ? 1 : 0;
+  }
+  EXPECT_GE(marked, 3) << "the heartbeat at each of the three processes";
+  EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
   EXPECT_NE(json.find("\"chain\": \"sensor_to_actuation\""), std::string::npos);
   const auto chain_p99_us = number_after(json.substr(json.find("\"chains\"")), "p99_us");
   EXPECT_GT(chain_p99_us, 0.0);

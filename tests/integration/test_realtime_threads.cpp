@@ -1,7 +1,8 @@
 // Integration: `--sched-fifo` reaches every thread of a process, Fast DDS's
 // receive and event threads included, except the planner's solve worker,
-// which does no real-time work. Without the privilege, the process warns
-// naming the setting and runs on the default scheduler.
+// which does no real-time work, and the twin's SUMO step, which runs one
+// priority below. Without the privilege, the process warns naming the
+// setting and runs on the default scheduler.
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <signal.h>
@@ -15,46 +16,75 @@
 
 namespace {
 
-// Thread name -> scheduling policies of the threads with that name.
-std::multimap<std::string, int> thread_policies(pid_t pid) {
-  std::multimap<std::string, int> out;
+struct ThreadScheduling {
+  int policy;
+  int priority;
+};
+
+// Thread name -> scheduling of the threads with that name.
+std::multimap<std::string, ThreadScheduling> thread_scheduling(pid_t pid) {
+  std::multimap<std::string, ThreadScheduling> out;
   for (const auto& entry : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
     const pid_t tid = std::stoi(entry.path().filename().string());
     std::string name = vil::test::read_file(entry.path().string() + "/comm");
     if (!name.empty() && name.back() == '\n') name.pop_back();
-    out.emplace(name, sched_getscheduler(tid));
+    sched_param p{};
+    (void)sched_getparam(tid, &p);
+    out.emplace(name, ThreadScheduling{sched_getscheduler(tid), p.sched_priority});
   }
   return out;
+}
+
+// Starts `args`, waits until the process runs its loops, and returns the scheduling of its threads.
+std::multimap<std::string, ThreadScheduling> scheduling_while_running(const std::vector<std::string>& args,
+                                                                      const std::string& log) {
+  const pid_t pid = vil::test::spawn(args, log);
+  EXPECT_GT(pid, 0);
+  if (pid <= 0) return {};
+  for (int i = 0; i < 300 && vil::test::read_file(log).find("running in realtime mode") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the task threads start after the log line
+  auto scheduling = thread_scheduling(pid);
+  kill(pid, SIGTERM);
+  EXPECT_GE(vil::test::wait_exit(pid, 10.0), 0);
+  return scheduling;
 }
 
 }  // namespace
 
 TEST(RealtimeThreads, SchedFifoReachesTheDdsThreadsAndSparesThePlanWorker) {
   const auto log = vil::test::temp_file("rt_threads", ".log");
-  const pid_t pid = vil::test::spawn(
+  const auto threads = scheduling_while_running(
       {vil::test::bin("vil-planner"), "--mode", "realtime", "--domain", "91", "--duration-s", "6", "--sched-fifo", "5"},
       log);
-  ASSERT_GT(pid, 0);
-  // The participant, its threads and the worker exist once the process logs that it runs.
-  std::multimap<std::string, int> policies;
-  for (int i = 0; i < 100 && vil::test::read_file(log).find("running in realtime mode") == std::string::npos; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  policies = thread_policies(pid);
-  kill(pid, SIGTERM);
-  EXPECT_GE(vil::test::wait_exit(pid, 10.0), 0);
   const std::string output = vil::test::read_file(log);
-  ASSERT_EQ(policies.count("plan-worker"), 1U) << output;
-  ASSERT_GE(policies.size(), 4U) << "the node's thread, the worker and Fast DDS's threads";
-  EXPECT_EQ(policies.find("plan-worker")->second, SCHED_OTHER);
+  ASSERT_EQ(threads.count("plan-worker"), 1U) << output;
+  ASSERT_GE(threads.size(), 4U) << "the node's thread, the worker and Fast DDS's threads";
+  EXPECT_EQ(threads.find("plan-worker")->second.policy, SCHED_OTHER);
   const bool permitted = vil::test::may_use_sched_fifo();
-  for (const auto& [name, policy] : policies) {
+  for (const auto& [name, s] : threads) {
     if (name == "plan-worker") continue;
-    EXPECT_EQ(policy, permitted ? SCHED_FIFO : SCHED_OTHER) << "thread " << name;
+    EXPECT_EQ(s.policy, permitted ? SCHED_FIFO : SCHED_OTHER) << "thread " << name;
   }
   if (!permitted) {
     EXPECT_NE(output.find("realtime.scheduler: SCHED_FIFO priority 5"), std::string::npos) << output;
+  }
+}
+
+TEST(RealtimeThreads, TheTwinsSumoStepRunsOnePriorityBelowItsSampleIntakeAndItsVehicle) {
+  const auto log = vil::test::temp_file("rt_twin_threads", ".log");
+  const auto threads = scheduling_while_running(
+      {vil::test::bin("vil-twin"), "--mode", "realtime", "--domain", "93", "--peers", "vil-twin", "--scenario",
+       std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml", "--duration-s", "20", "--sched-fifo", "5"},
+      log);
+  const std::string output = vil::test::read_file(log);
+  ASSERT_EQ(threads.count("world"), 1U) << output;
+  ASSERT_EQ(threads.count("vehicle"), 1U) << output;
+  const bool permitted = vil::test::may_use_sched_fifo();
+  for (const auto& [name, s] : threads) {
+    EXPECT_EQ(s.policy, permitted ? SCHED_FIFO : SCHED_OTHER) << "thread " << name;
+    EXPECT_EQ(s.priority, !permitted ? 0 : name == "world" ? 4 : 5) << "thread " << name;
   }
 }
 

@@ -97,4 +97,14 @@ bool leave_realtime_scheduling() {
   return sched_setscheduler(0, SCHED_OTHER, &p) == 0;
 }
 
+bool step_below_process_priority() {
+  const int policy = sched_getscheduler(0);
+  sched_param p{};
+  if ((policy != SCHED_FIFO && policy != SCHED_RR) || sched_getparam(0, &p) != 0 || p.sched_priority <= 1) {
+    return true;
+  }
+  p.sched_priority -= 1;
+  return sched_setscheduler(0, policy, &p) == 0;
+}
+
 }  // namespace vil::node

@@ -132,8 +132,9 @@ class TwinNode {
     const std::int64_t world_phase_ns =
         runtime_.options().mode == vil::node::TimeMode::kRealtime ? vil::core::s_to_ns(config_.world_phase_s) : 0;
     // Real time: the SUMO step and its outputs run on a thread of their own,
-    // so that the main thread takes every sample (heartbeats, spat/actual)
-    // as it arrives, not after a step.
+    // one priority below the process's, so that the main thread takes every
+    // sample (heartbeats, spat/actual) as it arrives, not after a step.
+    runtime_.run_below_process_priority(kWorldThread);
     runtime_.add_periodic(
         "world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); }, world_phase_ns, kWorldThread);
     runtime_.add_periodic(

@@ -43,4 +43,9 @@ std::string scheduler_in_effect();
 // needs no privilege; false only if the kernel refused.
 bool leave_realtime_scheduling();
 
+// Moves the calling thread one priority below where it runs under SCHED_FIFO
+// or SCHED_RR (not below 1); under SCHED_OTHER it changes nothing. Lowering
+// needs no privilege; false only if the kernel refused.
+bool step_below_process_priority();
+
 }  // namespace vil::node
