@@ -1,5 +1,6 @@
 #include "latency.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@ namespace {
 
 using three_computers::shell;
 constexpr int kActuatorLoopUs = 10'000;  // deploy/config/actuator.yaml: loop_rate_hz 100
+constexpr const char* kCyclictest = "/usr/bin/cyclictest";
 
 class LatencyRun {
  public:
@@ -50,16 +52,42 @@ class LatencyRun {
   void wait_for(double seconds) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < until && !node::stop_requested()) {
-      if (sup_.poll() && stack_exited()) return;
+      if (poll()) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
 
-  bool stack_exited() const {
-    for (const auto& c : sup_.children()) {
-      if (c.exited && c.spec.name.rfind("vil-dds-", 0) != 0) return true;
+  // Reaps the children that exited; true once a process of the stack has.
+  bool poll() {
+    if (sup_.poll() && stack_exited() && stack_exit_at_ == std::chrono::steady_clock::time_point{}) {
+      stack_exit_at_ = std::chrono::steady_clock::now();
     }
-    return false;
+    return stack_exited();
+  }
+
+  static bool is_baseline(const Child& c) {
+    return c.spec.name.rfind("vil-dds-", 0) == 0 || c.spec.name == kCyclictest;
+  }
+
+  const Child* first_stack_exit() const {
+    for (const auto& c : sup_.children()) {
+      if (c.exited && !is_baseline(c)) return &c;
+    }
+    return nullptr;
+  }
+  bool stack_exited() const { return first_stack_exit() != nullptr; }
+
+  // A process of the stack that ends before the run leaves the rest measuring
+  // a stack without it: a report of that would be wrong, so none is written.
+  bool ended_early() const {
+    const Child* c = first_stack_exit();
+    if (c == nullptr) return false;
+    const double after_s = std::chrono::duration<double>(stack_exit_at_ - stack_started_).count();
+    spdlog::error(
+        "latency: {} ended after {:.0f} s of the {} s run ({}; log: {}/{}.log); no report is written. The twin "
+        "ends where its scenario's route ends: give a longer route (--scenario) or a shorter --duration-s",
+        c->spec.name, after_s, a_.duration_s, c->how, a_.dir, c->spec.name);
+    return true;
   }
 
   std::string transport() const { return a_.three_computers ? "udp" : a_.transport; }
@@ -84,7 +112,8 @@ class LatencyRun {
     };
     // The twin runs its SUMO step one priority below (vil-twin's world
     // thread), so that step never holds the planner or the actuator unit off a core.
-    const std::vector<std::string> twin_args = {"--scenario", "scenarios/short.yaml", "--can-bus", twin_can};
+    const std::vector<std::string> twin_args = {"--scenario", a_.scenario, "--can-bus", twin_can};
+    stack_started_ = std::chrono::steady_clock::now();
     if (!start("vil-twin", with("vil-twin", with_sched_fifo(twin_args)), "vil-twin") ||
         !start("vil-planner", with("vil-planner", with_sched_fifo({})), "vil-planner") ||
         !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can})), "vil-actuator")) {
@@ -97,18 +126,20 @@ class LatencyRun {
     const double rest_s = a_.duration_s - settle_s;
     const double baseline_s = a_.baseline_s > 0.0 ? std::min(a_.baseline_s, rest_s) : rest_s;
     wait_for(settle_s);
-    if (stack_exited() || !start_pingpong(baseline_s)) return stop_stack();
-    std::thread cyclic([this, baseline_s] { run_cyclictest(baseline_s); });
+    if (stack_exited() || !start_pingpong(baseline_s) || !start_cyclictest(baseline_s)) return stop_stack();
     wait_for(a_.duration_s - settle_s);
-    cyclic.join();
+    wait_for_cyclictest();
     return stop_stack();
   }
 
   bool stop_stack() {
+    const bool early = ended_early();
     sup_.stop_all(3.0);
-    bool ok = true;
+    bool ok = !early;
     for (const auto& c : sup_.children()) {
-      if (c.exit_code != 0) {
+      if (c.spec.name == kCyclictest) {
+        if (c.exit_code != 0) spdlog::warn("latency: cyclictest {}: the report goes without that baseline", c.how);
+      } else if (c.exit_code != 0) {
         spdlog::error("latency: {} {} (log: {}/{}.log)", c.spec.name, c.how, a_.dir, c.spec.name);
         ok = false;
       }
@@ -129,16 +160,34 @@ class LatencyRun {
                  "vil-dds-ping");
   }
 
-  void run_cyclictest(double baseline_s) {
+  bool start_cyclictest(double baseline_s) {
     spdlog::info("latency: cyclictest at the actuator loop's period ({} us) beside the stack, {} s", kActuatorLoopUs,
                  baseline_s);
-    const std::string netns = a_.three_computers ? "ip netns exec mabx " : "";
-    const std::string priority =
-        a_.sched_fifo_priority > 0 ? " -p " + std::to_string(a_.sched_fifo_priority) : std::string();
-    const int code = shell(netns + "cyclictest -q -t1" + priority + " -i " + std::to_string(kActuatorLoopUs) + " -D " +
-                           std::to_string(static_cast<int>(baseline_s)) + " -h 100000 --json=" + a_.dir +
-                           "/cyclictest.json > " + a_.dir + "/cyclictest.log 2>&1");
-    if (code != 0) spdlog::warn("latency: cyclictest failed ({}): the report goes without that baseline", code);
+    std::vector<std::string> args = {"-q", "-t1"};
+    if (a_.sched_fifo_priority > 0) args.insert(args.end(), {"-p", std::to_string(a_.sched_fifo_priority)});
+    args.insert(args.end(), {"-i", std::to_string(kActuatorLoopUs), "-D", std::to_string(static_cast<int>(baseline_s)),
+                             "-h", "100000", "--json=" + a_.dir + "/cyclictest.json"});
+    ChildSpec s{kCyclictest,
+                std::move(args),
+                a_.dir + "/cyclictest.log",
+                a_.three_computers ? three_computers::host_of("vil-actuator") : "",
+                {},
+                {}};
+    if (sup_.start(s)) return true;
+    spdlog::error("latency: cannot start {}", kCyclictest);
+    return false;
+  }
+
+  // It started after the stack and runs for whole seconds: its histogram is written when it ends by itself.
+  void wait_for_cyclictest() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    const auto running = [this] {
+      return std::any_of(sup_.children().begin(), sup_.children().end(),
+                         [](const Child& c) { return c.spec.name == kCyclictest && !c.exited; });
+    };
+    while (!poll() && running() && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
 
   int report() {
@@ -152,6 +201,7 @@ class LatencyRun {
 
   const LatencyArgs& a_;
   Supervisor sup_;
+  std::chrono::steady_clock::time_point stack_started_, stack_exit_at_;
 };
 
 }  // namespace

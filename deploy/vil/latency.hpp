@@ -13,13 +13,17 @@ struct LatencyArgs {
   std::string json;              // default: DIR/latency.json
   std::string png;               // default: DIR/latency.png
   int domain = 88;
-  int sched_fifo_priority = 0;  // 1..99: the planner, the actuator unit and both baselines SCHED_FIFO at it
+  int sched_fifo_priority = 0;  // 1..99: the stack and both baselines SCHED_FIFO at it
+  // The twin's scenario, relative to deploy/. Its route must outlast the run:
+  // the twin ends the run where the ego's route ends.
+  std::string scenario = "scenarios/short.yaml";
 };
 
 // Runs the stack in real time and, beside it under the same load, the two
 // baselines (raw Fast DDS ping-pong with the closed loop's types, QoS and
 // transport; cyclictest at the actuator loop's period), and reports every figure with its ratio to
-// its baseline (deploy/tools/latency_report.py).
+// its baseline (deploy/tools/latency_report.py). A stack process that ends
+// before the run does fails the measurement: no report is written.
 int cmd_latency(const LatencyArgs& args);
 
 }  // namespace vil::front

@@ -584,6 +584,11 @@ int main(int argc, char** argv) {
       ->add_option("--baseline-s", lat.baseline_s,
                    "how long each baseline runs beside the stack (default: all of the run after its first 5 s)")
       ->check(CLI::Range(2.0, 600.0));
+  lat_cmd
+      ->add_option("--scenario", lat.scenario,
+                   "the twin's scenario, relative to deploy/ (its route must outlast --duration-s: about 100 s for "
+                   "the short one, 700 s for scenarios/default.yaml)")
+      ->capture_default_str();
   lat_cmd->add_option("--transport", lat.transport, "one host: shm|udp|default")
       ->check(CLI::IsMember({"default", "shm", "udp"}))
       ->capture_default_str();

@@ -29,7 +29,7 @@ Supervisor::~Supervisor() {
 }
 
 bool Supervisor::start(const ChildSpec& spec) {
-  std::string path = bin_dir_ + "/" + spec.name;
+  std::string path = spec.name.front() == '/' ? spec.name : bin_dir_ + "/" + spec.name;
   std::vector<std::string> netns_prefix;
   if (!spec.netns.empty()) {
     netns_prefix = {"netns", "exec", spec.netns, path};

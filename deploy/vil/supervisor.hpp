@@ -8,7 +8,7 @@
 namespace vil::front {
 
 struct ChildSpec {
-  std::string name;  // process name, e.g. vil-planner
+  std::string name;  // process name, e.g. vil-planner (in the supervisor's bin_dir), or an absolute path
   std::vector<std::string> args;
   std::string log_path;          // stdout and stderr go here when set (else to ours)
   std::string netns;             // run inside this network namespace (`ip netns exec`) when set

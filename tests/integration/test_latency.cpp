@@ -5,7 +5,9 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "process_helpers.hpp"
@@ -124,14 +126,32 @@ TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
   EXPECT_NE(r.output.find("one host, shm, SCHED_FIFO 20"), std::string::npos) << r.output;
   EXPECT_NE(vil::test::read_file(dir + "/cyclictest.json").find("cyclictest -q -t1 -p 20 "), std::string::npos);
   const bool permitted = vil::test::may_use_sched_fifo();
-  for (const char* log : {"vil-planner", "vil-actuator", "vil-dds-ping", "vil-dds-pong"}) {
-    const bool warned =
-        vil::test::read_file(dir + "/" + log + ".log").find("realtime.scheduler: SCHED_FIFO priority 20") !=
-        std::string::npos;
-    EXPECT_EQ(warned, !permitted) << log;
+  // The twin at the chain's priority too: only its SUMO step's thread runs below (RealtimeThreads).
+  for (const char* log : {"vil-twin", "vil-planner", "vil-actuator", "vil-dds-ping", "vil-dds-pong"}) {
+    const std::string text = vil::test::read_file(dir + "/" + log + ".log");
+    EXPECT_EQ(text.find("realtime.scheduler: SCHED_FIFO priority 20") != std::string::npos, !permitted) << log;
+    if (std::string(log).rfind("vil-dds-", 0) == 0) continue;  // the baseline logs only a warning
+    EXPECT_EQ(text.find("realtime: running SCHED_FIFO priority 20") != std::string::npos, permitted) << log;
   }
-  const bool twin_warned =
-      vil::test::read_file(dir + "/vil-twin.log").find("realtime.scheduler: SCHED_FIFO priority 19") !=
-      std::string::npos;
-  EXPECT_EQ(twin_warned, !permitted) << "the twin runs one priority below the control chain";
+}
+
+TEST(Latency, AStackProcessThatEndsBeforeTheRunFailsItAndWritesNoReport) {
+  // A route of 100 m: the twin ends the run about 10 s in, long before the 60 s asked for.
+  const auto scenario = vil::test::temp_file("latency_short_route", ".yaml");
+  std::ofstream(scenario)
+      << "name: short_route\nnetwork: corridor_1km\ndemand: demand.rou.xml\nadditional: []\n"
+         "sumo_step_s: 0.1\nwarmup_s: 0\nroute_length_m: 120\n"
+         "ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}\n"
+         "intersections:\n  - {id: I1, tls: J1, actual: false}\n  - {id: I2, tls: J2, actual: false}\n";
+  const auto dir = vil::test::temp_file("latency_early", "");
+  std::filesystem::remove_all(dir);
+  const auto started = std::chrono::steady_clock::now();
+  const auto r = vil::test::run_command(
+      vil::test::bin("vil") + " latency --duration-s 60 --domain 92 --scenario " + scenario + " --dir " + dir, 120);
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("vil-twin ended after"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no report is written"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/latency.json"));
+  EXPECT_LT(took_s, 60.0) << "it waited out the run (and cyclictest) after the twin had gone";
 }

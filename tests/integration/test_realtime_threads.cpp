@@ -75,7 +75,7 @@ TEST(RealtimeThreads, SchedFifoReachesTheDdsThreadsAndSparesThePlanWorker) {
 TEST(RealtimeThreads, TheTwinsSumoStepRunsOnePriorityBelowItsSampleIntakeAndItsVehicle) {
   const auto log = vil::test::temp_file("rt_twin_threads", ".log");
   const auto threads = scheduling_while_running(
-      {vil::test::bin("vil-twin"), "--mode", "realtime", "--domain", "93", "--peers", "vil-twin", "--scenario",
+      {vil::test::bin("vil-twin"), "--mode", "realtime", "--domain", "90", "--peers", "vil-twin", "--scenario",
        std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml", "--duration-s", "20", "--sched-fifo", "5"},
       log);
   const std::string output = vil::test::read_file(log);
