@@ -178,7 +178,8 @@ class LatencyRun {
     return false;
   }
 
-  // It started after the stack and runs for whole seconds: its histogram is written when it ends by itself.
+  // Its -D counts whole seconds from its own start, so it may end a moment
+  // after the stack's run; it writes its histogram only when it ends by itself.
   void wait_for_cyclictest() {
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
     const auto running = [this] {
