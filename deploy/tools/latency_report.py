@@ -6,7 +6,10 @@ Baselines, measured in the same run on the same machine:
   - DDS: vil-dds-pingpong, one-way latency of vehicle/state (ping -> pong)
     and control/command (pong -> ping), the closed loop's own types, QoS
     profiles and transport, nothing else running.
-  - loop jitter: cyclictest at the actuator loop's period (wake-up latency).
+  - loop jitter: cyclictest at the actuator loop's period and priority.
+    Its p99 is a wake-up latency (the actuator loop's start lateness is the
+    same measure); its period jitter, the stack's measure, comes from the
+    per-cycle latencies it writes with -v.
 Goals (issue 8): per-topic p99 <= 1.5 x the DDS baseline's p99; end-to-end
 chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's p99.
 A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute)
@@ -15,6 +18,7 @@ is decided by its few largest samples, so it is marked as such.
 import argparse
 import json
 import os
+import re
 import sys
 
 STACK = ["vil-twin", "vil-planner", "vil-actuator"]
@@ -54,6 +58,34 @@ def cyclictest_summary(path):
             "buckets_us": hist}
 
 
+# cyclictest -v: one line per cycle, "thread: cycle: latency_us".
+CYCLE_LINE = re.compile(r"^\s*0:\s*(\d+):\s*(\d+)\s*$")
+
+
+def cyclictest_period_jitter(log_path):
+    """|actual period - interval| of consecutive cycles, from the wake-up latencies
+    cyclictest -v wrote: its wake-ups are on an absolute grid, so each period is
+    the interval plus the change in latency (the stack's loops measure the same)."""
+    if not os.path.exists(log_path):
+        return None
+    last, counts = None, {}
+    with open(log_path) as f:
+        for line in f:
+            m = CYCLE_LINE.match(line)
+            if not m:
+                continue
+            cycle, latency_us = int(m.group(1)), int(m.group(2))
+            if last is not None and cycle == last[0] + 1:
+                jitter = abs(latency_us - last[1])
+                counts[jitter] = counts.get(jitter, 0) + 1
+            last = (cycle, latency_us)
+    if not counts:
+        return None
+    hist = sorted([float(k), v] for k, v in counts.items())
+    return {"count": sum(c for _, c in hist), "p50_us": quantile(hist, 0.5), "p99_us": quantile(hist, 0.99),
+            "p99_9_us": quantile(hist, 0.999), "max_us": hist[-1][0], "buckets_us": hist}
+
+
 def ratio(value, base):
     return round(value / base, 2) if base else None
 
@@ -72,6 +104,7 @@ def main():
     base_topic = {t["topic"]: t["latency"]["summary"] for t in ping["topics"] + pong["topics"]}
     default_base = base_topic.get("vehicle/state")
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
+    cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
 
     topics, loops, chains = [], [], []
     for p, m in stack.items():
@@ -94,6 +127,14 @@ def main():
             if p == "vil-actuator" and l["loop"] == "actuator" and cyclic:
                 entry["cyclictest_p99_us"] = cyclic["p99_us"]
                 entry["ratio_p99"] = ratio(s["p99_us"], cyclic["p99_us"])
+                # cyclictest's own measure: how late each period started (not the
+                # change between two periods, which counts each late start twice).
+                late = l["start_lateness"]["summary"]
+                entry["lateness"] = {k: late[k] for k in ("p50_us", "p99_us", "p99_9_us", "max_us")}
+                entry["lateness"]["ratio_p99"] = ratio(late["p99_us"], cyclic["p99_us"])
+                if cyclic_jitter:
+                    entry["cyclictest_period_jitter_p99_us"] = cyclic_jitter["p99_us"]
+                    entry["ratio_p99_to_cyclictest_period_jitter"] = ratio(s["p99_us"], cyclic_jitter["p99_us"])
             loops.append(entry)
         for c in m["chains"]:
             s = c["latency"]["summary"]
@@ -111,11 +152,13 @@ def main():
               "baselines": {"dds_one_way": {k: {x: v[x] for x in ("count", "p50_us", "p99_us", "p99_9_us", "max_us")}
                                             for k, v in base_topic.items()},
                             "dds_round_trip": {x: rt.get(x) for x in ("count", "p50_us", "p99_us", "max_us")},
-                            "cyclictest": {k: v for k, v in (cyclic or {}).items() if k != "buckets_us"}}}
+                            "cyclictest": {k: v for k, v in (cyclic or {}).items() if k != "buckets_us"},
+                            "cyclictest_period_jitter": {k: v for k, v in (cyclic_jitter or {}).items()
+                                                         if k != "buckets_us"}}}
     with open(a.json, "w") as f:
         json.dump(report, f, indent=1)
     print_table(report)
-    plot(report, cyclic, a.png)
+    plot(report, cyclic, cyclic_jitter, a.png)
     return 0
 
 
@@ -148,9 +191,19 @@ def print_table(r):
         print(f"{l['process'] + ' ' + l['loop']:<28} {l['period_us']:>8.0f} {l['iterations']:>7} {l['deadline_misses']:>6}"
               f" {l['p50_us']:>7.0f} {l['p99_us']:>7.0f} {l['p99_9_us']:>7.0f} {l['max_us']:>7.0f}"
               f" {l.get('cyclictest_p99_us', float('nan')):>10.0f} {str(l.get('ratio_p99', '')):>6}")
+    for l in r["loops"]:
+        if "lateness" in l:
+            late = l["lateness"]
+            print(f"{l['process']} {l['loop']} loop start lateness (cyclictest's measure): p50 {late['p50_us']:.0f} us,"
+                  f" p99 {late['p99_us']:.0f}, p99.9 {late['p99_9_us']:.0f}, max {late['max_us']:.0f};"
+                  f" ratio to cyclictest's p99 {late['ratio_p99']}")
+        if "cyclictest_period_jitter_p99_us" in l:
+            print(f"{l['process']} {l['loop']} loop period jitter p99 {l['p99_us']:.0f} us against cyclictest's own"
+                  f" period jitter p99 {l['cyclictest_period_jitter_p99_us']:.0f} us:"
+                  f" ratio {l['ratio_p99_to_cyclictest_period_jitter']}")
 
 
-def plot(r, cyclic, path):
+def plot(r, cyclic, cyclic_jitter, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -176,7 +229,9 @@ def plot(r, cyclic, path):
         if l["process"] == "vil-actuator" and l["loop"] == "actuator":
             step(axes[2], l["buckets_us"], "actuator loop period jitter")
     if cyclic:
-        step(axes[2], cyclic["buckets_us"], "cyclictest (same period)")
+        step(axes[2], cyclic["buckets_us"], "cyclictest wake-up latency (same period)")
+    if cyclic_jitter:
+        step(axes[2], cyclic_jitter["buckets_us"], "cyclictest period jitter")
     axes[2].set_title("loop jitter")
     for ax in axes:
         ax.set_xscale("log")

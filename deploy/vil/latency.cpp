@@ -92,8 +92,16 @@ class LatencyRun {
 
   std::string transport() const { return a_.three_computers ? "udp" : a_.transport; }
 
-  std::vector<std::string> with_sched_fifo(std::vector<std::string> args) const {
-    if (a_.sched_fifo_priority > 0) args.insert(args.end(), {"--sched-fifo", std::to_string(a_.sched_fifo_priority)});
+  // The actuator unit, and cyclictest as its loop's baseline, run one
+  // priority above the rest (the deployment guide: the actuator unit takes the
+  // highest priority), so its loop never waits for a planner or twin thread.
+  int priority_of(const std::string& process) const {
+    const bool above = process == "vil-actuator" || process == kCyclictest;
+    return a_.sched_fifo_priority + (above ? 1 : 0);
+  }
+
+  std::vector<std::string> with_sched_fifo(std::vector<std::string> args, const std::string& process) const {
+    if (a_.sched_fifo_priority > 0) args.insert(args.end(), {"--sched-fifo", std::to_string(priority_of(process))});
     return args;
   }
 
@@ -111,12 +119,13 @@ class LatencyRun {
       return extra;
     };
     // The twin runs its SUMO step one priority below (vil-twin's world
-    // thread), so that step never holds the planner or the actuator unit off a core.
+    // thread), so that step never holds the planner off a core.
     const std::vector<std::string> twin_args = {"--scenario", a_.scenario, "--can-bus", twin_can};
     stack_started_ = std::chrono::steady_clock::now();
-    if (!start("vil-twin", with("vil-twin", with_sched_fifo(twin_args)), "vil-twin") ||
-        !start("vil-planner", with("vil-planner", with_sched_fifo({})), "vil-planner") ||
-        !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can})), "vil-actuator")) {
+    if (!start("vil-twin", with("vil-twin", with_sched_fifo(twin_args, "vil-twin")), "vil-twin") ||
+        !start("vil-planner", with("vil-planner", with_sched_fifo({}, "vil-planner")), "vil-planner") ||
+        !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can}, "vil-actuator")),
+               "vil-actuator")) {
       return false;
     }
     spdlog::info("latency: the stack runs {} s in real time ({}{})", a_.duration_s, transport(),
@@ -152,19 +161,22 @@ class LatencyRun {
     spdlog::info("latency: raw Fast DDS ping-pong beside the stack, {} s", baseline_s);
     return start("vil-dds-pingpong",
                  with_sched_fifo({"pong", "--domain", d, "--transport", transport(), "--duration-s",
-                                  std::to_string(baseline_s + 5), "--metrics", a_.dir + "/vil-dds-pong.json"}),
+                                  std::to_string(baseline_s + 5), "--metrics", a_.dir + "/vil-dds-pong.json"},
+                                 "vil-dds-pingpong"),
                  "vil-dds-pong") &&
            start("vil-dds-pingpong",
                  with_sched_fifo({"ping", "--domain", d, "--transport", transport(), "--duration-s",
-                                  std::to_string(baseline_s), "--metrics", a_.dir + "/vil-dds-ping.json"}),
+                                  std::to_string(baseline_s), "--metrics", a_.dir + "/vil-dds-ping.json"},
+                                 "vil-dds-pingpong"),
                  "vil-dds-ping");
   }
 
   bool start_cyclictest(double baseline_s) {
     spdlog::info("latency: cyclictest at the actuator loop's period ({} us) beside the stack, {} s", kActuatorLoopUs,
                  baseline_s);
-    std::vector<std::string> args = {"-q", "-t1"};
-    if (a_.sched_fifo_priority > 0) args.insert(args.end(), {"-p", std::to_string(a_.sched_fifo_priority)});
+    // -v: every cycle's latency, for its period jitter (deploy/tools/latency_report.py).
+    std::vector<std::string> args = {"-q", "-v", "-t1"};
+    if (a_.sched_fifo_priority > 0) args.insert(args.end(), {"-p", std::to_string(priority_of(kCyclictest))});
     args.insert(args.end(), {"-i", std::to_string(kActuatorLoopUs), "-D", std::to_string(static_cast<int>(baseline_s)),
                              "-h", "100000", "--json=" + a_.dir + "/cyclictest.json"});
     ChildSpec s{kCyclictest,
@@ -197,7 +209,11 @@ class LatencyRun {
     return shell("/usr/bin/python3 " + std::string(VIL_DEPLOY_DIR) + "/tools/latency_report.py " + a_.dir + " --json " +
                  json + " --png " + png + " --setup '" +
                  (a_.three_computers ? "three computers (network namespaces), UDP" : "one host, " + a_.transport) +
-                 (a_.sched_fifo_priority > 0 ? ", SCHED_FIFO " + std::to_string(a_.sched_fifo_priority) : "") + "'");
+                 (a_.sched_fifo_priority > 0
+                      ? ", SCHED_FIFO " + std::to_string(a_.sched_fifo_priority) + " (actuator unit and cyclictest " +
+                            std::to_string(priority_of(kCyclictest)) + ")"
+                      : "") +
+                 "'");
   }
 
   const LatencyArgs& a_;

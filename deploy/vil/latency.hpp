@@ -13,7 +13,8 @@ struct LatencyArgs {
   std::string json;              // default: DIR/latency.json
   std::string png;               // default: DIR/latency.png
   int domain = 88;
-  int sched_fifo_priority = 0;  // 1..99: the stack and both baselines SCHED_FIFO at it
+  // 1..98: the stack and the ping-pong SCHED_FIFO at it, the actuator unit and cyclictest at it + 1.
+  int sched_fifo_priority = 0;
   // The twin's scenario, relative to deploy/. Its route must outlast the run:
   // the twin ends the run where the ego's route ends.
   std::string scenario = "scenarios/short.yaml";

@@ -602,9 +602,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   lat_cmd
       ->add_option("--sched-fifo", lat.sched_fifo_priority,
-                   "run the stack, the ping-pong and cyclictest SCHED_FIFO at this priority (the twin's SUMO step "
-                   "one below)")
-      ->check(CLI::Range(1, 99));
+                   "run the stack and the ping-pong SCHED_FIFO at this priority, the actuator unit and cyclictest "
+                   "one above it, the twin's SUMO step one below")
+      ->check(CLI::Range(1, 98));
 
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil", log_level);

@@ -109,14 +109,32 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   EXPECT_GT(number_after(json.substr(json.find("\"dds_round_trip\"")), "count"), 100.0) << "ping-pong baseline";
   EXPECT_GT(number_after(json.substr(json.find("\"cyclictest\"")), "count"), 100.0) << "cyclictest baseline";
   EXPECT_NE(json.find("\"cyclictest_p99_us\""), std::string::npos) << "actuator loop set against cyclictest";
+  // cyclictest's measure, the start lateness, is set against it too: one figure per period.
+  const std::string loops = json.substr(json.find("\"loops\""));
+  const std::string actuator_loop = loops.substr(loops.find("\"loop\": \"actuator\""));
+  const auto lateness = actuator_loop.find("\"lateness\"");
+  ASSERT_NE(lateness, std::string::npos) << actuator_loop.substr(0, 300);
+  EXPECT_GT(number_after(actuator_loop.substr(lateness), "p99_us"), 0.0);
+  EXPECT_NE(r.output.find("vil-actuator actuator loop start lateness (cyclictest's measure)"), std::string::npos)
+      << r.output;
+  const std::string metrics = vil::test::read_file(dir + "/vil-actuator.json");
+  const std::string actuator_metrics = metrics.substr(metrics.find("{\"loop\":\"actuator\""));
+  const auto iterations = number_after(actuator_metrics, "iterations");
+  EXPECT_GT(iterations, 500.0) << "10 s at 100 Hz";
+  const std::string late_metrics = actuator_metrics.substr(actuator_metrics.find("\"start_lateness\""));
+  EXPECT_EQ(number_after(late_metrics, "count"), iterations);
+  // And cyclictest's period jitter, the stack's measure, from its per-cycle latencies.
+  EXPECT_GT(number_after(json.substr(json.find("\"cyclictest_period_jitter\"")), "count"), 100.0);
+  EXPECT_GT(number_after(actuator_loop, "cyclictest_period_jitter_p99_us"), 0.0);
+  EXPECT_NE(r.output.find("against cyclictest's own period jitter p99"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("end-to-end chain sensor_to_actuation"), std::string::npos) << r.output;
   ASSERT_TRUE(std::filesystem::exists(dir + "/latency.png"));
   EXPECT_GT(std::filesystem::file_size(dir + "/latency.png"), 10'000U);
 }
 
-// --sched-fifo reaches the stack's planner and actuator unit, both ends of
-// the ping-pong and cyclictest, and the twin one priority below; without
-// the privilege each process says so.
+// --sched-fifo reaches the whole stack and both ends of the ping-pong at the
+// priority, and the actuator unit and cyclictest one above; without the
+// privilege each process says so.
 TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
   const auto dir = vil::test::temp_file("latency_fifo", "");
   std::filesystem::remove_all(dir);
@@ -124,14 +142,16 @@ TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
       vil::test::bin("vil") + " latency --duration-s 8 --baseline-s 3 --domain 94 --sched-fifo 20 --dir " + dir, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("one host, shm, SCHED_FIFO 20"), std::string::npos) << r.output;
-  EXPECT_NE(vil::test::read_file(dir + "/cyclictest.json").find("cyclictest -q -t1 -p 20 "), std::string::npos);
+  EXPECT_NE(r.output.find("(actuator unit and cyclictest 21)"), std::string::npos) << r.output;
+  EXPECT_NE(vil::test::read_file(dir + "/cyclictest.json").find("cyclictest -q -v -t1 -p 21 "), std::string::npos);
   const bool permitted = vil::test::may_use_sched_fifo();
   // The twin at the chain's priority too: only its SUMO step's thread runs below (RealtimeThreads).
   for (const char* log : {"vil-twin", "vil-planner", "vil-actuator", "vil-dds-ping", "vil-dds-pong"}) {
+    const std::string priority = std::string(log) == "vil-actuator" ? "21" : "20";
     const std::string text = vil::test::read_file(dir + "/" + log + ".log");
-    EXPECT_EQ(text.find("realtime.scheduler: SCHED_FIFO priority 20") != std::string::npos, !permitted) << log;
+    EXPECT_EQ(text.find("realtime.scheduler: SCHED_FIFO priority " + priority) != std::string::npos, !permitted) << log;
     if (std::string(log).rfind("vil-dds-", 0) == 0) continue;  // the baseline logs only a warning
-    EXPECT_EQ(text.find("realtime: running SCHED_FIFO priority 20") != std::string::npos, permitted) << log;
+    EXPECT_EQ(text.find("realtime: running SCHED_FIFO priority " + priority) != std::string::npos, permitted) << log;
   }
 }
 

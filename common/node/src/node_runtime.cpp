@@ -658,7 +658,8 @@ void NodeRuntime::write_metrics() const {
   for (const auto& task : tasks_) {
     out << sep << "{\"loop\":\"" << task.name << "\",\"period_ns\":" << task.schedule.period_ns()
         << ",\"iterations\":" << task.timing.iterations() << ",\"deadline_misses\":" << task.timing.deadline_misses()
-        << ",\"period_jitter\":" << metrics::to_json(task.timing.period_jitter()) << "}";
+        << ",\"period_jitter\":" << metrics::to_json(task.timing.period_jitter())
+        << ",\"start_lateness\":" << metrics::to_json(task.timing.start_lateness()) << "}";
     sep = ",";
   }
   out << "],\"chains\":[";
