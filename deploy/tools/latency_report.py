@@ -131,6 +131,7 @@ def main():
                 # change between two periods, which counts each late start twice).
                 late = l["start_lateness"]["summary"]
                 entry["lateness"] = {k: late[k] for k in ("p50_us", "p99_us", "p99_9_us", "max_us")}
+                entry["lateness"]["buckets_us"] = l["start_lateness"]["buckets_us"]
                 entry["lateness"]["ratio_p99"] = ratio(late["p99_us"], cyclic["p99_us"])
                 if cyclic_jitter:
                     entry["cyclictest_period_jitter_p99_us"] = cyclic_jitter["p99_us"]
@@ -158,7 +159,8 @@ def main():
     with open(a.json, "w") as f:
         json.dump(report, f, indent=1)
     print_table(report)
-    plot(report, cyclic, cyclic_jitter, a.png)
+    baseline_buckets = {t["topic"]: t["latency"]["buckets_us"] for t in ping["topics"] + pong["topics"]}
+    plot(report, baseline_buckets, cyclic, cyclic_jitter, a.png)
     return 0
 
 
@@ -203,23 +205,31 @@ def print_table(r):
                   f" ratio {l['ratio_p99_to_cyclictest_period_jitter']}")
 
 
-def plot(r, cyclic, cyclic_jitter, path):
+def plot(r, baseline_buckets, cyclic, cyclic_jitter, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 3, figsize=(16, 4.8))
 
-    def step(ax, buckets, label):
+    # The share of samples above each value (log scale): the tail a p99 sits
+    # in shows, whatever bucket widths the histograms have.
+    def step(ax, buckets, label, style="-"):
         if not buckets:
             return
         total = sum(c for _, c in buckets)
-        xs = [max(b, 1.0) for b, _ in buckets]
-        ax.step(xs, [c / total for _, c in buckets], where="post", label=label)
+        xs, above, seen = [], [], 0
+        for upper, c in buckets:
+            seen += c
+            xs.append(max(upper, 1.0))
+            above.append(max((total - seen) / total, 0.5 / total))
+        ax.step(xs, above, style, where="post", label=label)
 
     chain_topics = ("vehicle/state", "control/command", "localization")
     for t in r["topics"]:
         if t["topic"] in chain_topics:
             step(axes[0], t["buckets_us"], f"{t['topic']} -> {t['receiver']}")
+    for topic, buckets in baseline_buckets.items():
+        step(axes[0], buckets, f"{topic}, DDS ping-pong", "--")
     axes[0].set_title("per-topic latency")
     for c in r["chains"]:
         step(axes[1], c["buckets_us"], c["chain"])
@@ -228,6 +238,7 @@ def plot(r, cyclic, cyclic_jitter, path):
     for l in r["loops"]:
         if l["process"] == "vil-actuator" and l["loop"] == "actuator":
             step(axes[2], l["buckets_us"], "actuator loop period jitter")
+            step(axes[2], l["lateness"]["buckets_us"], "actuator loop start lateness")
     if cyclic:
         step(axes[2], cyclic["buckets_us"], "cyclictest wake-up latency (same period)")
     if cyclic_jitter:
@@ -236,7 +247,8 @@ def plot(r, cyclic, cyclic_jitter, path):
     for ax in axes:
         ax.set_xscale("log")
         ax.set_xlabel("microseconds")
-        ax.set_ylabel("share of samples")
+        ax.set_yscale("log")
+        ax.set_ylabel("share of samples above")
         ax.legend(fontsize=7)
     fig.suptitle(f"vil latency: {r['setup']}")
     fig.tight_layout()

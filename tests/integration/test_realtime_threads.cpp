@@ -35,16 +35,33 @@ std::multimap<std::string, ThreadScheduling> thread_scheduling(pid_t pid) {
   return out;
 }
 
-// Starts `args`, waits until the process runs its loops, and returns the scheduling of its threads.
-std::multimap<std::string, ThreadScheduling> scheduling_while_running(const std::vector<std::string>& args,
-                                                                      const std::string& log) {
+std::vector<pid_t> thread_ids(pid_t pid, const std::string& name) {
+  std::vector<pid_t> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    std::string comm = vil::test::read_file(entry.path().string() + "/comm");
+    if (!comm.empty() && comm.back() == '\n') comm.pop_back();
+    if (comm == name) out.push_back(std::stoi(entry.path().filename().string()));
+  }
+  return out;
+}
+
+// Starts `args` and waits until the process runs its loops; its pid.
+pid_t start_and_wait_until_running(const std::vector<std::string>& args, const std::string& log) {
   const pid_t pid = vil::test::spawn(args, log);
-  EXPECT_GT(pid, 0);
-  if (pid <= 0) return {};
+  if (pid <= 0) return pid;
   for (int i = 0; i < 300 && vil::test::read_file(log).find("running in realtime mode") == std::string::npos; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the task threads start after the log line
+  return pid;
+}
+
+// Starts `args`, waits until the process runs its loops, and returns the scheduling of its threads.
+std::multimap<std::string, ThreadScheduling> scheduling_while_running(const std::vector<std::string>& args,
+                                                                      const std::string& log) {
+  const pid_t pid = start_and_wait_until_running(args, log);
+  EXPECT_GT(pid, 0);
+  if (pid <= 0) return {};
   auto scheduling = thread_scheduling(pid);
   kill(pid, SIGTERM);
   EXPECT_GE(vil::test::wait_exit(pid, 10.0), 0);
@@ -72,19 +89,43 @@ TEST(RealtimeThreads, SchedFifoReachesTheDdsThreadsAndSparesThePlanWorker) {
   }
 }
 
-TEST(RealtimeThreads, TheTwinsSumoStepRunsOnePriorityBelowItsSampleIntakeAndItsVehicle) {
+// The SUMO step runs one priority below the twin's; the rest of the world
+// thread's period (the outputs it publishes) and every other thread at it.
+TEST(RealtimeThreads, TheTwinsSumoStepAloneRunsOnePriorityBelow) {
   const auto log = vil::test::temp_file("rt_twin_threads", ".log");
-  const auto threads = scheduling_while_running(
+  const pid_t pid = start_and_wait_until_running(
       {vil::test::bin("vil-twin"), "--mode", "realtime", "--domain", "90", "--peers", "vil-twin", "--scenario",
        std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml", "--duration-s", "20", "--sched-fifo", "5"},
       log);
+  ASSERT_GT(pid, 0);
+  const auto threads = thread_scheduling(pid);
+  const auto world = thread_ids(pid, "world");
+  std::map<int, int> world_priorities;  // priority -> samples
+  for (int i = 0; i < 4000 && world.size() == 1; ++i) {
+    sched_param p{};
+    if (sched_getparam(world[0], &p) == 0) ++world_priorities[p.sched_priority];
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  kill(pid, SIGTERM);
+  EXPECT_GE(vil::test::wait_exit(pid, 10.0), 0);
   const std::string output = vil::test::read_file(log);
-  ASSERT_EQ(threads.count("world"), 1U) << output;
+  ASSERT_EQ(world.size(), 1U) << output;
   ASSERT_EQ(threads.count("vehicle"), 1U) << output;
   const bool permitted = vil::test::may_use_sched_fifo();
   for (const auto& [name, s] : threads) {
     EXPECT_EQ(s.policy, permitted ? SCHED_FIFO : SCHED_OTHER) << "thread " << name;
-    EXPECT_EQ(s.priority, !permitted ? 0 : name == "world" ? 4 : 5) << "thread " << name;
+    if (name != "world") {
+      EXPECT_EQ(s.priority, permitted ? 5 : 0) << "thread " << name;
+    }
+  }
+  // 4 s of 1 ms samples: dozens fall inside the forty SUMO steps, most between them.
+  if (permitted) {
+    EXPECT_EQ(world_priorities.size(), 2U);
+    EXPECT_GT(world_priorities[4], 0) << "never seen in a SUMO step";
+    EXPECT_GT(world_priorities[5], world_priorities[4]) << "the step's outputs run at the twin's priority";
+  } else {
+    EXPECT_EQ(world_priorities.size(), 1U);
+    EXPECT_GT(world_priorities[0], 0);
   }
 }
 

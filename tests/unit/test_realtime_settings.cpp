@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sched.h>
 
+#include <thread>
+
 #include "vil/node/realtime.hpp"
 
 using vil::node::RealtimeSettings;
@@ -68,4 +70,29 @@ TEST(RealtimeSettings, FifoIsAppliedOrNamedInAWarning) {
   const auto refused = vil::node::apply_realtime_settings(s);
   ASSERT_EQ(refused.size(), 1U);
   EXPECT_NE(refused[0].find("realtime.priority"), std::string::npos);
+}
+
+TEST(RealtimeSettings, OneBelowStepsRealTimeClassesDownAndNeverBelowOne) {
+  using vil::node::one_below;
+  EXPECT_EQ(one_below({SCHED_FIFO, 80}).priority, 79);
+  EXPECT_EQ(one_below({SCHED_RR, 2}).priority, 1);
+  EXPECT_EQ(one_below({SCHED_FIFO, 1}).priority, 1);
+  EXPECT_EQ(one_below({SCHED_OTHER, 0}).priority, 0);
+  EXPECT_EQ(one_below({SCHED_RR, 5}).policy, SCHED_RR);
+}
+
+// The work runs one priority below and the thread returns to its own after;
+// under SCHED_OTHER (without the privilege) it just runs the work.
+TEST(RealtimeSettings, WorkRunsOnePriorityBelowAndTheThreadReturnsToItsOwn) {
+  std::thread([] {
+    RealtimeSettings s;
+    s.set_fifo(10);
+    const bool fifo = vil::node::apply_realtime_settings(s).empty();
+    const int own = fifo ? 10 : 0;
+    int during = -1;
+    EXPECT_TRUE(vil::node::run_one_priority_below([&] { during = vil::node::thread_priority().priority; }));
+    EXPECT_EQ(during, fifo ? 9 : 0);
+    EXPECT_EQ(vil::node::thread_priority().priority, own);
+    EXPECT_EQ(vil::node::thread_priority().policy, fifo ? SCHED_FIFO : SCHED_OTHER);
+  }).join();
 }

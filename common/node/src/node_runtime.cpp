@@ -409,10 +409,6 @@ std::int64_t NodeRuntime::next_due_ns(std::int64_t now_ns, const std::string& th
 
 void NodeRuntime::run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns) {
   (void)pthread_setname_np(pthread_self(), thread.substr(0, 15).c_str());  // the kernel's limit: 15 characters
-  const auto& below = threads_below_process_priority_;
-  if (std::find(below.begin(), below.end(), thread) != below.end() && !step_below_process_priority()) {
-    spdlog::warn("realtime: thread {} could not be moved below the process's priority; it runs at it", thread);
-  }
   while (!stop_requested() && !task_threads_stop_) {
     const std::int64_t now = clock_->now_ns();
     if (duration_ns > 0 && now - start_ns >= duration_ns) {

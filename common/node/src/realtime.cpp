@@ -97,14 +97,21 @@ bool leave_realtime_scheduling() {
   return sched_setscheduler(0, SCHED_OTHER, &p) == 0;
 }
 
-bool step_below_process_priority() {
-  const int policy = sched_getscheduler(0);
+ThreadPriority thread_priority() {
   sched_param p{};
-  if ((policy != SCHED_FIFO && policy != SCHED_RR) || sched_getparam(0, &p) != 0 || p.sched_priority <= 1) {
-    return true;
-  }
-  p.sched_priority -= 1;
-  return sched_setscheduler(0, policy, &p) == 0;
+  (void)sched_getparam(0, &p);
+  return {sched_getscheduler(0), p.sched_priority};
+}
+
+bool set_thread_priority(const ThreadPriority& priority) {
+  sched_param p{};
+  p.sched_priority = priority.priority;
+  return sched_setscheduler(0, priority.policy, &p) == 0;
+}
+
+ThreadPriority one_below(const ThreadPriority& from) {
+  const bool realtime = from.policy == SCHED_FIFO || from.policy == SCHED_RR;
+  return {from.policy, realtime && from.priority > 1 ? from.priority - 1 : from.priority};
 }
 
 }  // namespace vil::node

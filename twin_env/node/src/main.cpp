@@ -132,9 +132,9 @@ class TwinNode {
     const std::int64_t world_phase_ns =
         runtime_.options().mode == vil::node::TimeMode::kRealtime ? vil::core::s_to_ns(config_.world_phase_s) : 0;
     // Real time: the SUMO step and its outputs run on a thread of their own,
-    // one priority below the process's, so that the main thread takes every
-    // sample (heartbeats, spat/actual) as it arrives, not after a step.
-    runtime_.run_below_process_priority(kWorldThread);
+    // so that the main thread takes every sample (heartbeats, spat/actual) as
+    // it arrives, not after a step. The step itself runs one priority below
+    // (step_world), its outputs at the twin's.
     runtime_.add_periodic(
         "world", 1.0 / world_->step_s(), [this](std::int64_t now) { step_world(now); }, world_phase_ns, kWorldThread);
     runtime_.add_periodic(
@@ -317,7 +317,12 @@ class TwinNode {
     last_step_s_ = vil::core::ns_to_s(now_ns);
     follow_actual_lights(now_ns);
     world_->set_ego_pose(world_ego_.s_m, world_ego_.y_route_m, world_ego_.heading_rad);
-    if (auto ok = world_->step(); !ok) {
+    vil::core::Status ok = vil::core::Ok{};
+    if (!vil::node::run_one_priority_below([&] { ok = world_->step(); }) && !priority_warned_) {
+      priority_warned_ = true;
+      spdlog::warn("realtime: the SUMO step could not run one priority below the twin's (the kernel refused)");
+    }
+    if (!ok) {
       spdlog::error("SUMO: {}; stopping the run", ok.error().message);
       vil::node::request_stop();
       return;
@@ -454,6 +459,7 @@ class TwinNode {
   std::uint64_t vehicle_steps_ = 0;
   bool started_ = false;
   bool finish_logged_ = false;
+  bool priority_warned_ = false;
   double last_step_s_ = 0.0;
   vil::dds::Writer<vil::msg::Localization>* localization_writer_ = nullptr;
   vil::dds::Writer<vil::msg::WorldVehicles>* world_writer_ = nullptr;

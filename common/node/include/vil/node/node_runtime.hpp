@@ -97,11 +97,6 @@ class NodeRuntime {
   // every task runs on the main thread, in registration order.
   void add_periodic(std::string name, double rate_hz, std::function<void(std::int64_t now_ns)> fn,
                     std::int64_t phase_ns = 0, std::string thread = {});
-  // Real time under SCHED_FIFO or SCHED_RR: the task thread `thread` runs one
-  // priority below the process's, so that its long computations (a SUMO
-  // step) yield to the process's own sample intake and to control loops
-  // elsewhere at the process's priority.
-  void run_below_process_priority(std::string thread) { threads_below_process_priority_.push_back(std::move(thread)); }
   // Real time, from a task of the main thread: delays every task of that
   // thread by delay_ns from its next period on, keeping their phases to each other.
   void delay_main_thread_tasks(std::int64_t delay_ns);
@@ -195,7 +190,6 @@ class NodeRuntime {
   std::atomic<bool> task_threads_stop_{false};
   bool peers_ever_matched_ = false;
   std::vector<CanChannel*> can_channels_;
-  std::vector<std::string> threads_below_process_priority_;
   std::vector<std::function<void(const msg::Heartbeat&, std::int64_t)>> heartbeat_callbacks_;
 };
 

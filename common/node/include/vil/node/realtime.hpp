@@ -43,9 +43,30 @@ std::string scheduler_in_effect();
 // needs no privilege; false only if the kernel refused.
 bool leave_realtime_scheduling();
 
-// Moves the calling thread one priority below where it runs under SCHED_FIFO
-// or SCHED_RR (not below 1); under SCHED_OTHER it changes nothing. Lowering
-// needs no privilege; false only if the kernel refused.
-bool step_below_process_priority();
+// The calling thread's scheduling class (SCHED_*) and priority.
+struct ThreadPriority {
+  int policy = 0;
+  int priority = 0;
+};
+ThreadPriority thread_priority();
+// Sets the calling thread's; false if the kernel refused (raising needs
+// RLIMIT_RTPRIO or CAP_SYS_NICE).
+bool set_thread_priority(const ThreadPriority& priority);
+// Under SCHED_FIFO or SCHED_RR, `from` one priority lower (not below 1);
+// under SCHED_OTHER, `from` itself.
+ThreadPriority one_below(const ThreadPriority& from);
+
+// Runs `work` on the calling thread one priority below its own, then puts the
+// thread back: a long computation (a SUMO step) yields to the threads at the
+// process's priority, and what follows it (its outputs) runs at that priority
+// again. False if the kernel refused either change; `work` runs regardless.
+template <typename Work>
+bool run_one_priority_below(Work&& work) {
+  const ThreadPriority own = thread_priority();
+  const ThreadPriority below = one_below(own);
+  const bool stepped = below.priority == own.priority || set_thread_priority(below);
+  work();
+  return (below.priority == own.priority || set_thread_priority(own)) && stepped;
+}
 
 }  // namespace vil::node
