@@ -11,7 +11,9 @@ Baselines, measured in the same run on the same machine:
     same measure); its period jitter, the stack's measure, comes from the
     per-cycle latencies it writes with -v.
 Goals (issue 8): per-topic p99 <= 1.5 x the DDS baseline's p99; end-to-end
-chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's p99.
+chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's
+period-jitter p99 (the same measure; the ratio to cyclictest's wake-up
+latency p99, a measure that counts each late start once, is printed beside).
 A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute)
 is decided by its few largest samples, so it is marked as such.
 """
@@ -105,6 +107,8 @@ def main():
     default_base = base_topic.get("vehicle/state")
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
     cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
+    if cyclic_jitter and cyclic:
+        cyclic_jitter["ratio_p99_to_its_latency"] = ratio(cyclic_jitter["p99_us"], cyclic["p99_us"])
 
     topics, loops, chains = [], [], []
     for p, m in stack.items():
@@ -125,17 +129,20 @@ def main():
                      **{k: s[k] for k in ("p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
                      "buckets_us": l["period_jitter"]["buckets_us"]}
             if p == "vil-actuator" and l["loop"] == "actuator" and cyclic:
-                entry["cyclictest_p99_us"] = cyclic["p99_us"]
-                entry["ratio_p99"] = ratio(s["p99_us"], cyclic["p99_us"])
-                # cyclictest's own measure: how late each period started (not the
-                # change between two periods, which counts each late start twice).
-                late = l["start_lateness"]["summary"]
-                entry["lateness"] = {k: late[k] for k in ("p50_us", "p99_us", "p99_9_us", "max_us")}
-                entry["lateness"]["buckets_us"] = l["start_lateness"]["buckets_us"]
-                entry["lateness"]["ratio_p99"] = ratio(late["p99_us"], cyclic["p99_us"])
+                # The goal's ratio sets like against like: period jitter against
+                # cyclictest's period jitter, start lateness against its wake-up
+                # latency. A period jitter counts each late start twice (the
+                # period into it and the one out of it), so against a latency
+                # it reads high, for cyclictest's own loop too.
                 if cyclic_jitter:
                     entry["cyclictest_period_jitter_p99_us"] = cyclic_jitter["p99_us"]
-                    entry["ratio_p99_to_cyclictest_period_jitter"] = ratio(s["p99_us"], cyclic_jitter["p99_us"])
+                    entry["ratio_p99"] = ratio(s["p99_us"], cyclic_jitter["p99_us"])
+                entry["cyclictest_p99_us"] = cyclic["p99_us"]
+                entry["ratio_p99_to_cyclictest_latency"] = ratio(s["p99_us"], cyclic["p99_us"])
+                late = l["start_lateness"]["summary"]
+                entry["lateness"] = {k: late[k] for k in ("p50_us", "p99_us", "p99_9_us", "max_us")}
+                entry["lateness"]["ratio_p99"] = ratio(late["p99_us"], cyclic["p99_us"])
+                entry["lateness"]["buckets_us"] = l["start_lateness"]["buckets_us"]
             loops.append(entry)
         for c in m["chains"]:
             s = c["latency"]["summary"]
@@ -188,21 +195,22 @@ def print_table(r):
     if rt.get("count"):
         print(f"DDS ping-pong round trip: p50 {rt['p50_us']:.0f} us, p99 {rt['p99_us']:.0f} us")
     print(f"\n{'loop':<28} {'period':>8} {'iter':>7} {'misses':>6} {'p50':>7} {'p99':>7} {'p99.9':>7} {'max':>7}"
-          f" {'cyclic p99':>10} {'ratio':>6}   (period jitter, us)")
+          f" {'cyclic p99':>10} {'ratio':>6}   (period jitter; cyclictest's period jitter, us)")
     for l in r["loops"]:
         print(f"{l['process'] + ' ' + l['loop']:<28} {l['period_us']:>8.0f} {l['iterations']:>7} {l['deadline_misses']:>6}"
               f" {l['p50_us']:>7.0f} {l['p99_us']:>7.0f} {l['p99_9_us']:>7.0f} {l['max_us']:>7.0f}"
-              f" {l.get('cyclictest_p99_us', float('nan')):>10.0f} {str(l.get('ratio_p99', '')):>6}")
+              f" {num(l.get('cyclictest_period_jitter_p99_us'), 10)} {str(l.get('ratio_p99', '')):>6}")
+    cyclic_jitter = r["baselines"]["cyclictest_period_jitter"]
     for l in r["loops"]:
-        if "lateness" in l:
-            late = l["lateness"]
-            print(f"{l['process']} {l['loop']} loop start lateness (cyclictest's measure): p50 {late['p50_us']:.0f} us,"
-                  f" p99 {late['p99_us']:.0f}, p99.9 {late['p99_9_us']:.0f}, max {late['max_us']:.0f};"
-                  f" ratio to cyclictest's p99 {late['ratio_p99']}")
-        if "cyclictest_period_jitter_p99_us" in l:
-            print(f"{l['process']} {l['loop']} loop period jitter p99 {l['p99_us']:.0f} us against cyclictest's own"
-                  f" period jitter p99 {l['cyclictest_period_jitter_p99_us']:.0f} us:"
-                  f" ratio {l['ratio_p99_to_cyclictest_period_jitter']}")
+        if "lateness" not in l:
+            continue
+        late = l["lateness"]
+        print(f"{l['process']} {l['loop']} loop start lateness (cyclictest's own measure): p50 {late['p50_us']:.0f} us,"
+              f" p99 {late['p99_us']:.0f}, p99.9 {late['p99_9_us']:.0f}, max {late['max_us']:.0f};"
+              f" against cyclictest's wake-up latency p99 {l['cyclictest_p99_us']:.0f} us: ratio {late['ratio_p99']}")
+        print(f"{l['process']} {l['loop']} loop period jitter p99 against cyclictest's wake-up latency p99 (two"
+              f" measures): ratio {l['ratio_p99_to_cyclictest_latency']}"
+              + (f"; cyclictest's own: {cyclic_jitter['ratio_p99_to_its_latency']}" if cyclic_jitter else ""))
 
 
 def plot(r, baseline_buckets, cyclic, cyclic_jitter, path):

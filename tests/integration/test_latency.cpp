@@ -115,7 +115,7 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const auto lateness = actuator_loop.find("\"lateness\"");
   ASSERT_NE(lateness, std::string::npos) << actuator_loop.substr(0, 300);
   EXPECT_GT(number_after(actuator_loop.substr(lateness), "p99_us"), 0.0);
-  EXPECT_NE(r.output.find("vil-actuator actuator loop start lateness (cyclictest's measure)"), std::string::npos)
+  EXPECT_NE(r.output.find("vil-actuator actuator loop start lateness (cyclictest's own measure)"), std::string::npos)
       << r.output;
   const std::string metrics = vil::test::read_file(dir + "/vil-actuator.json");
   const std::string actuator_metrics = metrics.substr(metrics.find("{\"loop\":\"actuator\""));
@@ -123,10 +123,14 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   EXPECT_GT(iterations, 500.0) << "10 s at 100 Hz";
   const std::string late_metrics = actuator_metrics.substr(actuator_metrics.find("\"start_lateness\""));
   EXPECT_EQ(number_after(late_metrics, "count"), iterations);
-  // And cyclictest's period jitter, the stack's measure, from its per-cycle latencies.
-  EXPECT_GT(number_after(json.substr(json.find("\"cyclictest_period_jitter\"")), "count"), 100.0);
-  EXPECT_GT(number_after(actuator_loop, "cyclictest_period_jitter_p99_us"), 0.0);
-  EXPECT_NE(r.output.find("against cyclictest's own period jitter p99"), std::string::npos) << r.output;
+  // The goal's ratio: the period jitter against cyclictest's own, from its per-cycle latencies.
+  const std::string cyclic_jitter = json.substr(json.find("\"cyclictest_period_jitter\": {"));
+  EXPECT_GT(number_after(cyclic_jitter, "count"), 100.0);
+  const double cyclic_jitter_p99_us = number_after(actuator_loop, "cyclictest_period_jitter_p99_us");
+  ASSERT_GT(cyclic_jitter_p99_us, 0.0);
+  EXPECT_NEAR(number_after(actuator_loop, "ratio_p99"), number_after(actuator_loop, "p99_us") / cyclic_jitter_p99_us,
+              0.01);
+  EXPECT_NE(r.output.find("against cyclictest's wake-up latency p99 (two measures)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("end-to-end chain sensor_to_actuation"), std::string::npos) << r.output;
   ASSERT_TRUE(std::filesystem::exists(dir + "/latency.png"));
   EXPECT_GT(std::filesystem::file_size(dir + "/latency.png"), 10'000U);
