@@ -49,15 +49,19 @@ def quantile(hist, q):
     return hist[-1][0] if hist else 0.0
 
 
+def summary(counts, max_us):
+    """counts: {value_us: samples}; the figures of the report, with the sorted histogram."""
+    hist = sorted([float(k), v] for k, v in counts.items())
+    return {"count": sum(c for _, c in hist), "p50_us": quantile(hist, 0.5), "p90_us": quantile(hist, 0.9),
+            "p99_us": quantile(hist, 0.99), "p99_9_us": quantile(hist, 0.999), "max_us": float(max_us),
+            "buckets_us": hist}
+
+
 def cyclictest_summary(path):
     if not os.path.exists(path):
         return None
-    data = load(path)
-    thread = data["thread"]["0"]
-    hist = sorted([float(k), v] for k, v in thread["histogram"].items())
-    return {"count": sum(c for _, c in hist), "p50_us": quantile(hist, 0.5), "p90_us": quantile(hist, 0.9),
-            "p99_us": quantile(hist, 0.99), "p99_9_us": quantile(hist, 0.999), "max_us": float(thread["max"]),
-            "buckets_us": hist}
+    thread = load(path)["thread"]["0"]
+    return summary(thread["histogram"], thread["max"])
 
 
 # cyclictest -v: one line per cycle, "thread: cycle: latency_us".
@@ -81,11 +85,7 @@ def cyclictest_period_jitter(log_path):
                 jitter = abs(latency_us - last[1])
                 counts[jitter] = counts.get(jitter, 0) + 1
             last = (cycle, latency_us)
-    if not counts:
-        return None
-    hist = sorted([float(k), v] for k, v in counts.items())
-    return {"count": sum(c for _, c in hist), "p50_us": quantile(hist, 0.5), "p99_us": quantile(hist, 0.99),
-            "p99_9_us": quantile(hist, 0.999), "max_us": hist[-1][0], "buckets_us": hist}
+    return summary(counts, max(counts)) if counts else None
 
 
 def ratio(value, base):
@@ -103,7 +103,8 @@ def main():
     stack = {p: load(os.path.join(a.dir, p + ".json")) for p in STACK}
     ping = load(os.path.join(a.dir, "vil-dds-ping.json"))
     pong = load(os.path.join(a.dir, "vil-dds-pong.json"))
-    base_topic = {t["topic"]: t["latency"]["summary"] for t in ping["topics"] + pong["topics"]}
+    baseline_topics = ping["topics"] + pong["topics"]
+    base_topic = {t["topic"]: t["latency"]["summary"] for t in baseline_topics}
     default_base = base_topic.get("vehicle/state")
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
     cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
@@ -166,7 +167,7 @@ def main():
     with open(a.json, "w") as f:
         json.dump(report, f, indent=1)
     print_table(report)
-    baseline_buckets = {t["topic"]: t["latency"]["buckets_us"] for t in ping["topics"] + pong["topics"]}
+    baseline_buckets = {t["topic"]: t["latency"]["buckets_us"] for t in baseline_topics}
     plot(report, baseline_buckets, cyclic, cyclic_jitter, a.png)
     return 0
 

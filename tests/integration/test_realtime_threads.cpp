@@ -21,27 +21,32 @@ struct ThreadScheduling {
   int priority;
 };
 
+// Calls fn(tid, name) for every thread of the process.
+template <typename Fn>
+void for_each_thread(pid_t pid, Fn fn) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    std::string name = vil::test::read_file(entry.path().string() + "/comm");
+    if (!name.empty() && name.back() == '\n') name.pop_back();
+    fn(static_cast<pid_t>(std::stoi(entry.path().filename().string())), name);
+  }
+}
+
 // Thread name -> scheduling of the threads with that name.
 std::multimap<std::string, ThreadScheduling> thread_scheduling(pid_t pid) {
   std::multimap<std::string, ThreadScheduling> out;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
-    const pid_t tid = std::stoi(entry.path().filename().string());
-    std::string name = vil::test::read_file(entry.path().string() + "/comm");
-    if (!name.empty() && name.back() == '\n') name.pop_back();
+  for_each_thread(pid, [&](pid_t tid, const std::string& name) {
     sched_param p{};
     (void)sched_getparam(tid, &p);
     out.emplace(name, ThreadScheduling{sched_getscheduler(tid), p.sched_priority});
-  }
+  });
   return out;
 }
 
 std::vector<pid_t> thread_ids(pid_t pid, const std::string& name) {
   std::vector<pid_t> out;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
-    std::string comm = vil::test::read_file(entry.path().string() + "/comm");
-    if (!comm.empty() && comm.back() == '\n') comm.pop_back();
-    if (comm == name) out.push_back(std::stoi(entry.path().filename().string()));
-  }
+  for_each_thread(pid, [&](pid_t tid, const std::string& comm) {
+    if (comm == name) out.push_back(tid);
+  });
   return out;
 }
 

@@ -84,17 +84,13 @@ std::vector<std::string> apply_realtime_settings(const RealtimeSettings& s) {
 }
 
 std::string scheduler_in_effect() {
-  const int policy = sched_getscheduler(0);
-  sched_param p{};
-  (void)sched_getparam(0, &p);
-  const char* name = policy == SCHED_FIFO ? "SCHED_FIFO" : policy == SCHED_RR ? "SCHED_RR" : "SCHED_OTHER";
-  return std::string(name) + " priority " + std::to_string(p.sched_priority);
+  const ThreadPriority t = thread_priority();
+  const char* name = t.policy == SCHED_FIFO ? "SCHED_FIFO" : t.policy == SCHED_RR ? "SCHED_RR" : "SCHED_OTHER";
+  return std::string(name) + " priority " + std::to_string(t.priority);
 }
 
 bool leave_realtime_scheduling() {
-  if (sched_getscheduler(0) == SCHED_OTHER) return true;
-  sched_param p{};
-  return sched_setscheduler(0, SCHED_OTHER, &p) == 0;
+  return sched_getscheduler(0) == SCHED_OTHER || set_thread_priority({SCHED_OTHER, 0});
 }
 
 ThreadPriority thread_priority() {

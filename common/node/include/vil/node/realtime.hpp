@@ -64,9 +64,10 @@ template <typename Work>
 bool run_one_priority_below(Work&& work) {
   const ThreadPriority own = thread_priority();
   const ThreadPriority below = one_below(own);
-  const bool stepped = below.priority == own.priority || set_thread_priority(below);
+  const bool changes = below.priority != own.priority;
+  const bool stepped = !changes || set_thread_priority(below);
   work();
-  return (below.priority == own.priority || set_thread_priority(own)) && stepped;
+  return (!changes || set_thread_priority(own)) && stepped;
 }
 
 }  // namespace vil::node
