@@ -2,6 +2,8 @@
 runtime:
   qos_file: qos/vil_qos.xml
   heartbeat_rate_hz: 1
+  # Real time: sent this far into its period, off the control loops' instants (docs/deployment.md).
+  heartbeat_phase_s: 0.0075
   lockstep_timeout_s: 10
   discovery_timeout_s: 20
 planner:

@@ -1,15 +1,17 @@
 // vil-dds-pingpong: the DDS baseline of `vil latency`. Two processes and
 // nothing of the stack between them: "ping" publishes vehicle/state at the
 // actuator unit's rate, "pong" answers each sample at once with a
-// control/command. Same message types, sizes, QoS profiles and transport as
-// the closed loop, so the stack's per-topic latency can be read as a ratio
-// to what Fast DDS alone gives on this machine.
+// control/command; "ping" also publishes health/heartbeat at the stack's
+// heartbeat rate and phase, which "pong" only reads. Same message types, sizes, rates,
+// QoS profiles and transport as the stack, so its per-topic latency can be
+// read as a ratio to what Fast DDS alone gives on this machine.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <fstream>
 #include <thread>
 
 #include "control.h"
+#include "health.h"
 #include "vehicle.h"
 #include "vil/dds/participant.hpp"
 #include "vil/log/log.hpp"
@@ -26,6 +28,8 @@ struct Args {
   std::string transport = "default";
   double duration_s = 10.0;
   double rate_hz = 100.0;
+  double heartbeat_rate_hz = 1.0;
+  double heartbeat_phase_s = vil::node::RuntimeOptions{}.heartbeat_phase_s;
   std::string metrics;
   int sched_fifo_priority = 0;
   std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
@@ -62,26 +66,34 @@ int run(const Args& a) {
   const bool ping = a.role == "ping";
   auto state_w = ping ? p.writer<vil::msg::VehicleState>(vil::dds::topic::kVehicleState) : nullptr;
   auto command_w = ping ? nullptr : p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
+  auto heartbeat_w = ping ? p.writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat) : nullptr;
   vil::metrics::LatencyHistogram rtt;
   vil::msg::ControlCommand answer;
   if (ping) {
     auto r = p.reader<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
-    if (!r || !state_w) return 2;
+    if (!r || !state_w || !heartbeat_w) return 2;
     r.value().on_message([&](const vil::msg::ControlCommand& c, const vil::dds::SampleMeta& m) {
       if (c.vehicle_sensor_ns() > 0) rtt.record(m.receive_ns - c.vehicle_sensor_ns());
     });
   } else {
     auto r = p.reader<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
-    if (!r || !command_w) return 2;
+    auto heartbeats = p.reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+    if (!r || !command_w || !heartbeats) return 2;
     r.value().on_message([&](const vil::msg::VehicleState& s, const vil::dds::SampleMeta&) {
       answer.vehicle_sensor_ns(s.sensor_receive_ns());
       command_w.value()->publish(answer);
     });
   }
   const auto period_ns = static_cast<std::int64_t>(1e9 / a.rate_hz);
+  const auto heartbeat_period_ns = static_cast<std::int64_t>(1e9 / a.heartbeat_rate_hz);
   const auto end_ns = clock.now_ns() + vil::core::s_to_ns(a.duration_s);
   auto next_ns = clock.now_ns();
+  // Off vehicle/state's instants, as the stack sends its heartbeats.
+  auto next_heartbeat_ns = next_ns + vil::core::s_to_ns(a.heartbeat_phase_s);
   vil::msg::VehicleState state;
+  vil::msg::Heartbeat heartbeat;
+  heartbeat.process("vil-dds-ping");
+  heartbeat.state(vil::msg::HEALTH_OK);
   // Both sleep in the wait set between samples: the pong until a sample (at
   // most 100 ms, to see a stop request), the ping until its next period,
   // also before the pong matched.
@@ -94,7 +106,11 @@ int run(const Args& a) {
       }
       next_ns += period_ns;
     }
-    const auto wake_ns = std::min(ping ? next_ns : now + kPongWaitSliceNs, end_ns);
+    if (ping && now >= next_heartbeat_ns) {
+      if (heartbeat_w.value()->matched_readers() > 0) heartbeat_w.value()->publish(heartbeat);
+      next_heartbeat_ns += heartbeat_period_ns;
+    }
+    const auto wake_ns = std::min(ping ? std::min(next_ns, next_heartbeat_ns) : now + kPongWaitSliceNs, end_ns);
     p.wait(std::max<std::int64_t>(0, wake_ns - clock.now_ns()));
     p.drain_readers();
   }
@@ -116,6 +132,11 @@ int main(int argc, char** argv) {
   app.add_option("--transport", a.transport, "default|shm|udp")->check(CLI::IsMember({"default", "shm", "udp"}));
   app.add_option("--duration-s", a.duration_s, "how long")->check(CLI::PositiveNumber);
   app.add_option("--rate-hz", a.rate_hz, "ping's publication rate")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--heartbeat-rate-hz", a.heartbeat_rate_hz, "ping's heartbeat rate (the stack's: 1 Hz)")
+      ->check(CLI::Range(0.1, 100.0));
+  app.add_option("--heartbeat-phase-s", a.heartbeat_phase_s,
+                 "how far into vehicle/state's period the heartbeat goes out (the stack's runtime.heartbeat_phase_s)")
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--metrics", a.metrics, "write the latency figures as JSON here");
   app.add_option("--sched-fifo", a.sched_fifo_priority, "every thread SCHED_FIFO at this priority, as the stack's")
       ->check(CLI::Range(1, 99));

@@ -5,7 +5,9 @@ baselines wrote into DIR, prints the table, writes JSON and a PNG.
 Baselines, measured in the same run on the same machine:
   - DDS: vil-dds-pingpong, one-way latency of vehicle/state (ping -> pong)
     and control/command (pong -> ping), the closed loop's own types, QoS
-    profiles and transport, nothing else running.
+    profiles and transport, nothing else running; and of health/heartbeat
+    (ping -> pong) at the stack's heartbeat rate, the baseline of that topic.
+    Every other topic is set against vehicle/state's.
   - loop jitter: cyclictest at the actuator loop's period and priority.
     Its p99 is a wake-up latency (the actuator loop's start lateness is the
     same measure); its period jitter, the stack's measure, comes from the
@@ -14,8 +16,9 @@ Goals (issue 8): per-topic p99 <= 1.5 x the DDS baseline's p99; end-to-end
 chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's
 period-jitter p99 (the same measure; the ratio to cyclictest's wake-up
 latency p99, a measure that counts each late start once, is printed beside).
-A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute)
-is decided by its few largest samples, so it is marked as such.
+A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute),
+the topic's or its baseline's, is decided by its few largest samples, so its
+ratio is marked as such.
 """
 import argparse
 import json
@@ -120,8 +123,9 @@ def main():
             base = base_topic.get(t["topic"], default_base)
             topics.append({"topic": t["topic"], "receiver": p, **{k: s[k] for k in
                            ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
-                           "baseline_p99_us": base["p99_us"], "ratio_p99": ratio(s["p99_us"], base["p99_us"]),
-                           "p99_few_samples": s["count"] < P99_MIN_SAMPLES,
+                           "baseline_p99_us": base["p99_us"], "baseline_count": base["count"],
+                           "ratio_p99": ratio(s["p99_us"], base["p99_us"]),
+                           "p99_few_samples": min(s["count"], base["count"]) < P99_MIN_SAMPLES,
                            "buckets_us": t["latency"]["buckets_us"]})
         for l in m["loops"]:
             s = l["period_jitter"]["summary"]
@@ -186,8 +190,8 @@ def print_table(r):
               f" {num(t['p99_us'], 8)} {num(t['p99_9_us'], 8)} {num(t['max_us'], 8)} {num(t['baseline_p99_us'], 9)}"
               f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}{'*' if t['p99_few_samples'] else ''}")
     if any(t["p99_few_samples"] for t in r["topics"]):
-        print(f"* p99 of fewer than {P99_MIN_SAMPLES} samples: its few largest samples decide it"
-              " (a longer --duration-s reads it better)")
+        print(f"* p99 of fewer than {P99_MIN_SAMPLES} samples, the topic's or its baseline's: its few largest samples"
+              " decide it (a longer --duration-s reads it better)")
     for c in r["chains"]:
         print(f"\nend-to-end chain {c['chain']}: {c['count']} cycles, p50 {c['p50_us']:.0f} us, p90 {c['p90_us']:.0f},"
               f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f}"

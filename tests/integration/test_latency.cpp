@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -74,7 +75,8 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
     EXPECT_NE(json.find("\"topic\": \"" + std::string(topic) + "\""), std::string::npos) << topic;
   }
   EXPECT_NE(json.find("\"ratio_p99\""), std::string::npos);
-  // A p99 of fewer than 1000 samples is marked: the 1 Hz heartbeat's in 10 s always.
+  // A p99 of fewer than 1000 samples, the topic's or its baseline's, is
+  // marked: the 1 Hz heartbeat's in 10 s always.
   const std::string topics = json.substr(0, json.find("\"chains\""));
   const std::string few_key = "\"p99_few_samples\": ";
   int marked = 0;
@@ -83,10 +85,18 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
     const auto flag = entry.find(few_key);
     ASSERT_NE(flag, std::string::npos) << entry.substr(0, 200);
     const bool few = entry.compare(flag + few_key.size(), 4, "true") == 0;
-    EXPECT_EQ(few, number_after(entry, "count") < 1000.0) << entry.substr(0, 200);
+    const double fewest = std::min(number_after(entry, "count"), number_after(entry, "baseline_count"));
+    EXPECT_EQ(few, fewest < 1000.0) << entry.substr(0, 200);
     marked += few ? 1 : 0;
   }
   EXPECT_GE(marked, 3) << "the heartbeat at each of the three processes";
+  // The heartbeat is set against the ping-pong's own heartbeat, at the stack's
+  // rate: a few samples in 4 s of baseline, not vehicle/state's hundreds.
+  const std::string heartbeat = topics.substr(topics.find("\"topic\": \"health/heartbeat\""));
+  EXPECT_GE(number_after(heartbeat, "baseline_count"), 2.0) << heartbeat.substr(0, 300);
+  EXPECT_LE(number_after(heartbeat, "baseline_count"), 6.0) << heartbeat.substr(0, 300);
+  const std::string pong = vil::test::read_file(dir + "/vil-dds-pong.json");
+  EXPECT_NE(pong.find("\"topic\":\"health/heartbeat\""), std::string::npos) << pong.substr(0, 300);
   EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
   EXPECT_NE(json.find("\"chain\": \"sensor_to_actuation\""), std::string::npos);
   const auto chain_p99_us = number_after(json.substr(json.find("\"chains\"")), "p99_us");

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <thread>
+#include <vector>
 
+#include "health.h"
 #include "planner_vehicle_stand_in.hpp"
 
 namespace {
@@ -18,11 +20,16 @@ struct Gaps {
   int runs = 0;
 };
 
-// A 10 Hz main-thread task that takes 60 ms, beside a 100 Hz task on `thread`.
-Gaps run_beside_a_slow_task(int domain, const std::string& thread) {
+// A real-time planner runtime alone in its run, for 1.5 s.
+vil::node::RuntimeOptions alone(int domain) {
   auto options = vil::test::planner_runtime_options(domain, 1.5);
   options.run_processes = {"vil-planner"};
-  auto runtime = vil::node::NodeRuntime::create(options);
+  return options;
+}
+
+// A 10 Hz main-thread task that takes 60 ms, beside a 100 Hz task on `thread`.
+Gaps run_beside_a_slow_task(int domain, const std::string& thread) {
+  auto runtime = vil::node::NodeRuntime::create(alone(domain));
   EXPECT_TRUE(runtime) << runtime.error().message;
   Gaps gaps;
   if (!runtime) return gaps;
@@ -50,4 +57,46 @@ TEST(TaskThreads, ATaskOnItsOwnThreadKeepsItsPeriodBesideASlowMainThreadTask) {
   // The same task on the main thread waits for the slow one: what the thread is for.
   const auto shared = run_beside_a_slow_task(77, "");
   EXPECT_GE(shared.max_gap_ns, 50 * kMs);
+}
+
+namespace {
+
+// Where in its period each of the runtime's own heartbeats was stamped,
+// measured from the start of the run (a 100 Hz task's first period).
+std::vector<std::int64_t> heartbeat_offsets_ns(int domain, double phase_s) {
+  auto options = alone(domain);
+  options.heartbeat_rate_hz = 10.0;
+  options.heartbeat_phase_s = phase_s;
+  auto runtime = vil::node::NodeRuntime::create(options);
+  EXPECT_TRUE(runtime) << runtime.error().message;
+  if (!runtime) return {};
+  std::int64_t start_ns = -1;
+  std::vector<std::int64_t> stamps_ns;
+  stamps_ns.reserve(64);
+  runtime.value()->add_periodic("loop", 100.0, [&](std::int64_t now_ns) {
+    if (start_ns < 0) start_ns = now_ns;
+  });
+  runtime.value()->on_heartbeat([&](const vil::msg::Heartbeat& hb, std::int64_t) {
+    if (hb.process() == "vil-planner") stamps_ns.push_back(hb.header().source_stamp_ns());
+  });
+  EXPECT_EQ(runtime.value()->run(), 0);
+  std::vector<std::int64_t> offsets_ns;
+  for (const auto stamp_ns : stamps_ns) offsets_ns.push_back((stamp_ns - start_ns) % (100 * kMs));
+  return offsets_ns;
+}
+
+}  // namespace
+
+// Real time: the heartbeat is sent heartbeat_phase_s into its period, not at
+// the period start, where the control loops publish.
+TEST(TaskThreads, TheHeartbeatIsSentItsPhaseIntoItsPeriod) {
+  const auto phased = heartbeat_offsets_ns(62, 0.0075);
+  ASSERT_GE(phased.size(), 10U);
+  for (const auto offset_ns : phased) {
+    EXPECT_GE(offset_ns, 7 * kMs + kMs / 2);
+    EXPECT_LT(offset_ns, 12 * kMs) << "stamped more than 4.5 ms after it was due";
+  }
+  const auto at_start = heartbeat_offsets_ns(63, 0.0);
+  ASSERT_GE(at_start.size(), 10U);
+  for (const auto offset_ns : at_start) EXPECT_LT(offset_ns, 4 * kMs + kMs / 2);
 }

@@ -72,6 +72,9 @@ const char* to_string(TimeMode mode) {
 
 void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options) {
   options.heartbeat_rate_hz = runtime.number("heartbeat_rate_hz", 0.1, 100.0);
+  if (runtime.has("heartbeat_phase_s")) {
+    options.heartbeat_phase_s = runtime.number("heartbeat_phase_s", 0.0, 0.999 / options.heartbeat_rate_hz);
+  }
   options.lockstep_timeout_s = runtime.number("lockstep_timeout_s", 0.1, 600.0);
   options.discovery_timeout_s = runtime.number("discovery_timeout_s", 0.1, 600.0);
   const std::string qos = runtime.text("qos_file");
@@ -146,7 +149,14 @@ core::Status NodeRuntime::wire() {
       fn(hb, meta.receive_ns);
     }
   });
-  add_periodic("heartbeat", options_.heartbeat_rate_hz, [this](std::int64_t now_ns) { publish_heartbeat(now_ns); });
+  // Real time: the heartbeat goes out heartbeat_phase_s into its period, not
+  // at the period start where the control loops publish (lockstep: in the
+  // tick, as every task).
+  const std::int64_t heartbeat_phase_ns =
+      options_.mode == TimeMode::kRealtime ? core::s_to_ns(options_.heartbeat_phase_s) : 0;
+  add_periodic(
+      "heartbeat", options_.heartbeat_rate_hz, [this](std::int64_t now_ns) { publish_heartbeat(now_ns); },
+      heartbeat_phase_ns);
   if (options_.mode != TimeMode::kLockstep) {
     return core::Ok{};
   }

@@ -90,7 +90,7 @@ std::string scheduler_in_effect() {
 }
 
 bool leave_realtime_scheduling() {
-  return sched_getscheduler(0) == SCHED_OTHER || set_thread_priority({SCHED_OTHER, 0});
+  return thread_priority().policy == SCHED_OTHER || set_thread_priority({SCHED_OTHER, 0});
 }
 
 ThreadPriority thread_priority() {

@@ -44,6 +44,11 @@ struct RuntimeOptions {
   // Every process in the run (including this one): who must be matched.
   std::vector<std::string> run_processes;
   double heartbeat_rate_hz = 1.0;
+  // Real time: how far into its period the heartbeat is sent. 7.5 ms keeps it
+  // off the instants at which the control chain publishes (a period's start,
+  // the actuation 3.5 ms into it), where it waited behind vehicle/state
+  // (docs/deployment.md, "The control chain's timing").
+  double heartbeat_phase_s = 0.0075;
   double lockstep_timeout_s = 10.0;
   double discovery_timeout_s = 10.0;
   // Lockstep follower: also receive the ticks it skips (a recorder that
