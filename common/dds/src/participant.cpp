@@ -84,7 +84,12 @@ std::size_t ReaderBase::drain() {
     SampleMeta meta;
     meta.receive_ns = clock_.now_ns();
     const msg::Header& header = info_.header_of(sample_);
-    latency_.record(meta.receive_ns - header.source_stamp_ns());
+    const auto& writer_prefix = sample_info.sample_identity.writer_guid().guidPrefix.value;
+    if (std::equal(own_guid_prefix_.begin(), own_guid_prefix_.end(), std::begin(writer_prefix))) {
+      ++own_received_;
+    } else {
+      latency_.record(meta.receive_ns - header.source_stamp_ns());
+    }
     note_sequence(header);
     ++received_;
     ++taken;
@@ -401,6 +406,8 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
   auto* type = participant_->find_type(info->type_name).get();
   readers_.push_back(std::make_unique<ReaderBase>(*spec, *info, type, reader, clock_));
   readers_.back()->filtered_ = filter.has_value();
+  const auto& own_prefix = participant_->guid().guidPrefix.value;
+  std::copy(std::begin(own_prefix), std::end(own_prefix), readers_.back()->own_guid_prefix_.begin());
   return readers_.back().get();
 }
 

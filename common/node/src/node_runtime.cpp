@@ -656,7 +656,8 @@ void NodeRuntime::write_metrics() const {
   const char* sep = "";
   for (const auto& reader : participant_->readers()) {
     out << sep << "{\"topic\":\"" << reader->spec().name << "\",\"received\":" << reader->samples_received()
-        << ",\"gaps\":" << reader->sequence_gaps() << ",\"latency\":" << metrics::to_json(reader->latency()) << "}";
+        << ",\"own_received\":" << reader->own_samples_received() << ",\"gaps\":" << reader->sequence_gaps()
+        << ",\"latency\":" << metrics::to_json(reader->latency()) << "}";
     sep = ",";
   }
   out << "],\"loops\":[";

@@ -70,8 +70,12 @@ class ReaderBase {
   const TopicSpec& spec() const { return spec_; }
   const MessageTypeInfo& info() const { return info_; }
   std::uint64_t samples_received() const { return received_; }
+  // Of samples_received, those this process wrote itself: they reach it
+  // without the network, so latency() leaves them out.
+  std::uint64_t own_samples_received() const { return own_received_; }
   // Highest sequence number received from the writer in process `source` (0: none yet).
   std::uint64_t last_sequence_from(std::string_view source) const;
+  // Receive minus source time of the samples other processes wrote.
   const metrics::LatencyHistogram& latency() const { return latency_; }
   // A filtered reader holds only what its filter passes: no manifest waits for it.
   bool filtered() const { return filtered_; }
@@ -126,7 +130,10 @@ class ReaderBase {
   const core::Clock& clock_;
   void* sample_;
   std::uint64_t received_ = 0;
+  std::uint64_t own_received_ = 0;
   std::uint64_t gaps_ = 0;
+  // The GUID prefix of this process's participant: a writer's GUID starts with it.
+  std::array<std::uint8_t, 12> own_guid_prefix_{};
   std::vector<std::pair<std::string, std::uint64_t>> last_sequence_by_source_;
   metrics::LatencyHistogram latency_;
   bool gated_ = false;

@@ -1,0 +1,52 @@
+// Real Fast DDS in one process, two participants: a reader's latency
+// histogram holds the samples other processes wrote, not those its own
+// participant wrote (which reach it without the network), and it counts both.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "health.h"
+#include "vil/core/clock.hpp"
+#include "vil/dds/participant.hpp"
+
+namespace {
+
+std::unique_ptr<vil::dds::Participant> participant(const std::string& process, const vil::core::Clock& clock) {
+  vil::dds::ParticipantOptions o;
+  o.process = process;
+  o.domain_id = 85;
+  o.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
+  auto p = vil::dds::Participant::create(o, clock);
+  EXPECT_TRUE(p.ok()) << (p.ok() ? "" : p.error().message);
+  return p.ok() ? std::move(p.value()) : nullptr;
+}
+
+TEST(ReaderLatency, ItsHistogramLeavesOutTheSamplesItsOwnParticipantWrote) {
+  const vil::core::SteadyClock clock;
+  auto self = participant("vil-planner", clock);
+  auto other = participant("vil-twin", clock);
+  ASSERT_TRUE(self && other);
+  auto own_writer = self->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  auto other_writer = other->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  auto reader = self->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  ASSERT_TRUE(own_writer.ok() && other_writer.ok() && reader.ok());
+  for (int i = 0; i < 250 && own_writer.value()->matched_readers() + other_writer.value()->matched_readers() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  vil::msg::Heartbeat heartbeat;
+  constexpr int kOwn = 5;
+  constexpr int kOther = 3;
+  for (int i = 0; i < kOwn; ++i) own_writer.value()->publish(heartbeat);
+  for (int i = 0; i < kOther; ++i) other_writer.value()->publish(heartbeat);
+  const auto& base = reader.value().base();
+  for (int i = 0; i < 250 && base.samples_received() < kOwn + kOther; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    self->drain_readers();
+  }
+  EXPECT_EQ(base.samples_received(), static_cast<std::uint64_t>(kOwn + kOther));
+  EXPECT_EQ(base.own_samples_received(), static_cast<std::uint64_t>(kOwn));
+  EXPECT_EQ(base.latency().summary().count, static_cast<std::uint64_t>(kOther));
+}
+
+}  // namespace
