@@ -1,6 +1,8 @@
 // Real Fast DDS in one process, two participants: a reader's latency
-// histogram holds the samples other processes wrote, not those its own
-// participant wrote (which reach it without the network), and it counts both.
+// histogram holds the samples other processes wrote from its process's run
+// start on, not those its own participant wrote (which reach it without the
+// network) nor those stamped before the run (which waited for its
+// start-up), and it counts all of them.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -22,7 +24,7 @@ std::unique_ptr<vil::dds::Participant> participant(const std::string& process, c
   return p.ok() ? std::move(p.value()) : nullptr;
 }
 
-TEST(ReaderLatency, ItsHistogramLeavesOutTheSamplesItsOwnParticipantWrote) {
+TEST(ReaderLatency, ItsHistogramLeavesOutItsOwnParticipantsSamplesAndThoseStampedBeforeTheRun) {
   const vil::core::SteadyClock clock;
   auto self = participant("vil-planner", clock);
   auto other = participant("vil-twin", clock);
@@ -35,17 +37,22 @@ TEST(ReaderLatency, ItsHistogramLeavesOutTheSamplesItsOwnParticipantWrote) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   vil::msg::Heartbeat heartbeat;
+  constexpr int kBeforeRun = 2;
   constexpr int kOwn = 5;
   constexpr int kOther = 3;
+  for (int i = 0; i < kBeforeRun; ++i) other_writer.value()->publish(heartbeat);
+  auto& base = reader.value().base();
+  base.measure_latency_from(clock.now_ns());
   for (int i = 0; i < kOwn; ++i) own_writer.value()->publish(heartbeat);
   for (int i = 0; i < kOther; ++i) other_writer.value()->publish(heartbeat);
-  const auto& base = reader.value().base();
-  for (int i = 0; i < 250 && base.samples_received() < kOwn + kOther; ++i) {
+  constexpr auto kAll = static_cast<std::uint64_t>(kBeforeRun + kOwn + kOther);
+  for (int i = 0; i < 250 && base.samples_received() < kAll; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     self->drain_readers();
   }
-  EXPECT_EQ(base.samples_received(), static_cast<std::uint64_t>(kOwn + kOther));
+  EXPECT_EQ(base.samples_received(), kAll);
   EXPECT_EQ(base.own_samples_received(), static_cast<std::uint64_t>(kOwn));
+  EXPECT_EQ(base.samples_before_measurement(), static_cast<std::uint64_t>(kBeforeRun));
   EXPECT_EQ(base.latency().summary().count, static_cast<std::uint64_t>(kOther));
 }
 

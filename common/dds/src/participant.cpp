@@ -87,6 +87,8 @@ std::size_t ReaderBase::drain() {
     const auto& writer_prefix = sample_info.sample_identity.writer_guid().guidPrefix.value;
     if (std::equal(own_guid_prefix_.begin(), own_guid_prefix_.end(), std::begin(writer_prefix))) {
       ++own_received_;
+    } else if (header.source_stamp_ns() < latency_from_ns_) {
+      ++before_measurement_;
     } else {
       latency_.record(meta.receive_ns - header.source_stamp_ns());
     }

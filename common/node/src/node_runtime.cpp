@@ -347,6 +347,10 @@ int NodeRuntime::run() {
       channel->set_gated(true);
     }
   }
+  const std::int64_t run_start_ns = clock_->now_ns();
+  for (const auto& reader : participant_->readers()) {
+    reader->measure_latency_from(run_start_ns);
+  }
   int code = 0;
   if (options_.mode == TimeMode::kRealtime) {
     code = run_realtime();
@@ -656,7 +660,8 @@ void NodeRuntime::write_metrics() const {
   const char* sep = "";
   for (const auto& reader : participant_->readers()) {
     out << sep << "{\"topic\":\"" << reader->spec().name << "\",\"received\":" << reader->samples_received()
-        << ",\"own_received\":" << reader->own_samples_received() << ",\"gaps\":" << reader->sequence_gaps()
+        << ",\"own_received\":" << reader->own_samples_received()
+        << ",\"before_run\":" << reader->samples_before_measurement() << ",\"gaps\":" << reader->sequence_gaps()
         << ",\"latency\":" << metrics::to_json(reader->latency()) << "}";
     sep = ",";
   }

@@ -75,8 +75,13 @@ class ReaderBase {
   std::uint64_t own_samples_received() const { return own_received_; }
   // Highest sequence number received from the writer in process `source` (0: none yet).
   std::uint64_t last_sequence_from(std::string_view source) const;
-  // Receive minus source time of the samples other processes wrote.
+  // Receive minus source time of the samples other processes wrote from
+  // measure_latency_from on.
   const metrics::LatencyHistogram& latency() const { return latency_; }
+  // Samples stamped before source_stamp_ns (a process's run start) waited
+  // for its start-up, not for the transport: latency() leaves them out.
+  void measure_latency_from(std::int64_t source_stamp_ns) { latency_from_ns_ = source_stamp_ns; }
+  std::uint64_t samples_before_measurement() const { return before_measurement_; }
   // A filtered reader holds only what its filter passes: no manifest waits for it.
   bool filtered() const { return filtered_; }
   // Samples missing between two received from one writer; 0 for a filtered reader, which misses them by design.
@@ -131,6 +136,8 @@ class ReaderBase {
   void* sample_;
   std::uint64_t received_ = 0;
   std::uint64_t own_received_ = 0;
+  std::uint64_t before_measurement_ = 0;
+  std::int64_t latency_from_ns_ = 0;
   std::uint64_t gaps_ = 0;
   // The GUID prefix of this process's participant: a writer's GUID starts with it.
   std::array<std::uint8_t, 12> own_guid_prefix_{};
