@@ -84,8 +84,8 @@ std::size_t ReaderBase::drain() {
     SampleMeta meta;
     meta.receive_ns = clock_.now_ns();
     const msg::Header& header = info_.header_of(sample_);
-    const auto& writer_prefix = sample_info.sample_identity.writer_guid().guidPrefix.value;
-    if (std::equal(own_guid_prefix_.begin(), own_guid_prefix_.end(), std::begin(writer_prefix))) {
+    // A writer's GUID starts with its participant's prefix, as this reader's does.
+    if (sample_info.sample_identity.writer_guid().guidPrefix == reader_->guid().guidPrefix) {
       ++own_received_;
     } else if (header.source_stamp_ns() < latency_from_ns_) {
       ++before_measurement_;
@@ -408,8 +408,6 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
   auto* type = participant_->find_type(info->type_name).get();
   readers_.push_back(std::make_unique<ReaderBase>(*spec, *info, type, reader, clock_));
   readers_.back()->filtered_ = filter.has_value();
-  const auto& own_prefix = participant_->guid().guidPrefix.value;
-  std::copy(std::begin(own_prefix), std::end(own_prefix), readers_.back()->own_guid_prefix_.begin());
   return readers_.back().get();
 }
 

@@ -139,8 +139,6 @@ class ReaderBase {
   std::uint64_t before_measurement_ = 0;
   std::int64_t latency_from_ns_ = 0;
   std::uint64_t gaps_ = 0;
-  // The GUID prefix of this process's participant: a writer's GUID starts with it.
-  std::array<std::uint8_t, 12> own_guid_prefix_{};
   std::vector<std::pair<std::string, std::uint64_t>> last_sequence_by_source_;
   metrics::LatencyHistogram latency_;
   bool gated_ = false;
