@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     return vil::node::refuse_to_start(options.error());
   }
   options.value().receive_every_tick = !is_excluded(vil::dds::topic::kClockTick);
+  options.value().heartbeats_from_peers_only = false;
   auto recording = vil::recording::RecordingWriter::create(output);
   if (!recording) {
     return vil::node::refuse_to_start(recording.error());

@@ -14,10 +14,11 @@
 
 namespace {
 
-std::unique_ptr<vil::dds::Participant> participant(const std::string& process, const vil::core::Clock& clock) {
+std::unique_ptr<vil::dds::Participant> participant(const std::string& process, const vil::core::Clock& clock,
+                                                   int domain = 85) {
   vil::dds::ParticipantOptions o;
   o.process = process;
-  o.domain_id = 85;
+  o.domain_id = domain;
   o.qos_file = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
   auto p = vil::dds::Participant::create(o, clock);
   EXPECT_TRUE(p.ok()) << (p.ok() ? "" : p.error().message);
@@ -54,6 +55,46 @@ TEST(ReaderLatency, ItsHistogramLeavesOutItsOwnParticipantsSamplesAndThoseStampe
   EXPECT_EQ(base.own_samples_received(), static_cast<std::uint64_t>(kOwn));
   EXPECT_EQ(base.samples_before_measurement(), static_cast<std::uint64_t>(kBeforeRun));
   EXPECT_EQ(base.latency().summary().count, static_cast<std::uint64_t>(kOther));
+}
+
+// A peer reader hears the peers it names and no one else: not its own
+// process, not a process outside the list. A plain reader hears every writer.
+TEST(ReaderLatency, APeerReaderMatchesThePeersWritersButNotItsOwnProcesssNorOthers) {
+  const vil::core::SteadyClock clock;
+  auto self = participant("vil-planner", clock, 84);
+  auto peer = participant("vil-twin", clock, 84);
+  auto outsider = participant("vil-spat-ingest", clock, 84);
+  auto observer = participant("vil-recorder", clock, 84);
+  ASSERT_TRUE(self && peer && outsider && observer);
+  const std::vector<std::string> run = {"vil-planner", "vil-twin"};
+  auto peers_only = self->peer_reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat, run);
+  auto every_writer = observer->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  ASSERT_TRUE(peers_only.ok() && every_writer.ok());
+  std::vector<vil::dds::Writer<vil::msg::Heartbeat>*> writers;
+  for (auto* p : {self.get(), peer.get(), outsider.get()}) {
+    auto w = p->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+    ASSERT_TRUE(w.ok());
+    writers.push_back(w.value());
+  }
+  for (int i = 0; i < 250 && every_writer.value().base().matched_writers() < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(every_writer.value().base().matched_writers(), 3);
+  EXPECT_EQ(peers_only.value().base().matched_writers(), 1);
+  EXPECT_TRUE(peers_only.value().base().peers_only());
+  // The start-up handshake expects of it the writers of the run but its own.
+  EXPECT_TRUE(self->readers_matched(run, nullptr));
+  vil::msg::Heartbeat heartbeat;
+  for (auto* w : writers) w->publish(heartbeat);
+  for (int i = 0; i < 250 && every_writer.value().base().samples_received() < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    self->drain_readers();
+    observer->drain_readers();
+  }
+  self->drain_readers();
+  EXPECT_EQ(every_writer.value().base().samples_received(), 3U);
+  EXPECT_EQ(peers_only.value().base().samples_received(), 1U);
+  EXPECT_EQ(peers_only.value().base().last_sequence_from("vil-twin"), 1U);
 }
 
 }  // namespace

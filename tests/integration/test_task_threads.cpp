@@ -10,6 +10,8 @@
 
 #include "health.h"
 #include "planner_vehicle_stand_in.hpp"
+#include "vil/core/clock.hpp"
+#include "vil/dds/participant.hpp"
 
 namespace {
 
@@ -61,8 +63,9 @@ TEST(TaskThreads, ATaskOnItsOwnThreadKeepsItsPeriodBesideASlowMainThreadTask) {
 
 namespace {
 
-// Where in its period each of the runtime's own heartbeats was stamped,
-// measured from the start of the run (a 100 Hz task's first period).
+// Where in its period each of the runtime's heartbeats was stamped, measured
+// from the start of the run (a 100 Hz task's first period). The runtime does
+// not read its own heartbeat: an observer in another participant does.
 std::vector<std::int64_t> heartbeat_offsets_ns(int domain, double phase_s) {
   auto options = alone(domain);
   options.heartbeat_rate_hz = 10.0;
@@ -70,16 +73,27 @@ std::vector<std::int64_t> heartbeat_offsets_ns(int domain, double phase_s) {
   auto runtime = vil::node::NodeRuntime::create(options);
   EXPECT_TRUE(runtime) << runtime.error().message;
   if (!runtime) return {};
+  const vil::core::SteadyClock clock;
+  auto observer = vil::dds::Participant::create({"vil-observer", domain, options.qos_file}, clock);
+  EXPECT_TRUE(observer) << observer.error().message;
+  if (!observer) return {};
+  auto observed = observer.value()->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  EXPECT_TRUE(observed) << observed.error().message;
+  if (!observed) return {};
+  for (int i = 0; i < 250 && observed.value().base().matched_writers() < 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   std::int64_t start_ns = -1;
   std::vector<std::int64_t> stamps_ns;
   stamps_ns.reserve(64);
   runtime.value()->add_periodic("loop", 100.0, [&](std::int64_t now_ns) {
     if (start_ns < 0) start_ns = now_ns;
   });
-  runtime.value()->on_heartbeat([&](const vil::msg::Heartbeat& hb, std::int64_t) {
+  observed.value().on_message([&](const vil::msg::Heartbeat& hb, const vil::dds::SampleMeta&) {
     if (hb.process() == "vil-planner") stamps_ns.push_back(hb.header().source_stamp_ns());
   });
   EXPECT_EQ(runtime.value()->run(), 0);
+  observer.value()->drain_readers();
   std::vector<std::int64_t> offsets_ns;
   for (const auto stamp_ns : stamps_ns) offsets_ns.push_back((stamp_ns - start_ns) % (100 * kMs));
   return offsets_ns;

@@ -272,7 +272,10 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
       return core::make_error(std::string("cannot register the DDS content filter ") + filter_class);
     }
   }
-  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  publisher_qos.partition().push_back("");
+  publisher_qos.partition().push_back(process_partition(options.process).c_str());
+  self->publisher_ = self->participant_->create_publisher(publisher_qos);
   self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
     return core::make_error("cannot create the DDS publisher or subscriber");
@@ -376,7 +379,8 @@ core::Result<Participant::WriterEntity> Participant::create_writer_entity(std::s
 
 core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name, const std::string& type_name,
                                                      const std::string& reader_profile,
-                                                     const std::optional<ReaderFilter>& filter) {
+                                                     const std::optional<ReaderFilter>& filter,
+                                                     const std::vector<std::string>* peers) {
   auto topic = resolve_topic(topic_name, type_name);
   if (!topic) {
     return topic.error();
@@ -398,7 +402,8 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
                               "' on '" + std::string(spec->name) + "'");
     }
   }
-  auto* reader = subscriber_->create_datareader(described, qos);
+  fdds::Subscriber* subscriber = peers != nullptr ? peer_subscriber(*peers) : subscriber_;
+  auto* reader = subscriber != nullptr ? subscriber->create_datareader(described, qos) : nullptr;
   if (reader == nullptr) {
     return core::make_error("cannot create the DDS reader for '" + std::string(spec->name) + "'");
   }
@@ -408,7 +413,23 @@ core::Result<ReaderBase*> Participant::create_reader(std::string_view topic_name
   auto* type = participant_->find_type(info->type_name).get();
   readers_.push_back(std::make_unique<ReaderBase>(*spec, *info, type, reader, clock_));
   readers_.back()->filtered_ = filter.has_value();
+  readers_.back()->peers_only_ = peers != nullptr;
   return readers_.back().get();
+}
+
+fdds::Subscriber* Participant::peer_subscriber(const std::vector<std::string>& peers) {
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& peer : peers) {
+    if (peer != options_.process) qos.partition().push_back(process_partition(peer).c_str());
+  }
+  // No peers: a partition no process writes in (an empty list would be the default one).
+  if (qos.partition().empty()) qos.partition().push_back(process_partition("").c_str());
+  return participant_->create_subscriber(qos);
+}
+
+bool Participant::reads_only_from_peers(const TopicSpec& spec) const {
+  return std::any_of(readers_.begin(), readers_.end(),
+                     [&](const auto& reader) { return reader->spec().name == spec.name && reader->peers_only(); });
 }
 
 core::Result<ReaderBase*> Participant::generic_reader(std::string_view topic_name, const std::string& reader_profile,
@@ -455,7 +476,8 @@ bool Participant::writers_matched(const std::vector<std::string>& run_processes,
   for (const auto& writer : writers_) {
     int expected = 0;
     for (const auto& process : run_processes) {
-      expected += reads_topic(writer->spec(), process) ? 1 : 0;
+      const bool own_reader_left_out = process == options_.process && reads_only_from_peers(writer->spec());
+      expected += reads_topic(writer->spec(), process) && !own_reader_left_out ? 1 : 0;
     }
     if (writer->matched_readers() < expected) {
       if (missing != nullptr) {
@@ -470,7 +492,12 @@ bool Participant::writers_matched(const std::vector<std::string>& run_processes,
 
 bool Participant::readers_matched(const std::vector<std::string>& run_processes, std::string* missing) const {
   for (const auto& reader : readers_) {
-    const int expected = writers_in_run(reader->spec(), run_processes);
+    int expected = writers_in_run(reader->spec(), run_processes);
+    if (reader->peers_only()) {
+      std::vector<std::string> peers = run_processes;
+      peers.erase(std::remove(peers.begin(), peers.end(), options_.process), peers.end());
+      expected = writers_in_run(reader->spec(), peers);
+    }
     if (reader->matched_writers() < expected) {
       if (missing != nullptr) {
         *missing = std::string(reader->spec().name) + " reader has matched " +

@@ -71,8 +71,13 @@ std::string permissions_xml() {
     for (const auto& t : kTopics) {
       if (t.writer == p || t.writer == process::kAnyProcess) o << "          <topic>" << t.name << "</topic>\n";
     }
-    o << "        </topics></publish>\n"
-      << "        <subscribe><topics><topic>*</topic></topics></subscribe>\n"
+    // A process publishes in the default partition and in its own (Participant's process_partition).
+    o << "        </topics>\n"
+      << "        <partitions><partition></partition><partition>" << process_partition(p)
+      << "</partition></partitions>\n"
+      << "        </publish>\n"
+      << "        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions>"
+      << "</subscribe>\n"
       << "      </allow_rule>\n"
       << "      <default>DENY</default>\n"
       << "    </grant>\n";

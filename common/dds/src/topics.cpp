@@ -41,6 +41,10 @@ int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_pr
   return 0;
 }
 
+std::string process_partition(std::string_view process) {
+  return "vil.process." + std::string(process);
+}
+
 const MessageTypeInfo* find_message_type(const std::string& type_name) {
   for (const auto& info : message_types()) {
     if (info.type_name == type_name) {

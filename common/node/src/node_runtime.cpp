@@ -140,7 +140,9 @@ core::Status NodeRuntime::wire() {
   heartbeat_writer_ = hb_writer.value();
   heartbeat_.process(options_.process);
   heartbeat_.state(msg::HEALTH_STARTING);
-  auto hb_reader = participant_->reader<msg::Heartbeat>(dds::topic::kHeartbeat);
+  auto hb_reader = options_.heartbeats_from_peers_only
+                       ? participant_->peer_reader<msg::Heartbeat>(dds::topic::kHeartbeat, heartbeat_peers())
+                       : participant_->reader<msg::Heartbeat>(dds::topic::kHeartbeat);
   if (!hb_reader) {
     return hb_reader.error();
   }
@@ -228,6 +230,16 @@ void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
   if (heartbeat_.detail() != detail) {
     heartbeat_.detail(std::move(detail));
   }
+}
+
+// Every process of the project and of this run: a process that joins a run
+// it is not part of (a recorder, the SPaT ingest) is still heard.
+std::vector<std::string> NodeRuntime::heartbeat_peers() const {
+  std::vector<std::string> peers(std::begin(dds::process::kAll), std::end(dds::process::kAll));
+  for (const auto& process : options_.run_processes) {
+    if (std::find(peers.begin(), peers.end(), process) == peers.end()) peers.push_back(process);
+  }
+  return peers;
 }
 
 void NodeRuntime::publish_heartbeat(std::int64_t /*now_ns*/) {

@@ -84,6 +84,8 @@ class ReaderBase {
   std::uint64_t samples_before_measurement() const { return before_measurement_; }
   // A filtered reader holds only what its filter passes: no manifest waits for it.
   bool filtered() const { return filtered_; }
+  // A peer reader (Participant::peer_reader) never matches its own process's writer.
+  bool peers_only() const { return peers_only_; }
   // Samples missing between two received from one writer; 0 for a filtered reader, which misses them by design.
   std::uint64_t sequence_gaps() const { return gaps_; }
   int matched_writers() const;
@@ -143,6 +145,7 @@ class ReaderBase {
   metrics::LatencyHistogram latency_;
   bool gated_ = false;
   bool filtered_ = false;
+  bool peers_only_ = false;
   std::deque<HeldSample> held_;
   std::vector<std::pair<std::string, std::uint64_t>> release_mark_by_source_;
 };
@@ -287,6 +290,22 @@ class Participant {
     return Reader<T>(r.value());
   }
 
+  // A reader of what the processes named in `peers` write, never of what its
+  // own process writes. Fast DDS delivers a sample to a reader in the
+  // writer's own process inside write(), before it sends the sample to any
+  // other process: a process that read its own heartbeat made its peers
+  // wait for that. Every writer is in the default partition and in its
+  // process's (process_partition); this reader's subscriber lists only the
+  // peers' partitions.
+  template <class T>
+  core::Result<Reader<T>> peer_reader(std::string_view topic_name, const std::vector<std::string>& peers) {
+    auto r = create_reader(topic_name, std::string(msg_reflect::MessageTraits<T>::type_name), "", {}, &peers);
+    if (!r) {
+      return r.error();
+    }
+    return Reader<T>(r.value());
+  }
+
   // A reader of whatever type the topic table names, with the QoS of
   // `reader_profile` (the recorder uses its own KEEP_ALL profile).
   core::Result<ReaderBase*> generic_reader(std::string_view topic_name, const std::string& reader_profile,
@@ -330,7 +349,12 @@ class Participant {
   core::Result<WriterEntity> create_writer_entity(std::string_view topic_name, const std::string& type_name);
   core::Result<ReaderBase*> create_reader(std::string_view topic_name, const std::string& type_name,
                                           const std::string& reader_profile = "",
-                                          const std::optional<ReaderFilter>& filter = {});
+                                          const std::optional<ReaderFilter>& filter = {},
+                                          const std::vector<std::string>* peers = nullptr);
+  // A peer reader's subscriber: in the partitions of `peers` other than this process.
+  eprosima::fastdds::dds::Subscriber* peer_subscriber(const std::vector<std::string>& peers);
+  // Does this participant read `spec` only from its peers (then its own writer has no reader here)?
+  bool reads_only_from_peers(const TopicSpec& spec) const;
   core::Result<eprosima::fastdds::dds::Topic*> topic_for(const TopicSpec& spec, const MessageTypeInfo& info);
   // Waits on `waitset`, then clears the guard condition that wake() raised.
   void wait_on(const eprosima::fastdds::dds::WaitSet& waitset, std::int64_t timeout_ns);

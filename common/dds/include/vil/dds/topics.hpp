@@ -44,6 +44,8 @@ constexpr std::string_view kRecorder = "vil-recorder";
 constexpr std::string_view kSpatIngest = "vil-spat-ingest";
 constexpr std::string_view kOperator = "vil";  // the operator's front door
 constexpr std::string_view kAnyProcess = "*";
+// Every process of the project that joins a domain.
+inline constexpr std::string_view kAll[] = {kTwin, kPlanner, kActuator, kRecorder, kSpatIngest, kOperator};
 }  // namespace process
 
 // clang-format off
@@ -65,6 +67,10 @@ inline constexpr TopicSpec kTopics[] = {
   {topic::kOperatorRequest,   "vil::msg::OperatorRequest",   process::kOperator,   "vil-actuator"},
 };
 // clang-format on
+
+// The DDS partition process `process` writes in besides the default one, so
+// that a reader can leave out that process's writers (Participant::peer_reader).
+std::string process_partition(std::string_view process);
 
 const TopicSpec* find_topic(std::string_view name);
 // Does `process` read `spec` (the recorder reads every topic)?

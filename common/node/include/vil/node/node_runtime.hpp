@@ -49,6 +49,10 @@ struct RuntimeOptions {
   // the actuation 3.5 ms into it), where it waited behind vehicle/state
   // (docs/deployment.md, "The control chain's timing").
   double heartbeat_phase_s = 0.0075;
+  // true: the heartbeat reader reads the other processes' heartbeats, not
+  // this process's own (dds::Participant::peer_reader); false: every
+  // process's, this one's included (the recorder, which records them all).
+  bool heartbeats_from_peers_only = true;
   double lockstep_timeout_s = 10.0;
   double discovery_timeout_s = 10.0;
   // Lockstep follower: also receive the ticks it skips (a recorder that
@@ -132,6 +136,7 @@ class NodeRuntime {
   explicit NodeRuntime(RuntimeOptions options);
   core::Status wire();
   void publish_heartbeat(std::int64_t now_ns);
+  std::vector<std::string> heartbeat_peers() const;
   // thread: only the tasks of that thread ("" the main one); nullptr: all of them.
   void run_due_tasks(std::int64_t now_ns, const std::string* thread = nullptr);
   // The next due time of the tasks of `thread`, at most one wait slice after now.
