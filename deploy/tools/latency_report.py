@@ -159,7 +159,11 @@ def main():
                 chains[-1]["goal_p99_us"] = CHAIN_GOAL_US
 
     rt = ping.get("round_trip", {}).get("summary", {})
+    # A run in which the actuator unit failed safe measured a vehicle standing
+    # still from then on, and its chain holds only the cycles it was ENGAGED.
+    failsafe_entries = stack["vil-actuator"].get("counters", {}).get("failsafe_entries", 0)
     report = {"setup": a.setup, "transport": stack["vil-actuator"]["transport"],
+              "actuator_failsafe_entries": failsafe_entries,
               "goals": {"topic_p99_ratio": TOPIC_GOAL, "chain_p99_us": CHAIN_GOAL_US, "jitter_p99_ratio": JITTER_GOAL},
               "topics": topics, "chains": chains, "loops": loops,
               "baselines": {"dds_one_way": {k: {x: v[x] for x in ("count", "p50_us", "p99_us", "p99_9_us", "max_us")}
@@ -196,6 +200,10 @@ def print_table(r):
         print(f"\nend-to-end chain {c['chain']}: {c['count']} cycles, p50 {c['p50_us']:.0f} us, p90 {c['p90_us']:.0f},"
               f" p99 {c['p99_us']:.0f}, p99.9 {c['p99_9_us']:.0f}, max {c['max_us']:.0f}"
               + (f" (goal p99 < {c['goal_p99_us']:.0f})" if "goal_p99_us" in c else ""))
+    if r["actuator_failsafe_entries"]:
+        print(f"warning: the actuator unit failed safe {r['actuator_failsafe_entries']} time(s) in this run"
+              " (vil-actuator.log says why): sensor_to_actuation holds only its ENGAGED cycles, and what follows"
+              " a fail-safe stop measures a vehicle standing still")
     rt = r["baselines"]["dds_round_trip"]
     if rt.get("count"):
         print(f"DDS ping-pong round trip: p50 {rt['p50_us']:.0f} us, p99 {rt['p99_us']:.0f} us")

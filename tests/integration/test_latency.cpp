@@ -99,6 +99,29 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   EXPECT_NE(pong.find("\"topic\":\"health/heartbeat\""), std::string::npos) << pong.substr(0, 300);
   EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
   EXPECT_NE(json.find("\"chain\": \"sensor_to_actuation\""), std::string::npos);
+  // The report says how often the actuator unit failed safe: as often as its log says it entered FAILSAFE.
+  const std::string actuator_log = vil::test::read_file(dir + "/vil-actuator.log");
+  int failsafe_lines = 0;
+  for (auto at = actuator_log.find("fail-safe: FAILSAFE"); at != std::string::npos;
+       at = actuator_log.find("fail-safe: FAILSAFE", at + 1)) {
+    ++failsafe_lines;
+  }
+  EXPECT_EQ(number_after(json, "actuator_failsafe_entries"), failsafe_lines) << actuator_log;
+  EXPECT_EQ(r.output.find("warning: the actuator unit failed safe") != std::string::npos, failsafe_lines > 0);
+  // The same run's files, as if the actuator unit had failed safe twice: the report warns.
+  const auto failed = vil::test::temp_file("latency_failsafe", "");
+  std::filesystem::remove_all(failed);
+  std::filesystem::copy(dir, failed);
+  const std::string counted = vil::test::read_file(failed + "/vil-actuator.json");
+  std::ofstream(failed + "/vil-actuator.json")
+      << std::regex_replace(counted, std::regex("\"failsafe_entries\":[0-9]+"), "\"failsafe_entries\":2");
+  const auto again =
+      vil::test::run_command("/usr/bin/python3 " + std::string(VIL_DEPLOY_DIR) + "/tools/latency_report.py " + failed +
+                                 " --json " + failed + "/again.json --png " + failed + "/again.png",
+                             120);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(number_after(vil::test::read_file(failed + "/again.json"), "actuator_failsafe_entries"), 2.0);
+  EXPECT_NE(again.output.find("warning: the actuator unit failed safe 2 time(s)"), std::string::npos) << again.output;
   const auto chain_p99_us = number_after(json.substr(json.find("\"chains\"")), "p99_us");
   EXPECT_GT(chain_p99_us, 0.0);
   EXPECT_LT(chain_p99_us, 1e6) << "a chain longer than a second is a broken measurement";

@@ -146,6 +146,7 @@ class ActuatorNode {
     status_.state(vil::msg::ACTUATOR_INIT);
     status_.reason("start");
     runtime_.add_histogram("sensor_to_actuation", &sensor_to_actuation_);
+    runtime_.add_counter("failsafe_entries", &failsafe_entries_);
     runtime_.add_histogram("sensor_to_command", &sensor_to_command_);
     runtime_.add_periodic("sensor", config_.loop_rate_hz, [this](std::int64_t now) { sense(now); });
     // Lockstep releases a tick's frames with the tick: there is nothing to wait for.
@@ -289,7 +290,10 @@ class ActuatorNode {
     const auto& st = fail_safe_.step(in);
     if (st.changed) {
       spdlog::info("fail-safe: {} ({})", safety::to_string(st.state), safety::to_string(st.reason));
-      if (st.state == safety::SafetyState::kFailsafe) stop_.start(vehicle_.accel_long_mps2());
+      if (st.state == safety::SafetyState::kFailsafe) {
+        stop_.start(vehicle_.accel_long_mps2());
+        ++failsafe_entries_;
+      }
     }
     command_vehicle(now_ns, dt);
     publish_status(now_ns, st);
@@ -365,6 +369,7 @@ class ActuatorNode {
   double torque_nm_ = 0.0, angle_rad_ = 0.0, energy_j_ = 0.0;
   std::uint8_t tx_counter_ = 0;
   std::uint64_t iteration_ = 0;
+  std::uint64_t failsafe_entries_ = 0;
   vil::dds::Writer<vil::msg::ActuatorStatus>* status_writer_ = nullptr;
   vil::dds::Writer<vil::msg::VehicleState>* state_writer_ = nullptr;
   vil::dds::Writer<vil::msg::EnergyMeasurement>* energy_writer_ = nullptr;

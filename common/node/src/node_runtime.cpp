@@ -692,7 +692,13 @@ void NodeRuntime::write_metrics() const {
     out << sep << "{\"chain\":\"" << name << "\",\"latency\":" << metrics::to_json(*histogram) << "}";
     sep = ",";
   }
-  out << "]}\n";
+  out << "],\"counters\":{";
+  sep = "";
+  for (const auto& [name, value] : counters_) {
+    out << sep << "\"" << name << "\":" << *value;
+    sep = ",";
+  }
+  out << "}}\n";
   if (!out) spdlog::error("cannot write the metrics to {}", options_.metrics_path);
 }
 

@@ -112,6 +112,8 @@ class NodeRuntime {
   // A CAN link taking part in lockstep (configure time only).
   void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
   // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
+  // A count the metrics file reports beside the histograms (the actuator unit's fail-safe entries).
+  void add_counter(std::string name, const std::uint64_t* value) { counters_.emplace_back(std::move(name), value); }
   void add_histogram(std::string name, const metrics::LatencyHistogram* histogram) {
     histograms_.emplace_back(std::move(name), histogram);
   }
@@ -179,6 +181,7 @@ class NodeRuntime {
   std::unique_ptr<dds::Participant> participant_;
   std::vector<Task> tasks_;
   std::vector<std::pair<std::string, const metrics::LatencyHistogram*>> histograms_;
+  std::vector<std::pair<std::string, const std::uint64_t*>> counters_;
   dds::Writer<msg::Heartbeat>* heartbeat_writer_ = nullptr;
   msg::Heartbeat heartbeat_;
   dds::Writer<msg::ClockTick>* tick_writer_ = nullptr;
