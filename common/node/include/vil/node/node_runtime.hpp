@@ -112,11 +112,11 @@ class NodeRuntime {
   // A CAN link taking part in lockstep (configure time only).
   void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
   // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
-  // A count the metrics file reports beside the histograms (the actuator unit's fail-safe entries).
-  void add_counter(std::string name, const std::uint64_t* value) { counters_.emplace_back(std::move(name), value); }
   void add_histogram(std::string name, const metrics::LatencyHistogram* histogram) {
     histograms_.emplace_back(std::move(name), histogram);
   }
+  // A count the metrics file reports beside the histograms (the actuator unit's fail-safe entries).
+  void add_counter(std::string name, const std::uint64_t* value) { counters_.emplace_back(std::move(name), value); }
   // Called for every heartbeat received (the actuator unit watches the planner's).
   void on_heartbeat(std::function<void(const msg::Heartbeat&, std::int64_t receive_ns)> fn) {
     heartbeat_callbacks_.push_back(std::move(fn));
