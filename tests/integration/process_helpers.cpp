@@ -104,4 +104,15 @@ bool may_use_sched_fifo() {
   return ok;
 }
 
+std::string write_corridor_1km_scenario(const std::string& name, double route_length_m,
+                                        const std::vector<std::string>& intersections) {
+  const auto path = temp_file("scenario_" + name, ".yaml");
+  std::ofstream out(path);
+  out << "name: " << name << "\nnetwork: corridor_1km\ndemand: demand.rou.xml\nadditional: []\n"
+      << "sumo_step_s: 0.1\nwarmup_s: 0\nroute_length_m: " << route_length_m << "\n"
+      << "ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}\nintersections:\n";
+  for (const auto& intersection : intersections) out << "  - " << intersection << "\n";
+  return path;
+}
+
 }  // namespace vil::test

@@ -35,4 +35,10 @@ bool may_use_sched_fifo();
 std::string write_config(const std::string& tag, const std::string& from, const std::string& pattern,
                          const std::string& replacement);
 
+// A scenario on deploy/scenarios/corridor_1km in a temporary file: the ego
+// starts 20 m in at 10 m/s, no warm-up; `intersections` is the YAML list's
+// items, one "{id: ..., tls: ..., actual: false}" per line.
+std::string write_corridor_1km_scenario(const std::string& name, double route_length_m,
+                                        const std::vector<std::string>& intersections);
+
 }  // namespace vil::test

@@ -194,12 +194,8 @@ TEST(Latency, SchedFifoRunsTheStackAndBothBaselinesAtThePriority) {
 
 TEST(Latency, AStackProcessThatEndsBeforeTheRunFailsItAndWritesNoReport) {
   // A route of 100 m: the twin ends the run about 10 s in, long before the 60 s asked for.
-  const auto scenario = vil::test::temp_file("latency_short_route", ".yaml");
-  std::ofstream(scenario)
-      << "name: short_route\nnetwork: corridor_1km\ndemand: demand.rou.xml\nadditional: []\n"
-         "sumo_step_s: 0.1\nwarmup_s: 0\nroute_length_m: 120\n"
-         "ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}\n"
-         "intersections:\n  - {id: I1, tls: J1, actual: false}\n  - {id: I2, tls: J2, actual: false}\n";
+  const auto scenario = vil::test::write_corridor_1km_scenario(
+      "short_route", 120, {"{id: I1, tls: J1, actual: false}", "{id: I2, tls: J2, actual: false}"});
   const auto dir = vil::test::temp_file("latency_early", "");
   std::filesystem::remove_all(dir);
   const auto started = std::chrono::steady_clock::now();

@@ -56,11 +56,8 @@ TEST(ProcessLifecycle, BadScenarioRefusesToStart) {
 }
 
 TEST(ProcessLifecycle, ScenarioNamingAnUnknownTrafficLightRefusesToStart) {
-  const auto scenario = vil::test::temp_file("scenario_tls", ".yaml");
-  std::ofstream(scenario) << "name: unknown_light\nnetwork: corridor_1km\ndemand: demand.rou.xml\nadditional: []\n"
-                             "sumo_step_s: 0.1\nwarmup_s: 0\nroute_length_m: 1000\n"
-                             "ego: {route: ego_route, type: ego, start_s_m: 20, lane: 0, speed_mps: 10}\n"
-                             "intersections:\n  - {id: I9, tls: J9, actual: false}\n";
+  const auto scenario =
+      vil::test::write_corridor_1km_scenario("unknown_light", 1000, {"{id: I9, tls: J9, actual: false}"});
   const auto r = run_command(bin("vil-twin") + " --domain 64 --scenario " + scenario, 30);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("intersections: I9"), std::string::npos) << r.output;
