@@ -41,8 +41,8 @@ void write_metrics(const Args& a, vil::dds::Participant& p, const vil::metrics::
   out << "{\"process\":\"vil-dds-" << a.role << "\",\"transport\":\"" << a.transport << "\",\"topics\":[";
   const char* sep = "";
   for (const auto& r : p.readers()) {
-    out << sep << "{\"topic\":\"" << r->spec().name << "\",\"received\":" << r->samples_received()
-        << ",\"latency\":" << vil::metrics::to_json(r->latency()) << "}";
+    out << sep << "{\"topic\":\"" << r->spec().name << "\",\"received\":" << r->samples_received() << ","
+        << vil::dds::latency_json_members(*r) << "}";
     sep = ",";
   }
   out << "]";

@@ -16,6 +16,10 @@ Goals (issue 8): per-topic p99 <= 1.5 x the DDS baseline's p99; end-to-end
 chain p99 < 5 ms; actuator loop period-jitter p99 <= 2 x cyclictest's
 period-jitter p99 (the same measure; the ratio to cyclictest's wake-up
 latency p99, a measure that counts each late start once, is printed beside).
+Each latency is also given in two parts, at Fast DDS's reception stamp (its
+receive thread handing the sample to the reader): the transport's part before
+it, and the wait for the receiving process's take after it; for the baselines
+too. The goals are on the whole latency.
 A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute),
 the topic's or its baseline's, is decided by its few largest samples, so its
 ratio is marked as such.
@@ -91,6 +95,19 @@ def cyclictest_period_jitter(log_path):
     return summary(counts, max(counts)) if counts else None
 
 
+PARTS = ("source_to_reception", "reception_to_take")
+
+
+def parts(topic):
+    """The p50 and p99 of a metrics file's topic entry's two parts; {} from a file written without them."""
+    out = {}
+    for part in PARTS:
+        s = topic.get(part, {}).get("summary")
+        if s and s["count"]:
+            out[part] = {"p50_us": s["p50_us"], "p99_us": s["p99_us"]}
+    return out
+
+
 def ratio(value, base):
     return round(value / base, 2) if base else None
 
@@ -108,6 +125,7 @@ def main():
     pong = load(os.path.join(a.dir, "vil-dds-pong.json"))
     baseline_topics = ping["topics"] + pong["topics"]
     base_topic = {t["topic"]: t["latency"]["summary"] for t in baseline_topics}
+    base_parts = {t["topic"]: parts(t) for t in baseline_topics}
     default_base = base_topic.get("vehicle/state")
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
     cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
@@ -121,11 +139,13 @@ def main():
             if s["count"] == 0:
                 continue
             base = base_topic.get(t["topic"], default_base)
+            base_of = t["topic"] if t["topic"] in base_topic else "vehicle/state"
             topics.append({"topic": t["topic"], "receiver": p, **{k: s[k] for k in
                            ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
                            "baseline_p99_us": base["p99_us"], "baseline_count": base["count"],
                            "ratio_p99": ratio(s["p99_us"], base["p99_us"]),
                            "p99_few_samples": min(s["count"], base["count"]) < P99_MIN_SAMPLES,
+                           "parts": parts(t), "baseline_parts": base_parts.get(base_of, {}),
                            "buckets_us": t["latency"]["buckets_us"]})
         for l in m["loops"]:
             s = l["period_jitter"]["summary"]
@@ -185,6 +205,21 @@ def num(v, width):
     return f"{v:>{width}.0f}" if isinstance(v, (int, float)) else f"{'-':>{width}}"
 
 
+def print_parts(topics):
+    """Where each topic's time went: before Fast DDS's reception, and from it to the take."""
+    if not any(t["parts"] for t in topics):
+        return
+    print(f"\nwhere the time goes: up to Fast DDS's reception, and from it to the receiving process's take (us)")
+    print(f"{'':<34} {'to reception':>19} {'reception to take':>19} {'baseline p99':>19}")
+    print(f"{'topic':<20} {'receiver':<13} {'p50':>9} {'p99':>9} {'p50':>9} {'p99':>9} {'to rec.':>9} {'to take':>9}")
+    for t in sorted(topics, key=lambda t: (t["topic"], t["receiver"])):
+        dds, take = t["parts"].get(PARTS[0], {}), t["parts"].get(PARTS[1], {})
+        base_dds, base_take = t["baseline_parts"].get(PARTS[0], {}), t["baseline_parts"].get(PARTS[1], {})
+        figures = (dds.get("p50_us"), dds.get("p99_us"), take.get("p50_us"), take.get("p99_us"),
+                   base_dds.get("p99_us"), base_take.get("p99_us"))
+        print(f"{t['topic']:<20} {t['receiver']:<13} " + " ".join(num(v, 9) for v in figures))
+
+
 def print_table(r):
     print(f"\nvil latency: {r['setup']}")
     print(f"{'topic':<20} {'receiver':<13} {'count':>7} {'p50':>8} {'p90':>8} {'p99':>8} {'p99.9':>8} {'max':>8}"
@@ -193,6 +228,7 @@ def print_table(r):
         print(f"{t['topic']:<20} {t['receiver']:<13} {t['count']:>7} {num(t['p50_us'], 8)} {num(t['p90_us'], 8)}"
               f" {num(t['p99_us'], 8)} {num(t['p99_9_us'], 8)} {num(t['max_us'], 8)} {num(t['baseline_p99_us'], 9)}"
               f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}{'*' if t['p99_few_samples'] else ''}")
+    print_parts(r["topics"])
     if any(t["p99_few_samples"] for t in r["topics"]):
         print(f"* p99 of fewer than {P99_MIN_SAMPLES} samples, the topic's or its baseline's: its few largest samples"
               " decide it (a longer --duration-s reads it better)")

@@ -88,6 +88,15 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
     const double fewest = std::min(number_after(entry, "count"), number_after(entry, "baseline_count"));
     EXPECT_EQ(few, fewest < 1000.0) << entry.substr(0, 200);
     marked += few ? 1 : 0;
+    // Its latency in two parts at Fast DDS's reception, and its baseline's.
+    for (const char* parts : {"\"parts\"", "\"baseline_parts\""}) {
+      const std::string part = entry.substr(entry.find(parts));
+      for (const char* key : {"source_to_reception", "reception_to_take"}) {
+        const double p50_us = number_after(part.substr(part.find(key)), "p50_us");
+        EXPECT_GT(p50_us, 0.0) << parts << " " << key << ": " << entry.substr(0, 600);
+        EXPECT_LT(p50_us, number_after(entry, "max_us")) << parts << " " << key << ": " << entry.substr(0, 600);
+      }
+    }
   }
   EXPECT_GE(marked, 3) << "the heartbeat at each of the three processes";
   // The heartbeat is set against the ping-pong's own heartbeat, at the stack's
@@ -98,6 +107,7 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const std::string pong = vil::test::read_file(dir + "/vil-dds-pong.json");
   EXPECT_NE(pong.find("\"topic\":\"health/heartbeat\""), std::string::npos) << pong.substr(0, 300);
   EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("where the time goes"), std::string::npos) << r.output;
   EXPECT_NE(json.find("\"chain\": \"sensor_to_actuation\""), std::string::npos);
   // The report says how often the actuator unit failed safe: as often as its log says it entered FAILSAFE.
   const std::string actuator_log = vil::test::read_file(dir + "/vil-actuator.log");

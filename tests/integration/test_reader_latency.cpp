@@ -2,7 +2,8 @@
 // histogram holds the samples other processes wrote from its process's run
 // start on, not those its own participant wrote (which reach it without the
 // network) nor those stamped before the run (which waited for its
-// start-up), and it counts all of them.
+// start-up), and it counts all of them. Its latency splits at Fast DDS's
+// reception stamp into the transport's part and the wait for the take.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -95,6 +96,50 @@ TEST(ReaderLatency, APeerReaderMatchesThePeersWritersButNotItsOwnProcesssNorOthe
   EXPECT_EQ(every_writer.value().base().samples_received(), 3U);
   EXPECT_EQ(peers_only.value().base().samples_received(), 1U);
   EXPECT_EQ(peers_only.value().base().last_sequence_from("vil-twin"), 1U);
+}
+
+// A sample left in the reader's history shows that time in its wait for the
+// take, not in the transport; under a simulated clock, whose stamps do not
+// compare with Fast DDS's, the latency is not split.
+TEST(ReaderLatency, ItsLatencySplitsAtFastDdsReceptionIntoTransportAndTheWaitForTheTake) {
+  const vil::core::SteadyClock steady;
+  vil::core::LockstepClock simulated;
+  auto self = participant("vil-planner", steady, 83);
+  auto lockstep = participant("vil-actuator", simulated, 83);
+  auto other = participant("vil-twin", steady, 83);
+  ASSERT_TRUE(self && lockstep && other);
+  auto writer = other->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  auto reader = self->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  auto lockstep_reader = lockstep->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  ASSERT_TRUE(writer.ok() && reader.ok() && lockstep_reader.ok());
+  for (int i = 0; i < 250 && writer.value()->matched_readers() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(writer.value()->matched_readers(), 2);
+  constexpr int kSamples = 3;
+  constexpr std::int64_t kLeftInHistoryNs = 60'000'000;
+  vil::msg::Heartbeat heartbeat;
+  for (int i = 0; i < kSamples; ++i) writer.value()->publish(heartbeat);
+  std::this_thread::sleep_for(std::chrono::nanoseconds(kLeftInHistoryNs));
+  auto& base = reader.value().base();
+  for (int i = 0; i < 250 && base.samples_received() < kSamples; ++i) {
+    self->drain_readers();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  lockstep->drain_readers();
+  ASSERT_EQ(base.latency().count(), static_cast<std::uint64_t>(kSamples));
+  const auto transport = base.source_to_reception().summary();
+  const auto take_wait = base.reception_to_take().summary();
+  EXPECT_EQ(transport.count, static_cast<std::uint64_t>(kSamples));
+  EXPECT_EQ(take_wait.count, static_cast<std::uint64_t>(kSamples));
+  EXPECT_GE(take_wait.min_ns, kLeftInHistoryNs);
+  EXPECT_LT(transport.max_ns, kLeftInHistoryNs / 2);
+  EXPECT_EQ(transport.negative, 0U);
+  // Each sample's latency is its two parts' sum.
+  EXPECT_GE(base.latency().summary().min_ns, take_wait.min_ns);
+  EXPECT_EQ(lockstep_reader.value().base().samples_received(), static_cast<std::uint64_t>(kSamples));
+  EXPECT_EQ(lockstep_reader.value().base().reception_to_take().count(), 0U);
+  EXPECT_EQ(lockstep_reader.value().base().source_to_reception().count(), 0U);
 }
 
 }  // namespace

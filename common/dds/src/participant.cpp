@@ -90,7 +90,7 @@ std::size_t ReaderBase::drain() {
     } else if (header.source_stamp_ns() < latency_from_ns_) {
       ++before_measurement_;
     } else {
-      latency_.record(meta.receive_ns - header.source_stamp_ns());
+      record_latency(meta.receive_ns - header.source_stamp_ns(), sample_info);
     }
     note_sequence(header);
     ++received_;
@@ -104,6 +104,25 @@ std::size_t ReaderBase::drain() {
     }
   }
   return taken;
+}
+
+void ReaderBase::record_latency(std::int64_t latency_ns, const fdds::SampleInfo& sample_info) {
+  latency_.record(latency_ns);
+  if (clock_.is_simulated()) {
+    return;
+  }
+  // Fast DDS stamps the reception on its own clock: the take is read on it too.
+  eprosima::fastrtps::rtps::Time_t dds_now;
+  eprosima::fastrtps::rtps::Time_t::now(dds_now);
+  const std::int64_t take_wait_ns = dds_now.to_ns() - sample_info.reception_timestamp.to_ns();
+  reception_to_take_.record(take_wait_ns);
+  source_to_reception_.record(latency_ns - take_wait_ns);
+}
+
+std::string latency_json_members(const ReaderBase& reader) {
+  return "\"latency\":" + metrics::to_json(reader.latency()) +
+         ",\"source_to_reception\":" + metrics::to_json(reader.source_to_reception()) +
+         ",\"reception_to_take\":" + metrics::to_json(reader.reception_to_take());
 }
 
 void ReaderBase::deliver(const SampleMeta& meta) {

@@ -673,8 +673,8 @@ void NodeRuntime::write_metrics() const {
   for (const auto& reader : participant_->readers()) {
     out << sep << "{\"topic\":\"" << reader->spec().name << "\",\"received\":" << reader->samples_received()
         << ",\"own_received\":" << reader->own_samples_received()
-        << ",\"before_run\":" << reader->samples_before_measurement() << ",\"gaps\":" << reader->sequence_gaps()
-        << ",\"latency\":" << metrics::to_json(reader->latency()) << "}";
+        << ",\"before_run\":" << reader->samples_before_measurement() << ",\"gaps\":" << reader->sequence_gaps() << ","
+        << dds::latency_json_members(*reader) << "}";
     sep = ",";
   }
   out << "],\"loops\":[";

@@ -25,6 +25,7 @@ class DataReader;
 class Topic;
 class WaitSet;
 class GuardCondition;
+struct SampleInfo;
 }  // namespace eprosima::fastdds::dds
 
 namespace vil::dds {
@@ -78,6 +79,12 @@ class ReaderBase {
   // Receive minus source time of the samples other processes wrote from
   // measure_latency_from on.
   const metrics::LatencyHistogram& latency() const { return latency_; }
+  // The same samples' latency in two parts, at Fast DDS's reception stamp
+  // (its receive thread handing the sample to this reader): the transport's
+  // part before it, the wait for this process's take after it. Real time
+  // only: a simulated clock's stamps do not compare with Fast DDS's.
+  const metrics::LatencyHistogram& source_to_reception() const { return source_to_reception_; }
+  const metrics::LatencyHistogram& reception_to_take() const { return reception_to_take_; }
   // Samples stamped before source_stamp_ns (a process's run start) waited
   // for its start-up, not for the transport: latency() leaves them out.
   void measure_latency_from(std::int64_t source_stamp_ns) { latency_from_ns_ = source_stamp_ns; }
@@ -120,6 +127,7 @@ class ReaderBase {
  private:
   friend class Participant;
   void deliver(const SampleMeta& meta);
+  void record_latency(std::int64_t latency_ns, const eprosima::fastdds::dds::SampleInfo& sample_info);
   struct HeldSample {
     std::string source;
     std::uint64_t sequence_number;
@@ -143,6 +151,8 @@ class ReaderBase {
   std::uint64_t gaps_ = 0;
   std::vector<std::pair<std::string, std::uint64_t>> last_sequence_by_source_;
   metrics::LatencyHistogram latency_;
+  metrics::LatencyHistogram source_to_reception_;
+  metrics::LatencyHistogram reception_to_take_;
   bool gated_ = false;
   bool filtered_ = false;
   bool peers_only_ = false;
@@ -230,6 +240,10 @@ inline constexpr const char* kWorkingProcessFilter = "VIL_WORKING_PROCESS";
 // start-up handshake counts them); the recorder's reader of a topic it does
 // not record.
 inline constexpr const char* kNoSampleFilter = "VIL_NO_SAMPLE";
+
+// A reader's three latency histograms as JSON members, for a metrics file:
+// "latency":{..},"source_to_reception":{..},"reception_to_take":{..}.
+std::string latency_json_members(const ReaderBase& reader);
 
 struct ParticipantOptions {
   std::string process;
