@@ -9,10 +9,10 @@
 
 namespace {
 
-int writers(std::string_view topic, const std::vector<std::string>& run) {
+int writers(std::string_view topic, const std::vector<std::string>& run, std::string_view left_out = {}) {
   const auto* spec = vil::dds::find_topic(topic);
   EXPECT_NE(spec, nullptr) << topic;
-  return spec != nullptr ? vil::dds::writers_in_run(*spec, run) : -1;
+  return spec != nullptr ? vil::dds::writers_in_run(*spec, run, left_out) : -1;
 }
 
 const std::vector<std::string> kRun = {"vil-twin", "vil-planner", "vil-actuator", "vil-recorder"};
@@ -41,4 +41,14 @@ TEST(TopicTable, WritersFromOutsideTheRunAreNotWaitedFor) {
   with_ingest.emplace_back("vil-spat-ingest");
   EXPECT_EQ(writers("spat/actual", with_ingest), 1);
   EXPECT_EQ(writers("control/command", {"vil-twin", "vil-actuator"}), 0) << "no planner in this run";
+}
+
+// A peer reader's process is left out of the count: it never matches its own writer.
+TEST(TopicTable, AProcessLeftOutIsNotCountedAsAWriter) {
+  EXPECT_EQ(writers("health/heartbeat", kRun, "vil-planner"), 3);
+  EXPECT_EQ(writers("health/heartbeat", kRun, "vil-spat-ingest"), 4) << "not in the run";
+  EXPECT_EQ(writers("clock/ack", kRun, "vil-planner"), 2);
+  EXPECT_EQ(writers("clock/ack", kRun, "vil-twin"), 3) << "the time master acks nothing";
+  EXPECT_EQ(writers("control/command", kRun, "vil-planner"), 0);
+  EXPECT_EQ(writers("control/command", kRun, "vil-twin"), 1);
 }

@@ -511,12 +511,8 @@ bool Participant::writers_matched(const std::vector<std::string>& run_processes,
 
 bool Participant::readers_matched(const std::vector<std::string>& run_processes, std::string* missing) const {
   for (const auto& reader : readers_) {
-    int expected = writers_in_run(reader->spec(), run_processes);
-    if (reader->peers_only()) {
-      std::vector<std::string> peers = run_processes;
-      peers.erase(std::remove(peers.begin(), peers.end(), options_.process), peers.end());
-      expected = writers_in_run(reader->spec(), peers);
-    }
+    const int expected =
+        writers_in_run(reader->spec(), run_processes, reader->peers_only() ? options_.process : std::string_view{});
     if (reader->matched_writers() < expected) {
       if (missing != nullptr) {
         *missing = std::string(reader->spec().name) + " reader has matched " +

@@ -30,12 +30,13 @@ bool reads_topic(const TopicSpec& spec, std::string_view process) {
   return false;
 }
 
-int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_processes) {
-  const auto in_run = [&](std::string_view process) {
+int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_processes, std::string_view left_out) {
+  const auto count = [&](std::string_view process) {
     return static_cast<int>(std::count(run_processes.begin(), run_processes.end(), process));
   };
+  const auto in_run = [&](std::string_view process) { return process == left_out ? 0 : count(process); };
   if (spec.writer != process::kAnyProcess) return in_run(spec.writer);
-  const int all = static_cast<int>(run_processes.size());
+  const int all = static_cast<int>(run_processes.size()) - (left_out.empty() ? 0 : count(left_out));
   if (spec.name == topic::kHeartbeat) return all;
   if (spec.name == topic::kClockAck) return all - in_run(process::kTwin);
   return 0;

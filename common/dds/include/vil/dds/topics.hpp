@@ -78,6 +78,8 @@ bool reads_topic(const TopicSpec& spec, std::string_view process);
 // How many of a lockstep run's processes write `spec`: its writer if it is
 // one of them; every one the heartbeat; every one but the time master
 // (the twin) clock/ack; none fault/injection, which comes from outside.
-int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_processes);
+// `left_out`, when one of them, is not counted (a peer reader's own process).
+int writers_in_run(const TopicSpec& spec, const std::vector<std::string>& run_processes,
+                   std::string_view left_out = {});
 
 }  // namespace vil::dds
