@@ -13,6 +13,7 @@
 #include "control.h"
 #include "health.h"
 #include "vehicle.h"
+#include "vil/core/periodic_schedule.hpp"
 #include "vil/dds/participant.hpp"
 #include "vil/log/log.hpp"
 #include "vil/metrics/latency_histogram.hpp"
@@ -84,12 +85,13 @@ int run(const Args& a) {
       command_w.value()->publish(answer);
     });
   }
-  const auto period_ns = static_cast<std::int64_t>(1e9 / a.rate_hz);
-  const auto heartbeat_period_ns = static_cast<std::int64_t>(1e9 / a.heartbeat_rate_hz);
-  const auto end_ns = clock.now_ns() + vil::core::s_to_ns(a.duration_s);
-  auto next_ns = clock.now_ns();
-  // Off vehicle/state's instants, as the stack sends its heartbeats.
-  auto next_heartbeat_ns = next_ns + vil::core::s_to_ns(a.heartbeat_phase_s);
+  const auto start_ns = clock.now_ns();
+  const auto end_ns = start_ns + vil::core::s_to_ns(a.duration_s);
+  // The stack's schedules: a period missed in a stall is skipped, not caught
+  // up in a burst; the heartbeat off vehicle/state's instants, as the stack's.
+  vil::core::PeriodicSchedule state_due(static_cast<std::int64_t>(1e9 / a.rate_hz), start_ns);
+  vil::core::PeriodicSchedule heartbeat_due(static_cast<std::int64_t>(1e9 / a.heartbeat_rate_hz),
+                                            start_ns + vil::core::s_to_ns(a.heartbeat_phase_s));
   vil::msg::VehicleState state;
   vil::msg::Heartbeat heartbeat;
   heartbeat.process("vil-dds-ping");
@@ -99,18 +101,19 @@ int run(const Args& a) {
   // also before the pong matched.
   while (clock.now_ns() < end_ns && !vil::node::stop_requested()) {
     const auto now = clock.now_ns();
-    if (ping && now >= next_ns) {
+    if (ping && state_due.is_due(now)) {
       if (state_w.value()->matched_readers() > 0) {
         state.sensor_receive_ns(now);
         state_w.value()->publish(state);
       }
-      next_ns += period_ns;
+      state_due.mark_run(now);
     }
-    if (ping && now >= next_heartbeat_ns) {
+    if (ping && heartbeat_due.is_due(now)) {
       if (heartbeat_w.value()->matched_readers() > 0) heartbeat_w.value()->publish(heartbeat);
-      next_heartbeat_ns += heartbeat_period_ns;
+      heartbeat_due.mark_run(now);
     }
-    const auto wake_ns = std::min(ping ? std::min(next_ns, next_heartbeat_ns) : now + kPongWaitSliceNs, end_ns);
+    const auto next_due_ns = std::min(state_due.next_due_ns(), heartbeat_due.next_due_ns());
+    const auto wake_ns = std::min(ping ? next_due_ns : now + kPongWaitSliceNs, end_ns);
     p.wait(std::max<std::int64_t>(0, wake_ns - clock.now_ns()));
     p.drain_readers();
   }
