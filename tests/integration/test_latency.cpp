@@ -90,8 +90,10 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
     marked += few ? 1 : 0;
     // Its latency in two parts at Fast DDS's reception, and its baseline's.
     for (const char* parts : {"\"parts\"", "\"baseline_parts\""}) {
+      ASSERT_NE(entry.find(parts), std::string::npos) << parts << ": " << entry.substr(0, 600);
       const std::string part = entry.substr(entry.find(parts));
       for (const char* key : {"source_to_reception", "reception_to_take"}) {
+        ASSERT_NE(part.find(key), std::string::npos) << parts << " " << key << ": " << entry.substr(0, 600);
         const double p50_us = number_after(part.substr(part.find(key)), "p50_us");
         EXPECT_GT(p50_us, 0.0) << parts << " " << key << ": " << entry.substr(0, 600);
         EXPECT_LT(p50_us, number_after(entry, "max_us")) << parts << " " << key << ": " << entry.substr(0, 600);

@@ -77,10 +77,20 @@ TEST(ReaderLatency, APeerReaderMatchesThePeersWritersButNotItsOwnProcesssNorOthe
     ASSERT_TRUE(w.ok());
     writers.push_back(w.value());
   }
-  for (int i = 0; i < 250 && every_writer.value().base().matched_writers() < 3; ++i) {
+  // Matching is seen from each side on its own: a writer that has not yet
+  // matched a reader never sends it what it writes (the heartbeat is volatile).
+  const std::vector<int> readers_of = {1, 2, 1};  // self's: the observer only; the peer's: both readers
+  const auto all_matched = [&] {
+    for (std::size_t k = 0; k < writers.size(); ++k) {
+      if (writers[k]->matched_readers() < readers_of[k]) return false;
+    }
+    return every_writer.value().base().matched_writers() >= 3;
+  };
+  for (int i = 0; i < 250 && !all_matched(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(every_writer.value().base().matched_writers(), 3);
+  for (std::size_t k = 0; k < writers.size(); ++k) EXPECT_EQ(writers[k]->matched_readers(), readers_of[k]) << k;
   EXPECT_EQ(peers_only.value().base().matched_writers(), 1);
   EXPECT_TRUE(peers_only.value().base().peers_only());
   // The start-up handshake expects of it the writers of the run but its own.
@@ -122,11 +132,12 @@ TEST(ReaderLatency, ItsLatencySplitsAtFastDdsReceptionIntoTransportAndTheWaitFor
   for (int i = 0; i < kSamples; ++i) writer.value()->publish(heartbeat);
   std::this_thread::sleep_for(std::chrono::nanoseconds(kLeftInHistoryNs));
   auto& base = reader.value().base();
-  for (int i = 0; i < 250 && base.samples_received() < kSamples; ++i) {
+  auto& lockstep_base = lockstep_reader.value().base();
+  for (int i = 0; i < 250 && (base.samples_received() < kSamples || lockstep_base.samples_received() < kSamples); ++i) {
     self->drain_readers();
+    lockstep->drain_readers();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  lockstep->drain_readers();
   ASSERT_EQ(base.latency().count(), static_cast<std::uint64_t>(kSamples));
   const auto transport = base.source_to_reception().summary();
   const auto take_wait = base.reception_to_take().summary();
@@ -137,9 +148,9 @@ TEST(ReaderLatency, ItsLatencySplitsAtFastDdsReceptionIntoTransportAndTheWaitFor
   EXPECT_EQ(transport.negative, 0U);
   // Each sample's latency is its two parts' sum.
   EXPECT_GE(base.latency().summary().min_ns, take_wait.min_ns);
-  EXPECT_EQ(lockstep_reader.value().base().samples_received(), static_cast<std::uint64_t>(kSamples));
-  EXPECT_EQ(lockstep_reader.value().base().reception_to_take().count(), 0U);
-  EXPECT_EQ(lockstep_reader.value().base().source_to_reception().count(), 0U);
+  ASSERT_EQ(lockstep_base.latency().count(), static_cast<std::uint64_t>(kSamples));
+  EXPECT_EQ(lockstep_base.reception_to_take().count(), 0U);
+  EXPECT_EQ(lockstep_base.source_to_reception().count(), 0U);
 }
 
 }  // namespace

@@ -80,9 +80,10 @@ class ReaderBase {
   // measure_latency_from on.
   const metrics::LatencyHistogram& latency() const { return latency_; }
   // The same samples' latency in two parts, at Fast DDS's reception stamp
-  // (its receive thread handing the sample to this reader): the transport's
-  // part before it, the wait for this process's take after it. Real time
-  // only: a simulated clock's stamps do not compare with Fast DDS's.
+  // (taken when its receive thread adds the sample to this reader's
+  // history): the transport's part before it, the wait for this process's
+  // take after it. Real time only: a simulated clock's stamps do not
+  // compare with Fast DDS's.
   const metrics::LatencyHistogram& source_to_reception() const { return source_to_reception_; }
   const metrics::LatencyHistogram& reception_to_take() const { return reception_to_take_; }
   // Samples stamped before source_stamp_ns (a process's run start) waited
