@@ -126,7 +126,6 @@ def main():
     baseline_topics = ping["topics"] + pong["topics"]
     base_topic = {t["topic"]: t["latency"]["summary"] for t in baseline_topics}
     base_parts = {t["topic"]: parts(t) for t in baseline_topics}
-    default_base = base_topic.get("vehicle/state")
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
     cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
     if cyclic_jitter and cyclic:
@@ -138,8 +137,8 @@ def main():
             s = t["latency"]["summary"]
             if s["count"] == 0:
                 continue
-            base = base_topic.get(t["topic"], default_base)
             base_of = t["topic"] if t["topic"] in base_topic else "vehicle/state"
+            base = base_topic.get(base_of)
             topics.append({"topic": t["topic"], "receiver": p, **{k: s[k] for k in
                            ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
                            "baseline_p99_us": base["p99_us"], "baseline_count": base["count"],

@@ -90,11 +90,13 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
     marked += few ? 1 : 0;
     // Its latency in two parts at Fast DDS's reception, and its baseline's.
     for (const char* parts : {"\"parts\"", "\"baseline_parts\""}) {
-      ASSERT_NE(entry.find(parts), std::string::npos) << parts << ": " << entry.substr(0, 600);
-      const std::string part = entry.substr(entry.find(parts));
+      const auto parts_at = entry.find(parts);
+      ASSERT_NE(parts_at, std::string::npos) << parts << ": " << entry.substr(0, 600);
+      const std::string part = entry.substr(parts_at);
       for (const char* key : {"source_to_reception", "reception_to_take"}) {
-        ASSERT_NE(part.find(key), std::string::npos) << parts << " " << key << ": " << entry.substr(0, 600);
-        const double p50_us = number_after(part.substr(part.find(key)), "p50_us");
+        const auto key_at = part.find(key);
+        ASSERT_NE(key_at, std::string::npos) << parts << " " << key << ": " << entry.substr(0, 600);
+        const double p50_us = number_after(part.substr(key_at), "p50_us");
         EXPECT_GT(p50_us, 0.0) << parts << " " << key << ": " << entry.substr(0, 600);
         EXPECT_LT(p50_us, number_after(entry, "max_us")) << parts << " " << key << ": " << entry.substr(0, 600);
       }
