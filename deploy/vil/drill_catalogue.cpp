@@ -82,10 +82,14 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back(delay_200);
   // Detected once the true speed has moved 1 m/s (or 15 %) from the stuck one, for 100 ms: how soon
   // depends on the drive; the closed loop on a frozen speed moves it within seconds.
-  c.push_back(can_drill("can_stuck_vehicle_speed", "VEHICLE_DYNAMICS' signals stick (counter and checksum still valid)",
-                        "vehicle->actuator", "stuck_values", kVehicleDynamics,
-                        failsafe({"vehicle speed implausible"}, 4.0),
-                        "FAILSAFE when vehicle and wheel speeds disagree; an open-loop minimal-risk stop"));
+  // The drive may reach 14 m/s before it is detected, and the stop's own bound (detection 4 s, 14 / 3 s
+  // of braking, the jerk ramp, the margin) then ends after the usual 9 s: watch for 12.
+  auto stuck_speed =
+      can_drill("can_stuck_vehicle_speed", "VEHICLE_DYNAMICS' signals stick (counter and checksum still valid)",
+                "vehicle->actuator", "stuck_values", kVehicleDynamics, failsafe({"vehicle speed implausible"}, 4.0),
+                "FAILSAFE when vehicle and wheel speeds disagree; an open-loop minimal-risk stop");
+  stuck_speed.observe_s = 12.0;
+  c.push_back(stuck_speed);
   c.push_back({"dds_loss_30", "30 % of the planner's outgoing DDS data is lost (control/command among it)",
                "reliable QoS repairs the loss within the command timeout: the actuator unit stays ENGAGED",
                Injection::kDdsLoss, "vil-planner", "", 0, 30, false, false, 9.0, stays_engaged()});
