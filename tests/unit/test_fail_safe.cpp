@@ -311,5 +311,22 @@ TEST(MinimalRiskManeuver, WithoutTrustedSensorsStopsOnItsOwnSpeedEstimate) {
   EXPECT_GT(t, 4.0);
   EXPECT_LT(t, 6.0);
   for (int k = 0; k < 200; ++k) a_prev = mrm.step_open_loop(dt);
-  EXPECT_NEAR(a_prev, -lim.hold_decel_mps2, 1e-9) << "holds at standstill";
+  EXPECT_NEAR(a_prev, -lim.decel_mps2, 1e-9) << "holds at the stop's deceleration: its standstill is an estimate";
+}
+
+// The drill can_stuck_vehicle_speed: the speed stuck at 10 m/s while the drive took the car to 14 m/s.
+TEST(MinimalRiskManeuver, WithoutTrustedSensorsALowLastSpeedStillStopsTheVehicleAtTheStopsDeceleration) {
+  const StopProfileLimits lim;
+  MinimalRiskManeuver mrm(lim);
+  mrm.track(10.0);
+  mrm.start(0.0);
+  const double dt = 0.01;
+  double true_speed_mps = 14.0, t = 0.0;
+  for (; t < 30.0 && true_speed_mps > 0.0; t += dt) {
+    true_speed_mps = std::max(0.0, true_speed_mps + mrm.step_open_loop(dt) * dt);
+  }
+  EXPECT_EQ(true_speed_mps, 0.0);
+  // 14 m/s at 3 m/s^2 is 4.7 s, plus the jerk-limited ramp in (0.6 s); at the standstill hold's
+  // 1 m/s^2 once the estimate reached zero (after 3.9 s) it took over 8 s.
+  EXPECT_LT(t, 14.0 / lim.decel_mps2 + lim.decel_mps2 / lim.jerk_mps3 + 0.1);
 }

@@ -127,20 +127,26 @@ const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
 }
 
 double MinimalRiskManeuver::step(double dt_s, double speed_mps) {
-  const double target = speed_mps > 0.05 ? -limits_.decel_mps2 : -limits_.hold_decel_mps2;
   // Near standstill, ease off so the stop itself stays within the jerk bound.
-  const double ease =
-      speed_mps > 0.05 ? std::max(-limits_.decel_mps2, -std::sqrt(2.0 * limits_.jerk_mps3 * speed_mps)) : target;
-  const double wanted = std::max(target, ease);
-  const double max_step = limits_.jerk_mps3 * dt_s;
-  accel_mps2_ += std::clamp(wanted - accel_mps2_, -max_step, max_step);
-  return accel_mps2_;
+  const double target = speed_mps > 0.05
+                            ? std::max(-limits_.decel_mps2, -std::sqrt(2.0 * limits_.jerk_mps3 * speed_mps))
+                            : -limits_.hold_decel_mps2;
+  return ramp_to(target, dt_s);
 }
 
 double MinimalRiskManeuver::step_open_loop(double dt_s) {
-  const double a = step(dt_s, speed_estimate_mps_);
+  // The estimate's standstill is not the vehicle's: a sensor that stuck before it was caught left a last
+  // trusted speed below the true one. So the stop brakes at its full deceleration to the end and holds
+  // there; at standstill that is only brake pressure.
+  const double a = ramp_to(-limits_.decel_mps2, dt_s);
   speed_estimate_mps_ = std::max(0.0, speed_estimate_mps_ + a * dt_s);
   return a;
+}
+
+double MinimalRiskManeuver::ramp_to(double target_mps2, double dt_s) {
+  const double max_step = limits_.jerk_mps3 * dt_s;
+  accel_mps2_ += std::clamp(target_mps2 - accel_mps2_, -max_step, max_step);
+  return accel_mps2_;
 }
 
 const char* to_string(SafetyState s) {

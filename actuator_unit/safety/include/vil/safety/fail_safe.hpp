@@ -124,9 +124,9 @@ struct StopProfileLimits {
   double hold_decel_mps2 = 1.0;  // standstill hold
 };
 
-// Without trusted sensor frames (CAN silent or corrupt) the stop runs open
-// loop on a speed estimate integrated from its own profile, starting at the
-// last trusted speed.
+// Without trusted sensor frames (CAN silent, corrupt or stuck) the stop runs
+// open loop on a speed estimate integrated from its own profile, starting at
+// the last trusted speed, and brakes at the full deceleration throughout.
 class MinimalRiskManeuver {
  public:
   explicit MinimalRiskManeuver(const StopProfileLimits& limits) : limits_(limits) {}
@@ -140,6 +140,8 @@ class MinimalRiskManeuver {
   double speed_estimate_mps() const { return speed_estimate_mps_; }
 
  private:
+  double ramp_to(double target_mps2, double dt_s);
+
   StopProfileLimits limits_;
   double accel_mps2_ = 0.0;
   double speed_estimate_mps_ = 0.0;
