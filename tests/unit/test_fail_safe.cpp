@@ -293,11 +293,17 @@ TEST(MinimalRiskManeuver, StopsWithinTheDecelerationAndJerkBoundsThenHolds) {
   }
 }
 
+// A stop that starts from cruising, its sensors' last trusted speed given.
+MinimalRiskManeuver open_loop_stop(const StopProfileLimits& lim, double last_trusted_speed_mps) {
+  MinimalRiskManeuver mrm(lim);
+  mrm.track(last_trusted_speed_mps);
+  mrm.start(0.0);
+  return mrm;
+}
+
 TEST(MinimalRiskManeuver, WithoutTrustedSensorsStopsOnItsOwnSpeedEstimate) {
   const StopProfileLimits lim;
-  MinimalRiskManeuver mrm(lim);
-  mrm.track(12.0);
-  mrm.start(0.0);
+  MinimalRiskManeuver mrm = open_loop_stop(lim, 12.0);
   const double dt = 0.01;
   double a_prev = 0.0, t = 0.0;
   for (; t < 30.0 && mrm.speed_estimate_mps() > 0.0; t += dt) {
@@ -317,9 +323,7 @@ TEST(MinimalRiskManeuver, WithoutTrustedSensorsStopsOnItsOwnSpeedEstimate) {
 // The drill can_stuck_vehicle_speed: the speed stuck at 10 m/s while the drive took the car to 14 m/s.
 TEST(MinimalRiskManeuver, WithoutTrustedSensorsALowLastSpeedStillStopsTheVehicleAtTheStopsDeceleration) {
   const StopProfileLimits lim;
-  MinimalRiskManeuver mrm(lim);
-  mrm.track(10.0);
-  mrm.start(0.0);
+  MinimalRiskManeuver mrm = open_loop_stop(lim, 10.0);
   const double dt = 0.01;
   double true_speed_mps = 14.0, t = 0.0;
   for (; t < 30.0 && true_speed_mps > 0.0; t += dt) {
