@@ -37,5 +37,6 @@ planner:
   blocked_queue_rule: false # a queue head standing at the line in an old green blocks its lane
   lane_change_margin_s: 2   # another passing lane must arrive this much earlier (0: paper)
   keep_right: true          # passing lanes arriving equally soon: the rightmost (true) or the current one (false)
+  next_green_window: false  # in RED, a lane passes only if the ego arrives before the next green ends (SPaT's next phases; false: paper)
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

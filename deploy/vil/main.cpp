@@ -295,8 +295,14 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
         s.phase() == vil::msg::PHASE_GREEN && since != green_since_ns.end() && since->second >= 0
             ? fmt::format(", green_elapsed_s: {:.6f}", 1e-9 * static_cast<double>(t_ns - since->second))
             : "";
-    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f%s}\n", s.stop_line_s_m(),
-                lanes.c_str(), vil::front::phase_name(s), s.remaining_s(), elapsed.c_str());
+    std::string next;
+    for (const auto& n : s.next_phases()) {
+      next += fmt::format("{}{{phase: {}, duration_s: {:.6f}}}", next.empty() ? "" : ", ",
+                          vil::front::phase_name(n.phase()), n.duration_s());
+    }
+    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f%s, next_phases: [%s]}\n",
+                s.stop_line_s_m(), lanes.c_str(), vil::front::phase_name(s), s.remaining_s(), elapsed.c_str(),
+                s.available() ? next.c_str() : "");
   }
   return 0;
 }

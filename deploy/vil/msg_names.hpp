@@ -18,14 +18,17 @@ inline const char* actuator_state_name(vil::msg::ActuatorState s) {
   return "?";
 }
 
-inline const char* phase_name(const vil::msg::SignalState& s) {
-  if (!s.available()) return "UNKNOWN";
-  switch (s.phase()) {
+inline const char* phase_name(vil::msg::SignalPhase phase) {
+  switch (phase) {
     case vil::msg::PHASE_RED: return "RED";
     case vil::msg::PHASE_YELLOW: return "YELLOW";
     case vil::msg::PHASE_GREEN: return "GREEN";
     default: return "UNKNOWN";
   }
+}
+
+inline const char* phase_name(const vil::msg::SignalState& s) {
+  return s.available() ? phase_name(s.phase()) : "UNKNOWN";
 }
 
 }  // namespace vil::front

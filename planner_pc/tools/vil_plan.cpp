@@ -67,6 +67,11 @@ vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) 
     if (s.has("green_elapsed_s")) {
       sig.green_elapsed_s = s.number("green_elapsed_s", 0.0, 600.0);
     }
+    if (s.has("next_phases")) {
+      for (auto& n : s.section_list("next_phases")) {
+        sig.next_phases.push_back({read_phase(n), n.number("duration_s", 0.0, 600.0)});
+      }
+    }
     in.signals.push_back(sig);
   }
   return in;

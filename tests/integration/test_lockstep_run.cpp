@@ -252,15 +252,22 @@ TEST(LockstepRun, SnapshotExportedFromARecordingPlansOffline) {
   EXPECT_NE(planned.output.find("\"solver_status\":\"Solve_Succeeded\""), std::string::npos) << planned.output;
   // Every vehicle carries its acceleration: the lane change's prediction uses it.
   const auto text = vil::test::read_file(snapshot);
-  std::size_t vehicles = 0, accels = 0;
+  // And every signal its predicted next colours: the next-green-window rule uses them.
+  std::size_t vehicles = 0, accels = 0, signals = 0, predicted = 0;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  - {stop_line_s_m:", 0) == 0) {
+      ++signals;
+      if (line.find("next_phases: [{phase: ") != std::string::npos) ++predicted;
+    }
     if (line.rfind("  - {lane_index:", 0) != 0) continue;
     ++vehicles;
     if (line.find("accel_mps2: ") != std::string::npos) ++accels;
   }
   EXPECT_GT(vehicles, 0u) << text;
   EXPECT_EQ(accels, vehicles) << text;
+  EXPECT_GT(signals, 0u) << text;
+  EXPECT_EQ(predicted, signals) << text;
   vil::test::remove_recording(path);
 }
 

@@ -424,3 +424,55 @@ TEST(TargetLane, UnderKeepRightTheChangeMarginGuardsOnlyAMoveToTheLeft) {
   const auto three_s = ego_at(0, 10, 0, {lane(0, LightPhase::kGreen, 60, 230), lane(1, LightPhase::kGreen, 60, 200)});
   EXPECT_EQ(select_lane(three_s, params).target_lane, 1);
 }
+
+namespace {
+
+LaneSelectorParams next_green_window_rule() {
+  LaneSelectorParams p;
+  p.next_green_window = true;
+  return p;
+}
+const LaneSelectorParams kNextGreenWindow = next_green_window_rule();
+
+// Red for 20 s more, then a green that ends 27 s later, at 47 s.
+LaneObservation red_then_27_s_of_green(double stop_line_s_m, std::optional<FrontVehicle> front = std::nullopt) {
+  auto l = lane(0, LightPhase::kRed, 20, stop_line_s_m, front);
+  l.next_green_ends_in_s = 47.0;
+  return l;
+}
+
+}  // namespace
+
+TEST(NextGreenWindowRule, AtRedAnArrivalAfterTheNextGreenHasEndedIsNonPass) {
+  // The free road to a line 600 m ahead at 10 m/s: arrival at 60 s, after the red (PASS in the paper's
+  // rule) but also after the green that follows it, in the next red.
+  auto in = ego_at(0, 10, 0, {red_then_27_s_of_green(600)});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, CPass::kPass);
+  const auto a = assess_lane(in, in.lanes[0], kNextGreenWindow);
+  EXPECT_EQ(a.c_pass, CPass::kNonPass);
+  EXPECT_EQ(a.arrival_case, ArrivalCase::kAfterTheNextGreen);
+  EXPECT_DOUBLE_EQ(a.arrival_time_s, 60.0);
+}
+
+TEST(NextGreenWindowRule, AnArrivalInsideTheNextGreenStillPasses) {
+  auto in = ego_at(0, 10, 0, {red_then_27_s_of_green(300)});  // arrival at 30 s
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kNextGreenWindow).c_pass, CPass::kPass);
+  in = ego_at(0, 10, 0, {red_then_27_s_of_green(150)});  // 15 s: still in the red
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kNextGreenWindow).c_pass, CPass::kNonPass);
+}
+
+TEST(NextGreenWindowRule, AQueueThatTheEgoReachesAfterTheNextGreenIsNonPass) {
+  // One car standing 5 m before a line 700 m ahead: its tail moves at 20 + 2 + 2 = 24 s, the ego reaches
+  // it at 69.5 s and the line at 70 s, after the green ends at 47 s.
+  auto in = ego_at(0, 10, 0, {red_then_27_s_of_green(700, FrontVehicle{695, 0})});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kParams).c_pass, CPass::kPass);
+  const auto a = assess_lane(in, in.lanes[0], kNextGreenWindow);
+  EXPECT_EQ(a.c_pass, CPass::kNonPass);
+  EXPECT_EQ(a.arrival_case, ArrivalCase::kAfterTheNextGreen);
+}
+
+TEST(NextGreenWindowRule, WithoutTheNextGreensLengthTheRuleKeepsThePapers) {
+  auto in = ego_at(0, 10, 0, {lane(0, LightPhase::kRed, 20, 600)});
+  EXPECT_EQ(assess_lane(in, in.lanes[0], kNextGreenWindow).c_pass, CPass::kPass);
+  EXPECT_FALSE(kParams.next_green_window) << "off by default: the paper's rule";
+}

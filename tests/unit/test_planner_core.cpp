@@ -10,7 +10,7 @@ PlannerInputs approaching_red(double queue_gap_m) {
   PlannerInputs in;
   in.time_s = 10.0;
   in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
-  in.signals.push_back(ObservedSignal{120.0, {0, 1}, LightPhase::kRed, 12.0, std::nullopt});
+  in.signals.push_back(ObservedSignal{120.0, {0, 1}, LightPhase::kRed, 12.0, std::nullopt, {}});
   if (queue_gap_m > 0.0) {
     in.vehicles.push_back(ObservedVehicle{0, queue_gap_m, 0.0, 0.0, 4.6, 1.8});  // standing queue tail
   }
@@ -75,7 +75,7 @@ TEST(PlannerCore, EnergyAwareLaneKeepingTimesItsArrivalAtARedLineOnlyWithTheTime
     PlannerInputs in;
     in.time_s = 10.0;
     in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
-    in.signals.push_back(ObservedSignal{150.0, {0, 1}, LightPhase::kRed, 15.0, std::nullopt});
+    in.signals.push_back(ObservedSignal{150.0, {0, 1}, LightPhase::kRed, 15.0, std::nullopt, {}});
     const auto out = core.plan(in);
     EXPECT_EQ(out.planner, PlannerUsed::kLaneKeeping) << out.solver_status;
     return out.trajectory.back().speed_mps;
@@ -96,7 +96,7 @@ TEST(PlannerCore, UnderTheTimedApproachALaneChangeThatPassesOnlyAtTheCrawlIsNotM
   PlannerInputs in;
   in.time_s = 10.0;
   in.ego = EgoObservation{0.0, 6.0, 0.0, 0.0, 0, 0.0, 0.0};
-  in.signals.push_back(ObservedSignal{200.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt});
+  in.signals.push_back(ObservedSignal{200.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt, {}});
   for (double s_m = 200.0; s_m >= 150.0; s_m -= 7.5) {
     in.vehicles.push_back(ObservedVehicle{0, s_m, 0.0, 0.0, 4.6, 1.8});
   }
@@ -125,7 +125,7 @@ PlannerInputs behind_a_queue_at_red() {
   PlannerInputs in;
   in.time_s = 10.0;
   in.ego = EgoObservation{0.0, 12.0, 0.0, 0.0, 0, 0.0, 0.0};
-  in.signals.push_back(ObservedSignal{250.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt});
+  in.signals.push_back(ObservedSignal{250.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt, {}});
   for (double s_m = 250.0; s_m >= 160.0; s_m -= 7.5) {
     in.vehicles.push_back(ObservedVehicle{0, s_m, 0.0, 0.0, 4.6, 1.8});
   }
@@ -261,7 +261,7 @@ PlannerInputs head_standing_at_the_line(double time_s, LightPhase phase) {
   PlannerInputs in;
   in.time_s = time_s;
   in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 1, 0.0, 0.0};
-  in.signals.push_back(ObservedSignal{120.0, {0, 1}, phase, 25.0, std::nullopt});
+  in.signals.push_back(ObservedSignal{120.0, {0, 1}, phase, 25.0, std::nullopt, {}});
   in.vehicles.push_back(ObservedVehicle{1, 118.0, 0.0, 0.0, 4.6, 1.8});
   return in;
 }
@@ -446,4 +446,21 @@ TEST(PlannerCore, AVehicleBehindAcceleratesOnlyUpToItsLeadersSpeed) {
   EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, own_lane, 13.9), 8.0) << "behind the ego: the ego leads it";
   in.vehicles.push_back(ObservedVehicle{0, 95.0, 0.0, 10.0, 4.6, 1.8});
   EXPECT_DOUBLE_EQ(rear_vehicle_speed_cap_mps(in, own_lane, 13.9), 10.0) << "a vehicle between them leads it";
+}
+
+TEST(PlannerCore, TheSpatsNextGreenBoundsAPassAtRedOnlyWithTheNextGreenWindowRule) {
+  PlannerInputs in;
+  in.time_s = 10.0;
+  in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
+  // Red for 20 s, then 27 s of green: the free road's arrival at 60 s falls in the red after it.
+  in.signals.push_back(ObservedSignal{
+      600.0, {0, 1}, LightPhase::kRed, 20.0, std::nullopt, {{LightPhase::kGreen, 27.0}, {LightPhase::kYellow, 3.0}}});
+  auto p = params(Strategy::kSelectorOnly);
+  EXPECT_EQ(PlannerCore(p).plan(in).decision.lanes.at(0).c_pass, CPass::kPass);
+  p.selector.next_green_window = true;
+  const auto with_rule = PlannerCore(p).plan(in).decision.lanes.at(0);
+  EXPECT_EQ(with_rule.c_pass, CPass::kNonPass);
+  EXPECT_EQ(with_rule.arrival_case, ArrivalCase::kAfterTheNextGreen);
+  in.signals[0].next_phases.front().duration_s = 45.0;  // ends at 65 s
+  EXPECT_EQ(PlannerCore(p).plan(in).decision.lanes.at(0).c_pass, CPass::kPass);
 }

@@ -108,6 +108,19 @@ double estimate_arrival_time_s(double distance_to_light_m, double ego_speed_mps,
   return t_catch + (distance_to_light_m * (v - vf) - v * gap) / ((v - vf) * vf);
 }
 
+// In RED: an arrival after the red that the next green still covers.
+bool passes_at_the_next_green(const LaneObservation& lane, double arrival_time_s, const LaneSelectorParams& params,
+                              LaneAssessment& a) {
+  if (arrival_time_s < lane.remaining_s) {
+    return false;
+  }
+  if (params.next_green_window && lane.next_green_ends_in_s && arrival_time_s >= *lane.next_green_ends_in_s) {
+    a.arrival_case = ArrivalCase::kAfterTheNextGreen;
+    return false;
+  }
+  return true;
+}
+
 LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation& lane,
                            const LaneSelectorParams& params) {
   LaneAssessment a;
@@ -143,8 +156,10 @@ LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation
     a.arrival_case = ArrivalCase::kQueue;
     a.arrival_time_s = std::max(d_light / input.ego_speed_mps, tail_moves_s + front->s_m / input.ego_speed_mps);
     const bool stops = reach_tail_s < tail_moves_s;
-    const bool passes_in_green =
-        lane.phase == LightPhase::kGreen ? a.arrival_time_s < lane.remaining_s : lane.phase == LightPhase::kRed;
+    const bool passes_in_green = lane.phase == LightPhase::kGreen ? a.arrival_time_s < lane.remaining_s
+                                 : lane.phase == LightPhase::kRed
+                                     ? passes_at_the_next_green(lane, a.arrival_time_s, params, a)
+                                     : false;
     a.c_pass = !stops && passes_in_green ? CPass::kPass : CPass::kNonPass;
     return a;
   }
@@ -156,7 +171,8 @@ LaneAssessment assess_lane(const LaneSelectorInput& input, const LaneObservation
       break;
     case LightPhase::kRed:
       // Red ends before the ego arrives: it passes at the next green.
-      a.c_pass = arrival_known && lane.remaining_s <= a.arrival_time_s ? CPass::kPass : CPass::kNonPass;
+      a.c_pass =
+          arrival_known && passes_at_the_next_green(lane, a.arrival_time_s, params, a) ? CPass::kPass : CPass::kNonPass;
       break;
     case LightPhase::kYellow:
     case LightPhase::kUnknown:
@@ -235,6 +251,7 @@ const char* to_string(ArrivalCase c) {
     case ArrivalCase::kEgoStanding: return "ego standing";
     case ArrivalCase::kBlockedQueue: return "queue head standing at the stop line in green: blocked";
     case ArrivalCase::kBehindLeftTurner: return "a vehicle ahead signals a left turn: it waits at the line";
+    case ArrivalCase::kAfterTheNextGreen: return "arrives after the next green has ended";
   }
   return "?";
 }

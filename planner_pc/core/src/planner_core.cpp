@@ -191,6 +191,10 @@ LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const Obs
     obs.queue_head = ahead.queue_head;
     obs.left_turner = ahead.left_turner;
     obs.green_elapsed_s = obs.phase == LightPhase::kGreen ? green_elapsed_s(in, signal) : 0.0;
+    if (obs.phase == LightPhase::kRed && !signal.next_phases.empty() &&
+        signal.next_phases.front().phase == LightPhase::kGreen) {
+      obs.next_green_ends_in_s = signal.remaining_s + signal.next_phases.front().duration_s;
+    }
     sel.lanes.push_back(obs);
   }
   return sel;

@@ -31,14 +31,17 @@ vp::TurnSignal to_turn_signal(vil::msg::TurnSignal s) {
   return vp::TurnSignal::kNone;
 }
 
-vp::LightPhase to_phase(const vil::msg::SignalState& s) {
-  if (!s.available()) return vp::LightPhase::kUnknown;
-  switch (s.phase()) {
+vp::LightPhase to_phase(vil::msg::SignalPhase phase) {
+  switch (phase) {
     case vil::msg::PHASE_RED: return vp::LightPhase::kRed;
     case vil::msg::PHASE_YELLOW: return vp::LightPhase::kYellow;
     case vil::msg::PHASE_GREEN: return vp::LightPhase::kGreen;
     default: return vp::LightPhase::kUnknown;
   }
+}
+
+vp::LightPhase to_phase(const vil::msg::SignalState& s) {
+  return s.available() ? to_phase(s.phase()) : vp::LightPhase::kUnknown;
 }
 
 vil::msg::PlannerKind to_msg(vp::PlannerUsed p) {
@@ -126,7 +129,18 @@ class PlannerNode {
       inputs_.signals.resize(m.signals().size());
       for (std::size_t i = 0; i < m.signals().size(); ++i) {
         const auto& s = m.signals()[i];
-        inputs_.signals[i] = {s.stop_line_s_m(), s.lane_indices(), to_phase(s), s.remaining_s(), std::nullopt};
+        // Field by field: the vectors keep their storage from one SPaT to the next.
+        auto& signal = inputs_.signals[i];
+        signal.stop_line_s_m = s.stop_line_s_m();
+        signal.lane_indices.assign(s.lane_indices().begin(), s.lane_indices().end());
+        signal.phase = to_phase(s);
+        signal.remaining_s = s.remaining_s();
+        signal.green_elapsed_s.reset();
+        signal.next_phases.clear();
+        if (!s.available()) continue;
+        for (const auto& next : s.next_phases()) {
+          signal.next_phases.push_back({to_phase(next.phase()), next.duration_s()});
+        }
       }
     });
     // u_k, the input being applied, in the point-mass model's terms: while

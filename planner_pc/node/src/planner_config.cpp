@@ -35,6 +35,7 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.selector.blocked_queue_rule = r.flag("blocked_queue_rule");
   c.core.selector.lane_change_margin_s = r.number("lane_change_margin_s", 0.0, 30.0);
   c.core.selector.keep_right = r.flag("keep_right");
+  c.core.selector.next_green_window = r.flag("next_green_window");
   c.mpc.dt_s = 1.0 / c.control_rate_hz;
   c.mpc.accel_min_mps2 = r.number("accel_min_mps2", -10.0, 0.0);
   c.mpc.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 5.0);

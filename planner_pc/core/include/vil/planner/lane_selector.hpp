@@ -29,6 +29,8 @@ struct LaneObservation {
   // The nearest vehicle ahead, before the line, that signals a left turn.
   std::optional<FrontVehicle> left_turner;
   double green_elapsed_s = 0.0;  // how long the light has shown GREEN (0 when not green or not known)
+  // In RED: when the GREEN that follows ends, from now, where the SPaT gives its length.
+  std::optional<double> next_green_ends_in_s;
 };
 
 struct LaneSelectorInput {
@@ -74,6 +76,10 @@ struct LaneSelectorParams {
   // lane (the paper's keep; it leaves ties open).
   bool keep_right = false;
   double arrival_tie_s = 0.25;
+  // In RED the paper passes "at the next GREEN" whenever the red ends before
+  // the ego arrives. With this rule the ego must also arrive before that green
+  // ends, where the SPaT says when: an arrival after it meets the next red.
+  bool next_green_window = false;
 };
 
 enum class ArrivalCase {
@@ -84,7 +90,8 @@ enum class ArrivalCase {
   kQueue,
   kEgoStanding,
   kBlockedQueue,
-  kBehindLeftTurner
+  kBehindLeftTurner,
+  kAfterTheNextGreen  // next_green_window: it arrives in RED once more
 };
 
 struct LaneAssessment {

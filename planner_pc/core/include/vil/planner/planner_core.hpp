@@ -45,6 +45,11 @@ struct ObservedVehicle {
   TurnSignal turn_signal = TurnSignal::kNone;
 };
 
+struct PhaseInterval {
+  LightPhase phase = LightPhase::kUnknown;
+  double duration_s = 0.0;
+};
+
 struct ObservedSignal {
   double stop_line_s_m = 0.0;
   std::vector<int> lane_indices;
@@ -53,6 +58,8 @@ struct ObservedSignal {
   // Time since the green began, where the source knows it (a snapshot); the
   // planner core otherwise tracks the green onset itself.
   std::optional<double> green_elapsed_s;
+  // The colour intervals after the current one, as the SPaT predicts them.
+  std::vector<PhaseInterval> next_phases;
 };
 
 struct PlannerInputs {
