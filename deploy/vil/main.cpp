@@ -295,14 +295,16 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
         s.phase() == vil::msg::PHASE_GREEN && since != green_since_ns.end() && since->second >= 0
             ? fmt::format(", green_elapsed_s: {:.6f}", 1e-9 * static_cast<double>(t_ns - since->second))
             : "";
+    // An available signal carries its predicted next colours (the next-green-window rule needs them).
     std::string next;
-    for (const auto& n : s.next_phases()) {
-      next += fmt::format("{}{{phase: {}, duration_s: {:.6f}}}", next.empty() ? "" : ", ",
+    for (std::size_t k = 0; s.available() && k < s.next_phases().size(); ++k) {
+      const auto& n = s.next_phases()[k];
+      next += fmt::format("{}{{phase: {}, duration_s: {:.6f}}}", k == 0 ? ", next_phases: [" : ", ",
                           vil::front::phase_name(n.phase()), n.duration_s());
     }
-    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f%s, next_phases: [%s]}\n",
-                s.stop_line_s_m(), lanes.c_str(), vil::front::phase_name(s), s.remaining_s(), elapsed.c_str(),
-                s.available() ? next.c_str() : "");
+    if (!next.empty()) next += "]";
+    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f%s%s}\n", s.stop_line_s_m(),
+                lanes.c_str(), vil::front::phase_name(s), s.remaining_s(), elapsed.c_str(), next.c_str());
   }
   return 0;
 }

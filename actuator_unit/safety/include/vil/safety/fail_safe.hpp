@@ -121,7 +121,7 @@ class FailSafe {
 struct StopProfileLimits {
   double decel_mps2 = 3.0;       // deceleration reached and held
   double jerk_mps3 = 5.0;        // |da/dt| bound
-  double hold_decel_mps2 = 1.0;  // standstill hold
+  double hold_decel_mps2 = 1.0;  // standstill hold of the closed-loop stop
 };
 
 // Without trusted sensor frames (CAN silent, corrupt or stuck) the stop runs
