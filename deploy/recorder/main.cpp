@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   }
   options.value().receive_every_tick = !is_excluded(vil::dds::topic::kClockTick);
   options.value().heartbeats_from_peers_only = false;
+  if (options.value().check_config_only) {
+    return vil::node::check_config_exit(options.value());
+  }
   auto recording = vil::recording::RecordingWriter::create(output);
   if (!recording) {
     return vil::node::refuse_to_start(recording.error());

@@ -17,6 +17,7 @@
 #include "vil/dds/participant.hpp"
 #include "vil/log/log.hpp"
 #include "vil/metrics/latency_histogram.hpp"
+#include "vil/node/node_cli.hpp"
 #include "vil/node/node_runtime.hpp"
 
 namespace {
@@ -133,7 +134,7 @@ int main(int argc, char** argv) {
   app.add_option("role", a.role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
   app.add_option("--domain", a.domain, "DDS domain")->check(CLI::Range(0, 232))->required();
   app.add_option("--transport", a.transport, "default|shm|udp")->check(CLI::IsMember({"default", "shm", "udp"}));
-  app.add_option("--duration-s", a.duration_s, "how long")->check(CLI::PositiveNumber);
+  app.add_option("--duration-s", a.duration_s, "how long")->check(vil::node::positive_number());
   app.add_option("--rate-hz", a.rate_hz, "ping's publication rate")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--heartbeat-rate-hz", a.heartbeat_rate_hz, "ping's heartbeat rate (the stack's: 1 Hz)")
       ->check(CLI::Range(0.1, 100.0));

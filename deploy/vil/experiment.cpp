@@ -361,6 +361,48 @@ bool keep_planner_config(const ExperimentArgs& args, const std::string& dir) {
 
 }  // namespace
 
+namespace {
+
+std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p, int domain) {
+  std::vector<std::string> a{"run",
+                             "--mode",
+                             "lockstep",
+                             "--strategy",
+                             p.strategy,
+                             "--seed",
+                             std::to_string(p.seed),
+                             "--record",
+                             p.stem + ".db",
+                             "--record-exclude",
+                             std::string(kUnmeasuredTopics),
+                             "--summary",
+                             p.stem + ".json",
+                             "--duration-s",
+                             std::to_string(args.duration_s),
+                             "--domain",
+                             std::to_string(domain)};
+  if (!args.scenario.empty()) a.insert(a.end(), {"--scenario", args.scenario});
+  if (!args.planner_config.empty()) a.insert(a.end(), {"--planner-config", args.planner_config});
+  return a;
+}
+
+// The first run's processes check their configuration once, before any run
+// starts: a bad scenario or planner file stops the experiment here, with the
+// refusing process's reason, instead of failing every run.
+bool configuration_valid(const ExperimentArgs& args, const RunPlan& first) {
+  Supervisor sup(executable_dir());
+  std::vector<std::string> a = run_args(args, first, args.first_domain);
+  a.emplace_back("--check-config");
+  if (!sup.start({"vil", a, "", "", {}, {}})) return false;
+  while (!sup.all_exited()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    sup.poll();
+  }
+  return sup.children().front().exit_code == 0;
+}
+
+}  // namespace
+
 int cmd_experiment(const ExperimentArgs& args) {
   const std::string dir = args.dir.empty() ? default_dir() : args.dir;
   std::error_code made;
@@ -375,6 +417,10 @@ int cmd_experiment(const ExperimentArgs& args) {
       const int seed = args.first_seed + k;
       plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
     }
+  }
+  if (plans.empty()) {
+    spdlog::error("experiment: no run to do (runs {}, {} strategies)", args.runs, args.strategies.size());
+    return 2;
   }
   const int domain_count = std::min(kDomainsPerExperiment, kLastDdsDomain + 1 - args.first_domain);
   if (domain_count < args.jobs) {
@@ -394,6 +440,10 @@ int cmd_experiment(const ExperimentArgs& args) {
     write_json(dir + "/experiment.json", results);
     const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
     return ok && write_report(args, dir) ? 0 : 1;
+  }
+  if (!configuration_valid(args, plans.front())) {
+    spdlog::error("experiment: the runs' configuration was refused (above); no run started");
+    return 2;
   }
   if (!keep_planner_config(args, dir)) return 2;
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
@@ -419,17 +469,8 @@ int cmd_experiment(const ExperimentArgs& args) {
       }
       domain_of_run[next] = *domain;
       slot_of_run[next] = free_slot(held_by_running(slot_of_run, measured), args.jobs).value_or(0);
-      ChildSpec spec{
-          "vil",
-          {"run", "--mode", "lockstep", "--strategy", p.strategy, "--seed", std::to_string(p.seed), "--record",
-           p.stem + ".db", "--record-exclude", std::string(kUnmeasuredTopics), "--summary", p.stem + ".json",
-           "--duration-s", std::to_string(args.duration_s), "--domain", std::to_string(*domain)},
-          p.stem + ".log",
-          "",
-          {},
-          cpus_of_slot(cpus, args.jobs, slot_of_run[next])};
-      if (!args.scenario.empty()) spec.args.insert(spec.args.end(), {"--scenario", args.scenario});
-      if (!args.planner_config.empty()) spec.args.insert(spec.args.end(), {"--planner-config", args.planner_config});
+      const ChildSpec spec{
+          "vil", run_args(args, p, *domain), p.stem + ".log", "", {}, cpus_of_slot(cpus, args.jobs, slot_of_run[next])};
       std::remove((p.stem + ".db").c_str());
       if (!sup.start(spec)) {
         spdlog::error("experiment: cannot start run {}", p.stem);

@@ -32,6 +32,7 @@
 #include "vil/j2735/hex.hpp"
 #include "vil/j2735/json.hpp"
 #include "vil/log/log.hpp"
+#include "vil/node/node_cli.hpp"
 #include "vil/node/node_runtime.hpp"
 #include "vil/recording/recording.hpp"
 #include "world.h"
@@ -57,6 +58,7 @@ struct RunArgs {
   std::string transport;       // empty: as configured
   std::string secure;          // DDS Security PKI folder; empty: off
   std::string planner_config;  // empty: the planner's default file
+  bool check_config = false;   // only check every process's configuration
 };
 
 std::string join(const std::vector<std::string>& items) {
@@ -154,6 +156,32 @@ vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::str
   return e;
 }
 
+// Every process of the run checks its configuration (--check-config: its
+// YAML, the scenario, the QoS profiles, the DDS Security files), all at once
+// and before any of them starts; each refusal is in the process's own output.
+bool run_configurations_valid(const std::vector<ChildSpec>& specs) {
+  Supervisor sup(vil::front::executable_dir());
+  for (auto spec : specs) {
+    spec.args.insert(spec.args.end(), {"--check-config", "--log-level", "warn"});
+    if (!sup.start(spec)) {
+      spdlog::error("cannot start {}", spec.name);
+      sup.stop_all(1.0);
+      return false;
+    }
+  }
+  while (!sup.all_exited()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    sup.poll();
+  }
+  bool valid = true;
+  for (const auto& c : sup.children()) {
+    if (c.exit_code == 0) continue;
+    spdlog::error("run: {} refused its configuration ({}); nothing was started", c.spec.name, c.how);
+    valid = false;
+  }
+  return valid;
+}
+
 int cmd_run(const RunArgs& a) {
   const std::optional<int> domain_pick = a.domain >= 0 ? std::optional<int>(a.domain) : private_domain();
   if (!domain_pick) {
@@ -161,8 +189,15 @@ int cmd_run(const RunArgs& a) {
     return 2;
   }
   const int domain = *domain_pick;
-  Supervisor sup(vil::front::executable_dir());
   const auto specs = run_children(a, domain);
+  if (!run_configurations_valid(specs)) {
+    return vil::node::kExitRefusedToStart;
+  }
+  if (a.check_config) {
+    spdlog::info("run: every process's configuration is valid (--check-config)");
+    return 0;
+  }
+  Supervisor sup(vil::front::executable_dir());
   for (const auto& s : specs) {
     if (!sup.start(s)) {
       spdlog::error("cannot start {}", s.name);
@@ -457,7 +492,7 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "start twin, planner and actuator unit and supervise them");
   run_cmd->add_option("--scenario", run.scenario, "scenario YAML (default: the twin's configured scenario)");
   run_cmd->add_option("--duration-s", run.duration_s, "simulated (lockstep) or wall (realtime) seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(vil::node::positive_number())
       ->capture_default_str();
   run_cmd->add_option("--mode", run.mode, "realtime|lockstep")
       ->check(CLI::IsMember({"realtime", "lockstep"}))
@@ -465,7 +500,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--record", run.record, "record every topic into this SQLite file");
   run_cmd->add_option("--record-exclude", run.record_exclude,
                       "topics --record leaves out, comma-separated (for example clock/tick,clock/ack)");
-  run_cmd->add_option("--seed", run.seed, "traffic seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--seed", run.seed, "traffic seed")->check(vil::node::non_negative_number());
   run_cmd->add_option("--summary", run.summary, "write the twin's SUMO summary (collisions, ego trip) as JSON");
   run_cmd->add_option("--sumo-binary", run.sumo_binary,
                       "run SUMO as its own process over libtraci: sumo, or sumo-gui to watch the run");
@@ -482,6 +517,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--strategy", run.strategy, "planner strategy (default: the planner's configuration)")
       ->check(CLI::IsMember(vil::front::kExperimentStrategies));
+  run_cmd->add_flag("--check-config", run.check_config,
+                    "only let every process of the run check its configuration (every run does first): 0 valid, "
+                    "2 refused");
 
   int rec_domain = 0;
   std::string rec_output;
@@ -536,9 +574,9 @@ int main(int argc, char** argv) {
   auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: every strategy on the same traffic seeds");
   exp_cmd->add_option("--config", exp_config, "the experiment's YAML; each flag below overrides its key")
       ->capture_default_str();
-  exp_cmd->add_option("--runs", exp.runs, "traffic seeds per strategy")->check(CLI::PositiveNumber);
+  exp_cmd->add_option("--runs", exp.runs, "traffic seeds per strategy")->check(vil::node::positive_number());
   exp_cmd->add_option("--first-seed", exp.first_seed, "seeds first-seed .. first-seed + runs - 1")
-      ->check(CLI::NonNegativeNumber);
+      ->check(vil::node::non_negative_number());
   exp_cmd->add_option("--strategies", exp.strategies, "the first is the reference for the improvement")
       ->delimiter(',')
       ->check(CLI::IsMember(vil::front::kExperimentStrategies));
@@ -557,7 +595,7 @@ int main(int argc, char** argv) {
                    "runs take free DDS domains of first-domain to first-domain + 79 (at most 232)")
       ->check(CLI::Range(0, 232));
   exp_cmd->add_option("--duration-s", exp.duration_s, "simulated seconds at most per run (each ends at its route end)")
-      ->check(CLI::PositiveNumber);
+      ->check(vil::node::positive_number());
   exp_cmd->add_option("--report", exp.report, "the HTML report's folder (figures and tables; default DIR/report)");
   exp_cmd->add_flag("--no-report", exp.no_report, "no HTML report");
 
@@ -586,7 +624,7 @@ int main(int argc, char** argv) {
   vil::front::LatencyArgs lat;
   auto* lat_cmd = app.add_subcommand("latency", "measure per-topic latency, the end-to-end chain and loop jitter");
   lat_cmd->add_option("--duration-s", lat.duration_s, "how long the stack runs")
-      ->check(CLI::PositiveNumber)
+      ->check(vil::node::positive_number())
       ->capture_default_str();
   lat_cmd
       ->add_option("--baseline-s", lat.baseline_s,

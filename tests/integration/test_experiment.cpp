@@ -165,11 +165,34 @@ TEST(ExperimentConfig, TheExperimentsYamlSetsTheRunsAndItsPlannerYamlReachesEver
   EXPECT_LT(number(json, "distance_m", 0), 110.0) << json;
   EXPECT_EQ(vil::test::read_file(dir + "/runs/planner.yaml"), slow) << "the runs' planner YAML is kept beside them";
 
-  // A flag overrides its key: a planner YAML the planner refuses fails the run, naming the key.
+  // A flag overrides its key: a planner YAML the planner refuses stops the
+  // experiment before its first run, naming the key and the process.
   slow.replace(slow.find("speed_limit_mps: 5.0"), std::string("speed_limit_mps: 5.0").size(), "speed_limit_mps: -1");
   write_text(dir + "/bad_planner.yaml", slow);
   const auto bad = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +
                                           dir + "/bad_runs --no-report --planner-config " + dir + "/bad_planner.yaml");
-  EXPECT_NE(bad.exit_code, 0) << bad.output;
-  EXPECT_NE(vil::test::read_file(dir + "/bad_runs/baseline-seed2.log").find("speed_limit_mps"), std::string::npos);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("'planner.speed_limit_mps': value -1 is out of range"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("vil-planner refused its configuration"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("no run started"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad_runs/baseline-seed2.log")) << "no run was started";
+}
+
+// A scenario whose network was never built stops the experiment before its
+// first run: the twin names the field and the file it looked for.
+TEST(ExperimentConfig, AScenarioWithoutItsNetworkStopsTheExperimentBeforeAnyRun) {
+  const auto dir = vil::test::temp_file("experiment_no_network", "");
+  std::filesystem::create_directories(dir);
+  auto scenario = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml");
+  const auto network = scenario.find("network: corridor_1km");
+  ASSERT_NE(network, std::string::npos) << scenario;
+  scenario.replace(network, std::string("network: corridor_1km").size(), "network: corridor_nowhere");
+  write_text(dir + "/scenario.yaml", scenario);
+  const auto r = vil::test::run_command(bin("vil") + " experiment --runs 1 --no-report --first-domain 137 --scenario " +
+                                        dir + "/scenario.yaml --record " + dir + "/runs");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("network: 'corridor_nowhere' has no built network"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("corridor_nowhere/corridor.net.xml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vil-twin refused its configuration"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/runs/baseline-seed1.log")) << "no run was started";
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -22,6 +23,18 @@ TEST(ProcessLifecycle, EveryProcessPrintsHelp) {
     EXPECT_EQ(r.exit_code, 0) << p << r.output;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << p;
   }
+}
+
+TEST(ProcessLifecycle, ACountOutsideItsRuleIsRefusedNamingTheOptionTheValueAndTheRule) {
+  const auto runs = run_command(bin("vil") + " experiment --runs 0", 20);
+  EXPECT_NE(runs.exit_code, 0) << runs.output;
+  EXPECT_NE(runs.output.find("--runs: 0 is not a positive number"), std::string::npos) << runs.output;
+  const auto seed = run_command(bin("vil-twin") + " --seed -2", 20);
+  EXPECT_NE(seed.exit_code, 0) << seed.output;
+  EXPECT_NE(seed.output.find("--seed: -2 is not zero or a positive number"), std::string::npos) << seed.output;
+  const auto duration = run_command(bin("vil-planner") + " --duration-s -1", 20);
+  EXPECT_NE(duration.output.find("--duration-s: -1 is not zero or a positive number"), std::string::npos)
+      << duration.output;
 }
 
 TEST(ProcessLifecycle, UnknownKeyRefusesToStartAndNamesTheKey) {
@@ -62,6 +75,74 @@ TEST(ProcessLifecycle, ScenarioNamingAnUnknownTrafficLightRefusesToStart) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("intersections: I9"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("J9"), std::string::npos) << r.output;
+}
+
+// --check-config reads and validates everything the process would refuse
+// before its network and SUMO, then exits: no participant, no recording.
+TEST(ProcessLifecycle, CheckConfigValidatesTheShippedConfigurationsWithoutStartingAnything) {
+  const auto recording = vil::test::temp_file("check_config", ".db");
+  for (const std::string p : {"vil-twin", "vil-planner", "vil-actuator", "vil-recorder"}) {
+    const auto r =
+        run_command(bin(p) + " --domain 45 --check-config" + (p == "vil-recorder" ? " -o " + recording : ""), 30);
+    EXPECT_EQ(r.exit_code, 0) << p << r.output;
+    EXPECT_NE(r.output.find("configuration valid (--check-config): nothing started"), std::string::npos) << p;
+    EXPECT_EQ(r.output.find("running in"), std::string::npos) << p << ": its runtime started\n" << r.output;
+  }
+  EXPECT_FALSE(std::ifstream(recording).good()) << "the recorder created its recording";
+}
+
+TEST(ProcessLifecycle, CheckConfigRefusesWhatTheRuntimeWouldRefuse) {
+  const auto qos = write_config("check_qos", "planner.yaml", "qos_file: qos/vil_qos.xml", "qos_file: /nowhere/qos.xml");
+  const auto no_qos = run_command(bin("vil-planner") + " --check-config --config " + qos, 30);
+  EXPECT_EQ(no_qos.exit_code, 2) << no_qos.output;
+  EXPECT_NE(no_qos.output.find("cannot load the QoS profiles file '/nowhere/qos.xml'"), std::string::npos)
+      << no_qos.output;
+
+  const auto empty_pki = vil::test::temp_file("check_pki", "");
+  std::filesystem::create_directories(empty_pki);
+  const auto no_pki = run_command(bin("vil-actuator") + " --check-config --secure " + empty_pki, 30);
+  EXPECT_EQ(no_pki.exit_code, 2) << no_pki.output;
+  EXPECT_NE(no_pki.output.find("DDS Security: no " + empty_pki + "/ca.crt"), std::string::npos) << no_pki.output;
+
+  const auto bad_key = write_config("check_key", "actuator.yaml", "loop_rate_hz: 100", "loop_rate_hz: fast");
+  const auto key = run_command(bin("vil-actuator") + " --check-config --config " + bad_key, 30);
+  EXPECT_EQ(key.exit_code, 2) << key.output;
+  EXPECT_NE(key.output.find("'actuator.loop_rate_hz': expected a number, got 'fast'"), std::string::npos) << key.output;
+}
+
+// The twin refuses a scenario whose SUMO inputs are missing before it opens
+// SUMO, naming the scenario's field and the file.
+TEST(ProcessLifecycle, AScenarioWithAMissingSumoInputRefusesToStartNamingTheFieldAndTheFile) {
+  auto scenario = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml");
+  const auto demand = scenario.find("demand: ");
+  ASSERT_NE(demand, std::string::npos) << scenario;
+  scenario.insert(demand + std::string("demand: ").size(), "no_");
+  const auto path = vil::test::temp_file("scenario_no_demand", ".yaml");
+  std::ofstream(path) << scenario;
+  for (const std::string check : {" --check-config", ""}) {
+    const auto r = run_command(bin("vil-twin") + " --domain 46 --scenario " + path + check, 30);
+    EXPECT_EQ(r.exit_code, 2) << check << r.output;
+    EXPECT_NE(r.output.find(path + ": demand: no file "), std::string::npos) << check << r.output;
+    EXPECT_EQ(r.output.find("SUMO ("), std::string::npos) << "SUMO was opened\n" << r.output;
+  }
+}
+
+// `vil run --check-config` lets every process of the run check its
+// configuration; a refusal names the process, and nothing is started.
+TEST(ProcessLifecycle, RunCheckConfigChecksEveryProcessOfTheRun) {
+  const auto ok =
+      run_command(bin("vil") + " run --check-config --record " + vil::test::temp_file("run_check", ".db"), 60);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("every process's configuration is valid"), std::string::npos) << ok.output;
+
+  const auto bad = write_config("run_check", "planner.yaml", "control_rate_hz: 20", "control_rate_hz: 0");
+  const auto refused = run_command(bin("vil") + " run --planner-config " + bad, 60);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("'planner.control_rate_hz': value 0 is out of range"), std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("vil-planner refused its configuration"), std::string::npos) << refused.output;
+  EXPECT_EQ(refused.output.find("NEVER MATCHED"), std::string::npos) << "the other processes started\n"
+                                                                     << refused.output;
 }
 
 TEST(ProcessLifecycle, TwinStopsCleanlyWhenSigtermArrivesDuringTheSumoWarmUp) {

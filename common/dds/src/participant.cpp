@@ -251,18 +251,13 @@ core::Status add_security(const ParticipantOptions& options, fdds::DomainPartici
   return core::Ok{};
 }
 
-}  // namespace
-
-Participant::Participant(ParticipantOptions options, const core::Clock& clock)
-    : options_(std::move(options)), clock_(clock) {}
-
-core::Result<std::unique_ptr<Participant>> Participant::create(const ParticipantOptions& options,
-                                                               const core::Clock& clock) {
+// Everything of the participant's QoS that the options decide, from the
+// profiles file, without creating anything.
+core::Status participant_qos(const ParticipantOptions& options, fdds::DomainParticipantQos& qos) {
   if (auto loaded = load_profiles_once(options.qos_file); !loaded) {
-    return loaded.error();
+    return loaded;
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
     return core::make_error(options.qos_file + ": no participant profile named '" + options.participant_profile + "'");
   }
@@ -278,8 +273,28 @@ core::Result<std::unique_ptr<Participant>> Participant::create(const Participant
     qos.transport().user_transports.push_back(lossy);
   }
   if (!options.security_dir.empty()) {
-    if (auto secured = add_security(options, qos); !secured) return secured.error();
+    return add_security(options, qos);
   }
+  return core::Ok{};
+}
+
+}  // namespace
+
+Participant::Participant(ParticipantOptions options, const core::Clock& clock)
+    : options_(std::move(options)), clock_(clock) {}
+
+core::Status Participant::check(const ParticipantOptions& options) {
+  fdds::DomainParticipantQos qos;
+  return participant_qos(options, qos);
+}
+
+core::Result<std::unique_ptr<Participant>> Participant::create(const ParticipantOptions& options,
+                                                               const core::Clock& clock) {
+  fdds::DomainParticipantQos qos;
+  if (auto ok = participant_qos(options, qos); !ok) {
+    return ok.error();
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
   std::unique_ptr<Participant> self(new Participant(options, clock));
   self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
   if (self->participant_ == nullptr) {

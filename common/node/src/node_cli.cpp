@@ -7,6 +7,29 @@
 
 namespace vil::node {
 
+namespace {
+
+CLI::Validator number_above(double floor, bool floor_allowed, const std::string& rule) {
+  return CLI::Validator(
+      [floor, floor_allowed, rule](std::string& input) {
+        double value = 0.0;
+        const bool converted = CLI::detail::lexical_cast(input, value);
+        const bool allowed = converted && (value > floor || (floor_allowed && value == floor));
+        return allowed ? std::string() : input + " is not " + rule;
+      },
+      rule == "a positive number" ? "POSITIVE" : "NONNEGATIVE");
+}
+
+}  // namespace
+
+CLI::Validator positive_number() {
+  return number_above(0.0, false, "a positive number");
+}
+
+CLI::Validator non_negative_number() {
+  return number_above(0.0, true, "zero or a positive number");
+}
+
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config) {
   cli.config_path = std::string(VIL_DEPLOY_DIR) + "/" + default_config;
   app.add_option("--config", cli.config_path, "YAML configuration file")->capture_default_str();
@@ -18,7 +41,7 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
                  "the other processes of this run, comma separated (default: vil-twin,vil-planner,vil-actuator)")
       ->delimiter(',');
   app.add_option("--duration-s", cli.duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   app.add_option("--transport", cli.transport, "DDS transport: default|shm|udp (overrides runtime.transport)")
       ->check(CLI::IsMember({"default", "shm", "udp"}));
@@ -37,6 +60,9 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
   app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
+  app.add_flag("--check-config", cli.check_config,
+               "validate the configuration (and whatever it names: scenario, QoS profiles, DDS Security files) "
+               "and exit without starting: 0 valid, 2 refused");
 }
 
 std::string resolve_can_uri(const std::string& configured, int domain_id, bool vehicle_side) {
@@ -70,6 +96,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   options.dds_drop_percent = cli.dds_drop_percent;
   options.metrics_path = cli.metrics_path;
   options.security_dir = cli.security_dir;
+  options.check_config_only = cli.check_config;
   auto own = file.value().section(section);
   read_section(own);
   if (auto ok = file.value().finish(); !ok) {
@@ -81,6 +108,14 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
 int refuse_to_start(const core::Error& error) {
   spdlog::error("{}", error.message);
   return kExitRefusedToStart;
+}
+
+int check_config_exit(const RuntimeOptions& options) {
+  if (auto ok = NodeRuntime::check(options); !ok) {
+    return refuse_to_start(ok.error());
+  }
+  spdlog::info("configuration valid (--check-config): nothing started");
+  return 0;
 }
 
 RuntimeOptions runtime_options_from_cli(const ProcessCli& cli, const std::string& process) {

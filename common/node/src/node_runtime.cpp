@@ -92,7 +92,33 @@ NodeRuntime::NodeRuntime(RuntimeOptions options) : options_(std::move(options)) 
 
 NodeRuntime::~NodeRuntime() = default;
 
+namespace {
+
+dds::ParticipantOptions participant_options_of(const RuntimeOptions& options) {
+  dds::ParticipantOptions participant_options;
+  participant_options.process = options.process;
+  participant_options.domain_id = options.domain_id;
+  participant_options.qos_file = options.qos_file;
+  if (options.transport != "default") {
+    participant_options.participant_profile = "participant/" + options.transport;
+  }
+  participant_options.drop_data_percent = options.dds_drop_percent;
+  participant_options.security_dir = options.security_dir;
+  participant_options.reader_deadlines = options.mode == TimeMode::kRealtime;
+  return participant_options;
+}
+
+}  // namespace
+
+core::Status NodeRuntime::check(const RuntimeOptions& options) {
+  return dds::Participant::check(participant_options_of(options));
+}
+
 core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions options) {
+  if (options.check_config_only) {
+    // A process that takes --check-config must stop before its runtime (run_node, check_config_exit).
+    return core::make_error(options.process + ": --check-config reached the runtime; nothing was started");
+  }
   std::unique_ptr<NodeRuntime> self(new NodeRuntime(std::move(options)));
   if (self->options_.mode == TimeMode::kLockstep) {
     auto lockstep = std::make_unique<core::LockstepClock>();
@@ -101,16 +127,7 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
   } else {
     self->clock_ = std::make_unique<core::SteadyClock>();
   }
-  dds::ParticipantOptions participant_options;
-  participant_options.process = self->options_.process;
-  participant_options.domain_id = self->options_.domain_id;
-  participant_options.qos_file = self->options_.qos_file;
-  if (self->options_.transport != "default") {
-    participant_options.participant_profile = "participant/" + self->options_.transport;
-  }
-  participant_options.drop_data_percent = self->options_.dds_drop_percent;
-  participant_options.security_dir = self->options_.security_dir;
-  participant_options.reader_deadlines = self->options_.mode == TimeMode::kRealtime;
+  const dds::ParticipantOptions participant_options = participant_options_of(self->options_);
   if (participant_options.drop_data_percent > 0) {
     spdlog::warn("drill: {} % of this process's outgoing DDS data is dropped (test UDPv4 transport)",
                  participant_options.drop_data_percent);

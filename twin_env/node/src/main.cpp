@@ -19,6 +19,9 @@ namespace {
 
 using vil::node::NodeRuntime;
 
+// The scenarios' SUMO inputs (demand, additional files); their networks are built into VIL_SCENARIO_BUILD_DIR.
+constexpr const char* kScenarioDir = VIL_DEPLOY_DIR "/scenarios";
+
 vil::msg::TurnSignal to_msg(vil::twin::TurnSignal s) {
   switch (s) {
     case vil::twin::TurnSignal::kLeft: return vil::msg::TURN_SIGNAL_LEFT;
@@ -154,7 +157,7 @@ class TwinNode {
 
   vil::core::Status open_world() {
     auto launch = config_.sumo;
-    launch.args = vil::twin::sumo_options(scenario_, config_.seed, VIL_DEPLOY_DIR "/scenarios", VIL_SCENARIO_BUILD_DIR);
+    launch.args = vil::twin::sumo_options(scenario_, config_.seed, kScenarioDir, VIL_SCENARIO_BUILD_DIR);
     auto sumo = vil::twin::open_sumo(launch);
     if (!sumo) {
       return sumo.error();
@@ -480,7 +483,8 @@ int main(int argc, char** argv) {
   std::string scenario_override;
   std::int64_t seed_override = -1;
   app.add_option("--scenario", scenario_override, "scenario YAML (overrides twin.scenario)");
-  app.add_option("--seed", seed_override, "traffic seed (overrides twin.seed)")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed_override, "traffic seed (overrides twin.seed)")
+      ->check(vil::node::non_negative_number());
   std::string vehicle_link_override;
   app.add_option("--vehicle-link", vehicle_link_override, "none|can (overrides twin.vehicle_link)")
       ->check(CLI::IsMember({"none", "can"}));
@@ -527,6 +531,9 @@ int main(int argc, char** argv) {
   vil::twin::Scenario scenario = vil::twin::read_scenario(scenario_file.value());
   if (auto ok = scenario_file.value().finish(); !ok) {
     return vil::node::refuse_to_start(ok.error());
+  }
+  if (auto ok = vil::twin::check_sumo_inputs(scenario, kScenarioDir, VIL_SCENARIO_BUILD_DIR); !ok) {
+    return vil::node::refuse_to_start({config.scenario_path + ": " + ok.error().message});
   }
   options.value().time_master = true;
   options.value().step_s = config.lockstep_step_s;

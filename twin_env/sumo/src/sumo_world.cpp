@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace vil::twin {
 
@@ -46,17 +47,43 @@ TurnSignal turn_signal_from_sumo_bits(int signals) {
   return left ? TurnSignal::kLeft : (right ? TurnSignal::kRight : TurnSignal::kNone);
 }
 
+SumoInputFiles sumo_input_files(const Scenario& sc, const std::string& scenario_dir, const std::string& network_dir) {
+  const std::string inputs = scenario_dir + "/" + sc.network + "/";
+  SumoInputFiles files{network_dir + "/" + sc.network + "/corridor.net.xml", inputs + sc.demand_file, {}};
+  for (const auto& f : sc.additional_files) files.additional.push_back(inputs + f);
+  return files;
+}
+
+core::Status check_sumo_inputs(const Scenario& sc, const std::string& scenario_dir, const std::string& network_dir) {
+  const SumoInputFiles files = sumo_input_files(sc, scenario_dir, network_dir);
+  const auto missing = [](const std::string& path) {
+    std::error_code ec;
+    return !std::filesystem::is_regular_file(path, ec);
+  };
+  if (missing(files.network)) {
+    return core::make_error("network: '" + sc.network + "' has no built network " + files.network +
+                            " (a folder of deploy/scenarios, built by netconvert at build time)");
+  }
+  if (missing(files.demand)) {
+    return core::make_error("demand: no file " + files.demand);
+  }
+  for (const auto& f : files.additional) {
+    if (missing(f)) return core::make_error("additional: no file " + f);
+  }
+  return core::Ok{};
+}
+
 std::vector<std::string> sumo_options(const Scenario& sc, std::uint64_t seed, const std::string& scenario_dir,
                                       const std::string& network_dir) {
-  const std::string inputs = scenario_dir + "/" + sc.network + "/";
+  const SumoInputFiles files = sumo_input_files(sc, scenario_dir, network_dir);
   std::string additional;
-  for (const auto& f : sc.additional_files) {
-    additional += (additional.empty() ? "" : ",") + inputs + f;
+  for (const auto& f : files.additional) {
+    additional += (additional.empty() ? "" : ",") + f;
   }
   std::vector<std::string> args{"--net-file",
-                                network_dir + "/" + sc.network + "/corridor.net.xml",
+                                files.network,
                                 "--route-files",
-                                inputs + sc.demand_file,
+                                files.demand,
                                 "--step-length",
                                 std::to_string(sc.sumo_step_s),
                                 "--seed",

@@ -277,6 +277,10 @@ struct ParticipantOptions {
 class Participant {
  public:
   static core::Result<std::unique_ptr<Participant>> create(const ParticipantOptions& options, const core::Clock& clock);
+  // What create() would refuse in the options (the QoS profiles file, the
+  // participant profile, the drop percentage, the DDS Security files),
+  // without creating a participant.
+  static core::Status check(const ParticipantOptions& options);
   // Waits (bounded) until readers acknowledged what was written, so that a
   // process exiting right after its last write loses nothing.
   ~Participant();

@@ -10,6 +10,11 @@
 
 namespace vil::node {
 
+// CLI11's PositiveNumber and NonNegativeNumber spell out their range as 0 to
+// 1.8e308 in full when they refuse a value; these name the rule instead.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+
 // Command-line options every process shares.
 struct ProcessCli {
   std::string config_path;
@@ -23,10 +28,11 @@ struct ProcessCli {
   std::string metrics_path;
   std::string security_dir;
   int sched_fifo_priority = 0;  // 1..99: overrides runtime.realtime's scheduler and priority
+  bool check_config = false;    // validate the configuration and exit (check_config_exit)
 };
 
 // Adds the options every process takes: --config, --domain, --mode, --peers, --duration-s, --transport,
-// --dds-drop-percent, --metrics, --secure, --sched-fifo and --log-level.
+// --dds-drop-percent, --metrics, --secure, --sched-fifo, --log-level and --check-config.
 // default_config is relative to deploy/.
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config);
 
@@ -44,10 +50,19 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
 // Logs the error and returns the exit code for "refused to start".
 int refuse_to_start(const core::Error& error);
 
+// --check-config, once the process has read and validated everything of its
+// own: checks what its runtime would refuse before the network
+// (NodeRuntime::check), logs the verdict and returns the exit code (0, or
+// kExitRefusedToStart).
+int check_config_exit(const RuntimeOptions& options);
+
 // The common tail of every process's main(): create the runtime, wire the
 // node (constructed from the runtime and `args`), run until stopped.
 template <class Node, class... Args>
 int run_node(const RuntimeOptions& options, Args&&... args) {
+  if (options.check_config_only) {
+    return check_config_exit(options);
+  }
   install_stop_signal_handlers();
   auto runtime = NodeRuntime::create(options);
   if (!runtime) {

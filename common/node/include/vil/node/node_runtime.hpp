@@ -76,6 +76,9 @@ struct RuntimeOptions {
   std::string metrics_path;
   // DDS Security (dds::ParticipantOptions::security_dir); empty: off.
   std::string security_dir;
+  // --check-config: the process validates its configuration and exits
+  // before it creates its runtime (check_config_exit).
+  bool check_config_only = false;
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).
@@ -90,6 +93,9 @@ void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options
 class NodeRuntime {
  public:
   static core::Result<std::unique_ptr<NodeRuntime>> create(RuntimeOptions options);
+  // What create() would refuse before the network (the QoS profiles, the
+  // transport's profile, the DDS Security files), without creating anything.
+  static core::Status check(const RuntimeOptions& options);
   ~NodeRuntime();
 
   dds::Participant& participant() { return *participant_; }

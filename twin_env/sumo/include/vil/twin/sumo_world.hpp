@@ -52,6 +52,20 @@ struct WorldCounters {
 std::vector<std::string> sumo_options(const Scenario& scenario, std::uint64_t seed, const std::string& scenario_dir,
                                       const std::string& network_dir);
 
+// The files SUMO reads for a scenario, where sumo_options points it.
+struct SumoInputFiles {
+  std::string network;
+  std::string demand;
+  std::vector<std::string> additional;
+};
+SumoInputFiles sumo_input_files(const Scenario& scenario, const std::string& scenario_dir,
+                                const std::string& network_dir);
+
+// Refuses, naming the scenario's field and the path, a scenario whose
+// network, demand or additional file is not there.
+core::Status check_sumo_inputs(const Scenario& scenario, const std::string& scenario_dir,
+                               const std::string& network_dir);
+
 struct SumoWorldOptions {
   std::string ego_id = "ego";
   double vehicle_range_m = 150.0;
