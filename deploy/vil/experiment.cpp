@@ -403,6 +403,157 @@ bool configuration_valid(const ExperimentArgs& args, const RunPlan& first) {
 
 }  // namespace
 
+namespace {
+
+std::vector<RunPlan> plan_runs(const ExperimentArgs& args, const std::string& dir) {
+  std::vector<RunPlan> plans;
+  for (const auto& s : args.strategies) {
+    for (int k = 0; k < args.runs; ++k) {
+      const int seed = args.first_seed + k;
+      plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
+    }
+  }
+  return plans;
+}
+
+// The table, the JSON and the report of measured runs; 0 when every run was measured.
+int publish_results(const ExperimentArgs& args, const std::string& dir, const std::vector<RunResult>& results) {
+  if (!args.json.empty()) write_json(args.json, results);
+  write_json(dir + "/experiment.json", results);
+  const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
+  return ok && write_report(args, dir) ? 0 : 1;
+}
+
+int measure_recorded_runs(const ExperimentArgs& args, const std::string& dir, const std::vector<RunPlan>& plans) {
+  std::vector<RunResult> results(plans.size());
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    results[i].plan = plans[i];
+    results[i].exit_code = 0;
+    read_run(results[i]);
+  }
+  print_table(results, args.strategies);
+  return publish_results(args, dir, results);
+}
+
+void print_run_ended(std::size_t done, std::size_t total, const RunResult& r) {
+  std::cout << "[" << done << "/" << total << "] " << r.plan.strategy << " seed " << r.plan.seed << ": "
+            << (r.error.empty()
+                    ? fixed(r.metrics.travel_time_s, 0) + " s simulated, " + std::to_string(r.metrics.full_stops) +
+                          " stops, " + fixed(r.metrics.mpge, 1) + " MPGe"
+                    : r.error)
+            << " (" << fixed(r.wall_s, 0) << " s wall)" << std::endl;
+}
+
+// The runs of an experiment, `jobs` at a time: each on a free DDS domain and
+// a CPU slot of its own, measured from its recording as soon as it ends.
+class RunBatch {
+ public:
+  RunBatch(const ExperimentArgs& args, std::vector<RunPlan> plans, int domain_count)
+      : args_(args),
+        plans_(std::move(plans)),
+        domain_count_(domain_count),
+        sup_(executable_dir()),
+        results_(plans_.size()),
+        started_(plans_.size()),
+        measured_(plans_.size(), false),
+        domain_of_run_(plans_.size(), -1),
+        slot_of_run_(plans_.size(), -1),
+        cpus_(args.cpu_per_run ? allowed_cpus().value_or(std::vector<int>{}) : std::vector<int>{}) {}
+
+  bool finished() const { return done_ == plans_.size(); }
+  const std::vector<RunResult>& results() const { return results_; }
+  void stop() { sup_.stop_all(5.0); }
+
+  // Starts the runs a free slot is waiting for; false on an error that ends the experiment.
+  bool start_due() {
+    for (std::size_t next = sup_.children().size(); next < plans_.size() && next - done_ < std::size_t(args_.jobs);
+         ++next) {
+      if (!start(next)) return false;
+    }
+    return true;
+  }
+
+  // Measures the runs that ended since the last call.
+  void collect_ended() {
+    sup_.poll();
+    bool run_ended = false;
+    for (std::size_t k = 0; k < sup_.children().size(); ++k) {
+      const auto& child = sup_.children()[k];
+      if (!child.exited || measured_[k]) continue;
+      measured_[k] = true;
+      run_ended = true;
+      auto& r = results_[k];
+      r.exit_code = child.exit_code;
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[k]).count();
+      read_run(r);
+      if (r.exit_code != 0 && r.error.empty()) r.error = "vil run: " + child.how + " (see " + r.plan.stem + ".log)";
+      print_run_ended(++done_, plans_.size(), r);
+    }
+    if (run_ended) widen_the_last_runs();
+  }
+
+ private:
+  bool start(std::size_t next) {
+    const auto& p = plans_[next];
+    const auto domain = pick_free_domain(args_.first_domain, domain_count_, static_cast<int>(next),
+                                         held_by_running(domain_of_run_, measured_), domain_in_use_on_host);
+    if (!domain) {
+      spdlog::error("experiment: every DDS domain of {}-{} is in use on this host (another run or test?)",
+                    args_.first_domain, args_.first_domain + domain_count_ - 1);
+      return false;
+    }
+    domain_of_run_[next] = *domain;
+    slot_of_run_[next] = free_slot(held_by_running(slot_of_run_, measured_), args_.jobs).value_or(0);
+    const ChildSpec spec{"vil",
+                         run_args(args_, p, *domain),
+                         p.stem + ".log",
+                         "",
+                         {},
+                         cpus_of_slot(cpus_, args_.jobs, slot_of_run_[next])};
+    std::remove((p.stem + ".db").c_str());
+    if (!sup_.start(spec)) {
+      spdlog::error("experiment: cannot start run {}", p.stem);
+      return false;
+    }
+    results_[next].plan = p;
+    started_[next] = std::chrono::steady_clock::now();
+    return true;
+  }
+
+  // Once no run waits for a slot, the runs still going get the free CPUs too.
+  void widen_the_last_runs() {
+    if (cpus_.empty() || sup_.children().size() != plans_.size() || plans_.size() - done_ >= std::size_t(args_.jobs)) {
+      return;
+    }
+    for (std::size_t k = 0; k < plans_.size(); ++k) {
+      if (measured_[k] || sup_.children()[k].exited) continue;
+      (void)move_tree_affinity(sup_.children()[k].pid, cpus_of_slot(cpus_, args_.jobs, slot_of_run_[k]), cpus_);
+    }
+  }
+
+  const ExperimentArgs& args_;
+  const std::vector<RunPlan> plans_;
+  const int domain_count_;
+  Supervisor sup_;  // child k is run k: they start in plan order
+  std::vector<RunResult> results_;
+  std::vector<std::chrono::steady_clock::time_point> started_;
+  std::vector<bool> measured_;
+  std::vector<int> domain_of_run_;
+  std::vector<int> slot_of_run_;
+  const std::vector<int> cpus_;
+  std::size_t done_ = 0;
+};
+
+void print_wall_time(const std::vector<RunResult>& results, std::chrono::steady_clock::time_point t0) {
+  double simulated = 0.0;
+  for (const auto& r : results) simulated += r.metrics.travel_time_s;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "\nwall time " << fixed(wall, 0) << " s for " << fixed(simulated, 0)
+            << " s simulated: " << fixed(simulated / std::max(wall, 1e-9), 1) << "x real time\n";
+}
+
+}  // namespace
+
 int cmd_experiment(const ExperimentArgs& args) {
   const std::string dir = args.dir.empty() ? default_dir() : args.dir;
   std::error_code made;
@@ -411,13 +562,7 @@ int cmd_experiment(const ExperimentArgs& args) {
     spdlog::error("experiment: cannot create the run folder '{}': {}", dir, made.message());
     return 2;
   }
-  std::vector<RunPlan> plans;
-  for (const auto& s : args.strategies) {
-    for (int k = 0; k < args.runs; ++k) {
-      const int seed = args.first_seed + k;
-      plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
-    }
-  }
+  const std::vector<RunPlan> plans = plan_runs(args, dir);
   if (plans.empty()) {
     spdlog::error("experiment: no run to do (runs {}, {} strategies)", args.runs, args.strategies.size());
     return 2;
@@ -428,19 +573,7 @@ int cmd_experiment(const ExperimentArgs& args) {
                   args.first_domain, args.jobs, args.first_domain + args.jobs - 1, kLastDdsDomain);
     return 2;
   }
-  std::vector<RunResult> results(plans.size());
-  if (args.measure_only) {
-    for (std::size_t i = 0; i < plans.size(); ++i) {
-      results[i].plan = plans[i];
-      results[i].exit_code = 0;
-      read_run(results[i]);
-    }
-    print_table(results, args.strategies);
-    if (!args.json.empty()) write_json(args.json, results);
-    write_json(dir + "/experiment.json", results);
-    const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
-    return ok && write_report(args, dir) ? 0 : 1;
-  }
+  if (args.measure_only) return measure_recorded_runs(args, dir, plans);
   if (!configuration_valid(args, plans.front())) {
     spdlog::error("experiment: the runs' configuration was refused (above); no run started");
     return 2;
@@ -448,84 +581,21 @@ int cmd_experiment(const ExperimentArgs& args) {
   if (!keep_planner_config(args, dir)) return 2;
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
-  Supervisor sup(executable_dir());  // child k is run k: they start in plan order
-  std::vector<std::chrono::steady_clock::time_point> started(plans.size());
-  std::vector<bool> measured(plans.size(), false);
-  std::vector<int> domain_of_run(plans.size(), -1);
-  std::vector<int> slot_of_run(plans.size(), -1);
-  const std::vector<int> cpus = args.cpu_per_run ? allowed_cpus().value_or(std::vector<int>{}) : std::vector<int>{};
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t done = 0;
-  while (done < plans.size() && !node::stop_requested()) {
-    for (std::size_t next = sup.children().size(); next < plans.size() && next - done < std::size_t(args.jobs);
-         ++next) {
-      const auto& p = plans[next];
-      const auto domain = pick_free_domain(args.first_domain, domain_count, static_cast<int>(next),
-                                           held_by_running(domain_of_run, measured), domain_in_use_on_host);
-      if (!domain) {
-        spdlog::error("experiment: every DDS domain of {}-{} is in use on this host (another run or test?)",
-                      args.first_domain, args.first_domain + domain_count - 1);
-        return 2;
-      }
-      domain_of_run[next] = *domain;
-      slot_of_run[next] = free_slot(held_by_running(slot_of_run, measured), args.jobs).value_or(0);
-      const ChildSpec spec{
-          "vil", run_args(args, p, *domain), p.stem + ".log", "", {}, cpus_of_slot(cpus, args.jobs, slot_of_run[next])};
-      std::remove((p.stem + ".db").c_str());
-      if (!sup.start(spec)) {
-        spdlog::error("experiment: cannot start run {}", p.stem);
-        return 2;
-      }
-      results[next].plan = p;
-      started[next] = std::chrono::steady_clock::now();
-    }
-    sup.poll();
-    bool run_ended = false;
-    for (std::size_t k = 0; k < sup.children().size(); ++k) {
-      const auto& child = sup.children()[k];
-      if (!child.exited || measured[k]) {
-        continue;
-      }
-      measured[k] = true;
-      run_ended = true;
-      auto& r = results[k];
-      r.exit_code = child.exit_code;
-      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[k]).count();
-      read_run(r);
-      if (r.exit_code != 0 && r.error.empty()) r.error = "vil run: " + child.how + " (see " + r.plan.stem + ".log)";
-      ++done;
-      std::cout << "[" << done << "/" << plans.size() << "] " << r.plan.strategy << " seed " << r.plan.seed << ": "
-                << (r.error.empty()
-                        ? fixed(r.metrics.travel_time_s, 0) + " s simulated, " + std::to_string(r.metrics.full_stops) +
-                              " stops, " + fixed(r.metrics.mpge, 1) + " MPGe"
-                        : r.error)
-                << " (" << fixed(r.wall_s, 0) << " s wall)" << std::endl;
-    }
-    if (run_ended && !cpus.empty() && sup.children().size() == plans.size() &&
-        plans.size() - done < std::size_t(args.jobs)) {
-      for (std::size_t k = 0; k < plans.size(); ++k) {
-        if (measured[k] || sup.children()[k].exited) continue;
-        (void)move_tree_affinity(sup.children()[k].pid, cpus_of_slot(cpus, args.jobs, slot_of_run[k]), cpus);
-      }
-    }
+  RunBatch batch(args, plans, domain_count);
+  while (!batch.finished() && !node::stop_requested()) {
+    if (!batch.start_due()) return 2;
+    batch.collect_ended();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   if (node::stop_requested()) {
-    sup.stop_all(5.0);
+    batch.stop();
     return 130;
   }
-  print_table(results, args.strategies);
-  double simulated = 0.0;
-  for (const auto& r : results) simulated += r.metrics.travel_time_s;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  print_cpu_split(results);
-  std::cout << "\nwall time " << fixed(wall, 0) << " s for " << fixed(simulated, 0)
-            << " s simulated: " << fixed(simulated / std::max(wall, 1e-9), 1) << "x real time\n";
-  if (!args.json.empty()) write_json(args.json, results);
-  write_json(dir + "/experiment.json", results);
-  bool ok = true;
-  for (const auto& r : results) ok = ok && r.error.empty();
-  return ok && write_report(args, dir) ? 0 : 1;
+  print_table(batch.results(), args.strategies);
+  print_cpu_split(batch.results());
+  print_wall_time(batch.results(), t0);
+  return publish_results(args, dir, batch.results());
 }
 
 }  // namespace vil::front

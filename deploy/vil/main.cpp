@@ -480,16 +480,60 @@ int cmd_spat_decode(const std::string& input) {
   return bad > 0 ? 1 : 0;
 }
 
-}  // namespace
+struct RecordArgs {
+  int domain = 0;
+  std::string output;
+  std::string mode = "realtime";
+  double duration_s = 0.0;
+};
 
-int main(int argc, char** argv) {
-  CLI::App app{"vil: run, record and inspect the VIL runtime"};
-  app.require_subcommand(1);
-  std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
+struct DumpArgs {
+  std::string file;
+  std::string topic;
+  bool digest = false;
+  double snapshot_at = -1.0;
+  std::string snapshot_strategy = "proposed";
+};
 
+struct PlanArgs {
+  std::string snapshot;
+  std::string config;
+  bool no_cpu_limit = false;
+};
+
+struct OperatorArgs {
+  std::string action;
+  int domain = 0;
+  double timeout_s = 5.0;
+  std::string name = std::getenv("USER") != nullptr ? std::getenv("USER") : "operator";
+};
+
+struct ReportArgs {
+  std::string dir, out, command = "vil experiment";
+};
+
+// Every subcommand's parsed flags, and which one was given.
+struct Commands {
   RunArgs run;
-  auto* run_cmd = app.add_subcommand("run", "start twin, planner and actuator unit and supervise them");
+  RecordArgs record;
+  DumpArgs dump;
+  PlanArgs plan;
+  std::string spat_input = "-";
+  OperatorArgs op;
+  vil::front::ExperimentArgs experiment;  // the flags; experiment_settings puts the given ones over the YAML's
+  std::string experiment_config = std::string(VIL_DEPLOY_DIR) + "/config/experiment.yaml";
+  ReportArgs report;
+  vil::front::DrillArgs drill;
+  std::string policy_dir;
+  vil::front::LatencyArgs latency;
+  CLI::App *run_cmd = nullptr, *record_cmd = nullptr, *plan_cmd = nullptr, *spat_decode_cmd = nullptr,
+           *op_cmd = nullptr, *experiment_cmd = nullptr, *report_cmd = nullptr, *drill_cmd = nullptr,
+           *policy_cmd = nullptr, *latency_cmd = nullptr;
+};
+
+void add_run_command(CLI::App& app, Commands& c) {
+  RunArgs& run = c.run;
+  auto* run_cmd = c.run_cmd = app.add_subcommand("run", "start twin, planner and actuator unit and supervise them");
   run_cmd->add_option("--scenario", run.scenario, "scenario YAML (default: the twin's configured scenario)");
   run_cmd->add_option("--duration-s", run.duration_s, "simulated (lockstep) or wall (realtime) seconds")
       ->check(vil::node::positive_number())
@@ -520,59 +564,51 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--check-config", run.check_config,
                     "only let every process of the run check its configuration (every run does first): 0 valid, "
                     "2 refused");
+}
 
-  int rec_domain = 0;
-  std::string rec_output;
-  std::string rec_mode = "realtime";
-  double rec_duration = 0.0;
-  auto* rec_cmd = app.add_subcommand("record", "record every topic of a domain into an SQLite file");
-  rec_cmd->add_option("--domain", rec_domain, "DDS domain")->required()->check(CLI::Range(0, 232));
-  rec_cmd->add_option("--output,-o", rec_output, "recording file")->required();
-  rec_cmd->add_option("--mode", rec_mode, "realtime|lockstep")->check(CLI::IsMember({"realtime", "lockstep"}));
-  rec_cmd->add_option("--duration-s", rec_duration, "stop after this long (0: until Ctrl-C)");
+void add_record_and_dump_commands(CLI::App& app, Commands& c) {
+  auto* rec_cmd = c.record_cmd = app.add_subcommand("record", "record every topic of a domain into an SQLite file");
+  rec_cmd->add_option("--domain", c.record.domain, "DDS domain")->required()->check(CLI::Range(0, 232));
+  rec_cmd->add_option("--output,-o", c.record.output, "recording file")->required();
+  rec_cmd->add_option("--mode", c.record.mode, "realtime|lockstep")->check(CLI::IsMember({"realtime", "lockstep"}));
+  rec_cmd->add_option("--duration-s", c.record.duration_s, "stop after this long (0: until Ctrl-C)");
 
-  std::string dump_file;
-  std::string dump_topic;
-  bool dump_digest = false;
   auto* dump_cmd = app.add_subcommand("dump", "print a recording as JSON lines");
-  dump_cmd->add_option("file", dump_file, "recording")->required()->check(CLI::ExistingFile);
-  dump_cmd->add_option("--topic", dump_topic, "only this topic");
-  dump_cmd->add_flag("--digest", dump_digest, "print one payload digest per topic instead");
-  double snapshot_at = -1.0;
-  std::string snapshot_strategy = "proposed";
-  dump_cmd->add_option("--snapshot-at", snapshot_at, "write the planner snapshot at this simulated time [s] instead");
-  dump_cmd->add_option("--strategy", snapshot_strategy, "strategy written into the snapshot")
+  dump_cmd->add_option("file", c.dump.file, "recording")->required()->check(CLI::ExistingFile);
+  dump_cmd->add_option("--topic", c.dump.topic, "only this topic");
+  dump_cmd->add_flag("--digest", c.dump.digest, "print one payload digest per topic instead");
+  dump_cmd->add_option("--snapshot-at", c.dump.snapshot_at,
+                       "write the planner snapshot at this simulated time [s] instead");
+  dump_cmd->add_option("--strategy", c.dump.snapshot_strategy, "strategy written into the snapshot")
       ->check(CLI::IsMember(vil::front::kExperimentStrategies));
+}
 
-  std::string plan_snapshot, plan_config;
-  auto* plan_cmd = app.add_subcommand("plan", "plan one snapshot offline (runs vil-plan)");
-  plan_cmd->add_option("snapshot", plan_snapshot, "snapshot YAML or JSON")->required();
-  plan_cmd->add_option("--config", plan_config, "planner configuration (default: the shipped planner.yaml)");
-  bool plan_no_cpu_limit = false;
-  plan_cmd->add_flag("--no-cpu-limit", plan_no_cpu_limit,
+void add_plan_spat_and_operator_commands(CLI::App& app, Commands& c) {
+  auto* plan_cmd = c.plan_cmd = app.add_subcommand("plan", "plan one snapshot offline (runs vil-plan)");
+  plan_cmd->add_option("snapshot", c.plan.snapshot, "snapshot YAML or JSON")->required();
+  plan_cmd->add_option("--config", c.plan.config, "planner configuration (default: the shipped planner.yaml)");
+  plan_cmd->add_flag("--no-cpu-limit", c.plan.no_cpu_limit,
                      "solve to convergence however long it takes (the planner gives each solve 1 s of CPU)");
 
-  std::string spat_input = "-";
   auto* spat_cmd = app.add_subcommand("spat", "J2735 SPaT/MAP tools");
-  auto* spat_decode_cmd =
+  c.spat_decode_cmd =
       spat_cmd->add_subcommand("decode", "UPER hex, one MessageFrame per line (bare or IEEE 1609.2), to JSON lines");
-  spat_decode_cmd->add_option("file", spat_input, "file of hex lines ('-': standard input)");
+  c.spat_decode_cmd->add_option("file", c.spat_input, "file of hex lines ('-': standard input)");
   spat_cmd->require_subcommand(1);
 
-  std::string op_action;
-  int op_domain = 0;
-  double op_timeout_s = 5.0;
-  std::string op_name = std::getenv("USER") != nullptr ? std::getenv("USER") : "operator";
-  auto* op_cmd = app.add_subcommand("operator", "ask the actuator unit to engage or to reset a latched fault");
-  op_cmd->add_option("action", op_action, "engage | reset")->required()->check(CLI::IsMember({"engage", "reset"}));
-  op_cmd->add_option("--domain", op_domain, "DDS domain of the running stack")->required()->check(CLI::Range(0, 232));
-  op_cmd->add_option("--timeout-s", op_timeout_s, "how long to wait for the actuator unit")->capture_default_str();
-  op_cmd->add_option("--name", op_name, "who asks (logged by the actuator unit)");
+  auto* op_cmd = c.op_cmd =
+      app.add_subcommand("operator", "ask the actuator unit to engage or to reset a latched fault");
+  op_cmd->add_option("action", c.op.action, "engage | reset")->required()->check(CLI::IsMember({"engage", "reset"}));
+  op_cmd->add_option("--domain", c.op.domain, "DDS domain of the running stack")->required()->check(CLI::Range(0, 232));
+  op_cmd->add_option("--timeout-s", c.op.timeout_s, "how long to wait for the actuator unit")->capture_default_str();
+  op_cmd->add_option("--name", c.op.name, "who asks (logged by the actuator unit)");
+}
 
-  vil::front::ExperimentArgs exp;  // the flags; experiment_settings puts the given ones over the YAML's
-  std::string exp_config = std::string(VIL_DEPLOY_DIR) + "/config/experiment.yaml";
-  auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: every strategy on the same traffic seeds");
-  exp_cmd->add_option("--config", exp_config, "the experiment's YAML; each flag below overrides its key")
+void add_experiment_and_report_commands(CLI::App& app, Commands& c) {
+  vil::front::ExperimentArgs& exp = c.experiment;
+  auto* exp_cmd = c.experiment_cmd =
+      app.add_subcommand("experiment", "the paper's experiment: every strategy on the same traffic seeds");
+  exp_cmd->add_option("--config", c.experiment_config, "the experiment's YAML; each flag below overrides its key")
       ->capture_default_str();
   exp_cmd->add_option("--runs", exp.runs, "traffic seeds per strategy")->check(vil::node::positive_number());
   exp_cmd->add_option("--first-seed", exp.first_seed, "seeds first-seed .. first-seed + runs - 1")
@@ -599,30 +635,34 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("--report", exp.report, "the HTML report's folder (figures and tables; default DIR/report)");
   exp_cmd->add_flag("--no-report", exp.no_report, "no HTML report");
 
-  std::string report_dir, report_out, report_command = "vil experiment";
-  auto* report_cmd = app.add_subcommand("report", "the HTML report of an experiment recorded with --record DIR");
-  report_cmd->add_option("dir", report_dir, "the experiment's --record folder")
+  auto* report_cmd = c.report_cmd =
+      app.add_subcommand("report", "the HTML report of an experiment recorded with --record DIR");
+  report_cmd->add_option("dir", c.report.dir, "the experiment's --record folder")
       ->required()
       ->check(CLI::ExistingDirectory);
-  report_cmd->add_option("--out", report_out, "where the page and figures go (default DIR/report)");
-  report_cmd->add_option("--command", report_command, "the command that made the runs, shown on the page")
+  report_cmd->add_option("--out", c.report.out, "where the page and figures go (default DIR/report)");
+  report_cmd->add_option("--command", c.report.command, "the command that made the runs, shown on the page")
       ->capture_default_str();
+}
 
-  vil::front::DrillArgs drill;
-  auto* drill_cmd = app.add_subcommand("drill", "fault-injection drills: start the stack, inject, judge the response");
-  drill_cmd->add_option("names", drill.names, "drills to run (vil drill --list shows the catalogue)");
-  drill_cmd->add_flag("--all", drill.all, "every drill of the catalogue");
-  drill_cmd->add_flag("--list", drill.list, "print the catalogue");
-  drill_cmd->add_option("--dir", drill.dir, "keep recordings, summaries and logs here (default: a new /tmp folder)");
-  drill_cmd->add_option("--json", drill.json, "write the verdicts as JSON here");
+void add_drill_and_policy_commands(CLI::App& app, Commands& c) {
+  auto* drill_cmd = c.drill_cmd =
+      app.add_subcommand("drill", "fault-injection drills: start the stack, inject, judge the response");
+  drill_cmd->add_option("names", c.drill.names, "drills to run (vil drill --list shows the catalogue)");
+  drill_cmd->add_flag("--all", c.drill.all, "every drill of the catalogue");
+  drill_cmd->add_flag("--list", c.drill.list, "print the catalogue");
+  drill_cmd->add_option("--dir", c.drill.dir, "keep recordings, summaries and logs here (default: a new /tmp folder)");
+  drill_cmd->add_option("--json", c.drill.json, "write the verdicts as JSON here");
 
-  std::string policy_dir;
-  auto* policy_cmd = app.add_subcommand(
+  c.policy_cmd = app.add_subcommand(
       "security-policy", "write the DDS Security governance and permissions documents derived from the topic table");
-  policy_cmd->add_option("--out", policy_dir, "folder for governance.xml and permissions.xml")->required();
+  c.policy_cmd->add_option("--out", c.policy_dir, "folder for governance.xml and permissions.xml")->required();
+}
 
-  vil::front::LatencyArgs lat;
-  auto* lat_cmd = app.add_subcommand("latency", "measure per-topic latency, the end-to-end chain and loop jitter");
+void add_latency_command(CLI::App& app, Commands& c) {
+  vil::front::LatencyArgs& lat = c.latency;
+  auto* lat_cmd = c.latency_cmd =
+      app.add_subcommand("latency", "measure per-topic latency, the end-to-end chain and loop jitter");
   lat_cmd->add_option("--duration-s", lat.duration_s, "how long the stack runs")
       ->check(vil::node::positive_number())
       ->capture_default_str();
@@ -651,63 +691,71 @@ int main(int argc, char** argv) {
                    "run the stack and the ping-pong SCHED_FIFO at this priority, the actuator unit and cyclictest "
                    "one above it, the twin's SUMO step one below")
       ->check(CLI::Range(1, 98));
+}
 
-  CLI11_PARSE(app, argc, argv);
-  vil::log::init("vil", log_level);
-  if (*policy_cmd) {
-    std::ofstream(policy_dir + "/governance.xml") << vil::dds::governance_xml();
-    std::ofstream(policy_dir + "/permissions.xml") << vil::dds::permissions_xml();
-    std::ofstream subjects(policy_dir + "/subjects.txt");
-    for (const auto& p : vil::dds::security_identities()) subjects << p << " " << vil::dds::security_subject(p) << "\n";
-    return subjects ? 0 : 2;
-  }
-  if (*lat_cmd) {
-    vil::node::install_stop_signal_handlers();
-    return vil::front::cmd_latency(lat);
-  }
-  if (*drill_cmd) {
-    vil::node::install_stop_signal_handlers();
-    return vil::front::cmd_drill(drill);
-  }
-  if (*exp_cmd) {
-    auto settings = experiment_settings(exp_config, exp, *exp_cmd);
-    if (!settings) {
-      spdlog::error("experiment: {}", settings.error().message);
-      return 2;
-    }
-    vil::node::install_stop_signal_handlers();
-    return vil::front::cmd_experiment(settings.value());
-  }
-  if (*report_cmd) {
-    return vil::front::cmd_report(report_dir, report_out, report_command);
-  }
-  if (*op_cmd) {
-    return cmd_operator(op_action, op_domain, op_timeout_s, op_name);
-  }
-  if (*spat_decode_cmd) {
-    return cmd_spat_decode(spat_input);
-  }
-  vil::node::install_stop_signal_handlers();
-  if (*run_cmd) {
-    return cmd_run(run);
-  }
-  if (*rec_cmd) {
-    return cmd_record(rec_domain, rec_output, rec_mode, rec_duration);
-  }
-  if (*plan_cmd) {
-    const std::string path = vil::front::executable_dir() + "/vil-plan";
-    std::vector<std::string> all{plan_snapshot};
-    if (!plan_config.empty()) all.insert(all.end(), {"--config", plan_config});
-    if (plan_no_cpu_limit) all.emplace_back("--no-cpu-limit");
-    std::vector<char*> argv_plan{const_cast<char*>(path.c_str())};
-    for (auto& a : all) argv_plan.push_back(const_cast<char*>(a.c_str()));
-    argv_plan.push_back(nullptr);
-    execv(path.c_str(), argv_plan.data());
-    spdlog::error("cannot execute {}", path);
+int cmd_security_policy(const std::string& dir) {
+  std::ofstream(dir + "/governance.xml") << vil::dds::governance_xml();
+  std::ofstream(dir + "/permissions.xml") << vil::dds::permissions_xml();
+  std::ofstream subjects(dir + "/subjects.txt");
+  for (const auto& p : vil::dds::security_identities()) subjects << p << " " << vil::dds::security_subject(p) << "\n";
+  return subjects ? 0 : 2;
+}
+
+// `vil plan` is vil-plan: exec'd with the same arguments.
+int cmd_plan(const PlanArgs& a) {
+  const std::string path = vil::front::executable_dir() + "/vil-plan";
+  std::vector<std::string> all{a.snapshot};
+  if (!a.config.empty()) all.insert(all.end(), {"--config", a.config});
+  if (a.no_cpu_limit) all.emplace_back("--no-cpu-limit");
+  std::vector<char*> argv_plan{const_cast<char*>(path.c_str())};
+  for (auto& arg : all) argv_plan.push_back(const_cast<char*>(arg.c_str()));
+  argv_plan.push_back(nullptr);
+  execv(path.c_str(), argv_plan.data());
+  spdlog::error("cannot execute {}", path);
+  return 2;
+}
+
+int cmd_experiment_from(const Commands& c) {
+  auto settings = experiment_settings(c.experiment_config, c.experiment, *c.experiment_cmd);
+  if (!settings) {
+    spdlog::error("experiment: {}", settings.error().message);
     return 2;
   }
-  if (snapshot_at >= 0.0) {
-    return cmd_snapshot(dump_file, snapshot_at, snapshot_strategy);
-  }
-  return cmd_dump(dump_file, dump_topic, dump_digest);
+  vil::node::install_stop_signal_handlers();
+  return vil::front::cmd_experiment(settings.value());
+}
+
+int dispatch(const Commands& c) {
+  if (*c.policy_cmd) return cmd_security_policy(c.policy_dir);
+  if (*c.experiment_cmd) return cmd_experiment_from(c);
+  if (*c.report_cmd) return vil::front::cmd_report(c.report.dir, c.report.out, c.report.command);
+  if (*c.op_cmd) return cmd_operator(c.op.action, c.op.domain, c.op.timeout_s, c.op.name);
+  if (*c.spat_decode_cmd) return cmd_spat_decode(c.spat_input);
+  if (*c.plan_cmd) return cmd_plan(c.plan);
+  vil::node::install_stop_signal_handlers();
+  if (*c.latency_cmd) return vil::front::cmd_latency(c.latency);
+  if (*c.drill_cmd) return vil::front::cmd_drill(c.drill);
+  if (*c.run_cmd) return cmd_run(c.run);
+  if (*c.record_cmd) return cmd_record(c.record.domain, c.record.output, c.record.mode, c.record.duration_s);
+  if (c.dump.snapshot_at >= 0.0) return cmd_snapshot(c.dump.file, c.dump.snapshot_at, c.dump.snapshot_strategy);
+  return cmd_dump(c.dump.file, c.dump.topic, c.dump.digest);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vil: run, record and inspect the VIL runtime"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
+  Commands commands;
+  add_run_command(app, commands);
+  add_record_and_dump_commands(app, commands);
+  add_plan_spat_and_operator_commands(app, commands);
+  add_experiment_and_report_commands(app, commands);
+  add_drill_and_policy_commands(app, commands);
+  add_latency_command(app, commands);
+  CLI11_PARSE(app, argc, argv);
+  vil::log::init("vil", log_level);
+  return dispatch(commands);
 }
