@@ -45,11 +45,14 @@ def fail(message):
     sys.exit(f"vil report: {message}")
 
 
-def load_runs(directory):
+def load_experiment(directory):
+    """The runs, and each strategy against the first seed by seed ("paired";
+    empty in a folder written before vil experiment wrote it)."""
     path = os.path.join(directory, "experiment.json")
     try:
         with open(path) as f:
-            runs = json.load(f)["runs"]
+            experiment = json.load(f)
+        runs = experiment["runs"]
     except (OSError, ValueError, KeyError) as e:
         fail(f"cannot read {path}: {e}")
     if not runs:
@@ -58,7 +61,7 @@ def load_runs(directory):
         stem = os.path.join(directory, f"{r['strategy']}-seed{r['seed']}")
         r["trace"] = read_csv(stem + ".trace.csv", float)
         r["signals"] = read_csv(stem + ".signals.csv", None)
-    return runs
+    return runs, experiment.get("paired", [])
 
 
 def read_csv(path, convert):
@@ -199,6 +202,20 @@ def summary_rows(runs, strategies):
     return rows
 
 
+PAIRED_FIGURES = {"mpge": ("MPGe", 1), "full_stops": ("full stops", 1), "travel_time_s": ("travel time [s]", 0)}
+
+
+def paired_rows(paired):
+    """Per strategy, one cell per figure: mean ± sd of the per-seed difference, and the seeds better and worse."""
+    rows = {}
+    for p in paired:
+        name, digits = PAIRED_FIGURES.get(p["figure"], (p["figure"], 2))
+        cell = (f"{p['mean']:+.{digits}f} ± {p['sd']:.{digits}f} "
+                f"(better on {p['better']} of {p['seeds']}, worse on {p['worse']})")
+        rows.setdefault(p["strategy"], [p["strategy"], p["reference"]]).append(cell)
+    return list(rows.values())
+
+
 def table(headings, rows):
     head = "".join(f"<th>{html.escape(h)}</th>" for h in headings)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row) + "</tr>" for row in rows)
@@ -218,7 +235,7 @@ window.addEventListener('load', function () {
 </script>"""
 
 
-def write_page(runs, strategies, figures, out, command):
+def write_page(runs, paired, strategies, figures, out, command):
     per_run = [[r["strategy"], r["seed"]] + [f"{float(r[k]):.{d}f}" for k, _, d in METRICS] for r in runs]
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>vil experiment report</title>",
@@ -233,6 +250,9 @@ def write_page(runs, strategies, figures, out, command):
         "<p id='figure-check' class='bad'>figures not checked (the page's script did not run)</p>",
         "<h2>Mean ± spread per strategy (change against the first)</h2>",
         table(["strategy", "runs"] + [h for _, h, _ in METRICS], [[s, n] + c for s, n, c in summary_rows(runs, strategies)]),
+        "<h2>Against the first, seed by seed (the same traffic): mean ± sd of the difference</h2>",
+        table(["strategy", "against"] + [name for name, _ in PAIRED_FIGURES.values()], paired_rows(paired))
+        if paired else "<p>No seed-by-seed comparison in experiment.json (one strategy, or written before it).</p>",
         "<h2>Per run</h2>",
         table(["strategy", "seed"] + [h for _, h, _ in METRICS], per_run),
     ]
@@ -251,7 +271,7 @@ def main():
     a = p.parse_args()
     out = a.out or os.path.join(a.dir, "report")
     os.makedirs(out, exist_ok=True)
-    runs = load_runs(a.dir)
+    runs, paired = load_experiment(a.dir)
     strategies = strategies_of(runs)
     medians = [(s, median_run(runs, s)) for s in strategies if median_run(runs, s) is not None]
     if not medians:
@@ -270,7 +290,7 @@ def main():
     figure_over_distance(medians, runs, os.path.join(out, figures[3][0]), "energy_kwh", "energy [kWh]",
                          "cumulative energy measured on CAN", all_runs=True)
     figure_lanes(medians, os.path.join(out, figures[4][0]))
-    write_page(runs, strategies, figures, out, a.command)
+    write_page(runs, paired, strategies, figures, out, a.command)
     print(f"report: {os.path.join(out, 'index.html')}")
 
 

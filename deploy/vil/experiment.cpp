@@ -271,6 +271,80 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
   }
 }
 
+// The figures compared seed by seed: name, unit, how to read it off a run, digits, and whether higher is better.
+struct PairedFigure {
+  const char* name;
+  const char* unit;
+  double (*value)(const RunResult&);
+  int digits;
+  bool higher_is_better;
+};
+constexpr PairedFigure kPairedFigures[] = {
+    {"mpge", "MPGe", [](const RunResult& r) { return r.metrics.mpge; }, 1, true},
+    {"full_stops", "stops", [](const RunResult& r) { return static_cast<double>(r.metrics.full_stops); }, 1, false},
+    {"travel_time_s", "s", [](const RunResult& r) { return r.metrics.travel_time_s; }, 0, false},
+};
+
+std::vector<SeedFigure> seed_figures(const std::vector<RunResult>& runs, const std::string& strategy,
+                                     const PairedFigure& f) {
+  std::vector<SeedFigure> out;
+  for (const auto& r : runs) {
+    if (r.plan.strategy == strategy && r.error.empty()) out.push_back({r.plan.seed, f.value(r)});
+  }
+  return out;
+}
+
+PairedChange paired(const std::vector<RunResult>& runs, const std::string& reference, const std::string& strategy,
+                    const PairedFigure& f) {
+  // Within half the printed digit is the same figure.
+  const double same_within = 0.5 * std::pow(10.0, -f.digits);
+  return paired_change(seed_figures(runs, reference, f), seed_figures(runs, strategy, f), f.higher_is_better,
+                       same_within);
+}
+
+std::string signed_fixed(double v, int digits) {
+  return (v >= 0.0 ? "+" : "") + fixed(v, digits);
+}
+
+// Each strategy against the first on the same seeds: the spread of the
+// per-seed differences is what the traffic leaves of the comparison, which
+// the spreads of the means above mix with the seeds' own differences.
+void print_paired(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
+  const auto& base = strategies.front();
+  if (strategies.size() < 2) return;
+  std::cout << "\nagainst " << base << " seed by seed (the same traffic): mean ± sd of the difference\n";
+  for (std::size_t k = 1; k < strategies.size(); ++k) {
+    std::cout << std::left << std::setw(14) << strategies[k] << std::right;
+    for (const auto& f : kPairedFigures) {
+      const auto c = paired(runs, base, strategies[k], f);
+      if (c.seeds == 0) {
+        std::cout << " no seed measured in both";
+        break;
+      }
+      std::cout << "  " << signed_fixed(c.mean, f.digits) << " ± " << fixed(c.sd, f.digits) << " " << f.unit
+                << " (better on " << c.better << " of " << c.seeds << ", worse on " << c.worse << ")";
+    }
+    std::cout << "\n";
+  }
+}
+
+std::string paired_json(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
+  std::ostringstream out;
+  out << '[';
+  const char* sep = "";
+  for (std::size_t k = 1; k < strategies.size(); ++k) {
+    for (const auto& f : kPairedFigures) {
+      const auto c = paired(runs, strategies.front(), strategies[k], f);
+      out << sep << "{\"strategy\":\"" << strategies[k] << "\",\"reference\":\"" << strategies.front()
+          << "\",\"figure\":\"" << f.name << "\",\"seeds\":" << c.seeds << ",\"mean\":" << c.mean << ",\"sd\":" << c.sd
+          << ",\"better\":" << c.better << ",\"worse\":" << c.worse << '}';
+      sep = ",";
+    }
+  }
+  out << ']';
+  return out.str();
+}
+
 std::string events_json(const std::vector<RouteEvent>& events) {
   std::ostringstream out;
   out << '[';
@@ -282,7 +356,8 @@ std::string events_json(const std::vector<RouteEvent>& events) {
   return out.str();
 }
 
-void write_json(const std::string& path, const std::vector<RunResult>& runs) {
+void write_json(const std::string& path, const std::vector<RunResult>& runs,
+                const std::vector<std::string>& strategies) {
   std::ofstream out(path);
   out << "{\"runs\":[";
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -302,7 +377,7 @@ void write_json(const std::string& path, const std::vector<RunResult>& runs) {
         << ",\"route_complete\":" << (r.route_complete ? "true" : "false") << ",\"recording\":\"" << r.plan.stem
         << ".db\",\"error\":\"" << r.error << "\"}";
   }
-  out << "]}\n";
+  out << "],\"paired\":" << paired_json(runs, strategies) << "}\n";
 }
 
 std::string default_dir() {
@@ -418,8 +493,8 @@ std::vector<RunPlan> plan_runs(const ExperimentArgs& args, const std::string& di
 
 // The table, the JSON and the report of measured runs; 0 when every run was measured.
 int publish_results(const ExperimentArgs& args, const std::string& dir, const std::vector<RunResult>& results) {
-  if (!args.json.empty()) write_json(args.json, results);
-  write_json(dir + "/experiment.json", results);
+  if (!args.json.empty()) write_json(args.json, results, args.strategies);
+  write_json(dir + "/experiment.json", results, args.strategies);
   const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
   return ok && write_report(args, dir) ? 0 : 1;
 }
@@ -432,6 +507,7 @@ int measure_recorded_runs(const ExperimentArgs& args, const std::string& dir, co
     read_run(results[i]);
   }
   print_table(results, args.strategies);
+  print_paired(results, args.strategies);
   return publish_results(args, dir, results);
 }
 
@@ -593,6 +669,7 @@ int cmd_experiment(const ExperimentArgs& args) {
     return 130;
   }
   print_table(batch.results(), args.strategies);
+  print_paired(batch.results(), args.strategies);
   print_cpu_split(batch.results());
   print_wall_time(batch.results(), t0);
   return publish_results(args, dir, batch.results());

@@ -165,4 +165,26 @@ std::vector<SignalInterval> signal_intervals(const std::vector<SignalSample>& sa
   return done;
 }
 
+PairedChange paired_change(const std::vector<SeedFigure>& reference, const std::vector<SeedFigure>& strategy,
+                           bool higher_is_better, double same_within) {
+  std::vector<double> differences;
+  for (const auto& x : strategy) {
+    const auto ref =
+        std::find_if(reference.begin(), reference.end(), [&](const SeedFigure& r) { return r.seed == x.seed; });
+    if (ref != reference.end()) differences.push_back(x.value - ref->value);
+  }
+  PairedChange c;
+  c.seeds = differences.size();
+  if (differences.empty()) return c;
+  for (double d : differences) {
+    c.mean += d / static_cast<double>(c.seeds);
+    if (std::abs(d) > same_within) ++((d > 0.0) == higher_is_better ? c.better : c.worse);
+  }
+  if (c.seeds > 1) {
+    for (double d : differences) c.sd += (d - c.mean) * (d - c.mean) / static_cast<double>(c.seeds - 1);
+    c.sd = std::sqrt(c.sd);
+  }
+  return c;
+}
+
 }  // namespace vil::front

@@ -3,6 +3,7 @@
 // The figures of one run of the paper's experiment (issue 7), from the
 // samples of its recording: a pure core, no SQLite, no DDS.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -106,5 +107,23 @@ std::vector<SignalInterval> signal_intervals(const std::vector<SignalSample>& sa
 
 // Integral of max(c1 T v + c2 v, 0) over the samples (rectangle rule), in J.
 double model_energy_j(const std::vector<TorqueSample>& torque, double c1, double c2);
+
+// One figure of one run, by its traffic seed.
+struct SeedFigure {
+  int seed = 0;
+  double value = 0.0;
+};
+// A strategy against the reference on the seeds both ran (the same
+// traffic): the mean and sample spread of the per-seed differences
+// (strategy minus reference), and on how many seeds the strategy came out
+// better or worse, higher_is_better saying which way is better; a
+// difference within same_within counts as neither.
+struct PairedChange {
+  std::size_t seeds = 0;
+  double mean = 0.0, sd = 0.0;
+  std::size_t better = 0, worse = 0;  // the other seeds: the same figure
+};
+PairedChange paired_change(const std::vector<SeedFigure>& reference, const std::vector<SeedFigure>& strategy,
+                           bool higher_is_better, double same_within = 0.0);
 
 }  // namespace vil::front

@@ -88,6 +88,8 @@ TEST(ExperimentReport, OpensInChromiumWithEveryFigureLoaded) {
   }
   EXPECT_NE(page.find("<td>baseline</td>"), std::string::npos);
   EXPECT_NE(page.find("<td>proposed</td>"), std::string::npos);
+  EXPECT_NE(page.find("<tr><td>proposed</td><td>baseline</td><td>"), std::string::npos)
+      << "the seed-by-seed table against the baseline";
   EXPECT_EQ(figure_check(report + "/index.html"), "good: figures loaded: 5 of 5");
   // The check is the browser's: a figure gone from disk is reported by name.
   std::filesystem::remove(report + "/lane_distance.png");
@@ -113,6 +115,12 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
   // Out around the truck, and (keep_right) back in the right lane once past it.
   EXPECT_GE(number(json, "lane_changes", kProposed), 1.0) << json;
   EXPECT_GT(number(json, "distance_m", kProposed), kStopLineFromStartM + 100.0) << "the proposed strategy passed";
+  // Seed by seed, the stop the proposed strategy saved.
+  EXPECT_NE(json.find("{\"strategy\":\"proposed\",\"reference\":\"baseline\",\"figure\":\"full_stops\","
+                      "\"seeds\":1,\"mean\":-1,\"sd\":0,\"better\":1,\"worse\":0}"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(r.output.find("-1.0 ± 0.0 stops (better on 1 of 1, worse on 0)"), std::string::npos) << r.output;
   for (int run : {kBaseline, kProposed}) {
     EXPECT_EQ(number(json, "ego_collisions", run), 0.0) << json;
     EXPECT_EQ(number(json, "failsafe_activations", run), 0.0) << json;

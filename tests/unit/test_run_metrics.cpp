@@ -2,6 +2,8 @@
 // follow from the definitions (issue 7).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "run_metrics.hpp"
 
 namespace f = vil::front;
@@ -133,4 +135,40 @@ TEST(SignalIntervals, ConsecutiveSamplesInOnePhaseMakeOneIntervalPerSignal) {
   EXPECT_NEAR(intervals[1].end_s, 9.9, 1e-9);
   EXPECT_EQ(intervals[2].signal, "I2/2");
   EXPECT_DOUBLE_EQ(intervals[2].stop_line_s_m, 800.0);
+}
+
+TEST(PairedChange, DifferencesAreTakenSeedBySeedOnTheSeedsBothRan) {
+  const std::vector<f::SeedFigure> baseline{{1, 30.0}, {2, 34.0}, {3, 32.0}, {5, 40.0}};
+  const std::vector<f::SeedFigure> proposed{{3, 33.0}, {1, 31.0}, {2, 33.0}, {4, 50.0}};
+  const auto c = f::paired_change(baseline, proposed, true);
+  EXPECT_EQ(c.seeds, 3U) << "seeds 4 and 5 ran in one strategy only";
+  EXPECT_NEAR(c.mean, (1.0 - 1.0 + 1.0) / 3.0, 1e-12);
+  EXPECT_NEAR(c.sd, std::sqrt(((2.0 / 3) * (2.0 / 3) * 2 + (4.0 / 3) * (4.0 / 3)) / 2.0), 1e-12);
+  EXPECT_EQ(c.better, 2U);
+  EXPECT_EQ(c.worse, 1U);
+}
+
+TEST(PairedChange, LowerIsBetterCountsTheOtherWayAndAnEqualSeedIsNeither) {
+  const std::vector<f::SeedFigure> baseline{{1, 9.0}, {2, 7.0}, {3, 8.0}};
+  const std::vector<f::SeedFigure> proposed{{1, 8.0}, {2, 7.0}, {3, 10.0}};
+  const auto stops = f::paired_change(baseline, proposed, false);
+  EXPECT_EQ(stops.better, 1U) << "seed 1: one stop fewer";
+  EXPECT_EQ(stops.worse, 1U) << "seed 3: two more";
+  EXPECT_NEAR(stops.mean, 1.0 / 3.0, 1e-12);
+}
+
+TEST(PairedChange, WithoutACommonSeedThereIsNoChange) {
+  const auto none = f::paired_change({{1, 1.0}}, {{2, 2.0}}, true);
+  EXPECT_EQ(none.seeds, 0U);
+  EXPECT_EQ(none.better + none.worse, 0U);
+  const auto one = f::paired_change({{1, 1.0}}, {{1, 3.0}}, true);
+  EXPECT_EQ(one.seeds, 1U);
+  EXPECT_DOUBLE_EQ(one.mean, 2.0);
+  EXPECT_DOUBLE_EQ(one.sd, 0.0) << "one seed has no spread";
+}
+
+TEST(PairedChange, ADifferenceWithinTheSameBandIsNeitherBetterNorWorse) {
+  const auto c = f::paired_change({{1, 803.2}, {2, 700.0}}, {{1, 803.6}, {2, 690.0}}, false, 0.5);
+  EXPECT_EQ(c.better, 1U) << "seed 2: 10 s shorter";
+  EXPECT_EQ(c.worse, 0U) << "seed 1: 0.4 s longer, within the band";
 }
