@@ -265,6 +265,25 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
 
 // Writes the planner's inputs as they stood at time t (the newest sample of
 // each input topic stamped at or before t) in the `vil plan` snapshot format.
+bool is_runtime_topic(const std::string& topic) {
+  return std::any_of(std::begin(vil::dds::kTopics), std::end(vil::dds::kTopics),
+                     [&](const vil::dds::TopicSpec& t) { return t.name == topic; });
+}
+
+std::string runtime_topic_names() {
+  std::string names;
+  for (const auto& t : vil::dds::kTopics) names += (names.empty() ? "" : ", ") + std::string(t.name);
+  return names;
+}
+
+// A topic that a recording holds no sample of is said so, with the reason when it was recorded excluded.
+void warn_no_sample(vil::recording::RecordingReader& reader, const std::string& file, const std::string& topic) {
+  const auto excluded = reader.metadata("excluded_topics");
+  const bool was_excluded = excluded && ("," + excluded.value() + ",").find("," + topic + ",") != std::string::npos;
+  spdlog::warn("{}: no sample of '{}'{}", file, topic,
+               was_excluded ? " (it was recorded with the topic excluded: " + excluded.value() + ")" : "");
+}
+
 int cmd_snapshot(const std::string& file, double t_s, const std::string& strategy) {
   auto reader = vil::recording::RecordingReader::open(file);
   if (!reader) {
@@ -289,7 +308,9 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
       }
     }
   };
+  std::int64_t last_stamp_ns = -1;
   auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
+    last_stamp_ns = std::max(last_stamp_ns, static_cast<std::int64_t>(s.source_stamp_ns));
     if (s.source_stamp_ns > t_ns) return true;
     if (s.topic == vil::dds::topic::kLocalization) have_loc = vil::dds::from_cdr(s.data, loc) || have_loc;
     if (s.topic == vil::dds::topic::kWorldVehicles) (void)vil::dds::from_cdr(s.data, world);
@@ -297,6 +318,11 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
     if (s.topic == vil::dds::topic::kActuatorStatus) (void)vil::dds::from_cdr(s.data, status);
     return true;
   });
+  if (ok && t_ns > last_stamp_ns) {
+    spdlog::error("--snapshot-at: {} s is after the end of {} (its last sample at {:.3f} s)", t_s, file,
+                  1e-9 * static_cast<double>(last_stamp_ns));
+    return 2;
+  }
   if (!ok || !have_loc) {
     spdlog::error("{}: no localization at or before t = {} s", file, t_s);
     return 2;
@@ -361,8 +387,12 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
     }
     return 0;
   }
+  if (!topic.empty() && !is_runtime_topic(topic)) {
+    spdlog::error("--topic: '{}' is not a topic of this runtime ({})", topic, runtime_topic_names());
+    return 2;
+  }
   std::map<std::string, std::unique_ptr<eprosima::fastdds::dds::TopicDataType>> types;
-  std::uint64_t undecodable = 0;
+  std::uint64_t undecodable = 0, printed = 0;
   vil::dds::JsonWriter w;
   auto status = reader.value()->for_each(topic, [&](const vil::recording::RecordedSample& s) {
     const auto* info = vil::dds::find_message_type(s.type);
@@ -394,12 +424,14 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
     }
     w.end_object();
     std::printf("%s\n", w.str().c_str());
+    ++printed;
     return true;
   });
   if (!status) {
     spdlog::error("{}", status.error().message);
     return 2;
   }
+  if (printed == 0 && !topic.empty()) warn_no_sample(*reader.value(), file, topic);
   if (undecodable > 0) {
     spdlog::warn("{} samples could not be decoded", undecodable);
   }
@@ -577,8 +609,9 @@ void add_record_and_dump_commands(CLI::App& app, Commands& c) {
   dump_cmd->add_option("file", c.dump.file, "recording")->required()->check(CLI::ExistingFile);
   dump_cmd->add_option("--topic", c.dump.topic, "only this topic");
   dump_cmd->add_flag("--digest", c.dump.digest, "print one payload digest per topic instead");
-  dump_cmd->add_option("--snapshot-at", c.dump.snapshot_at,
-                       "write the planner snapshot at this simulated time [s] instead");
+  dump_cmd
+      ->add_option("--snapshot-at", c.dump.snapshot_at, "write the planner snapshot at this simulated time [s] instead")
+      ->check(vil::node::non_negative_number());
   dump_cmd->add_option("--strategy", c.dump.snapshot_strategy, "strategy written into the snapshot")
       ->check(CLI::IsMember(vil::front::kExperimentStrategies));
 }

@@ -204,6 +204,13 @@ TEST(LockstepRun, RecordExcludeLeavesOutTheNamedTopicsAndKeepsEveryOther) {
   EXPECT_EQ(count["control/command"], 41u);  // 20 Hz over 2 s, and the first at tick 1
   EXPECT_GT(count["localization"], 0u);
   EXPECT_GT(count["vehicle/state"] + count["actuator/status"], 0u);
+  // Dumping an excluded topic says why there is nothing to print.
+  const auto dump = run_command(bin("vil") + " dump " + path + " --topic clock/tick");
+  EXPECT_EQ(dump.exit_code, 0) << dump.output;
+  EXPECT_NE(
+      dump.output.find("no sample of 'clock/tick' (it was recorded with the topic excluded: clock/tick,clock/ack)"),
+      std::string::npos)
+      << dump.output;
   vil::test::remove_recording(path);
 }
 
@@ -238,6 +245,11 @@ TEST(LockstepRun, DumpPrintsDecodedSamplesAsJsonLines) {
   EXPECT_NE(r.output.find("\"topic\":\"plan/trajectory\""), std::string::npos);
   EXPECT_NE(r.output.find("\"planner\":\"PLANNER_LANE_KEEPING\""), std::string::npos) << r.output.substr(0, 500);
   EXPECT_NE(r.output.find("\"points\":[{"), std::string::npos);
+  const auto typo = run_command(bin("vil") + " dump " + path + " --topic plan/trajectroy");
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+  EXPECT_NE(typo.output.find("--topic: 'plan/trajectroy' is not a topic of this runtime ("), std::string::npos)
+      << typo.output;
+  EXPECT_NE(typo.output.find("plan/trajectory"), std::string::npos) << "the topics are listed: " << typo.output;
   vil::test::remove_recording(path);
 }
 
@@ -246,6 +258,15 @@ TEST(LockstepRun, SnapshotExportedFromARecordingPlansOffline) {
   const auto snapshot = vil::test::temp_file("snapshot", ".yaml");
   const auto exported = run_command(bin("vil") + " dump " + path + " --snapshot-at 2.0 > " + snapshot);
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const auto after_end = run_command(bin("vil") + " dump " + path + " --snapshot-at 30");
+  EXPECT_EQ(after_end.exit_code, 2) << after_end.output;
+  EXPECT_NE(after_end.output.find("--snapshot-at: 30 s is after the end of " + path + " (its last sample at "),
+            std::string::npos)
+      << after_end.output;
+  const auto negative = run_command(bin("vil") + " dump " + path + " --snapshot-at -1");
+  EXPECT_NE(negative.exit_code, 0) << "a negative time dumped the recording instead";
+  EXPECT_NE(negative.output.find("--snapshot-at: -1 is not zero or a positive number"), std::string::npos)
+      << negative.output.substr(0, 400);
   const auto planned = run_command(bin("vil") + " plan " + snapshot);
   ASSERT_EQ(planned.exit_code, 0) << planned.output << vil::test::read_file(snapshot);
   EXPECT_NE(planned.output.find("\"lane_decision\":{"), std::string::npos) << planned.output;
