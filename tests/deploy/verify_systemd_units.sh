@@ -15,6 +15,13 @@ for u in "$units"/*@.service; do
   cp "$work/$name" "${instances[-1]}"
 done
 [[ ${#instances[@]} -ge 5 ]] || { echo "expected five unit templates in $units" >&2; exit 1; }
+# A refused configuration (exit 2) is not restarted into a loop.
+for u in "$units"/*@.service; do
+  if grep -q '^Restart=on-failure' "$u" && ! grep -q '^RestartPreventExitStatus=2$' "$u"; then
+    echo "$(basename "$u"): Restart=on-failure without RestartPreventExitStatus=2" >&2
+    exit 1
+  fi
+done
 out="$(systemd-analyze verify --man=no "${instances[@]}" 2>&1 || true)"
 # Only complaints about our units count (the host's own units may have theirs).
 if grep -E "vil-[a-z-]+@7\.service" <<<"$out"; then
