@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev coinor-libipopt-dev
   sumo
   can-utils iproute2 qemu-system-x86 busybox-static cpio
-  systemd rt-tests python3-matplotlib openssl faketime chromium
+  systemd rt-tests python3-matplotlib python3-numpy openssl faketime chromium
   asn1c
   clang libclang-rt-14-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev libsqlite3-dev sqlite3

@@ -22,7 +22,10 @@ it, and the wait for the receiving process's take after it; for the baselines
 too. The goals are on the whole latency.
 A p99 from fewer than P99_MIN_SAMPLES samples (a 1 Hz heartbeat in a minute),
 the topic's or its baseline's, is decided by its few largest samples, so its
-ratio is marked as such.
+ratio is marked as such. Every ratio to a baseline also has a 95 % bootstrap
+interval: both histograms resampled, the ratio of the two p99s each time; it
+says how far the samples of this run alone leave the ratio open (not how
+another run on a noisier or quieter machine would read).
 """
 import argparse
 import json
@@ -30,11 +33,15 @@ import os
 import re
 import sys
 
+import numpy as np
+
 STACK = ["vil-twin", "vil-planner", "vil-actuator"]
 TOPIC_GOAL = 1.5
 CHAIN_GOAL_US = 5000.0
 JITTER_GOAL = 2.0
 P99_MIN_SAMPLES = 1000  # ten samples above the p99
+BOOTSTRAP_RESAMPLES = 2000
+BOOTSTRAP_SEED = 8
 
 
 def load(path):
@@ -112,6 +119,29 @@ def ratio(value, base):
     return round(value / base, 2) if base else None
 
 
+def bootstrap_p99_us(buckets, max_us, rng, resamples):
+    """The p99 of `resamples` resamples of a histogram ([[upper_us, count], ...]), read as the summary reads it:
+    the upper bound of the bucket holding rank round(0.99 n), at most the largest sample."""
+    upper = np.minimum(np.array([u for u, _ in buckets], dtype=float), max_us)
+    counts = np.array([c for _, c in buckets], dtype=float)
+    n = int(counts.sum())
+    draws = rng.multinomial(n, counts / n, size=resamples)
+    rank = min(max(1, int(0.99 * n + 0.5)), n)
+    return upper[(np.cumsum(draws, axis=1) >= rank).argmax(axis=1)]
+
+
+def p99_ratio_interval(buckets, max_us, base_buckets, base_max_us, resamples=BOOTSTRAP_RESAMPLES):
+    """95 % bootstrap interval of p99 / baseline p99; None without samples on either side. Seeded: the same
+    files give the same interval."""
+    if not buckets or not base_buckets:
+        return None
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    ratios = bootstrap_p99_us(buckets, max_us, rng, resamples) / bootstrap_p99_us(base_buckets, base_max_us, rng,
+                                                                                    resamples)
+    low, high = np.percentile(ratios, [2.5, 97.5])
+    return [round(float(low), 2), round(float(high), 2)]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
@@ -125,6 +155,7 @@ def main():
     pong = load(os.path.join(a.dir, "vil-dds-pong.json"))
     baseline_topics = ping["topics"] + pong["topics"]
     base_topic = {t["topic"]: t["latency"]["summary"] for t in baseline_topics}
+    base_buckets = {t["topic"]: t["latency"]["buckets_us"] for t in baseline_topics}
     base_parts = {t["topic"]: parts(t) for t in baseline_topics}
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
     cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
@@ -143,6 +174,8 @@ def main():
                            ("count", "p50_us", "p90_us", "p99_us", "p99_9_us", "max_us")},
                            "baseline_p99_us": base["p99_us"], "baseline_count": base["count"],
                            "ratio_p99": ratio(s["p99_us"], base["p99_us"]),
+                           "ratio_p99_interval_95": p99_ratio_interval(
+                               t["latency"]["buckets_us"], s["max_us"], base_buckets.get(base_of, []), base["max_us"]),
                            "p99_few_samples": min(s["count"], base["count"]) < P99_MIN_SAMPLES,
                            "parts": parts(t), "baseline_parts": base_parts.get(base_of, {}),
                            "buckets_us": t["latency"]["buckets_us"]})
@@ -222,11 +255,15 @@ def print_parts(topics):
 def print_table(r):
     print(f"\nvil latency: {r['setup']}")
     print(f"{'topic':<20} {'receiver':<13} {'count':>7} {'p50':>8} {'p90':>8} {'p99':>8} {'p99.9':>8} {'max':>8}"
-          f" {'base p99':>9} {'ratio':>6}   (us)")
+          f" {'base p99':>9} {'ratio':>6}  {'95 % interval':<13} (us)")
     for t in sorted(r["topics"], key=lambda t: (t["topic"], t["receiver"])):
+        interval = t["ratio_p99_interval_95"]
         print(f"{t['topic']:<20} {t['receiver']:<13} {t['count']:>7} {num(t['p50_us'], 8)} {num(t['p90_us'], 8)}"
               f" {num(t['p99_us'], 8)} {num(t['p99_9_us'], 8)} {num(t['max_us'], 8)} {num(t['baseline_p99_us'], 9)}"
-              f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}{'*' if t['p99_few_samples'] else ''}")
+              f" {str(t['ratio_p99'] if t['ratio_p99'] is not None else '-'):>6}{'*' if t['p99_few_samples'] else ' '}"
+              f" {f'{interval[0]:.2f}-{interval[1]:.2f}' if interval else '-':<13}")
+    print(f"95 % interval: of the ratio, from this run's samples alone (both histograms resampled"
+          f" {BOOTSTRAP_RESAMPLES} times)")
     print_parts(r["topics"])
     if any(t["p99_few_samples"] for t in r["topics"]):
         print(f"* p99 of fewer than {P99_MIN_SAMPLES} samples, the topic's or its baseline's: its few largest samples"

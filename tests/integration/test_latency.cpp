@@ -112,6 +112,15 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   EXPECT_NE(pong.find("\"topic\":\"health/heartbeat\""), std::string::npos) << pong.substr(0, 300);
   EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("where the time goes"), std::string::npos) << r.output;
+  // Every ratio to a baseline has its interval from the run's own samples.
+  const std::string state = topics.substr(topics.find("\"topic\": \"vehicle/state\""));
+  std::smatch interval;
+  ASSERT_TRUE(std::regex_search(state, interval,
+                                std::regex("\"ratio_p99_interval_95\": \\[\\s*([0-9.]+),\\s*([0-9.]+)\\s*\\]")))
+      << state.substr(0, 800);
+  EXPECT_GT(std::stod(interval[1]), 0.0) << state.substr(0, 800);
+  EXPECT_LE(std::stod(interval[1]), std::stod(interval[2])) << state.substr(0, 800);
+  EXPECT_NE(r.output.find("95 % interval: of the ratio, from this run's samples alone"), std::string::npos) << r.output;
   EXPECT_NE(json.find("\"chain\": \"sensor_to_actuation\""), std::string::npos);
   // The report says how often the actuator unit failed safe: as often as its log says it entered FAILSAFE.
   const std::string actuator_log = vil::test::read_file(dir + "/vil-actuator.log");
