@@ -9,7 +9,8 @@ namespace vil::node {
 
 namespace {
 
-CLI::Validator number_above(double floor, bool floor_allowed, const std::string& rule) {
+// `description` is what --help shows beside the option's type.
+CLI::Validator number_above(double floor, bool floor_allowed, const std::string& rule, const std::string& description) {
   return CLI::Validator(
       [floor, floor_allowed, rule](std::string& input) {
         double value = 0.0;
@@ -17,17 +18,17 @@ CLI::Validator number_above(double floor, bool floor_allowed, const std::string&
         const bool allowed = converted && (value > floor || (floor_allowed && value == floor));
         return allowed ? std::string() : input + " is not " + rule;
       },
-      rule == "a positive number" ? "POSITIVE" : "NONNEGATIVE");
+      description);
 }
 
 }  // namespace
 
 CLI::Validator positive_number() {
-  return number_above(0.0, false, "a positive number");
+  return number_above(0.0, false, "a positive number", "POSITIVE");
 }
 
 CLI::Validator non_negative_number() {
-  return number_above(0.0, true, "zero or a positive number");
+  return number_above(0.0, true, "zero or a positive number", "NONNEGATIVE");
 }
 
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config) {
