@@ -196,6 +196,10 @@ std::string fixed(double v, int digits) {
   return o.str();
 }
 
+std::string signed_fixed(double v, int digits) {
+  return (v >= 0.0 ? "+" : "") + fixed(v, digits);
+}
+
 // Where the experiment's CPU went, summed over its runs.
 void print_cpu_split(const std::vector<RunResult>& runs) {
   std::vector<std::pair<std::string, double>> total;
@@ -259,10 +263,7 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
               << fixed(c.sd, 0) << " s   engine starts " << fixed(e.mean, 0) << " ± " << fixed(e.sd, 0) << " ("
               << a.runs << " runs)";
     if (s != base && spread(runs, base, mpge).runs > 0) {
-      const auto pct = [](double x, double ref) {
-        const double p = ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0;
-        return (p >= 0.0 ? "+" : "") + fixed(p, 1);
-      };
+      const auto pct = [](double x, double ref) { return signed_fixed(ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0, 1); };
       std::cout << "   vs " << base << ": MPGe " << pct(a.mean, spread(runs, base, mpge).mean) << " %, stops "
                 << pct(b.mean, spread(runs, base, stops).mean) << " %, time "
                 << pct(c.mean, spread(runs, base, time).mean) << " %";
@@ -300,10 +301,6 @@ PairedChange paired(const std::vector<RunResult>& runs, const std::string& refer
   const double same_within = 0.5 * std::pow(10.0, -f.digits);
   return paired_change(seed_figures(runs, reference, f), seed_figures(runs, strategy, f), f.higher_is_better,
                        same_within);
-}
-
-std::string signed_fixed(double v, int digits) {
-  return (v >= 0.0 ? "+" : "") + fixed(v, digits);
 }
 
 // Each strategy against the first on the same seeds: the spread of the
@@ -469,10 +466,7 @@ bool configuration_valid(const ExperimentArgs& args, const RunPlan& first) {
   std::vector<std::string> a = run_args(args, first, args.first_domain);
   a.emplace_back("--check-config");
   if (!sup.start({"vil", a, "", "", {}, {}})) return false;
-  while (!sup.all_exited()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    sup.poll();
-  }
+  sup.wait_all();
   return sup.children().front().exit_code == 0;
 }
 

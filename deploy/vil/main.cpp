@@ -29,6 +29,7 @@
 #include "vil/dds/cdr.hpp"
 #include "vil/dds/message_registry.hpp"
 #include "vil/dds/security_policy.hpp"
+#include "vil/dds/topics.hpp"
 #include "vil/j2735/hex.hpp"
 #include "vil/j2735/json.hpp"
 #include "vil/log/log.hpp"
@@ -169,10 +170,7 @@ bool run_configurations_valid(const std::vector<ChildSpec>& specs) {
       return false;
     }
   }
-  while (!sup.all_exited()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    sup.poll();
-  }
+  sup.wait_all();
   bool valid = true;
   for (const auto& c : sup.children()) {
     if (c.exit_code == 0) continue;
@@ -265,11 +263,6 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
 
 // Writes the planner's inputs as they stood at time t (the newest sample of
 // each input topic stamped at or before t) in the `vil plan` snapshot format.
-bool is_runtime_topic(const std::string& topic) {
-  return std::any_of(std::begin(vil::dds::kTopics), std::end(vil::dds::kTopics),
-                     [&](const vil::dds::TopicSpec& t) { return t.name == topic; });
-}
-
 std::string runtime_topic_names() {
   std::string names;
   for (const auto& t : vil::dds::kTopics) names += (names.empty() ? "" : ", ") + std::string(t.name);
@@ -387,7 +380,7 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
     }
     return 0;
   }
-  if (!topic.empty() && !is_runtime_topic(topic)) {
+  if (!topic.empty() && vil::dds::find_topic(topic) == nullptr) {
     spdlog::error("--topic: '{}' is not a topic of this runtime ({})", topic, runtime_topic_names());
     return 2;
   }

@@ -138,6 +138,10 @@ void Supervisor::stop_all(double grace_s) {
       kill(c.pid, SIGKILL);
     }
   }
+  wait_all();
+}
+
+void Supervisor::wait_all() {
   while (!all_exited()) {
     poll();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -37,6 +37,8 @@ class Supervisor {
   bool poll();
   bool all_exited() const;
   bool any_failed() const;
+  // Reaps until every child has exited.
+  void wait_all();
   // SIGTERM to every live child, then SIGKILL after grace_s.
   void stop_all(double grace_s);
   const std::vector<Child>& children() const { return children_; }
