@@ -101,10 +101,10 @@ endif()
 target_compile_definitions(test_j2735 PRIVATE VIL_VECTORS_DIR="${VIL_VECTORS_DIR}")
 vil_unit_test(test_spat_ingest vil_spat_core)
 vil_unit_test(test_realtime_settings vil_node)
-add_test(NAME LatencyReport.P99RatioInterval COMMAND /usr/bin/python3 -m unittest -v test_latency_report
+add_test(NAME LatencyReport.Python COMMAND /usr/bin/python3 -m unittest -v test_latency_report
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-set_tests_properties(LatencyReport.P99RatioInterval PROPERTIES LABELS unit ENVIRONMENT
-                                                              "PYTHONPATH=${PROJECT_SOURCE_DIR}/deploy/tools")
+set_tests_properties(LatencyReport.Python PROPERTIES LABELS unit ENVIRONMENT
+                                                     "PYTHONPATH=${PROJECT_SOURCE_DIR}/deploy/tools")
 vil_unit_test(test_run_metrics)
 target_sources(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/run_metrics.cpp)
 target_include_directories(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)

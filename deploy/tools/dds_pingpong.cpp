@@ -2,7 +2,9 @@
 // nothing of the stack between them: "ping" publishes vehicle/state at the
 // actuator unit's rate, "pong" answers each sample at once with a
 // control/command; "ping" also publishes health/heartbeat at the stack's
-// heartbeat rate and phase, which "pong" only reads. Same message types, sizes, rates,
+// heartbeat rate and phase, which "pong" and "listener" only read: the stack's
+// heartbeat goes from each process to its two peers, so the baseline's goes
+// to two readers in two processes as well. Same message types, sizes, rates,
 // QoS profiles and transport as the stack, so its per-topic latency can be
 // read as a ratio to what Fast DDS alone gives on this machine.
 #include <CLI/CLI.hpp>
@@ -32,6 +34,7 @@ struct Args {
   double rate_hz = 100.0;
   double heartbeat_rate_hz = 1.0;
   double heartbeat_phase_s = vil::node::RuntimeOptions{}.heartbeat_phase_s;
+  int heartbeat_readers = 1;
   std::string metrics;
   int sched_fifo_priority = 0;
   std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
@@ -66,8 +69,9 @@ int run(const Args& a) {
   }
   auto& p = *created.value();
   const bool ping = a.role == "ping";
+  const bool listener = a.role == "listener";
   auto state_w = ping ? p.writer<vil::msg::VehicleState>(vil::dds::topic::kVehicleState) : nullptr;
-  auto command_w = ping ? nullptr : p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
+  auto command_w = ping || listener ? nullptr : p.writer<vil::msg::ControlCommand>(vil::dds::topic::kControlCommand);
   auto heartbeat_w = ping ? p.writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat) : nullptr;
   vil::metrics::LatencyHistogram rtt;
   vil::msg::ControlCommand answer;
@@ -77,6 +81,9 @@ int run(const Args& a) {
     r.value().on_message([&](const vil::msg::ControlCommand& c, const vil::dds::SampleMeta& m) {
       if (c.vehicle_sensor_ns() > 0) rtt.record(m.receive_ns - c.vehicle_sensor_ns());
     });
+  } else if (listener) {
+    auto heartbeats = p.reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+    if (!heartbeats) return 2;
   } else {
     auto r = p.reader<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
     auto heartbeats = p.reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
@@ -97,7 +104,7 @@ int run(const Args& a) {
   vil::msg::Heartbeat heartbeat;
   heartbeat.process("vil-dds-ping");
   heartbeat.state(vil::msg::HEALTH_OK);
-  // Both sleep in the wait set between samples: the pong until a sample (at
+  // All sleep in the wait set between samples: the readers until a sample (at
   // most 100 ms, to see a stop request), the ping until its next period,
   // also before the pong matched.
   while (clock.now_ns() < end_ns && !vil::node::stop_requested()) {
@@ -110,7 +117,10 @@ int run(const Args& a) {
       state_due.mark_run(now);
     }
     if (ping && heartbeat_due.is_due(now)) {
-      if (heartbeat_w.value()->matched_readers() > 0) heartbeat_w.value()->publish(heartbeat);
+      // Not before every reader matched: a late reader would get the last one as history, late.
+      if (heartbeat_w.value()->matched_readers() >= a.heartbeat_readers) {
+        heartbeat_w.value()->publish(heartbeat);
+      }
       heartbeat_due.mark_run(now);
     }
     const auto next_due_ns = std::min(state_due.next_due_ns(), heartbeat_due.next_due_ns());
@@ -131,7 +141,9 @@ int run(const Args& a) {
 int main(int argc, char** argv) {
   CLI::App app{"vil-dds-pingpong: the raw Fast DDS baseline of vil latency (vehicle/state out, control/command back)"};
   Args a;
-  app.add_option("role", a.role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("role", a.role, "ping | pong | listener (reads ping's heartbeat only)")
+      ->required()
+      ->check(CLI::IsMember({"ping", "pong", "listener"}));
   app.add_option("--domain", a.domain, "DDS domain")->check(CLI::Range(0, 232))->required();
   app.add_option("--transport", a.transport, "default|shm|udp")->check(CLI::IsMember({"default", "shm", "udp"}));
   app.add_option("--duration-s", a.duration_s, "how long")->check(vil::node::positive_number());
@@ -141,6 +153,8 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-phase-s", a.heartbeat_phase_s,
                  "how far into vehicle/state's period the heartbeat goes out (the stack's runtime.heartbeat_phase_s)")
       ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--heartbeat-readers", a.heartbeat_readers, "ping's heartbeat waits for this many readers")
+      ->check(CLI::Range(1, 8));
   app.add_option("--metrics", a.metrics, "write the latency figures as JSON here");
   app.add_option("--sched-fifo", a.sched_fifo_priority, "every thread SCHED_FIFO at this priority, as the stack's")
       ->check(CLI::Range(1, 99));

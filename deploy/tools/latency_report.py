@@ -6,7 +6,9 @@ Baselines, measured in the same run on the same machine:
   - DDS: vil-dds-pingpong, one-way latency of vehicle/state (ping -> pong)
     and control/command (pong -> ping), the closed loop's own types, QoS
     profiles and transport, nothing else running; and of health/heartbeat
-    (ping -> pong) at the stack's heartbeat rate, the baseline of that topic.
+    (ping -> pong and listener) at the stack's heartbeat rate, the baseline
+    of that topic: like each stack process's heartbeat it has two readers in
+    two other processes, and its baseline is both readers' samples together.
     Every other topic is set against vehicle/state's.
   - loop jitter: cyclictest at the actuator loop's period and priority.
     Its p99 is a wake-up latency (the actuator loop's start lateness is the
@@ -36,6 +38,7 @@ import sys
 import numpy as np
 
 STACK = ["vil-twin", "vil-planner", "vil-actuator"]
+BASELINE_ROLES = ["ping", "pong", "listener"]
 TOPIC_GOAL = 1.5
 CHAIN_GOAL_US = 5000.0
 JITTER_GOAL = 2.0
@@ -115,6 +118,55 @@ def parts(topic):
     return out
 
 
+def histogram_quantile_us(buckets, max_us, q):
+    """A quantile as the runtime's LatencyHistogram reads it: the upper bound of
+    the bucket holding rank round(q n), at most the largest sample."""
+    n = sum(c for _, c in buckets)
+    if n == 0:
+        return 0.0
+    rank, seen = min(max(1, int(q * n + 0.5)), n), 0
+    for upper, c in buckets:
+        seen += c
+        if seen >= rank:
+            return min(upper, max_us)
+    return max_us
+
+
+def merged_histogram(histograms):
+    """Histograms of one topic at several readers ({"summary", "buckets_us"}, the
+    runtime's bucket bounds) as one: their samples together."""
+    if len(histograms) == 1:
+        return histograms[0]
+    counts = {}
+    for h in histograms:
+        for upper, c in h["buckets_us"]:
+            counts[upper] = counts.get(upper, 0) + c
+    buckets = sorted([u, c] for u, c in counts.items())
+    max_us = max(h["summary"]["max_us"] for h in histograms)
+    return {"summary": {"count": sum(c for _, c in buckets), "max_us": max_us,
+                        **{key: histogram_quantile_us(buckets, max_us, q) for key, q in
+                           (("p50_us", 0.5), ("p90_us", 0.9), ("p99_us", 0.99), ("p99_9_us", 0.999))}},
+            "buckets_us": buckets}
+
+
+def baseline_by_topic(baseline_topics):
+    """The baseline processes' topic entries, one per topic: a topic read by two
+    of them (the heartbeat) with both readers' samples merged, and each reader's
+    own p99 kept as "readers"."""
+    by_topic = {}
+    for t in baseline_topics:
+        by_topic.setdefault(t["topic"], []).append(t)
+    merged = {}
+    for topic, entries in by_topic.items():
+        m = {key: merged_histogram([e[key] for e in entries]) for key in ("latency",) + PARTS
+             if all(key in e for e in entries)}
+        m["topic"] = topic
+        m["readers"] = [{"receiver": e.get("receiver"), "count": e["latency"]["summary"]["count"],
+                         "p99_us": e["latency"]["summary"]["p99_us"]} for e in entries]
+        merged[topic] = m
+    return merged
+
+
 def ratio(value, base):
     return round(value / base, 2) if base else None
 
@@ -151,12 +203,15 @@ def main():
     a = ap.parse_args()
 
     stack = {p: load(os.path.join(a.dir, p + ".json")) for p in STACK}
-    ping = load(os.path.join(a.dir, "vil-dds-ping.json"))
-    pong = load(os.path.join(a.dir, "vil-dds-pong.json"))
-    baseline_topics = ping["topics"] + pong["topics"]
-    base_topic = {t["topic"]: t["latency"]["summary"] for t in baseline_topics}
-    base_buckets = {t["topic"]: t["latency"]["buckets_us"] for t in baseline_topics}
-    base_parts = {t["topic"]: parts(t) for t in baseline_topics}
+    # A directory written before the listener existed has the heartbeat at one reader.
+    baseline_files = {role: load(os.path.join(a.dir, f"vil-dds-{role}.json")) for role in BASELINE_ROLES
+                      if role != "listener" or os.path.exists(os.path.join(a.dir, f"vil-dds-{role}.json"))}
+    ping = baseline_files["ping"]
+    baselines = baseline_by_topic([{**t, "receiver": f"vil-dds-{role}"} for role, m in baseline_files.items()
+                                   for t in m["topics"]])
+    base_topic = {topic: t["latency"]["summary"] for topic, t in baselines.items()}
+    base_buckets = {topic: t["latency"]["buckets_us"] for topic, t in baselines.items()}
+    base_parts = {topic: parts(t) for topic, t in baselines.items()}
     cyclic = cyclictest_summary(os.path.join(a.dir, "cyclictest.json"))
     cyclic_jitter = cyclictest_period_jitter(os.path.join(a.dir, "cyclictest.log"))
     if cyclic_jitter and cyclic:
@@ -218,7 +273,8 @@ def main():
               "actuator_failsafe_entries": failsafe_entries,
               "goals": {"topic_p99_ratio": TOPIC_GOAL, "chain_p99_us": CHAIN_GOAL_US, "jitter_p99_ratio": JITTER_GOAL},
               "topics": topics, "chains": chains, "loops": loops,
-              "baselines": {"dds_one_way": {k: {x: v[x] for x in ("count", "p50_us", "p99_us", "p99_9_us", "max_us")}
+              "baselines": {"dds_one_way": {k: {**{x: v[x] for x in ("count", "p50_us", "p99_us", "p99_9_us", "max_us")},
+                                                "readers": baselines[k]["readers"]}
                                             for k, v in base_topic.items()},
                             "dds_round_trip": {x: rt.get(x) for x in ("count", "p50_us", "p99_us", "max_us")},
                             "cyclictest": {k: v for k, v in (cyclic or {}).items() if k != "buckets_us"},
@@ -227,8 +283,7 @@ def main():
     with open(a.json, "w") as f:
         json.dump(report, f, indent=1)
     print_table(report)
-    baseline_buckets = {t["topic"]: t["latency"]["buckets_us"] for t in baseline_topics}
-    plot(report, baseline_buckets, cyclic, cyclic_jitter, a.png)
+    plot(report, base_buckets, cyclic, cyclic_jitter, a.png)
     return 0
 
 
@@ -279,6 +334,11 @@ def print_table(r):
     rt = r["baselines"]["dds_round_trip"]
     if rt.get("count"):
         print(f"DDS ping-pong round trip: p50 {rt['p50_us']:.0f} us, p99 {rt['p99_us']:.0f} us")
+    for topic, b in r["baselines"]["dds_one_way"].items():
+        if len(b["readers"]) > 1:
+            each = ", ".join(f"{x['p99_us']:.0f} us at {x['receiver']} ({x['count']})" for x in b["readers"])
+            print(f"DDS baseline of {topic}: p99 {b['p99_us']:.0f} us over its {len(b['readers'])} readers together;"
+                  f" each: {each}")
     print(f"\n{'loop':<28} {'period':>8} {'iter':>7} {'misses':>6} {'p50':>7} {'p99':>7} {'p99.9':>7} {'max':>7}"
           f" {'cyclic p99':>10} {'ratio':>6}   (period jitter; cyclictest's period jitter, us)")
     for l in r["loops"]:

@@ -156,19 +156,22 @@ class LatencyRun {
     return ok;
   }
 
+  bool start_pingpong_role(const std::string& role, double duration_s) {
+    return start(
+        "vil-dds-pingpong",
+        with_sched_fifo({role, "--domain", std::to_string(a_.domain + 1), "--transport", transport(), "--duration-s",
+                         std::to_string(duration_s), "--metrics", a_.dir + "/vil-dds-" + role + ".json"},
+                        "vil-dds-pingpong"),
+        "vil-dds-" + role);
+  }
+
+  // The ping's heartbeat has two readers, as each stack process's has. A
+  // writer serves the reader that started last first, so the listener starts
+  // before the pong, as the twin before the planner and the actuator unit.
   bool start_pingpong(double baseline_s) {
-    const std::string d = std::to_string(a_.domain + 1);
     spdlog::info("latency: raw Fast DDS ping-pong beside the stack, {} s", baseline_s);
-    return start("vil-dds-pingpong",
-                 with_sched_fifo({"pong", "--domain", d, "--transport", transport(), "--duration-s",
-                                  std::to_string(baseline_s + 5), "--metrics", a_.dir + "/vil-dds-pong.json"},
-                                 "vil-dds-pingpong"),
-                 "vil-dds-pong") &&
-           start("vil-dds-pingpong",
-                 with_sched_fifo({"ping", "--domain", d, "--transport", transport(), "--duration-s",
-                                  std::to_string(baseline_s), "--metrics", a_.dir + "/vil-dds-ping.json"},
-                                 "vil-dds-pingpong"),
-                 "vil-dds-ping");
+    return start_pingpong_role("listener", baseline_s + 5) && start_pingpong_role("pong", baseline_s + 5) &&
+           start_pingpong_role("ping", baseline_s);
   }
 
   bool start_cyclictest(double baseline_s) {

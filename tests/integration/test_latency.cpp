@@ -104,12 +104,23 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   }
   EXPECT_GE(marked, 3) << "the heartbeat at each of the three processes";
   // The heartbeat is set against the ping-pong's own heartbeat, at the stack's
-  // rate: a few samples in 4 s of baseline, not vehicle/state's hundreds.
+  // rate: a few samples at each of its two readers in 4 s of baseline, not
+  // vehicle/state's hundreds, and none late for a reader that matched last.
   const std::string heartbeat = topics.substr(topics.find("\"topic\": \"health/heartbeat\""));
-  EXPECT_GE(number_after(heartbeat, "baseline_count"), 2.0) << heartbeat.substr(0, 300);
-  EXPECT_LE(number_after(heartbeat, "baseline_count"), 6.0) << heartbeat.substr(0, 300);
-  const std::string pong = vil::test::read_file(dir + "/vil-dds-pong.json");
-  EXPECT_NE(pong.find("\"topic\":\"health/heartbeat\""), std::string::npos) << pong.substr(0, 300);
+  EXPECT_GE(number_after(heartbeat, "baseline_count"), 4.0) << heartbeat.substr(0, 300);
+  EXPECT_LE(number_after(heartbeat, "baseline_count"), 12.0) << heartbeat.substr(0, 300);
+  EXPECT_LT(number_after(heartbeat, "baseline_p99_us"), 50'000.0) << heartbeat.substr(0, 300);
+  // Like each stack process's, the baseline's heartbeat has two readers in two processes.
+  for (const char* reader : {"pong", "listener"}) {
+    const std::string metrics = vil::test::read_file(dir + "/vil-dds-" + reader + ".json");
+    EXPECT_NE(metrics.find("\"topic\":\"health/heartbeat\""), std::string::npos) << reader << metrics.substr(0, 300);
+  }
+  const std::string baseline = json.substr(json.find("\"dds_one_way\""));
+  const std::string heartbeat_baseline = baseline.substr(baseline.find("\"health/heartbeat\""));
+  const std::string readers = heartbeat_baseline.substr(0, heartbeat_baseline.find(']'));
+  EXPECT_NE(readers.find("vil-dds-pong"), std::string::npos) << readers;
+  EXPECT_NE(readers.find("vil-dds-listener"), std::string::npos) << readers;
+  EXPECT_NE(r.output.find("DDS baseline of health/heartbeat: p99"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("where the time goes"), std::string::npos) << r.output;
   // Every ratio to a baseline has its interval from the run's own samples.

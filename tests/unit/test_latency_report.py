@@ -1,4 +1,5 @@
-"""Unit tests of deploy/tools/latency_report.py's bootstrap interval of a p99 ratio (issue 8)."""
+"""Unit tests of deploy/tools/latency_report.py (issue 8): the bootstrap interval of a p99 ratio, and a
+baseline topic read by two readers."""
 import unittest
 
 import latency_report as lr
@@ -41,6 +42,38 @@ class P99RatioInterval(unittest.TestCase):
         h = histogram([40, 30, 20, 7, 2, 1, 0], UPPERS_US)
         self.assertEqual(lr.p99_ratio_interval(h, 500.0, h, 500.0), lr.p99_ratio_interval(h, 500.0, h, 500.0))
         self.assertIsNone(lr.p99_ratio_interval([], 0.0, h, 500.0))
+
+
+def entry(receiver, buckets, max_us):
+    h = {"summary": {"count": sum(c for _, c in buckets), "max_us": max_us,
+                     "p99_us": lr.histogram_quantile_us(buckets, max_us, 0.99)}, "buckets_us": buckets}
+    return {"topic": "health/heartbeat", "receiver": receiver, "latency": h}
+
+
+class BaselineOfTwoReaders(unittest.TestCase):
+    def test_the_quantile_is_read_as_the_runtime_reads_it(self):
+        h = histogram([50, 30, 20], UPPERS_US)
+        self.assertEqual(lr.histogram_quantile_us(h, 150.0, 0.5), 100.0)
+        self.assertEqual(lr.histogram_quantile_us(h, 140.0, 0.99), 140.0)  # at most the largest sample
+        self.assertEqual(lr.histogram_quantile_us([], 0.0, 0.99), 0.0)
+
+    def test_a_topic_at_two_readers_is_both_readers_samples_together(self):
+        first = entry("vil-dds-pong", histogram([90, 10, 0, 0, 0], UPPERS_US), 120.0)
+        second = entry("vil-dds-listener", histogram([0, 0, 50, 45, 5], UPPERS_US), 300.0)
+        merged = lr.baseline_by_topic([first, second])["health/heartbeat"]
+        s = merged["latency"]["summary"]
+        self.assertEqual(s["count"], 200)
+        self.assertEqual(s["max_us"], 300.0)
+        self.assertEqual(s["p50_us"], 120.0)  # rank 100: the last of the first reader's samples
+        self.assertEqual(s["p99_us"], 300.0)  # rank 198: in the second reader's slowest bucket
+        self.assertEqual([r["receiver"] for r in merged["readers"]], ["vil-dds-pong", "vil-dds-listener"])
+        self.assertEqual([r["p99_us"] for r in merged["readers"]], [120.0, 300.0])
+
+    def test_a_topic_at_one_reader_is_its_own(self):
+        only = entry("vil-dds-pong", histogram([90, 10], UPPERS_US), 120.0)
+        merged = lr.baseline_by_topic([only])["health/heartbeat"]
+        self.assertEqual(merged["latency"], only["latency"])
+        self.assertEqual(len(merged["readers"]), 1)
 
 
 if __name__ == "__main__":
