@@ -105,6 +105,10 @@ add_test(NAME LatencyReport.Python COMMAND /usr/bin/python3 -m unittest -v test_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 set_tests_properties(LatencyReport.Python PROPERTIES LABELS unit ENVIRONMENT
                                                      "PYTHONPATH=${PROJECT_SOURCE_DIR}/deploy/tools")
+add_test(NAME StopCauses.Python COMMAND /usr/bin/python3 -m unittest -v test_stop_causes
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+set_tests_properties(StopCauses.Python PROPERTIES LABELS unit ENVIRONMENT
+                                                  "PYTHONPATH=${PROJECT_SOURCE_DIR}/deploy/tools")
 vil_unit_test(test_run_metrics)
 target_sources(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/run_metrics.cpp)
 target_include_directories(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
