@@ -23,9 +23,7 @@ int main(int argc, char** argv) {
     return std::find(excluded.begin(), excluded.end(), topic) != excluded.end();
   };
   for (const auto& topic : excluded) {
-    const bool known = std::any_of(std::begin(vil::dds::kTopics), std::end(vil::dds::kTopics),
-                                   [&](const vil::dds::TopicSpec& t) { return t.name == topic; });
-    if (!known) {
+    if (vil::dds::find_topic(topic) == nullptr) {
       return vil::node::refuse_to_start(vil::core::Error{"--exclude: '" + topic + "' is not a topic of this runtime"});
     }
   }

@@ -110,6 +110,22 @@ TEST(ProcessLifecycle, CheckConfigRefusesWhatTheRuntimeWouldRefuse) {
   EXPECT_NE(key.output.find("'actuator.loop_rate_hz': expected a number, got 'fast'"), std::string::npos) << key.output;
 }
 
+// The roadside unit has no DDS runtime; its check covers its own inputs.
+TEST(ProcessLifecycle, RoadsideUnitCheckConfigValidatesItsPlanAndLightsWithoutSending) {
+  const auto ok = run_command(bin("vil-rsu") + " --check-config", 30);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("configuration valid (--check-config): nothing sent"), std::string::npos) << ok.output;
+  EXPECT_EQ(ok.output.find("broadcasting"), std::string::npos) << ok.output;
+
+  const auto light = run_command(bin("vil-rsu") + " --check-config --lights J1,J99", 30);
+  EXPECT_EQ(light.exit_code, 2) << light.output;
+  EXPECT_NE(light.output.find("rsu.lights: 'J99' is not a light of the signal plan"), std::string::npos)
+      << light.output;
+  const auto plan = run_command(bin("vil-rsu") + " --check-config --signal-plan /nowhere/plan.yaml", 30);
+  EXPECT_EQ(plan.exit_code, 2) << plan.output;
+  EXPECT_NE(plan.output.find("/nowhere/plan.yaml"), std::string::npos) << plan.output;
+}
+
 // The twin refuses a scenario whose SUMO inputs are missing before it opens
 // SUMO, naming the scenario's field and the file.
 TEST(ProcessLifecycle, AScenarioWithAMissingSumoInputRefusesToStartNamingTheFieldAndTheFile) {

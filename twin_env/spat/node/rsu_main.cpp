@@ -3,6 +3,8 @@
 // stamped with UTC as a real unit does. No DDS: it is not part of the vehicle.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "udp_socket.hpp"
@@ -65,56 +67,63 @@ vil::core::Result<std::vector<const vil::spat::PlannedIntersection*>> select_lig
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  vil::node::install_stop_signal_handlers();
-  CLI::App app{"vil-rsu: roadside unit stand-in broadcasting J2735 SPaT and MAP over UDP"};
-  std::string config_path = std::string(VIL_DEPLOY_DIR) + "/config/rsu.yaml", destination, plan_path,
-              log_level = "info";
+struct RsuCli {
+  std::string config_path = std::string(VIL_DEPLOY_DIR) + "/config/rsu.yaml";
+  std::string destination, plan_path, log_level = "info";
   std::vector<std::string> lights;
   double duration_s = 0.0, shift_s = 0.0;
-  app.add_option("--config", config_path, "configuration YAML");
-  bool wrap = false;
-  app.add_flag("--ieee1609-wrap", wrap, "send each MessageFrame inside IEEE 1609.2 unsecuredData");
-  app.add_option("--shift-s", shift_s, "delay every light's plan by this many seconds (drills and tests)");
-  app.add_option("--destination", destination, "host:port to send to (overrides rsu.destination)");
-  app.add_option("--signal-plan", plan_path, "signal plan YAML (overrides rsu.signal_plan)");
-  app.add_option("--lights", lights, "SUMO ids of the lights to broadcast (overrides rsu.lights)")->delimiter(',');
-  app.add_option("--duration-s", duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
-  CLI11_PARSE(app, argc, argv);
-  vil::log::init("vil-rsu", log_level);
+  bool wrap = false, check_config = false;
+};
 
-  auto config = load_config(config_path);
+// What the unit broadcasts, validated: the configuration with the command
+// line's overrides, the signal plan, the selected lights and the socket.
+struct Rsu {
+  RsuConfig config;
+  vil::spat::SignalPlan plan;
+  std::vector<const vil::spat::PlannedIntersection*> lights;
+  std::optional<vil::spat::UdpSocket> socket;
+};
+
+vil::core::Result<std::unique_ptr<Rsu>> load_rsu(const RsuCli& cli) {
+  auto config = load_config(cli.config_path);
   if (!config) {
-    return vil::node::refuse_to_start(config.error());
+    return config.error();
   }
-  auto& c = config.value();
-  c.destination = destination.empty() ? c.destination : destination;
-  c.signal_plan = plan_path.empty() ? c.signal_plan : plan_path;
-  c.lights = lights.empty() ? c.lights : lights;
-  c.ieee1609_wrap = c.ieee1609_wrap || wrap;
+  auto rsu = std::make_unique<Rsu>();
+  auto& c = rsu->config = config.value();
+  c.destination = cli.destination.empty() ? c.destination : cli.destination;
+  c.signal_plan = cli.plan_path.empty() ? c.signal_plan : cli.plan_path;
+  c.lights = cli.lights.empty() ? c.lights : cli.lights;
+  c.ieee1609_wrap = c.ieee1609_wrap || cli.wrap;
   auto plan_file = vil::config::ConfigReader::from_file(c.signal_plan);
   if (!plan_file) {
-    return vil::node::refuse_to_start(plan_file.error());
+    return plan_file.error();
   }
-  auto plan = vil::spat::read_signal_plan(plan_file.value());
-  for (auto& x : plan.intersections) {
-    x.offset_s += shift_s;
+  rsu->plan = vil::spat::read_signal_plan(plan_file.value());
+  for (auto& x : rsu->plan.intersections) {
+    x.offset_s += cli.shift_s;
   }
   if (auto ok = plan_file.value().finish(); !ok) {
-    return vil::node::refuse_to_start(ok.error());
+    return ok.error();
   }
-  if (auto ok = vil::spat::check_signal_plan(plan); !ok) {
-    return vil::node::refuse_to_start(ok.error());
+  if (auto ok = vil::spat::check_signal_plan(rsu->plan); !ok) {
+    return ok.error();
   }
-  auto selected = select_lights(plan, c.lights);
+  auto selected = select_lights(rsu->plan, c.lights);
+  if (!selected) {
+    return selected.error();
+  }
+  rsu->lights = selected.value();
   auto socket = vil::spat::UdpSocket::sender_to(c.destination);
-  if (!selected || !socket) {
-    return vil::node::refuse_to_start(!selected ? selected.error() : socket.error());
+  if (!socket) {
+    return socket.error();
   }
+  rsu->socket.emplace(std::move(socket.value()));
+  return rsu;
+}
 
+void broadcast(Rsu& rsu, double duration_s) {
+  const auto& c = rsu.config;
   const vil::core::UtcClock utc;
   const vil::core::SteadyClock steady;
   const auto period_ns = static_cast<std::int64_t>(1e9 / c.spat_rate_hz);
@@ -122,34 +131,63 @@ int main(int argc, char** argv) {
       c.map_rate_hz > 0.0 ? std::max<std::int64_t>(1, std::llround(c.spat_rate_hz / c.map_rate_hz)) : 0;
   const std::int64_t start_ns = steady.now_ns();
   std::uint64_t sent_spat = 0, sent_map = 0, send_errors = 0;
-  spdlog::info("broadcasting SPaT of {} light(s) at {} Hz to {}{}", selected.value().size(), c.spat_rate_hz,
-               c.destination, c.ieee1609_wrap ? " (IEEE 1609.2 wrapped)" : "");
+  spdlog::info("broadcasting SPaT of {} light(s) at {} Hz to {}{}", rsu.lights.size(), c.spat_rate_hz, c.destination,
+               c.ieee1609_wrap ? " (IEEE 1609.2 wrapped)" : "");
+  const auto send = [&](vil::core::Result<std::vector<std::uint8_t>> frame, std::uint64_t& sent) {
+    if (!frame) {
+      spdlog::error("encoding: {}", frame.error().message);
+      ++send_errors;
+      return;
+    }
+    if (auto ok = rsu.socket->send(c.ieee1609_wrap ? vil::j2735::wrap_in_unsecured_data(frame.value()) : frame.value());
+        !ok) {
+      ++send_errors;
+      spdlog::warn("{}", ok.error().message);
+      return;
+    }
+    ++sent;
+  };
   for (std::int64_t k = 0; !vil::node::stop_requested(); ++k) {
     const std::int64_t due = start_ns + k * period_ns;
     if (duration_s > 0.0 && vil::core::ns_to_s(due - start_ns) >= duration_s) {
       break;
     }
     std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, due - steady.now_ns())));
-    const auto send = [&](vil::core::Result<std::vector<std::uint8_t>> frame, std::uint64_t& sent) {
-      if (!frame) {
-        spdlog::error("encoding: {}", frame.error().message);
-        ++send_errors;
-        return;
-      }
-      if (auto ok =
-              socket.value().send(c.ieee1609_wrap ? vil::j2735::wrap_in_unsecured_data(frame.value()) : frame.value());
-          !ok) {
-        ++send_errors;
-        spdlog::warn("{}", ok.error().message);
-        return;
-      }
-      ++sent;
-    };
     if (map_every > 0 && k % map_every == 0) {
-      send(vil::j2735::encode_map_frame(vil::spat::rsu_map(selected.value(), 1)), sent_map);
+      send(vil::j2735::encode_map_frame(vil::spat::rsu_map(rsu.lights, 1)), sent_map);
     }
-    send(vil::j2735::encode_spat_frame(vil::spat::rsu_spat(selected.value(), utc.now_ns(), 1)), sent_spat);
+    send(vil::j2735::encode_spat_frame(vil::spat::rsu_spat(rsu.lights, utc.now_ns(), 1)), sent_spat);
   }
   spdlog::info("sent {} SPaT and {} MAP messages, {} errors", sent_spat, sent_map, send_errors);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  vil::node::install_stop_signal_handlers();
+  CLI::App app{"vil-rsu: roadside unit stand-in broadcasting J2735 SPaT and MAP over UDP"};
+  RsuCli cli;
+  app.add_option("--config", cli.config_path, "configuration YAML");
+  app.add_flag("--ieee1609-wrap", cli.wrap, "send each MessageFrame inside IEEE 1609.2 unsecuredData");
+  app.add_option("--shift-s", cli.shift_s, "delay every light's plan by this many seconds (drills and tests)");
+  app.add_option("--destination", cli.destination, "host:port to send to (overrides rsu.destination)");
+  app.add_option("--signal-plan", cli.plan_path, "signal plan YAML (overrides rsu.signal_plan)");
+  app.add_option("--lights", cli.lights, "SUMO ids of the lights to broadcast (overrides rsu.lights)")->delimiter(',');
+  app.add_option("--duration-s", cli.duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
+  app.add_option("--log-level", cli.log_level, "trace|debug|info|warn|error");
+  app.add_flag("--check-config", cli.check_config,
+               "validate the configuration, the signal plan, the lights and the destination, and exit without "
+               "sending: 0 valid, 2 refused");
+  CLI11_PARSE(app, argc, argv);
+  vil::log::init("vil-rsu", cli.log_level);
+  auto rsu = load_rsu(cli);
+  if (!rsu) {
+    return vil::node::refuse_to_start(rsu.error());
+  }
+  if (cli.check_config) {
+    spdlog::info("configuration valid (--check-config): nothing sent");
+    return 0;
+  }
+  broadcast(*rsu.value(), cli.duration_s);
   return 0;
 }
