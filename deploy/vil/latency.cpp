@@ -156,13 +156,18 @@ class LatencyRun {
     return ok;
   }
 
-  bool start_pingpong_role(const std::string& role, double duration_s) {
-    return start(
-        "vil-dds-pingpong",
-        with_sched_fifo({role, "--domain", std::to_string(a_.domain + 1), "--transport", transport(), "--duration-s",
-                         std::to_string(duration_s), "--metrics", a_.dir + "/vil-dds-" + role + ".json"},
-                        "vil-dds-pingpong"),
-        "vil-dds-" + role);
+  bool start_pingpong_role(const std::string& role, double duration_s, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {role,
+                                     "--domain",
+                                     std::to_string(a_.domain + 1),
+                                     "--transport",
+                                     transport(),
+                                     "--duration-s",
+                                     std::to_string(duration_s),
+                                     "--metrics",
+                                     a_.dir + "/vil-dds-" + role + ".json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return start("vil-dds-pingpong", with_sched_fifo(std::move(args), "vil-dds-pingpong"), "vil-dds-" + role);
   }
 
   // The ping's heartbeat has two readers, as each stack process's has. A
@@ -171,7 +176,7 @@ class LatencyRun {
   bool start_pingpong(double baseline_s) {
     spdlog::info("latency: raw Fast DDS ping-pong beside the stack, {} s", baseline_s);
     return start_pingpong_role("listener", baseline_s + 5) && start_pingpong_role("pong", baseline_s + 5) &&
-           start_pingpong_role("ping", baseline_s);
+           start_pingpong_role("ping", baseline_s, {"--heartbeat-readers", "2"});
   }
 
   bool start_cyclictest(double baseline_s) {
