@@ -31,21 +31,29 @@ class LatencyRun {
       spdlog::error("latency: {} up failed", three_computers::kScript);
       return 2;
     }
-    if (!run_stack()) return 1;
+    const auto specs = stack_specs();
+    if (!configurations_valid(specs, "latency")) return node::kExitRefusedToStart;
+    if (!run_stack(specs)) return 1;
     return report();
   }
 
  private:
-  bool start(const std::string& process, std::vector<std::string> args, const std::string& tag) {
-    ChildSpec s{process,
-                std::move(args),
-                a_.dir + "/" + tag + ".log",
-                a_.three_computers ? three_computers::host_of(tag) : "",
-                {},
-                {}};
-    if (sup_.start(s)) return true;
-    spdlog::error("latency: cannot start {}", process);
+  ChildSpec spec_of(const std::string& process, std::vector<std::string> args, const std::string& tag) const {
+    return {process,
+            std::move(args),
+            a_.dir + "/" + tag + ".log",
+            a_.three_computers ? three_computers::host_of(tag) : "",
+            {},
+            {}};
+  }
+
+  bool start(const ChildSpec& spec) {
+    if (sup_.start(spec)) return true;
+    spdlog::error("latency: cannot start {}", spec.name);
     return false;
+  }
+  bool start(const std::string& process, std::vector<std::string> args, const std::string& tag) {
+    return start(spec_of(process, std::move(args), tag));
   }
 
   // Waits, returning early when a process of the stack exits (the baselines may end first).
@@ -105,7 +113,7 @@ class LatencyRun {
     return args;
   }
 
-  bool run_stack() {
+  std::vector<ChildSpec> stack_specs() const {
     const std::vector<std::string> common = {"--domain", std::to_string(a_.domain), "--mode", "realtime", "--transport",
                                              transport()};
     std::string twin_can = "auto", actuator_can = "auto";
@@ -121,12 +129,16 @@ class LatencyRun {
     // The twin runs its SUMO step one priority below (vil-twin's world
     // thread), so that step never holds the planner off a core.
     const std::vector<std::string> twin_args = {"--scenario", a_.scenario, "--can-bus", twin_can};
+    return {spec_of("vil-twin", with("vil-twin", with_sched_fifo(twin_args, "vil-twin")), "vil-twin"),
+            spec_of("vil-planner", with("vil-planner", with_sched_fifo({}, "vil-planner")), "vil-planner"),
+            spec_of("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can}, "vil-actuator")),
+                    "vil-actuator")};
+  }
+
+  bool run_stack(const std::vector<ChildSpec>& specs) {
     stack_started_ = std::chrono::steady_clock::now();
-    if (!start("vil-twin", with("vil-twin", with_sched_fifo(twin_args, "vil-twin")), "vil-twin") ||
-        !start("vil-planner", with("vil-planner", with_sched_fifo({}, "vil-planner")), "vil-planner") ||
-        !start("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can}, "vil-actuator")),
-               "vil-actuator")) {
-      return false;
+    for (const auto& spec : specs) {
+      if (!start(spec)) return false;
     }
     spdlog::info("latency: the stack runs {} s in real time ({}{})", a_.duration_s, transport(),
                  a_.three_computers ? ", three computers" : ", one host");

@@ -157,29 +157,6 @@ vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::str
   return e;
 }
 
-// Every process of the run checks its configuration (--check-config: its
-// YAML, the scenario, the QoS profiles, the DDS Security files), all at once
-// and before any of them starts; each refusal is in the process's own output.
-bool run_configurations_valid(const std::vector<ChildSpec>& specs) {
-  Supervisor sup(vil::front::executable_dir());
-  for (auto spec : specs) {
-    spec.args.insert(spec.args.end(), {"--check-config", "--log-level", "warn"});
-    if (!sup.start(spec)) {
-      spdlog::error("cannot start {}", spec.name);
-      sup.stop_all(1.0);
-      return false;
-    }
-  }
-  sup.wait_all();
-  bool valid = true;
-  for (const auto& c : sup.children()) {
-    if (c.exit_code == 0) continue;
-    spdlog::error("run: {} refused its configuration ({}); nothing was started", c.spec.name, c.how);
-    valid = false;
-  }
-  return valid;
-}
-
 int cmd_run(const RunArgs& a) {
   const std::optional<int> domain_pick = a.domain >= 0 ? std::optional<int>(a.domain) : private_domain();
   if (!domain_pick) {
@@ -188,7 +165,7 @@ int cmd_run(const RunArgs& a) {
   }
   const int domain = *domain_pick;
   const auto specs = run_children(a, domain);
-  if (!run_configurations_valid(specs)) {
+  if (!vil::front::configurations_valid(specs, "run")) {
     return vil::node::kExitRefusedToStart;
   }
   if (a.check_config) {

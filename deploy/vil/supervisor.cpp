@@ -11,6 +11,8 @@
 #include <cstring>
 #include <thread>
 
+#include "vil/log/log.hpp"
+
 namespace vil::front {
 
 std::string executable_dir() {
@@ -146,6 +148,27 @@ void Supervisor::wait_all() {
     poll();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+}
+
+bool configurations_valid(const std::vector<ChildSpec>& specs, const std::string& who) {
+  Supervisor sup(executable_dir());
+  for (auto spec : specs) {
+    spec.args.insert(spec.args.end(), {"--check-config", "--log-level", "warn"});
+    spec.log_path.clear();
+    if (!sup.start(spec)) {
+      spdlog::error("{}: cannot start {}", who, spec.name);
+      sup.stop_all(1.0);
+      return false;
+    }
+  }
+  sup.wait_all();
+  bool valid = true;
+  for (const auto& c : sup.children()) {
+    if (c.exit_code == 0) continue;
+    spdlog::error("{}: {} refused its configuration ({}); nothing was started", who, c.spec.name, c.how);
+    valid = false;
+  }
+  return valid;
 }
 
 }  // namespace vil::front

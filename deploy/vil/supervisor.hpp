@@ -48,6 +48,12 @@ class Supervisor {
   std::vector<Child> children_;
 };
 
+// Every process of `specs` checks its configuration (--check-config: its
+// YAML, the scenario, the QoS profiles, the DDS Security files), all at once
+// and before any of them starts, its output on ours; false when one refused,
+// each refusal logged as `who`'s.
+bool configurations_valid(const std::vector<ChildSpec>& specs, const std::string& who);
+
 // Directory of the running executable (where the other binaries are).
 std::string executable_dir();
 

@@ -61,6 +61,19 @@ TEST(Latency, ThePingPongSleepsBetweenSamples) {
   EXPECT_LT(pong_cpu_s, kBoundS) << "4 s of pong at 100 Hz";
 }
 
+TEST(Latency, ABadConfigurationStopsItBeforeAnyProcessStarts) {
+  const auto dir = vil::test::temp_file("latency_bad", "");
+  std::filesystem::remove_all(dir);
+  const auto r = vil::test::run_command(
+      vil::test::bin("vil") + " latency --duration-s 10 --domain 95 --scenario /nowhere/scenario.yaml --dir " + dir,
+      60);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/nowhere/scenario.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("latency: vil-twin refused its configuration"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("the stack runs"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/vil-planner.log")) << "the stack was started";
+}
+
 TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const auto dir = vil::test::temp_file("latency", "");
   std::filesystem::remove_all(dir);
