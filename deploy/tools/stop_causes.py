@@ -27,8 +27,8 @@ import os
 import subprocess
 import sys
 
-STOP_SPEED_MPS = 0.5
-STOP_MIN_S = 1.0
+from trip_stats import STOP_MIN_S, STOP_SPEED_MPS, full_stops  # issue 7's full stop, as vil experiment counts it
+
 LINE_BEHIND_M = 5.0  # a stop this far past a line (the ego's reference point beyond it) is still at it
 PASSED_BEYOND_LINE_M = 5.0
 CROSSED_BEFORE_S = 2.0  # other-lane traffic that reached the ego's place just before it stopped counts
@@ -36,23 +36,6 @@ NOT_AT_A_LIGHT_M = 200.0  # a queue's tail this far back is still at its light; 
 PAST_A_MIDBLOCK_STOP_M = 30.0  # away from a light, the other lane "passed" once this far beyond the ego's place
 
 CAUSES = ["other lane passed", "red, first at the line", "red, in a queue", "green, in a queue", "not at a light"]
-
-
-def full_stops(trace):
-    """[(t_start, t_end, s_m, lane)] from a trace's rows [(t, s, v, lane)]."""
-    stops, slow_since = [], None
-    for i, (t, s, v, lane) in enumerate(trace):
-        if v < STOP_SPEED_MPS:
-            slow_since = i if slow_since is None else slow_since
-            continue
-        if slow_since is not None and t - trace[slow_since][0] >= STOP_MIN_S:
-            t0, s0, _, lane0 = trace[slow_since]
-            stops.append((t0, t, s0, lane0))
-        slow_since = None
-    if slow_since is not None and trace[-1][0] - trace[slow_since][0] >= STOP_MIN_S:
-        t0, s0, _, lane0 = trace[slow_since]
-        stops.append((t0, trace[-1][0], s0, lane0))
-    return stops
 
 
 def next_light(signals, s_m):

@@ -12,28 +12,33 @@ STOP_SPEED_MPS = 0.5
 STOP_MIN_S = 1.0
 
 
+def full_stops(rows):
+    """[(t_start, t_end, s_m, lane)] of rows [(t, s, v, lane)]: counted once the speed has stayed below
+    STOP_SPEED_MPS for STOP_MIN_S, as `vil experiment` counts them; each lasts until the speed is above again
+    (or the rows end)."""
+    stops, slow_since, counted = [], None, False
+    for t, s, v, lane in rows:
+        if v >= STOP_SPEED_MPS:
+            if counted:
+                stops[-1] = (stops[-1][0], t) + stops[-1][2:]
+            slow_since, counted = None, False
+            continue
+        slow_since = slow_since or (t, s, lane)
+        if not counted and t - slow_since[0] >= STOP_MIN_S:
+            stops.append((slow_since[0], rows[-1][0], slow_since[1], slow_since[2]))
+            counted = True
+    return stops
+
+
 def main():
-    first = last = None
-    stops = 0
-    slow_since = None
-    counted = False
+    rows = []
     for line in sys.stdin:
         d = json.loads(line)["data"]
-        t = d["header"]["source_stamp_ns"] * 1e-9
-        s, v = d["s_m"], d["speed_mps"]
-        first = first or (t, s)
-        last = (t, s)
-        if v < STOP_SPEED_MPS:
-            slow_since = t if slow_since is None else slow_since
-            if not counted and t - slow_since >= STOP_MIN_S:
-                stops += 1
-                counted = True
-        else:
-            slow_since, counted = None, False
-    if first is None:
+        rows.append((d["header"]["source_stamp_ns"] * 1e-9, d["s_m"], d["speed_mps"], d.get("lane_index", 0)))
+    if not rows:
         sys.exit("trip_stats: no localization samples on stdin")
-    print(json.dumps({"distance_m": round(last[1] - first[1], 1), "travel_time_s": round(last[0] - first[0], 1),
-                      "full_stops": stops}))
+    print(json.dumps({"distance_m": round(rows[-1][1] - rows[0][1], 1),
+                      "travel_time_s": round(rows[-1][0] - rows[0][0], 1), "full_stops": len(full_stops(rows))}))
 
 
 if __name__ == "__main__":

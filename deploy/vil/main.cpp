@@ -238,8 +238,6 @@ int cmd_record(int domain, const std::string& output, const std::string& mode, d
   return sup.children().front().exit_code;
 }
 
-// Writes the planner's inputs as they stood at time t (the newest sample of
-// each input topic stamped at or before t) in the `vil plan` snapshot format.
 std::string runtime_topic_names() {
   std::string names;
   for (const auto& t : vil::dds::kTopics) names += (names.empty() ? "" : ", ") + std::string(t.name);
@@ -254,6 +252,8 @@ void warn_no_sample(vil::recording::RecordingReader& reader, const std::string& 
                was_excluded ? " (it was recorded with the topic excluded: " + excluded.value() + ")" : "");
 }
 
+// Writes the planner's inputs as they stood at time t (the newest sample of
+// each input topic stamped at or before t) in the `vil plan` snapshot format.
 int cmd_snapshot(const std::string& file, double t_s, const std::string& strategy) {
   auto reader = vil::recording::RecordingReader::open(file);
   if (!reader) {
