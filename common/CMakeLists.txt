@@ -28,6 +28,13 @@ target_link_libraries(vil_node PUBLIC vil_dds vil_config vil_log vil_can CLI11::
 target_compile_definitions(vil_node PUBLIC VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 vil_target_defaults(vil_node)
 
+# Run artifacts (JSON files a program writes for another to read): one type,
+# one writer and one reader each.
+add_library(vil_artifacts STATIC artifacts/src/json_file.cpp artifacts/src/twin_summary.cpp)
+target_include_directories(vil_artifacts PUBLIC artifacts/include)
+target_link_libraries(vil_artifacts PUBLIC vil_core nlohmann_json::nlohmann_json)
+vil_target_defaults(vil_artifacts)
+
 add_library(vil_recording STATIC recording/src/recording.cpp)
 target_include_directories(vil_recording PUBLIC recording/include)
 target_link_libraries(vil_recording PUBLIC vil_core SQLite::SQLite3)

@@ -12,7 +12,7 @@ PACKAGES=(
   systemd rt-tests python3-matplotlib python3-numpy openssl faketime chromium
   asn1c
   clang libclang-rt-14-dev
-  libyaml-cpp-dev libspdlog-dev libcli11-dev libsqlite3-dev sqlite3
+  libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

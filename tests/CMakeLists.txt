@@ -105,14 +105,14 @@ add_test(NAME LatencyReport.Python COMMAND /usr/bin/python3 -m unittest -v test_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 set_tests_properties(LatencyReport.Python PROPERTIES LABELS unit ENVIRONMENT
                                                      "PYTHONPATH=${PROJECT_SOURCE_DIR}/deploy/tools")
-add_test(NAME StopCauses.Python COMMAND /usr/bin/python3 -m unittest -v test_stop_causes
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-set_tests_properties(StopCauses.Python PROPERTIES LABELS unit ENVIRONMENT
-                                                  "PYTHONPATH=${PROJECT_SOURCE_DIR}/deploy/tools")
 vil_unit_test(test_run_metrics)
-target_sources(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/run_metrics.cpp)
+target_sources(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/run_metrics.cpp
+                                        ${PROJECT_SOURCE_DIR}/deploy/vil/stop_causes.cpp)
+vil_unit_test(test_stop_causes)
+target_sources(test_stop_causes PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/stop_causes.cpp)
+target_include_directories(test_stop_causes PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
 target_include_directories(test_run_metrics PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
-vil_unit_test(test_experiment_config vil_config)
+vil_unit_test(test_experiment_config vil_config vil_twin_core)
 target_sources(test_experiment_config PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/experiment_config.cpp)
 target_include_directories(test_experiment_config PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
 target_compile_definitions(test_experiment_config PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
@@ -128,6 +128,9 @@ target_include_directories(test_drill_verdict PRIVATE ${PROJECT_SOURCE_DIR}/depl
 vil_integration_test(test_spat_actual)
 vil_integration_test(test_experiment)
 target_compile_definitions(test_experiment PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
+target_sources(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/experiment_table.cpp)
+target_include_directories(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
+target_link_libraries(test_experiment PRIVATE vil_artifacts)
 foreach(t test_operator test_transports test_task_threads)
   vil_integration_test(${t})
   target_include_directories(${t} PRIVATE support)

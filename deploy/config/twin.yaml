@@ -11,6 +11,7 @@ runtime:
 twin:
   scenario: scenarios/default.yaml
   seed: 1
+  demand_scale: 1.0         # SUMO's --scale of the scenario's demand (each vehicle kept or dropped with the seed)
   lockstep_step_s: 0.01     # lockstep tick; the finest loop rate of the run (actuator 100 Hz)
   spat_rate_hz: 10
   localization:             # dGPS-like fix of the ego (an RTK/INS unit such as the paper's dGPS gives 100 Hz)

@@ -9,7 +9,12 @@ Figures: (a) MPGe per run and strategy, as the paper's Fig. 7; (b) for the
 median run of each strategy, a time-space diagram with each stop line's red
 intervals and the full stops, and the speed over distance, as Fig. 8;
 (c) cumulative energy over distance; (d) the lane over distance with the
-lane-change points. The page opens from disk; a short script on it says
+lane-change points; (e) with more than one demand scale, the change
+against the first strategy seed by seed (MPGe, full stops, travel time)
+against the demand, with the 95 % bootstrap intervals. The tables are per
+demand scale, with what the full stops stopped for; figures (a) to (d) show
+the runs at the scenario's own demand (scale 1) where there are any, else
+at the first scale. The page opens from disk; a short script on it says
 which figure, if any, did not load.
 """
 import argparse
@@ -45,23 +50,38 @@ def fail(message):
     sys.exit(f"vil report: {message}")
 
 
+STOP_CAUSES = [  # key in stops_by_cause, heading
+    ("other_lane_passed", "other lane passed"),
+    ("red_first_at_line", "red, first at the line"),
+    ("red_in_queue", "red, in a queue"),
+    ("green_in_queue", "green, in a queue"),
+    ("not_at_a_light", "not at a light"),
+]
+
+
 def load_experiment(directory):
-    """The runs, and each strategy against the first seed by seed ("paired";
-    empty in a folder written before vil experiment wrote it)."""
+    """experiment.json as vil experiment writes it (ExperimentTable): the
+    strategies, the demand scales, the runs (each with its trace and signal
+    intervals read from STEM.trace.csv and STEM.signals.csv) and each
+    strategy against the first seed by seed ("paired")."""
     path = os.path.join(directory, "experiment.json")
     try:
         with open(path) as f:
             experiment = json.load(f)
         runs = experiment["runs"]
+        missing = [k for k in ("strategies", "demand_scales", "paired") if k not in experiment]
+        missing += [f"runs[{i}].stem" for i, r in enumerate(runs) if "stem" not in r]
+        if missing:
+            raise KeyError(", ".join(missing))
     except (OSError, ValueError, KeyError) as e:
-        fail(f"cannot read {path}: {e}")
+        fail(f"cannot read {path}: {e} (written by an older vil experiment? re-measure with --measure-only)")
     if not runs:
         fail(f"{path} holds no run")
     for r in runs:
-        stem = os.path.join(directory, f"{r['strategy']}-seed{r['seed']}")
+        stem = os.path.join(directory, r["stem"])
         r["trace"] = read_csv(stem + ".trace.csv", float)
         r["signals"] = read_csv(stem + ".signals.csv", None)
-    return runs, experiment.get("paired", [])
+    return experiment
 
 
 def read_csv(path, convert):
@@ -75,12 +95,35 @@ def read_csv(path, convert):
     return {key: [convert(row[key]) for row in rows] for key in (rows[0].keys() if rows else [])}
 
 
-def strategies_of(runs):
-    seen = []
-    for r in runs:
-        if r["strategy"] not in seen:
-            seen.append(r["strategy"])
-    return seen
+def figure_demand(experiment, out):
+    """The change of each strategy against the first against the demand scale, seed by seed, with its interval."""
+    reference = experiment["strategies"][0]
+    scales = experiment["demand_scales"]
+    panels = [("mpge", "MPGe against " + reference + " [%]", True), ("full_stops", "full stops against " + reference, False),
+              ("travel_time_s", "travel time against " + reference + " [%]", True)]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+    for ax, (figure, ylabel, percent) in zip(axes, panels):
+        for strategy in experiment["strategies"][1:]:
+            xs, ys, lows, highs = [], [], [], []
+            for scale in scales:
+                p = next((p for p in experiment["paired"] if p["strategy"] == strategy and p["figure"] == figure
+                          and p["demand_scale"] == scale and p["seeds"] > 0), None)
+                ref = [r[figure] for r in experiment["runs"] if r["strategy"] == reference
+                       and r["demand_scale"] == scale and not r["error"]]
+                if p is None or not ref:
+                    continue
+                unit = 100.0 / statistics.mean(ref) if percent and statistics.mean(ref) else 1.0
+                xs.append(scale)
+                ys.append(p["mean"] * unit)
+                lows.append((p["mean"] - p["interval_95_low"]) * unit)
+                highs.append((p["interval_95_high"] - p["mean"]) * unit)
+            ax.errorbar(xs, ys, yerr=[lows, highs], marker="o", capsize=4, color=colour(strategy), label=strategy)
+        ax.axhline(0.0, color=colour(reference), linewidth=1)
+        ax.set_xlabel("demand scale (1: the scenario's demand)")
+        ax.set_ylabel(ylabel)
+        ax.legend()
+    fig.suptitle("seed by seed against " + reference + ": mean difference, bars: 95 % bootstrap interval")
+    save(fig, out)
 
 
 def median_run(runs, strategy):
@@ -206,11 +249,13 @@ PAIRED_FIGURES = {"mpge": ("MPGe", 1), "full_stops": ("full stops", 1), "travel_
 
 
 def paired_rows(paired):
-    """Per strategy, one cell per figure: mean ± sd of the per-seed difference, and the seeds better and worse."""
+    """Per strategy, one cell per figure: mean ± sd of the per-seed difference, its 95 % bootstrap interval,
+    and the seeds better and worse."""
     rows = {}
     for p in paired:
         name, digits = PAIRED_FIGURES.get(p["figure"], (p["figure"], 2))
         cell = (f"{p['mean']:+.{digits}f} ± {p['sd']:.{digits}f} "
+                f"[{p['interval_95_low']:+.{digits}f}, {p['interval_95_high']:+.{digits}f}] "
                 f"(better on {p['better']} of {p['seeds']}, worse on {p['worse']})")
         rows.setdefault(p["strategy"], [p["strategy"], p["reference"]]).append(cell)
     return list(rows.values())
@@ -235,8 +280,43 @@ window.addEventListener('load', function () {
 </script>"""
 
 
-def write_page(runs, paired, strategies, figures, out, command):
-    per_run = [[r["strategy"], r["seed"]] + [f"{float(r[k]):.{d}f}" for k, _, d in METRICS] for r in runs]
+def stop_cause_rows(runs, strategies):
+    rows = []
+    for s in strategies:
+        mine = [r for r in runs if r["strategy"] == s and not r["error"]]
+        rows.append([s, sum(r["full_stops"] for r in mine)] + [sum(r["stops_by_cause"][k] for r in mine)
+                                                              for k, _ in STOP_CAUSES])
+    return rows
+
+
+def scale_tables(experiment):
+    """Per demand scale: the means, the seed-by-seed comparison and the stop causes."""
+    parts = []
+    strategies = experiment["strategies"]
+    for scale in experiment["demand_scales"]:
+        runs = [r for r in experiment["runs"] if r["demand_scale"] == scale]
+        paired = [p for p in experiment["paired"] if p["demand_scale"] == scale]
+        if len(experiment["demand_scales"]) > 1:
+            parts.append(f"<h2>Demand scale {scale:g}</h2>")
+        parts += [
+            "<h3>Mean ± spread per strategy (change against the first)</h3>",
+            table(["strategy", "runs"] + [h for _, h, _ in METRICS],
+                  [[s, n] + c for s, n, c in summary_rows(runs, strategies)]),
+            "<h3>Against the first, seed by seed (the same traffic): mean ± sd of the difference "
+            "[95 % bootstrap interval]</h3>",
+            table(["strategy", "against"] + [name for name, _ in PAIRED_FIGURES.values()], paired_rows(paired))
+            if paired else "<p>One strategy: no seed-by-seed comparison.</p>",
+            "<h3>What the full stops stopped for, all seeds (other lane passed: the most a lane choice could avoid)"
+            "</h3>",
+            table(["strategy", "full stops"] + [h for _, h in STOP_CAUSES], stop_cause_rows(runs, strategies)),
+        ]
+    return parts
+
+
+def write_page(experiment, figures, out, command):
+    runs = experiment["runs"]
+    per_run = [[r["strategy"], f"{r['demand_scale']:g}", r["seed"]] + [f"{float(r[k]):.{d}f}" for k, _, d in METRICS]
+               for r in runs]
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>vil experiment report</title>",
         "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}"
@@ -248,13 +328,9 @@ def write_page(runs, paired, strategies, figures, out, command):
         "MPGe from the fuel and battery energy measured on CAN (1 US gallon = 33.7 kWh); kWh (model): the same "
         "trajectory under the paper's two-parameter model.</p>",
         "<p id='figure-check' class='bad'>figures not checked (the page's script did not run)</p>",
-        "<h2>Mean ± spread per strategy (change against the first)</h2>",
-        table(["strategy", "runs"] + [h for _, h, _ in METRICS], [[s, n] + c for s, n, c in summary_rows(runs, strategies)]),
-        "<h2>Against the first, seed by seed (the same traffic): mean ± sd of the difference</h2>",
-        table(["strategy", "against"] + [name for name, _ in PAIRED_FIGURES.values()], paired_rows(paired))
-        if paired else "<p>No seed-by-seed comparison in experiment.json (one strategy, or written before it).</p>",
+    ] + scale_tables(experiment) + [
         "<h2>Per run</h2>",
-        table(["strategy", "seed"] + [h for _, h, _ in METRICS], per_run),
+        table(["strategy", "demand scale", "seed"] + [h for _, h, _ in METRICS], per_run),
     ]
     for name, caption in figures:
         parts.append(f"<h2>{html.escape(caption)}</h2><img src='{name}' alt='{html.escape(caption)}'>")
@@ -271,8 +347,11 @@ def main():
     a = p.parse_args()
     out = a.out or os.path.join(a.dir, "report")
     os.makedirs(out, exist_ok=True)
-    runs, paired = load_experiment(a.dir)
-    strategies = strategies_of(runs)
+    experiment = load_experiment(a.dir)
+    strategies = experiment["strategies"]
+    scales = experiment["demand_scales"]
+    shown = 1.0 if 1.0 in scales else scales[0]
+    runs = [r for r in experiment["runs"] if r["demand_scale"] == shown]
     medians = [(s, median_run(runs, s)) for s in strategies if median_run(runs, s) is not None]
     if not medians:
         fail(f"no run in {a.dir} has a trace")
@@ -290,7 +369,10 @@ def main():
     figure_over_distance(medians, runs, os.path.join(out, figures[3][0]), "energy_kwh", "energy [kWh]",
                          "cumulative energy measured on CAN", all_runs=True)
     figure_lanes(medians, os.path.join(out, figures[4][0]))
-    write_page(runs, paired, strategies, figures, out, a.command)
+    if len(scales) > 1:
+        figures.append(("demand.png", "(e) Against the first strategy, seed by seed, across the demand scales"))
+        figure_demand(experiment, os.path.join(out, figures[5][0]))
+    write_page(experiment, figures, out, a.command)
     print(f"report: {os.path.join(out, 'index.html')}")
 
 

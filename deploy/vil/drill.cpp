@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -33,6 +34,8 @@
 #include "supervisor.hpp"
 #include "three_computers.hpp"
 #include "udp_socket.hpp"
+#include "vil/artifacts/json_file.hpp"
+#include "vil/artifacts/twin_summary.hpp"
 #include "vil/can/can_bus.hpp"
 #include "vil/can/can_fault_injector.hpp"
 #include "vil/dds/cdr.hpp"
@@ -442,12 +445,11 @@ class DrillRun {
       return true;
     });
     o.gaps = sequence_gaps(std::move(streams));
-    std::ifstream summary(paths_.summary);
-    std::stringstream text;
-    text << summary.rdbuf();
-    std::smatch m;
-    const std::string t = text.str();
-    if (std::regex_search(t, m, std::regex("\"ego_collisions\":([0-9]+)"))) o.collisions = std::stoi(m[1]);
+    if (auto summary = artifacts::read_twin_summary(paths_.summary)) {
+      o.collisions = static_cast<int>(summary.value().ego_collisions);
+    } else {
+      spdlog::warn("drill {}: {}", spec_.name, summary.error().message);
+    }
     return o;
   }
 
@@ -497,18 +499,18 @@ std::string number(double v, int digits) {
   return v < 0 ? std::string("-") : o.str();
 }
 
-std::string verdict_json(const DrillSpec& d, const DrillVerdict& v) {
-  std::ostringstream o;
-  o << "{\"drill\":\"" << d.name << "\",\"passed\":" << (v.passed ? "true" : "false")
-    << ",\"speed_at_fault_mps\":" << v.speed_at_fault_mps << ",\"detection_s\":" << v.detection_s << ",\"state\":\""
-    << v.state_reached << "\",\"reason\":\"" << v.reason << "\",\"peak_decel_mps2\":" << v.peak_decel_mps2
-    << ",\"peak_jerk_mps3\":" << v.peak_jerk_mps3 << ",\"standstill_s\":" << v.standstill_s
-    << ",\"recovery_s\":" << v.recovery_s << ",\"failures\":[";
-  for (std::size_t i = 0; i < v.failures.size(); ++i) {
-    o << (i ? "," : "") << "\"" << std::regex_replace(v.failures[i], std::regex("\""), "'") << "\"";
-  }
-  o << "]}";
-  return o.str();
+nlohmann::json verdict_json(const DrillSpec& d, const DrillVerdict& v) {
+  return {{"drill", d.name},
+          {"passed", v.passed},
+          {"speed_at_fault_mps", v.speed_at_fault_mps},
+          {"detection_s", v.detection_s},
+          {"state", v.state_reached},
+          {"reason", v.reason},
+          {"peak_decel_mps2", v.peak_decel_mps2},
+          {"peak_jerk_mps3", v.peak_jerk_mps3},
+          {"standstill_s", v.standstill_s},
+          {"recovery_s", v.recovery_s},
+          {"failures", v.failures}};
 }
 
 void print_catalogue() {
@@ -548,7 +550,7 @@ int cmd_drill(const DrillArgs& args) {
     dir = mkdtemp(tmpl) != nullptr ? tmpl : "/tmp";
   }
   std::filesystem::create_directories(dir);
-  std::vector<std::string> lines;
+  auto verdicts = nlohmann::json::array();
   int failed = 0;
   for (const auto& [index, spec] : chosen) {
     spdlog::info("drill {}: {}", spec->name, spec->fault);
@@ -560,16 +562,16 @@ int cmd_drill(const DrillArgs& args) {
                  number(v.peak_decel_mps2, 2), number(v.peak_jerk_mps3, 2), number(v.standstill_s, 2),
                  v.recovery_s >= 0 ? "  recovery " + number(v.recovery_s, 2) + " s" : "");
     for (const auto& f : v.failures) spdlog::error("  {}: {}", spec->name, f);
-    lines.push_back(verdict_json(*spec, v));
+    verdicts.push_back(verdict_json(*spec, v));
     if (node::stop_requested()) break;
   }
   if (!args.json.empty()) {
-    std::ofstream out(args.json);
-    out << "[\n";
-    for (std::size_t i = 0; i < lines.size(); ++i) out << "  " << lines[i] << (i + 1 < lines.size() ? ",\n" : "\n");
-    out << "]\n";
+    if (auto ok = artifacts::write_json_file(args.json, verdicts); !ok) {
+      spdlog::error("drills: {}", ok.error().message);
+      failed += 1;
+    }
   }
-  spdlog::info("drills: {} of {} passed; recordings and logs in {}", lines.size() - failed, lines.size(), dir);
+  spdlog::info("drills: {} of {} passed; recordings and logs in {}", verdicts.size() - failed, verdicts.size(), dir);
   return failed == 0 ? 0 : 1;
 }
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <regex>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -17,12 +17,14 @@
 #include "cpu_slots.hpp"
 #include "cpu_split.hpp"
 #include "domain_pick.hpp"
+#include "experiment_table.hpp"
 #include "localization.h"
 #include "plan.h"
 #include "run_metrics.hpp"
 #include "spat.h"
 #include "supervisor.hpp"
 #include "vehicle.h"
+#include "vil/artifacts/twin_summary.hpp"
 #include "vil/dds/cdr.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
@@ -50,7 +52,8 @@ std::vector<int> held_by_running(const std::vector<int>& held_by_run, const std:
 struct RunPlan {
   std::string strategy;
   int seed = 0;
-  std::string stem;  // dir/strategy-seedN
+  double demand_scale = 1.0;
+  std::string stem;  // dir/strategy-seedN; at another demand scale, dir/strategy-scaleX-seedN
 };
 
 struct RunResult {
@@ -87,7 +90,7 @@ void add_signal_samples(const msg::Spat& m, double t, std::vector<SignalSample>&
 
 // What `vil report` draws, beside the recording: the ego at 10 Hz with its
 // energy so far, and every signal's phase intervals.
-void write_run_trace(const std::string& stem, const MetricsInputs& in, const std::vector<SignalSample>& signals) {
+void write_run_trace(const std::string& stem, const MetricsInputs& in) {
   std::ofstream trace(stem + ".trace.csv");
   trace << "t_s,s_m,speed_mps,lane_index,energy_kwh\n" << std::setprecision(10);
   for (const auto& p : run_trace(in, 0.1)) {
@@ -95,7 +98,7 @@ void write_run_trace(const std::string& stem, const MetricsInputs& in, const std
   }
   std::ofstream phases(stem + ".signals.csv");
   phases << "signal,stop_line_s_m,phase,start_s,end_s\n" << std::setprecision(10);
-  for (const auto& i : signal_intervals(signals)) {
+  for (const auto& i : in.signals) {
     phases << i.signal << ',' << i.stop_line_s_m << ',' << i.phase << ',' << i.start_s << ',' << i.end_s << '\n';
   }
 }
@@ -120,6 +123,7 @@ void read_run(RunResult& r) {
   MetricsInputs in;
   std::vector<std::pair<double, double>> torque_at;  // t, wheel torque request
   std::vector<SignalSample> signals;
+  std::map<std::string, int> vehicle_ids;
   const auto status = reader.value()->for_each("", [&](const recording::RecordedSample& s) {
     const double t = seconds(s.source_stamp_ns);
     if (s.topic == dds::topic::kLocalization) {
@@ -146,7 +150,10 @@ void read_run(RunResult& r) {
     } else if (s.topic == dds::topic::kWorldVehicles) {
       msg::WorldVehicles m;
       if (dds::from_cdr(s.data, m)) {
-        for (const auto& v : m.vehicles()) in.neighbours.push_back({t, v.s_m(), v.length_m(), v.lane_index()});
+        for (const auto& v : m.vehicles()) {
+          const int id = vehicle_ids.emplace(v.id(), static_cast<int>(vehicle_ids.size())).first->second;
+          in.neighbours.push_back({t, v.s_m(), v.length_m(), v.lane_index(), v.speed_mps(), id});
+        }
       }
     }
     return true;
@@ -160,32 +167,41 @@ void read_run(RunResult& r) {
     while (k + 1 < in.ego.size() && in.ego[k + 1].t_s <= t) ++k;
     if (!in.ego.empty()) in.torque.push_back({t, torque, in.ego[k].speed_mps});
   }
+  in.signals = signal_intervals(signals);
   r.metrics = compute_run_metrics(in);
-  write_run_trace(r.plan.stem, in, signals);
-  std::ifstream summary(r.plan.stem + ".json");
-  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
-  std::smatch m;
-  if (std::regex_search(text, m, std::regex("\"ego_collisions\":([0-9]+)"))) r.ego_collisions = std::stoi(m[1]);
-  r.route_complete = text.find("\"route_complete\":true") != std::string::npos;
+  write_run_trace(r.plan.stem, in);
+  if (auto summary = artifacts::read_twin_summary(r.plan.stem + ".json")) {
+    r.ego_collisions = static_cast<int>(summary.value().ego_collisions);
+    r.route_complete = summary.value().route_complete;
+  } else if (r.error.empty()) {
+    r.error = summary.error().message;
+  }
   read_cpu_split(r);
+}
+
+// The runs of one strategy at one demand scale that were measured (a failed run has no figures).
+std::vector<const RunResult*> measured(const std::vector<RunResult>& runs, const std::string& strategy, double scale) {
+  std::vector<const RunResult*> out;
+  for (const auto& r : runs) {
+    if (r.plan.strategy == strategy && r.plan.demand_scale == scale && r.error.empty()) out.push_back(&r);
+  }
+  return out;
 }
 
 struct Spread {
   double mean = 0.0, sd = 0.0;
-  std::size_t runs = 0;  // the runs measured: a failed run has no figures
+  std::size_t runs = 0;
 };
 
 template <class F>
-Spread spread(const std::vector<RunResult>& runs, const std::string& strategy, F value) {
-  std::vector<double> v;
-  for (const auto& r : runs) {
-    if (r.plan.strategy == strategy && r.error.empty()) v.push_back(value(r));
-  }
+Spread spread(const std::vector<const RunResult*>& runs, F value) {
   Spread s;
-  s.runs = v.size();
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x / static_cast<double>(v.size());
-  for (double x : v) s.sd += (x - s.mean) * (x - s.mean) / static_cast<double>(v.size() > 1 ? v.size() - 1 : 1);
+  s.runs = runs.size();
+  if (runs.empty()) return s;
+  for (const auto* r : runs) s.mean += value(*r) / static_cast<double>(runs.size());
+  for (const auto* r : runs) {
+    s.sd += (value(*r) - s.mean) * (value(*r) - s.mean) / static_cast<double>(runs.size() > 1 ? runs.size() - 1 : 1);
+  }
   s.sd = std::sqrt(s.sd);
   return s;
 }
@@ -198,6 +214,13 @@ std::string fixed(double v, int digits) {
 
 std::string signed_fixed(double v, int digits) {
   return (v >= 0.0 ? "+" : "") + fixed(v, digits);
+}
+
+// A demand scale as the run folders and the table name it: 0.6, 1.
+std::string scale_text(double scale) {
+  std::ostringstream o;
+  o << scale;
+  return o.str();
 }
 
 // Where the experiment's CPU went, summed over its runs.
@@ -220,7 +243,7 @@ void print_cpu_split(const std::vector<RunResult>& runs) {
   std::cout << "\n";
 }
 
-void print_table(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
+void print_run_rows(const std::vector<RunResult>& runs, double scale) {
   std::cout << "\n"
             << std::left << std::setw(14) << "strategy" << std::right << std::setw(5) << "seed" << std::setw(8)
             << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7) << "stops"
@@ -229,6 +252,7 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
             << std::setw(7) << "coll." << std::setw(7) << "f-safe" << std::setw(9) << "complete"
             << "\n";
   for (const auto& r : runs) {
+    if (r.plan.demand_scale != scale) continue;
     const auto& m = r.metrics;
     std::cout << std::left << std::setw(14) << r.plan.strategy << std::right << std::setw(5) << r.plan.seed;
     if (!r.error.empty()) {
@@ -243,31 +267,57 @@ void print_table(const std::vector<RunResult>& runs, const std::vector<std::stri
               << (m.min_gap_m < 0 ? std::string("-") : fixed(m.min_gap_m, 1)) << std::setw(7) << r.ego_collisions
               << std::setw(7) << m.failsafe_activations << std::setw(9) << (r.route_complete ? "yes" : "no") << "\n";
   }
+}
+
+void print_means(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies, double scale) {
   std::cout << "\nmean ± sd\n";
-  const auto& base = strategies.front();
   const auto mpge = [](const RunResult& r) { return r.metrics.mpge; };
   const auto stops = [](const RunResult& r) { return static_cast<double>(r.metrics.full_stops); };
   const auto time = [](const RunResult& r) { return r.metrics.travel_time_s; };
   const auto kwh = [](const RunResult& r) { return r.metrics.energy_kwh; };
   const auto starts = [](const RunResult& r) { return static_cast<double>(r.metrics.engine_starts); };
+  const auto& base = strategies.front();
+  const auto base_runs = measured(runs, base, scale);
   for (const auto& s : strategies) {
-    const auto a = spread(runs, s, mpge), b = spread(runs, s, stops), c = spread(runs, s, time),
-               d = spread(runs, s, kwh), e = spread(runs, s, starts);
-    if (a.runs == 0) {
+    const auto mine = measured(runs, s, scale);
+    if (mine.empty()) {
       std::cout << std::left << std::setw(14) << s << std::right << " no run measured\n";
       continue;
     }
+    const auto a = spread(mine, mpge), b = spread(mine, stops), c = spread(mine, time), d = spread(mine, kwh),
+               e = spread(mine, starts);
     std::cout << std::left << std::setw(14) << s << std::right << " MPGe " << fixed(a.mean, 1) << " ± "
               << fixed(a.sd, 1) << "   kWh " << fixed(d.mean, 3) << " ± " << fixed(d.sd, 3) << "   stops "
               << fixed(b.mean, 1) << " ± " << fixed(b.sd, 1) << "   time " << fixed(c.mean, 0) << " ± "
               << fixed(c.sd, 0) << " s   engine starts " << fixed(e.mean, 0) << " ± " << fixed(e.sd, 0) << " ("
               << a.runs << " runs)";
-    if (s != base && spread(runs, base, mpge).runs > 0) {
+    if (s != base && !base_runs.empty()) {
       const auto pct = [](double x, double ref) { return signed_fixed(ref != 0.0 ? 100.0 * (x - ref) / ref : 0.0, 1); };
-      std::cout << "   vs " << base << ": MPGe " << pct(a.mean, spread(runs, base, mpge).mean) << " %, stops "
-                << pct(b.mean, spread(runs, base, stops).mean) << " %, time "
-                << pct(c.mean, spread(runs, base, time).mean) << " %";
+      std::cout << "   vs " << base << ": MPGe " << pct(a.mean, spread(base_runs, mpge).mean) << " %, stops "
+                << pct(b.mean, spread(base_runs, stops).mean) << " %, time "
+                << pct(c.mean, spread(base_runs, time).mean) << " %";
     }
+    std::cout << "\n";
+  }
+}
+
+// What the full stops of each strategy stopped for, summed over its seeds.
+void print_stop_causes(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies, double scale) {
+  std::cout << "\nfull stops by cause, all seeds (\"other lane passed\": the most a lane choice could avoid)\n"
+            << std::left << std::setw(14) << "strategy" << std::right << std::setw(7) << "stops";
+  for (std::size_t c = 0; c < kStopCauseCount; ++c) {
+    std::cout << std::setw(24) << stop_cause_name(static_cast<StopCause>(c));
+  }
+  std::cout << "\n";
+  for (const auto& s : strategies) {
+    std::array<int, kStopCauseCount> total{};
+    int stops = 0;
+    for (const auto* r : measured(runs, s, scale)) {
+      stops += r->metrics.full_stops;
+      for (std::size_t c = 0; c < kStopCauseCount; ++c) total[c] += r->metrics.stops_by_cause[c];
+    }
+    std::cout << std::left << std::setw(14) << s << std::right << std::setw(7) << stops;
+    for (int n : total) std::cout << std::setw(24) << n;
     std::cout << "\n";
   }
 }
@@ -286,95 +336,108 @@ constexpr PairedFigure kPairedFigures[] = {
     {"travel_time_s", "s", [](const RunResult& r) { return r.metrics.travel_time_s; }, 0, false},
 };
 
-std::vector<SeedFigure> seed_figures(const std::vector<RunResult>& runs, const std::string& strategy,
+std::vector<SeedFigure> seed_figures(const std::vector<RunResult>& runs, const std::string& strategy, double scale,
                                      const PairedFigure& f) {
   std::vector<SeedFigure> out;
-  for (const auto& r : runs) {
-    if (r.plan.strategy == strategy && r.error.empty()) out.push_back({r.plan.seed, f.value(r)});
-  }
+  for (const auto* r : measured(runs, strategy, scale)) out.push_back({r->plan.seed, f.value(*r)});
   return out;
 }
 
 PairedChange paired(const std::vector<RunResult>& runs, const std::string& reference, const std::string& strategy,
-                    const PairedFigure& f) {
+                    double scale, const PairedFigure& f) {
   // Within half the printed digit is the same figure.
   const double same_within = 0.5 * std::pow(10.0, -f.digits);
-  return paired_change(seed_figures(runs, reference, f), seed_figures(runs, strategy, f), f.higher_is_better,
-                       same_within);
+  return paired_change(seed_figures(runs, reference, scale, f), seed_figures(runs, strategy, scale, f),
+                       f.higher_is_better, same_within);
 }
 
 // Each strategy against the first on the same seeds: the spread of the
 // per-seed differences is what the traffic leaves of the comparison, which
 // the spreads of the means above mix with the seeds' own differences.
-void print_paired(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
+void print_paired(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies, double scale) {
   const auto& base = strategies.front();
   if (strategies.size() < 2) return;
-  std::cout << "\nagainst " << base << " seed by seed (the same traffic): mean ± sd of the difference\n";
+  std::cout << "\nagainst " << base
+            << " seed by seed (the same traffic): mean ± sd of the difference [95 % bootstrap interval]\n";
   for (std::size_t k = 1; k < strategies.size(); ++k) {
     std::cout << std::left << std::setw(14) << strategies[k] << std::right;
     for (const auto& f : kPairedFigures) {
-      const auto c = paired(runs, base, strategies[k], f);
+      const auto c = paired(runs, base, strategies[k], scale, f);
       if (c.seeds == 0) {
         std::cout << " no seed measured in both";
         break;
       }
-      std::cout << "  " << signed_fixed(c.mean, f.digits) << " ± " << fixed(c.sd, f.digits) << " " << f.unit
-                << " (better on " << c.better << " of " << c.seeds << ", worse on " << c.worse << ")";
+      std::cout << "  " << signed_fixed(c.mean, f.digits) << " ± " << fixed(c.sd, f.digits) << " " << f.unit << " ["
+                << signed_fixed(c.interval_95_low, f.digits) << ", " << signed_fixed(c.interval_95_high, f.digits)
+                << "] (better on " << c.better << " of " << c.seeds << ", worse on " << c.worse << ")";
     }
     std::cout << "\n";
   }
 }
 
-std::string paired_json(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies) {
-  std::ostringstream out;
-  out << '[';
-  const char* sep = "";
-  for (std::size_t k = 1; k < strategies.size(); ++k) {
-    for (const auto& f : kPairedFigures) {
-      const auto c = paired(runs, strategies.front(), strategies[k], f);
-      out << sep << "{\"strategy\":\"" << strategies[k] << "\",\"reference\":\"" << strategies.front()
-          << "\",\"figure\":\"" << f.name << "\",\"seeds\":" << c.seeds << ",\"mean\":" << c.mean << ",\"sd\":" << c.sd
-          << ",\"better\":" << c.better << ",\"worse\":" << c.worse << '}';
-      sep = ",";
+void print_results(const std::vector<RunResult>& runs, const ExperimentArgs& args) {
+  for (double scale : args.demand_scales) {
+    if (args.demand_scales.size() > 1) std::cout << "\n=== demand scale " << scale_text(scale) << " ===\n";
+    print_run_rows(runs, scale);
+    print_means(runs, args.strategies, scale);
+    print_paired(runs, args.strategies, scale);
+    print_stop_causes(runs, args.strategies, scale);
+  }
+}
+
+RunRecord run_record(const RunResult& r) {
+  const auto& m = r.metrics;
+  RunRecord o;
+  o.strategy = r.plan.strategy;
+  o.seed = r.plan.seed;
+  o.demand_scale = r.plan.demand_scale;
+  o.stem = std::filesystem::path(r.plan.stem).filename().string();
+  o.exit_code = r.exit_code;
+  o.wall_s = r.wall_s;
+  o.mpge = m.mpge;
+  o.energy_kwh = m.energy_kwh;
+  o.model_energy_kwh = m.model_energy_kwh;
+  o.engine_starts = m.engine_starts;
+  o.full_stops = m.full_stops;
+  o.travel_time_s = m.travel_time_s;
+  o.distance_m = m.distance_m;
+  o.lane_changes = m.lane_changes;
+  o.min_gap_m = m.min_gap_m;
+  o.min_gap_ahead_m = m.min_gap_ahead_m;
+  o.ego_collisions = r.ego_collisions;
+  o.failsafe_activations = m.failsafe_activations;
+  o.lane_change_failures = m.lane_change_failures;
+  o.emergency_stop_plans = m.emergency_stop_plans;
+  for (std::size_t c = 0; c < kStopCauseCount; ++c) {
+    o.stops_by_cause[stop_cause_key(static_cast<StopCause>(c))] = m.stops_by_cause[c];
+  }
+  for (std::size_t i = 0; i < m.stops.size(); ++i) {
+    const auto& e = m.stops[i];
+    const auto& f = m.stop_findings[i];
+    o.stops.push_back({e.t_s, e.s_m, e.lane_index, stop_cause_name(f.cause), f.signal, f.phase, f.own_lane_ahead,
+                       f.other_lane_passed, f.green_in_s});
+  }
+  for (const auto& e : m.lane_change_points) o.lane_change_points.push_back({e.t_s, e.s_m, e.lane_index});
+  o.route_complete = r.route_complete;
+  o.error = r.error;
+  return o;
+}
+
+ExperimentTable experiment_table(const std::vector<RunResult>& runs, const ExperimentArgs& args) {
+  ExperimentTable t;
+  t.strategies = args.strategies;
+  t.demand_scales = args.demand_scales;
+  for (const auto& r : runs) t.runs.push_back(run_record(r));
+  for (double scale : args.demand_scales) {
+    for (std::size_t k = 1; k < args.strategies.size(); ++k) {
+      for (const auto& f : kPairedFigures) {
+        const auto c = paired(runs, args.strategies.front(), args.strategies[k], scale, f);
+        t.paired.push_back({args.strategies[k], args.strategies.front(), f.name, scale, c.seeds, c.mean, c.sd,
+                            c.interval_95_low, c.interval_95_high, c.better, c.worse});
+      }
     }
   }
-  out << ']';
-  return out.str();
-}
-
-std::string events_json(const std::vector<RouteEvent>& events) {
-  std::ostringstream out;
-  out << '[';
-  for (std::size_t i = 0; i < events.size(); ++i) {
-    out << (i ? "," : "") << "{\"t_s\":" << fixed(events[i].t_s, 2) << ",\"s_m\":" << fixed(events[i].s_m, 2)
-        << ",\"lane_index\":" << events[i].lane_index << '}';
-  }
-  out << ']';
-  return out.str();
-}
-
-void write_json(const std::string& path, const std::vector<RunResult>& runs,
-                const std::vector<std::string>& strategies) {
-  std::ofstream out(path);
-  out << "{\"runs\":[";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& r = runs[i];
-    const auto& m = r.metrics;
-    out << (i ? "," : "") << "{\"strategy\":\"" << r.plan.strategy << "\",\"seed\":" << r.plan.seed
-        << ",\"exit_code\":" << r.exit_code << ",\"wall_s\":" << fixed(r.wall_s, 1) << ",\"mpge\":" << m.mpge
-        << ",\"energy_kwh\":" << m.energy_kwh << ",\"model_energy_kwh\":" << m.model_energy_kwh
-        << ",\"engine_starts\":" << m.engine_starts << ",\"full_stops\":" << m.full_stops
-        << ",\"travel_time_s\":" << m.travel_time_s << ",\"distance_m\":" << m.distance_m
-        << ",\"lane_changes\":" << m.lane_changes << ",\"min_gap_m\":" << m.min_gap_m
-        << ",\"min_gap_ahead_m\":" << m.min_gap_ahead_m << ",\"ego_collisions\":" << r.ego_collisions
-        << ",\"failsafe_activations\":" << m.failsafe_activations
-        << ",\"lane_change_failures\":" << m.lane_change_failures
-        << ",\"emergency_stop_plans\":" << m.emergency_stop_plans << ",\"stops\":" << events_json(m.stops)
-        << ",\"lane_change_points\":" << events_json(m.lane_change_points)
-        << ",\"route_complete\":" << (r.route_complete ? "true" : "false") << ",\"recording\":\"" << r.plan.stem
-        << ".db\",\"error\":\"" << r.error << "\"}";
-  }
-  out << "],\"paired\":" << paired_json(runs, strategies) << "}\n";
+  return t;
 }
 
 std::string default_dir() {
@@ -397,6 +460,10 @@ std::string command_line(const ExperimentArgs& a) {
                   " --strategies ";
   for (std::size_t i = 0; i < a.strategies.size(); ++i) c += (i ? "," : "") + a.strategies[i];
   if (!a.scenario.empty()) c += " --scenario " + a.scenario;
+  if (a.demand_scales != std::vector<double>{1.0}) {
+    c += " --demand-scale ";
+    for (std::size_t i = 0; i < a.demand_scales.size(); ++i) c += (i ? "," : "") + scale_text(a.demand_scales[i]);
+  }
   return c;
 }
 
@@ -455,6 +522,7 @@ std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p, 
                              std::to_string(domain)};
   if (!args.scenario.empty()) a.insert(a.end(), {"--scenario", args.scenario});
   if (!args.planner_config.empty()) a.insert(a.end(), {"--planner-config", args.planner_config});
+  if (p.demand_scale != 1.0) a.insert(a.end(), {"--demand-scale", scale_text(p.demand_scale)});
   return a;
 }
 
@@ -476,10 +544,13 @@ namespace {
 
 std::vector<RunPlan> plan_runs(const ExperimentArgs& args, const std::string& dir) {
   std::vector<RunPlan> plans;
-  for (const auto& s : args.strategies) {
-    for (int k = 0; k < args.runs; ++k) {
-      const int seed = args.first_seed + k;
-      plans.push_back({s, seed, dir + "/" + s + "-seed" + std::to_string(seed)});
+  for (double scale : args.demand_scales) {
+    const std::string tag = scale == 1.0 ? "" : "-scale" + scale_text(scale);
+    for (const auto& s : args.strategies) {
+      for (int k = 0; k < args.runs; ++k) {
+        const int seed = args.first_seed + k;
+        plans.push_back({s, seed, scale, dir + "/" + s + tag + "-seed" + std::to_string(seed)});
+      }
     }
   }
   return plans;
@@ -487,10 +558,17 @@ std::vector<RunPlan> plan_runs(const ExperimentArgs& args, const std::string& di
 
 // The table, the JSON and the report of measured runs; 0 when every run was measured.
 int publish_results(const ExperimentArgs& args, const std::string& dir, const std::vector<RunResult>& results) {
-  if (!args.json.empty()) write_json(args.json, results, args.strategies);
-  write_json(dir + "/experiment.json", results, args.strategies);
+  const auto table = experiment_table(results, args);
+  bool written = true;
+  for (const auto& path : {args.json, dir + "/experiment.json"}) {
+    if (path.empty()) continue;
+    if (auto ok = write_experiment_table(path, table); !ok) {
+      spdlog::error("experiment: {}", ok.error().message);
+      written = false;
+    }
+  }
   const bool ok = std::all_of(results.begin(), results.end(), [](const RunResult& r) { return r.error.empty(); });
-  return ok && write_report(args, dir) ? 0 : 1;
+  return ok && written && write_report(args, dir) ? 0 : 1;
 }
 
 int measure_recorded_runs(const ExperimentArgs& args, const std::string& dir, const std::vector<RunPlan>& plans) {
@@ -500,8 +578,7 @@ int measure_recorded_runs(const ExperimentArgs& args, const std::string& dir, co
     results[i].exit_code = 0;
     read_run(results[i]);
   }
-  print_table(results, args.strategies);
-  print_paired(results, args.strategies);
+  print_results(results, args);
   return publish_results(args, dir, results);
 }
 
@@ -556,7 +633,7 @@ class RunBatch {
       r.exit_code = child.exit_code;
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[k]).count();
       read_run(r);
-      if (r.exit_code != 0 && r.error.empty()) r.error = "vil run: " + child.how + " (see " + r.plan.stem + ".log)";
+      if (r.exit_code != 0) r.error = "vil run: " + child.how + " (see " + r.plan.stem + ".log)";
       print_run_ended(++done_, plans_.size(), r);
     }
     if (run_ended) widen_the_last_runs();
@@ -650,7 +727,10 @@ int cmd_experiment(const ExperimentArgs& args) {
   }
   if (!keep_planner_config(args, dir)) return 2;
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
-            << " strategies), " << args.jobs << " at a time, into " << dir << std::endl;
+            << " strategies"
+            << (args.demand_scales.size() > 1 ? " × " + std::to_string(args.demand_scales.size()) + " demand scales"
+                                              : "")
+            << "), " << args.jobs << " at a time, into " << dir << std::endl;
   const auto t0 = std::chrono::steady_clock::now();
   RunBatch batch(args, plans, domain_count);
   while (!batch.finished() && !node::stop_requested()) {
@@ -662,8 +742,7 @@ int cmd_experiment(const ExperimentArgs& args) {
     batch.stop();
     return 130;
   }
-  print_table(batch.results(), args.strategies);
-  print_paired(batch.results(), args.strategies);
+  print_results(batch.results(), args);
   print_cpu_split(batch.results());
   print_wall_time(batch.results(), t0);
   return publish_results(args, dir, batch.results());

@@ -4,7 +4,8 @@
 // traffic seeds (each run a `vil run` in lockstep with a recording and the
 // twin's summary), the figures of every run are computed from its recording,
 // and the table per run, the mean and spread per strategy, and the change of
-// each strategy against the baseline are printed (and written as JSON).
+// each strategy against the baseline are printed (and written as JSON), at
+// each demand scale asked for.
 
 #include <string>
 #include <vector>
@@ -17,11 +18,12 @@ struct ExperimentArgs {
   int runs = 4;
   int first_seed = 1;
   std::vector<std::string> strategies = {"baseline", "proposed"};
-  std::string dir;          // recordings, summaries and logs; empty: build/runs/experiment-<time>
-  std::string json;         // also write the table here
-  int jobs = 2;             // runs at once
-  bool cpu_per_run = true;  // each of the `jobs` runs on CPUs of its own (cpus_of_slot)
-  int first_domain = 150;   // runs take free domains of first_domain to first_domain + 79
+  std::vector<double> demand_scales = {1.0};  // SUMO's scale of the scenario's demand; every strategy at each
+  std::string dir;                            // recordings, summaries and logs; empty: build/runs/experiment-<time>
+  std::string json;                           // also write the table here
+  int jobs = 2;                               // runs at once
+  bool cpu_per_run = true;                    // each of the `jobs` runs on CPUs of its own (cpus_of_slot)
+  int first_domain = 150;                     // runs take free domains of first_domain to first_domain + 79
   double duration_s = 1500.0;
   bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
   std::string report;         // the HTML report's folder; empty: DIR/report

@@ -1,5 +1,8 @@
 #include "experiment_config.hpp"
 
+#include <algorithm>
+#include <sstream>
+
 #include "domain_pick.hpp"
 
 namespace vil::front {
@@ -11,6 +14,20 @@ constexpr int kMaxJobs = 16;
 
 }  // namespace
 
+core::Status demand_scales_valid(const std::vector<double>& scales) {
+  if (scales.empty())
+    return core::make_error("the list is empty; name at least one scale (1 is the scenario's demand)");
+  for (std::size_t i = 0; i < scales.size(); ++i) {
+    if (std::find(scales.begin(), scales.begin() + static_cast<std::ptrdiff_t>(i), scales[i]) !=
+        scales.begin() + static_cast<std::ptrdiff_t>(i)) {
+      std::ostringstream scale;
+      scale << scales[i];
+      return core::make_error("scale " + scale.str() + " is listed twice");
+    }
+  }
+  return core::Ok{};
+}
+
 core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& args) {
   auto e = file.section("experiment");
   args.runs = static_cast<int>(e.integer("runs", 1, kMaxSeeds));
@@ -21,6 +38,7 @@ core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& 
   args.first_domain = static_cast<int>(e.integer("first_domain", 0, kLastDdsDomain));
   args.scenario = e.text("scenario");
   args.planner_config = e.text("planner_config");
+  args.demand_scales = e.number_list("demand_scale", twin::kMinDemandScale, twin::kMaxDemandScale);
   const bool listed = e.has("strategies");
   const auto strategies = e.choice_list("strategies", kExperimentStrategies);
   auto status = file.finish();
@@ -31,6 +49,10 @@ core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& 
         ": invalid configuration:\n  - key 'experiment.strategies': the list is empty; name at least one");
   }
   args.strategies = strategies;
+  if (auto ok = demand_scales_valid(args.demand_scales); !ok) {
+    return core::make_error(file.origin() +
+                            ": invalid configuration:\n  - key 'experiment.demand_scale': " + ok.error().message);
+  }
   return status;
 }
 

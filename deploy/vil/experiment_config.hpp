@@ -4,15 +4,20 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "experiment.hpp"
 #include "vil/config/config_reader.hpp"
 #include "vil/core/result.hpp"
+#include "vil/twin/scenario.hpp"
 
 namespace vil::front {
 
 // The strategies `vil experiment` can run (`vil-planner --strategy`).
 inline const std::set<std::string> kExperimentStrategies = {"baseline", "proposed", "selector_only", "energy_only"};
+
+// A list of demand scales to run: not empty, none twice.
+core::Status demand_scales_valid(const std::vector<double>& scales);
 
 // Reads the `experiment` section into `args` (each key of the file; the
 // folders, the JSON path and the report stay as they are). Every bad key is

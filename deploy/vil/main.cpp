@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "actuator.h"
@@ -50,6 +51,7 @@ struct RunArgs {
   std::string record;
   std::string record_exclude;  // topics the recorder leaves out, comma-separated
   std::int64_t seed = -1;
+  double demand_scale = -1.0;  // negative: as configured
   int domain = -1;
   double discovery_timeout_s = 20.0;
   std::string vehicle;  // empty: as configured
@@ -101,6 +103,11 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
       if (a.seed >= 0) {
         s.args.insert(s.args.end(), {"--seed", std::to_string(a.seed)});
       }
+      if (a.demand_scale >= 0.0) {
+        std::ostringstream scale;
+        scale << a.demand_scale;
+        s.args.insert(s.args.end(), {"--demand-scale", scale.str()});
+      }
       if (!a.summary.empty()) {
         s.args.insert(s.args.end(), {"--summary", a.summary});
       }
@@ -141,6 +148,12 @@ vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::str
   if (given("--runs")) e.runs = flags.runs;
   if (given("--first-seed")) e.first_seed = flags.first_seed;
   if (given("--strategies")) e.strategies = flags.strategies;
+  if (given("--demand-scale")) {
+    if (auto ok = vil::front::demand_scales_valid(flags.demand_scales); !ok) {
+      return vil::core::make_error("--demand-scale: " + ok.error().message);
+    }
+    e.demand_scales = flags.demand_scales;
+  }
   if (given("--scenario")) e.scenario = flags.scenario;
   if (given("--planner-config")) e.planner_config = flags.planner_config;
   if (given("--jobs")) e.jobs = flags.jobs;
@@ -547,6 +560,8 @@ void add_run_command(CLI::App& app, Commands& c) {
   run_cmd->add_option("--record-exclude", run.record_exclude,
                       "topics --record leaves out, comma-separated (for example clock/tick,clock/ack)");
   run_cmd->add_option("--seed", run.seed, "traffic seed")->check(vil::node::non_negative_number());
+  run_cmd->add_option("--demand-scale", run.demand_scale, "SUMO's scale of the scenario's demand (default: the twin's)")
+      ->check(CLI::Range(vil::twin::kMinDemandScale, vil::twin::kMaxDemandScale));
   run_cmd->add_option("--summary", run.summary, "write the twin's SUMO summary (collisions, ego trip) as JSON");
   run_cmd->add_option("--sumo-binary", run.sumo_binary,
                       "run SUMO as its own process over libtraci: sumo, or sumo-gui to watch the run");
@@ -619,6 +634,12 @@ void add_experiment_and_report_commands(CLI::App& app, Commands& c) {
   exp_cmd->add_option("--strategies", exp.strategies, "the first is the reference for the improvement")
       ->delimiter(',')
       ->check(CLI::IsMember(vil::front::kExperimentStrategies));
+  exp_cmd
+      ->add_option("--demand-scale", exp.demand_scales,
+                   "run every strategy at each of these scales of the scenario's demand (SUMO's --scale), "
+                   "for example 0.4,0.6,0.8,1")
+      ->delimiter(',')
+      ->check(CLI::Range(vil::twin::kMinDemandScale, vil::twin::kMaxDemandScale));
   exp_cmd->add_option("--scenario", exp.scenario, "scenario YAML (default: the twin's configured scenario)");
   exp_cmd->add_option("--planner-config", exp.planner_config,
                       "the planner YAML of every run: its strategy weights (default: config/planner.yaml)");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <tuple>
 #include <utility>
 
@@ -11,20 +12,23 @@ namespace vil::front {
 namespace {
 
 constexpr double kJoulesPerKwh = 3.6e6;
-constexpr double kLaneHoldS = 1.0;  // a lane counts as changed once the ego has been in the new one this long
+constexpr double kLaneHoldS = 1.0;
+constexpr std::uint64_t kBootstrapSeed =
+    20'130'601;  // a lane counts as changed once the ego has been in the new one this long
 
-std::vector<RouteEvent> full_stops(const std::vector<EgoSample>& ego) {
-  std::vector<RouteEvent> stops;
+std::vector<FullStop> full_stops(const std::vector<EgoSample>& ego) {
+  std::vector<FullStop> stops;
   const EgoSample* slow_since = nullptr;
   bool counted = false;
   for (const auto& e : ego) {
     if (e.speed_mps < kStopSpeedMps) {
       slow_since = slow_since == nullptr ? &e : slow_since;
       if (!counted && e.t_s - slow_since->t_s >= kStopMinS) {
-        stops.push_back({slow_since->t_s, e.s_m, e.lane_index});
+        stops.push_back({slow_since->t_s, ego.back().t_s, e.s_m, e.lane_index});
         counted = true;
       }
     } else {
+      if (counted) stops.back().end_s = e.t_s;
       slow_since = nullptr;
       counted = false;
     }
@@ -111,7 +115,10 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
     m.distance_m = in.ego.back().s_m - in.ego.front().s_m;
     m.travel_time_s = in.ego.back().t_s - in.ego.front().t_s;
   }
-  m.stops = full_stops(in.ego);
+  const auto stops = full_stops(in.ego);
+  for (const auto& f : stops) m.stops.push_back({f.t_s, f.s_m, f.lane_index});
+  m.stop_findings = classify_stops(stops, {in.signals, in.neighbours});
+  m.stops_by_cause = count_by_cause(m.stop_findings);
   m.lane_change_points = lane_changes(in.ego);
   m.full_stops = static_cast<int>(m.stops.size());
   m.lane_changes = static_cast<int>(m.lane_change_points.size());
@@ -184,7 +191,25 @@ PairedChange paired_change(const std::vector<SeedFigure>& reference, const std::
     for (double d : differences) c.sd += (d - c.mean) * (d - c.mean) / static_cast<double>(c.seeds - 1);
     c.sd = std::sqrt(c.sd);
   }
+  std::tie(c.interval_95_low, c.interval_95_high) = bootstrap_interval_95(differences);
   return c;
+}
+
+std::pair<double, double> bootstrap_interval_95(const std::vector<double>& values, int resamples) {
+  if (values.empty() || resamples < 1) return {0.0, 0.0};
+  std::mt19937_64 draw(kBootstrapSeed);
+  std::uniform_int_distribution<std::size_t> pick(0, values.size() - 1);
+  std::vector<double> means(static_cast<std::size_t>(resamples));
+  for (auto& mean : means) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < values.size(); ++k) sum += values[pick(draw)];
+    mean = sum / static_cast<double>(values.size());
+  }
+  std::sort(means.begin(), means.end());
+  const auto at = [&](double q) {
+    return means[static_cast<std::size_t>(std::lround(q * static_cast<double>(means.size() - 1)))];
+  };
+  return {at(0.025), at(0.975)};
 }
 
 }  // namespace vil::front

@@ -6,21 +6,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "run_samples.hpp"
+#include "stop_causes.hpp"
 
 namespace vil::front {
 
-// A full stop: speed below kStopSpeedMps for at least kStopMinS.
-constexpr double kStopSpeedMps = 0.5;
-constexpr double kStopMinS = 1.0;
 // One US gallon of gasoline equivalent (the EPA's MPGe).
 constexpr double kGallonEquivalentKwh = 33.7;
 constexpr double kMetersPerMile = 1609.344;
-
-struct EgoSample {
-  double t_s = 0.0, s_m = 0.0, speed_mps = 0.0;
-  int lane_index = 0;
-};
 
 struct EnergySample {
   double t_s = 0.0;
@@ -29,11 +25,6 @@ struct EnergySample {
 
 struct TorqueSample {  // for the paper's two-parameter energy model
   double t_s = 0.0, wheel_torque_nm = 0.0, speed_mps = 0.0;
-};
-
-struct NeighbourSample {  // a surrounding vehicle at time t_s, route frame
-  double t_s = 0.0, s_m = 0.0, length_m = 0.0;
-  int lane_index = 0;
 };
 
 struct PlanSample {                 // one published trajectory: which planner made it
@@ -65,6 +56,8 @@ struct RunMetrics {
   // fuel of its own; an electric launch or glide burns none).
   int engine_starts = 0;
   std::vector<RouteEvent> stops, lane_change_points;
+  std::vector<StopFinding> stop_findings;  // what each of `stops` stopped for
+  std::array<int, kStopCauseCount> stops_by_cause{};
 };
 
 struct MetricsInputs {
@@ -72,7 +65,8 @@ struct MetricsInputs {
   std::vector<EnergySample> energy;  // in time order
   std::vector<TorqueSample> torque;  // in time order
   std::vector<NeighbourSample> neighbours;
-  std::vector<bool> failsafe;  // actuator state samples: true while FAILSAFE
+  std::vector<SignalInterval> signals;  // every signal's phase intervals (signal_intervals)
+  std::vector<bool> failsafe;           // actuator state samples: true while FAILSAFE
   std::vector<PlanSample> plans;
   double ego_length_m = 4.6;
   double c1 = 4.47, c2 = 1522.23;
@@ -95,12 +89,6 @@ struct SignalSample {
   double stop_line_s_m = 0.0;
   std::string phase;  // red, yellow, green, unavailable
 };
-struct SignalInterval {
-  std::string signal;
-  double stop_line_s_m = 0.0;
-  std::string phase;
-  double start_s = 0.0, end_s = 0.0;
-};
 // Consecutive samples of a signal in the same phase make one interval, from
 // its first sample to the next sample of that signal. In time order per signal.
 std::vector<SignalInterval> signal_intervals(const std::vector<SignalSample>& samples);
@@ -121,8 +109,14 @@ struct SeedFigure {
 struct PairedChange {
   std::size_t seeds = 0;
   double mean = 0.0, sd = 0.0;
-  std::size_t better = 0, worse = 0;  // the other seeds: the same figure
+  double interval_95_low = 0.0, interval_95_high = 0.0;  // bootstrap_interval_95 of the mean
+  std::size_t better = 0, worse = 0;                     // the other seeds: the same figure
 };
+// The 95 % percentile bootstrap interval of the mean of `values`: the means
+// of `resamples` resamples with replacement, drawn from a fixed seed so that
+// the same figures always give the same interval. {0, 0} for no values.
+std::pair<double, double> bootstrap_interval_95(const std::vector<double>& values, int resamples = 2000);
+
 PairedChange paired_change(const std::vector<SeedFigure>& reference, const std::vector<SeedFigure>& strategy,
                            bool higher_is_better, double same_within = 0.0);
 

@@ -6,55 +6,131 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
+#include <sstream>
 
+#include "experiment_table.hpp"
 #include "process_helpers.hpp"
 
 using vil::test::bin;
 
 namespace {
 
+struct Ran {
+  vil::test::CommandResult command;
+  std::string json;  // the table's path
+};
+
 // The tests of this file may run at once: each experiment has DDS domains of its own.
-std::string experiment(const std::string& tag, int first_domain) {
+Ran experiment(const std::string& tag, int first_domain, const std::string& extra = "") {
   const auto dir = vil::test::temp_file(tag, "");
   const auto json = dir + ".json";
   const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/short.yaml --runs 1 " +
                                         "--duration-s 30 --first-domain " + std::to_string(first_domain) +
-                                        " --record " + dir + " --json " + json);
+                                        " --record " + dir + " --json " + json + " " + extra);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("vs baseline: MPGe"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("x real time"), std::string::npos) << r.output;
-  return vil::test::read_file(json);
+  return {r, json};
 }
 
-// The measured figures of every run, without what differs between repeats (wall time, paths).
-std::string figures(const std::string& json) {
-  std::string out = std::regex_replace(json, std::regex("\"wall_s\":[0-9.]+,"), "");
-  return std::regex_replace(out, std::regex("\"recording\":\"[^\"]*\","), "");
+vil::front::ExperimentTable table(const std::string& json) {
+  auto t = vil::front::read_experiment_table(json);
+  EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
+  return t.ok() ? t.value() : vil::front::ExperimentTable{};
 }
 
-double number(const std::string& json, const std::string& key, int nth) {
-  const std::regex re("\"" + key + "\":(-?[0-9.e+-]+)");
-  auto it = std::sregex_iterator(json.begin(), json.end(), re);
-  for (int i = 0; i < nth && it != std::sregex_iterator(); ++i) ++it;
-  return it == std::sregex_iterator() ? -1e9 : std::stod((*it)[1]);
+// The measured figures of every run, without what differs between repeats (the wall time).
+nlohmann::json figures(const std::string& json) {
+  auto j = nlohmann::json::parse(vil::test::read_file(json));
+  for (auto& run : j.at("runs")) run.erase("wall_s");
+  return j;
+}
+
+// How many vehicles world/vehicles showed the ego over a recorded run.
+std::size_t vehicles_seen(const std::string& db) {
+  const auto dump = vil::test::run_command(bin("vil") + " dump " + db + " --topic world/vehicles");
+  EXPECT_EQ(dump.exit_code, 0) << dump.output;
+  std::set<std::string> ids;
+  std::istringstream lines(dump.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line.front() != '{') continue;
+    const auto sample = nlohmann::json::parse(line);
+    for (const auto& v : sample.at("data").at("vehicles")) ids.insert(v.at("id").get<std::string>());
+  }
+  EXPECT_FALSE(ids.empty()) << db << ": " << dump.output.substr(0, 300);
+  return ids.size();
 }
 
 }  // namespace
 
 TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
   const auto first = experiment("experiment_a", 128);
-  ASSERT_NE(first.find("\"strategy\":\"baseline\""), std::string::npos) << first;
-  ASSERT_NE(first.find("\"strategy\":\"proposed\""), std::string::npos) << first;
-  for (int run = 0; run < 2; ++run) {
-    EXPECT_GT(number(first, "distance_m", run), 150.0) << first;  // 30 s from 10 m/s on an open corridor
-    EXPECT_GT(number(first, "energy_kwh", run), 0.0) << first;
-    EXPECT_GT(number(first, "mpge", run), 5.0) << first;
-    EXPECT_LT(number(first, "mpge", run), 200.0) << first;
-    EXPECT_EQ(number(first, "ego_collisions", run), 0.0) << first;
-    EXPECT_EQ(number(first, "failsafe_activations", run), 0.0) << first;
+  const auto t = table(first.json);
+  ASSERT_EQ(t.runs.size(), 2U);
+  EXPECT_EQ(t.runs[0].strategy, "baseline");
+  EXPECT_EQ(t.runs[1].strategy, "proposed");
+  for (const auto& run : t.runs) {
+    EXPECT_GT(run.distance_m, 150.0) << run.stem;  // 30 s from 10 m/s on an open corridor
+    EXPECT_GT(run.energy_kwh, 0.0) << run.stem;
+    EXPECT_GT(run.mpge, 5.0) << run.stem;
+    EXPECT_LT(run.mpge, 200.0) << run.stem;
+    EXPECT_EQ(run.ego_collisions, 0) << run.stem;
+    EXPECT_EQ(run.failsafe_activations, 0) << run.stem;
+    int by_cause = 0;
+    for (const auto& [cause, n] : run.stops_by_cause) by_cause += n;
+    EXPECT_EQ(by_cause, run.full_stops) << "every full stop has one cause";
+    EXPECT_EQ(run.stops.size(), static_cast<std::size_t>(run.full_stops));
   }
-  EXPECT_EQ(figures(experiment("experiment_b", 132)), figures(first)) << "the same seeds gave another table";
+  EXPECT_EQ(figures(experiment("experiment_b", 132).json), figures(first.json)) << "the same seeds gave another table";
+}
+
+// Demand as an axis: every strategy at each scale on the same seeds, a
+// table, a seed-by-seed comparison with its interval and the stop causes per
+// scale, the scale's runs in files of their own, and a thinner traffic at
+// the lower scale (SUMO's --scale drops vehicles; never the ego).
+TEST(Experiment, DemandScalesRunEveryStrategyAtEachScaleOnTheSameSeeds) {
+  const auto ran = experiment("experiment_demand", 140, "--demand-scale 0.3,1 --no-report");
+  const auto t = table(ran.json);
+  EXPECT_EQ(t.demand_scales, (std::vector<double>{0.3, 1.0}));
+  ASSERT_EQ(t.runs.size(), 4U);
+  for (const auto& run : t.runs) {
+    EXPECT_TRUE(run.error.empty()) << run.stem << ": " << run.error;
+    EXPECT_GT(run.distance_m, 150.0) << run.stem;
+    EXPECT_EQ(run.ego_collisions, 0) << run.stem;
+    EXPECT_EQ(run.seed, 1);
+  }
+  EXPECT_EQ(t.runs[0].stem, "baseline-scale0.3-seed1");
+  EXPECT_EQ(t.runs[0].demand_scale, 0.3);
+  EXPECT_EQ(t.runs[3].stem, "proposed-seed1");
+  std::size_t paired_at_low = 0;
+  for (const auto& p : t.paired) {
+    paired_at_low += p.demand_scale == 0.3 ? 1 : 0;
+    EXPECT_LE(p.interval_95_low, p.mean);
+    EXPECT_GE(p.interval_95_high, p.mean);
+  }
+  EXPECT_EQ(paired_at_low, 3U) << "MPGe, stops and time against the baseline at 0.3";
+  const auto& out = ran.command.output;
+  EXPECT_NE(out.find("=== demand scale 0.3 ==="), std::string::npos) << out;
+  EXPECT_NE(out.find("=== demand scale 1 ==="), std::string::npos) << out;
+  EXPECT_NE(out.find("full stops by cause"), std::string::npos) << out;
+  EXPECT_NE(out.find("[95 % bootstrap interval]"), std::string::npos) << out;
+  // The twin was told: its summary says the scale, and the ego met fewer vehicles than at full demand.
+  const auto dir = ran.json.substr(0, ran.json.size() - 5);
+  EXPECT_NE(vil::test::read_file(dir + "/baseline-scale0.3-seed1.json").find("\"demand_scale\":0.3"),
+            std::string::npos);
+  EXPECT_LT(vehicles_seen(dir + "/baseline-scale0.3-seed1.db"), vehicles_seen(dir + "/baseline-seed1.db"));
+}
+
+TEST(Experiment, ADemandScaleOutOfRangeOrTwiceIsRefused) {
+  auto r = vil::test::run_command(bin("vil") + " experiment --demand-scale 0.6,9 --no-report");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--demand-scale"), std::string::npos) << r.output;
+  r = vil::test::run_command(bin("vil") + " experiment --demand-scale 0.6,0.6 --no-report");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--demand-scale: scale 0.6 is listed twice"), std::string::npos) << r.output;
 }
 
 namespace {
@@ -105,25 +181,33 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
       vil::test::run_command(bin("vil") + " experiment --scenario scenarios/case_slow_truck.yaml --runs 1 " +
                              "--duration-s 45 --first-domain 124 --record " + dir + " --json " + dir + ".json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto json = vil::test::read_file(dir + ".json");
-  constexpr int kBaseline = 0, kProposed = 1;
+  const auto t = table(dir + ".json");
+  ASSERT_EQ(t.runs.size(), 2U);
+  const auto &baseline = t.runs[0], &proposed = t.runs[1];
   constexpr double kStopLineFromStartM = 412.8 - 150.0;
-  EXPECT_EQ(number(json, "full_stops", kBaseline), 1.0) << json;
-  EXPECT_EQ(number(json, "lane_changes", kBaseline), 0.0) << json;
-  EXPECT_LT(number(json, "distance_m", kBaseline), kStopLineFromStartM) << "the baseline waits at the red";
-  EXPECT_EQ(number(json, "full_stops", kProposed), 0.0) << json;
+  EXPECT_EQ(baseline.full_stops, 1);
+  EXPECT_EQ(baseline.lane_changes, 0);
+  EXPECT_LT(baseline.distance_m, kStopLineFromStartM) << "the baseline waits at the red";
+  ASSERT_EQ(baseline.stops.size(), 1U);
+  EXPECT_EQ(proposed.full_stops, 0);
   // Out around the truck, and (keep_right) back in the right lane once past it.
-  EXPECT_GE(number(json, "lane_changes", kProposed), 1.0) << json;
-  EXPECT_GT(number(json, "distance_m", kProposed), kStopLineFromStartM + 100.0) << "the proposed strategy passed";
+  EXPECT_GE(proposed.lane_changes, 1);
+  EXPECT_GT(proposed.distance_m, kStopLineFromStartM + 100.0) << "the proposed strategy passed";
   // Seed by seed, the stop the proposed strategy saved.
-  EXPECT_NE(json.find("{\"strategy\":\"proposed\",\"reference\":\"baseline\",\"figure\":\"full_stops\","
-                      "\"seeds\":1,\"mean\":-1,\"sd\":0,\"better\":1,\"worse\":0}"),
-            std::string::npos)
-      << json;
-  EXPECT_NE(r.output.find("-1.0 ± 0.0 stops (better on 1 of 1, worse on 0)"), std::string::npos) << r.output;
-  for (int run : {kBaseline, kProposed}) {
-    EXPECT_EQ(number(json, "ego_collisions", run), 0.0) << json;
-    EXPECT_EQ(number(json, "failsafe_activations", run), 0.0) << json;
+  const auto stops = std::find_if(t.paired.begin(), t.paired.end(),
+                                  [](const vil::front::PairedRecord& p) { return p.figure == "full_stops"; });
+  ASSERT_NE(stops, t.paired.end());
+  EXPECT_EQ(stops->strategy, "proposed");
+  EXPECT_EQ(stops->seeds, 1U);
+  EXPECT_EQ(stops->mean, -1.0);
+  EXPECT_EQ(stops->better, 1U);
+  EXPECT_EQ(stops->interval_95_low, -1.0);
+  EXPECT_EQ(stops->interval_95_high, -1.0);
+  EXPECT_NE(r.output.find("-1.0 ± 0.0 stops [-1.0, -1.0] (better on 1 of 1, worse on 0)"), std::string::npos)
+      << r.output;
+  for (const auto& run : t.runs) {
+    EXPECT_EQ(run.ego_collisions, 0) << run.stem;
+    EXPECT_EQ(run.failsafe_activations, 0) << run.stem;
   }
 }
 
@@ -159,18 +243,19 @@ TEST(ExperimentConfig, TheExperimentsYamlSetsTheRunsAndItsPlannerYamlReachesEver
   slow.replace(limit, std::string("speed_limit_mps: 13.9").size(), "speed_limit_mps: 5.0");
   write_text(dir + "/slow_planner.yaml", slow);
   write_text(dir + "/experiment.yaml",
-             "experiment:\n  runs: 1\n  first_seed: 2\n  strategies: [baseline]\n  jobs: 1\n  cpu_per_run: true\n  "
+             "experiment:\n  runs: 1\n  first_seed: 2\n  demand_scale: [1]\n  strategies: [baseline]\n  jobs: 1\n  "
+             "cpu_per_run: true\n  "
              "duration_s: 15\n"
              "  first_domain: 136\n  scenario: scenarios/short.yaml\n  planner_config: " +
                  dir + "/slow_planner.yaml\n");
   const auto r = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +
                                         dir + "/runs --json " + dir + "/table.json --no-report");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto json = vil::test::read_file(dir + "/table.json");
-  EXPECT_EQ(number(json, "seed", 0), 2.0) << json;
-  EXPECT_EQ(number(json, "seed", 1), -1e9) << "one run only: " << json;
-  EXPECT_EQ(json.find("\"strategy\":\"proposed\""), std::string::npos) << json;
-  EXPECT_LT(number(json, "distance_m", 0), 110.0) << json;
+  const auto t = table(dir + "/table.json");
+  ASSERT_EQ(t.runs.size(), 1U) << "one run only";
+  EXPECT_EQ(t.runs[0].seed, 2);
+  EXPECT_EQ(t.runs[0].strategy, "baseline");
+  EXPECT_LT(t.runs[0].distance_m, 110.0);
   EXPECT_EQ(vil::test::read_file(dir + "/runs/planner.yaml"), slow) << "the runs' planner YAML is kept beside them";
 
   // A flag overrides its key: a planner YAML the planner refuses stops the

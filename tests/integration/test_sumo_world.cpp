@@ -31,7 +31,8 @@ std::unique_ptr<SumoWorld> open_world(const Scenario& sc, std::uint64_t seed, co
   if (backend == "libtraci") {
     launch.binary = "sumo";
   }
-  launch.args = vil::twin::sumo_options(sc, seed, std::string(VIL_DEPLOY_DIR) + "/scenarios", VIL_SCENARIO_BUILD_DIR);
+  launch.args =
+      vil::twin::sumo_options(sc, {seed, 1.0}, std::string(VIL_DEPLOY_DIR) + "/scenarios", VIL_SCENARIO_BUILD_DIR);
   auto sumo = vil::twin::open_sumo(launch);
   EXPECT_TRUE(sumo.ok()) << sumo.error().message;
   if (!sumo.ok()) {

@@ -112,3 +112,16 @@ TEST(ConfigReader, IntegerListsCheckEveryItemNamingItsIndex) {
   EXPECT_NE(ok.error().message.find("key 'b[2]': value 300 is out of range [0, 255]"), std::string::npos)
       << ok.error().message;
 }
+
+TEST(ConfigReader, NumberListsCheckEveryItemNamingItsIndex) {
+  auto r = ConfigReader::from_string("a: [0.4, 1]\nb: [0.5, nan, 4.5, x]\n", "test");
+  EXPECT_EQ(r.number_list("a", 0.05, 3.0), (std::vector<double>{0.4, 1.0}));
+  EXPECT_EQ(r.number_list("b", 0.05, 3.0), (std::vector<double>{0.5}));
+  const auto ok = r.finish();
+  ASSERT_FALSE(ok.ok());
+  EXPECT_NE(ok.error().message.find("key 'b[1]': expected a number, got 'nan'"), std::string::npos)
+      << ok.error().message;
+  EXPECT_NE(ok.error().message.find("key 'b[2]': value 4.5 is out of range [0.05, 3]"), std::string::npos)
+      << ok.error().message;
+  EXPECT_NE(ok.error().message.find("key 'b[3]': expected a number, got 'x'"), std::string::npos) << ok.error().message;
+}

@@ -11,8 +11,10 @@ using vil::config::ConfigReader;
 
 namespace {
 
-std::string experiment_yaml(const std::string& strategies, const std::string& runs = "10") {
-  return "experiment:\n  runs: " + runs + "\n  first_seed: 5\n  strategies: " + strategies +
+std::string experiment_yaml(const std::string& strategies, const std::string& runs = "10",
+                            const std::string& scales = "[0.4, 1]") {
+  return "experiment:\n  runs: " + runs + "\n  first_seed: 5\n  demand_scale: " + scales +
+         "\n  strategies: " + strategies +
          "\n  jobs: 1\n  cpu_per_run: false\n  duration_s: 900\n  first_domain: 160\n  scenario: scenarios/short.yaml\n"
          "  planner_config: weights.yaml\n";
 }
@@ -31,6 +33,7 @@ TEST(ExperimentConfig, EveryKeyOfTheFileSetsItsSetting) {
   EXPECT_EQ(args.runs, 10);
   EXPECT_EQ(args.first_seed, 5);
   EXPECT_EQ(args.strategies, (std::vector<std::string>{"energy_only", "proposed"}));
+  EXPECT_EQ(args.demand_scales, (std::vector<double>{0.4, 1.0}));
   EXPECT_EQ(args.jobs, 1);
   EXPECT_FALSE(args.cpu_per_run);
   EXPECT_DOUBLE_EQ(args.duration_s, 900.0);
@@ -77,4 +80,21 @@ TEST(ExperimentConfig, APathIsAbsoluteOrHereOrUnderDeploy) {
   EXPECT_EQ(vil::config::resolve_config_path("/etc/x.yaml", "/d"), "/etc/x.yaml");
   EXPECT_EQ(vil::config::resolve_config_path("no/such/file.yaml", "/d"), "/d/no/such/file.yaml");
   EXPECT_EQ(vil::config::resolve_config_path("", "/d"), "");
+}
+
+TEST(ExperimentConfig, DemandScalesAreInSumosRangeAndEachListedOnce) {
+  f::ExperimentArgs args;
+  auto status = read(experiment_yaml("[baseline]", "10", "[0.6, 0.01]"), args);
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("'experiment.demand_scale[1]': value 0.01 is out of range [0.05, 3]"),
+            std::string::npos)
+      << status.error().message;
+  status = read(experiment_yaml("[baseline]", "10", "[0.6, 1, 0.6]"), args);
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("'experiment.demand_scale': scale 0.6 is listed twice"), std::string::npos)
+      << status.error().message;
+  status = read(experiment_yaml("[baseline]", "10", "[]"), args);
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("'experiment.demand_scale': the list is empty"), std::string::npos)
+      << status.error().message;
 }

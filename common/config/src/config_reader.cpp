@@ -196,13 +196,17 @@ std::vector<std::string> ConfigReader::choice_list(const std::string& key, const
 }
 
 std::vector<std::string> ConfigReader::text_list(const std::string& key) {
-  auto node = fetch(key, "a list of strings");
+  return list_items(key, "a list of strings");
+}
+
+std::vector<std::string> ConfigReader::list_items(const std::string& key, const char* expected) {
+  auto node = fetch(key, expected);
   std::vector<std::string> out;
   if (!node) {
     return out;
   }
   if (!node->IsSequence()) {
-    fail("key '" + key_path(key) + "': expected a list of strings, got '" + scalar_text(*node) + "'");
+    fail("key '" + key_path(key) + "': expected " + expected + ", got '" + scalar_text(*node) + "'");
     return out;
   }
   for (std::size_t i = 0; i < node->size(); ++i) {
@@ -216,21 +220,33 @@ std::vector<std::string> ConfigReader::text_list(const std::string& key) {
   return out;
 }
 
-std::vector<std::int64_t> ConfigReader::integer_list(const std::string& key, std::int64_t min, std::int64_t max) {
-  std::vector<std::int64_t> out;
-  const auto items = text_list(key);
+template <class T>
+std::vector<T> ConfigReader::scalar_list(const std::string& key, T min, T max, const char* expected,
+                                         const char* expected_list) {
+  std::vector<T> out;
+  const auto items = list_items(key, expected_list);
   for (std::size_t i = 0; i < items.size(); ++i) {
-    std::int64_t value = 0;
+    T value{};
     const std::string where = "key '" + key_path(key) + "[" + std::to_string(i) + "]': ";
-    if (!YAML::convert<std::int64_t>::decode(YAML::Node(items[i]), value)) {
-      fail(where + "expected an integer, got '" + items[i] + "'");
+    if (!YAML::convert<T>::decode(YAML::Node(items[i]), value) || !std::isfinite(static_cast<double>(value))) {
+      fail(where + "expected " + expected + ", got '" + items[i] + "'");
     } else if (value < min || value > max) {
-      fail(where + "value " + items[i] + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      std::ostringstream os;
+      os << where << "value " << items[i] << " is out of range [" << min << ", " << max << "]";
+      fail(os.str());
     } else {
       out.push_back(value);
     }
   }
   return out;
+}
+
+std::vector<std::int64_t> ConfigReader::integer_list(const std::string& key, std::int64_t min, std::int64_t max) {
+  return scalar_list<std::int64_t>(key, min, max, "an integer", "a list of integers");
+}
+
+std::vector<double> ConfigReader::number_list(const std::string& key, double min, double max) {
+  return scalar_list<double>(key, min, max, "a number", "a list of numbers");
 }
 
 std::vector<ConfigReader> ConfigReader::section_list(const std::string& key) {

@@ -1,12 +1,12 @@
 // vil-twin: the virtual environment (paper Sec. V-B) and, in lockstep mode, the time master.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <random>
 
 #include "localization.h"
 #include "spat.h"
+#include "vil/artifacts/twin_summary.hpp"
 #include "vil/core/latest_value.hpp"
 #include "vil/log/log.hpp"
 #include "vil/node/node_cli.hpp"
@@ -21,6 +21,8 @@ using vil::node::NodeRuntime;
 
 // The scenarios' SUMO inputs (demand, additional files); their networks are built into VIL_SCENARIO_BUILD_DIR.
 constexpr const char* kScenarioDir = VIL_DEPLOY_DIR "/scenarios";
+using vil::twin::kMaxDemandScale;
+using vil::twin::kMinDemandScale;
 
 vil::msg::TurnSignal to_msg(vil::twin::TurnSignal s) {
   switch (s) {
@@ -34,7 +36,7 @@ vil::msg::TurnSignal to_msg(vil::twin::TurnSignal s) {
 
 struct TwinConfig {
   std::string scenario_path;
-  std::uint64_t seed = 1;
+  vil::twin::TrafficDraw traffic;
   double lockstep_step_s = 0.01;
   double spat_rate_hz = 10.0;
   double localization_rate_hz = 100.0;
@@ -58,7 +60,8 @@ TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   const std::string scenario = twin.text("scenario");
   c.scenario_path =
       scenario.empty() || scenario.front() == '/' ? scenario : std::string(VIL_DEPLOY_DIR) + "/" + scenario;
-  c.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
+  c.traffic.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
+  c.traffic.demand_scale = twin.number("demand_scale", kMinDemandScale, kMaxDemandScale);
   c.lockstep_step_s = twin.number("lockstep_step_s", 0.001, 0.1);
   c.spat_rate_hz = twin.number("spat_rate_hz", 0.5, 100.0);
   auto loc = twin.section("localization");
@@ -157,7 +160,7 @@ class TwinNode {
 
   vil::core::Status open_world() {
     auto launch = config_.sumo;
-    launch.args = vil::twin::sumo_options(scenario_, config_.seed, kScenarioDir, VIL_SCENARIO_BUILD_DIR);
+    launch.args = vil::twin::sumo_options(scenario_, config_.traffic, kScenarioDir, VIL_SCENARIO_BUILD_DIR);
     auto sumo = vil::twin::open_sumo(launch);
     if (!sumo) {
       return sumo.error();
@@ -425,11 +428,13 @@ class TwinNode {
     if (config_.summary_path.empty()) {
       return;
     }
-    std::ofstream out(config_.summary_path);
-    out << "{\"scenario\":\"" << scenario_.name << "\",\"seed\":" << config_.seed << ",\"steps\":" << c.steps
-        << ",\"collisions\":" << c.collisions << ",\"ego_collisions\":" << c.ego_collisions
-        << ",\"emergency_braking\":" << c.emergency_braking << ",\"ego_s_m\":" << ego_.s_m
-        << ",\"route_complete\":" << (world_->ego_finished() ? "true" : "false") << "}\n";
+    const vil::artifacts::TwinSummary summary{
+        scenario_.name,        config_.traffic.seed, config_.traffic.demand_scale, c.steps,
+        c.collisions,          c.ego_collisions,     c.emergency_braking,          ego_.s_m,
+        world_->ego_finished()};
+    if (auto ok = vil::artifacts::write_twin_summary(config_.summary_path, summary); !ok) {
+      spdlog::error("summary: {}", ok.error().message);
+    }
   }
 
   static constexpr std::int64_t kActualStaleNs = 1'000'000'000;  // the DSRC feed's stale limit
@@ -454,7 +459,7 @@ class TwinNode {
   EgoPose ego_{};
   EgoPose world_ego_{};
   vil::core::LatestValue<EgoPose> ego_to_world_;
-  std::mt19937_64 noise_rng_{config_.seed ^ 0x9e3779b97f4a7c15ULL};
+  std::mt19937_64 noise_rng_{config_.traffic.seed ^ 0x9e3779b97f4a7c15ULL};
   std::normal_distribution<double> gauss_{0.0, 1.0};
   vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{}};
   std::unique_ptr<vil::node::CanChannel> channel_;
@@ -482,9 +487,13 @@ int main(int argc, char** argv) {
   vil::node::add_process_options(app, cli, "config/twin.yaml");
   std::string scenario_override;
   std::int64_t seed_override = -1;
+  double demand_scale_override = -1.0;
   app.add_option("--scenario", scenario_override, "scenario YAML (overrides twin.scenario)");
   app.add_option("--seed", seed_override, "traffic seed (overrides twin.seed)")
       ->check(vil::node::non_negative_number());
+  app.add_option("--demand-scale", demand_scale_override,
+                 "SUMO's scale of the scenario's demand (overrides twin.demand_scale)")
+      ->check(CLI::Range(kMinDemandScale, kMaxDemandScale));
   std::string vehicle_link_override;
   app.add_option("--vehicle-link", vehicle_link_override, "none|can (overrides twin.vehicle_link)")
       ->check(CLI::IsMember({"none", "can"}));
@@ -522,7 +531,10 @@ int main(int argc, char** argv) {
   }
   config.summary_path = summary_path;
   if (seed_override >= 0) {
-    config.seed = static_cast<std::uint64_t>(seed_override);
+    config.traffic.seed = static_cast<std::uint64_t>(seed_override);
+  }
+  if (demand_scale_override >= 0.0) {
+    config.traffic.demand_scale = demand_scale_override;
   }
   auto scenario_file = vil::config::ConfigReader::from_file(config.scenario_path);
   if (!scenario_file) {
@@ -538,6 +550,7 @@ int main(int argc, char** argv) {
   options.value().time_master = true;
   options.value().step_s = config.lockstep_step_s;
 
-  spdlog::info("scenario '{}' seed {}", config.scenario_path, config.seed);
+  spdlog::info("scenario '{}' seed {} demand scale {}", config.scenario_path, config.traffic.seed,
+               config.traffic.demand_scale);
   return vil::node::run_node<TwinNode>(options.value(), config, std::move(scenario));
 }

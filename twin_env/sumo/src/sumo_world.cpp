@@ -73,7 +73,7 @@ core::Status check_sumo_inputs(const Scenario& sc, const std::string& scenario_d
   return core::Ok{};
 }
 
-std::vector<std::string> sumo_options(const Scenario& sc, std::uint64_t seed, const std::string& scenario_dir,
+std::vector<std::string> sumo_options(const Scenario& sc, const TrafficDraw& traffic, const std::string& scenario_dir,
                                       const std::string& network_dir) {
   const SumoInputFiles files = sumo_input_files(sc, scenario_dir, network_dir);
   std::string additional;
@@ -87,7 +87,7 @@ std::vector<std::string> sumo_options(const Scenario& sc, std::uint64_t seed, co
                                 "--step-length",
                                 std::to_string(sc.sumo_step_s),
                                 "--seed",
-                                std::to_string(seed),
+                                std::to_string(traffic.seed),
                                 "--time-to-teleport",
                                 "-1",
                                 "--collision.action",
@@ -102,6 +102,9 @@ std::vector<std::string> sumo_options(const Scenario& sc, std::uint64_t seed, co
                                 "never"};
   if (!additional.empty()) {
     args.insert(args.end(), {"--additional-files", additional});
+  }
+  if (traffic.demand_scale != 1.0) {
+    args.insert(args.end(), {"--scale", std::to_string(traffic.demand_scale)});
   }
   return args;
 }

@@ -34,6 +34,8 @@ class ConfigReader {
   std::vector<std::string> choice_list(const std::string& key, const std::set<std::string>& allowed);
   // A list of integers, each within [min, max] ("key[i]" in messages).
   std::vector<std::int64_t> integer_list(const std::string& key, std::int64_t min, std::int64_t max);
+  // A list of numbers, each within [min, max] ("key[i]" in messages).
+  std::vector<double> number_list(const std::string& key, double min, double max);
   // A list of mappings, each read like a section ("key[i].field" in messages).
   std::vector<ConfigReader> section_list(const std::string& key);
   bool has(const std::string& key) const;
@@ -68,6 +70,9 @@ class ConfigReader {
 
   std::optional<YAML::Node> fetch(const std::string& key, const char* expected);
   std::string key_path(const std::string& key) const;
+  std::vector<std::string> list_items(const std::string& key, const char* expected);
+  template <class T>
+  std::vector<T> scalar_list(const std::string& key, T min, T max, const char* expected, const char* expected_list);
   void fail(const std::string& message);
 
   std::shared_ptr<State> state_;

@@ -9,6 +9,12 @@ class ConfigReader;
 
 namespace vil::twin {
 
+// SUMO's --scale of a scenario's demand: below 0.05 a corridor holds a
+// vehicle or two; above 3 the demand no longer enters the network and
+// queues outside it.
+constexpr double kMinDemandScale = 0.05;
+constexpr double kMaxDemandScale = 3.0;
+
 // A signalized intersection on the ego's route: its name in SPaT, the SUMO
 // traffic light that is its controller, and whether it is an "actual" light
 // that follows the DSRC feed (spat/actual) instead of its own programme.

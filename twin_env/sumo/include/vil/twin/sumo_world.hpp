@@ -47,10 +47,17 @@ struct WorldCounters {
 
 // SUMO's options for a scenario: its network (built by netconvert into
 // `network_dir`/<network>/corridor.net.xml), demand and additional files
-// from `scenario_dir`/<network>/, the step, the seed, and the twin's fixed
-// choices (no teleports, collisions reported and left in place).
-std::vector<std::string> sumo_options(const Scenario& scenario, std::uint64_t seed, const std::string& scenario_dir,
-                                      const std::string& network_dir);
+// from `scenario_dir`/<network>/, the step, the seed, the demand scale
+// (SUMO's --scale: each loaded vehicle of the demand kept or dropped with
+// the seed's random numbers; the ego, inserted over TraCI, is not scaled),
+// and the twin's fixed choices (no teleports, collisions reported and left
+// in place).
+struct TrafficDraw {
+  std::uint64_t seed = 1;
+  double demand_scale = 1.0;
+};
+std::vector<std::string> sumo_options(const Scenario& scenario, const TrafficDraw& traffic,
+                                      const std::string& scenario_dir, const std::string& network_dir);
 
 // The files SUMO reads for a scenario, where sumo_options points it.
 struct SumoInputFiles {
