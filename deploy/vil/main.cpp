@@ -198,21 +198,19 @@ int cmd_run(const RunArgs& a) {
   const auto elapsed_s = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  bool failed = false;
-  while (!vil::node::stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    sup.poll();
-    if (sup.any_failed()) {
-      failed = true;
-      break;
-    }
-    if (sup.all_exited() || (a.mode == "realtime" && elapsed_s() >= a.duration_s)) {
-      break;
-    }
-  }
+  vil::front::RunWatch watch;
+  watch.wall_limit_s = a.mode == "realtime" ? a.duration_s : -1.0;
+  watch.first_ends_run = a.mode == "lockstep";
+  const auto end = vil::front::watch_run(sup, watch, [] { return vil::node::stop_requested(); });
+  const bool failed = end.failed;
   sup.stop_all(2.0);
   int code = 0;
   for (const auto& c : sup.children()) {
+    if (end.stuck_in_teardown.count(c.spec.name) > 0) {
+      spdlog::warn("  {:<13} {:<22} STOPPED IN TEARDOWN: alive {:.0f} s after the twin ended the run", c.spec.name,
+                   c.how, watch.teardown_grace_s);
+      continue;
+    }
     const char* verdict = c.exit_code == 0                                   ? "ok"
                           : c.exit_code == vil::node::kExitPeersNeverMatched ? "NEVER MATCHED ITS PEERS"
                           : c.exit_code == vil::node::kExitLockstepFailed    ? "LOCKSTEP FAILED"

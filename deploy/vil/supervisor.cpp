@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include "vil/log/log.hpp"
@@ -122,6 +123,31 @@ bool Supervisor::any_failed() const {
     }
   }
   return false;
+}
+
+RunEnd watch_run(Supervisor& sup, const RunWatch& watch, const std::function<bool()>& stop) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::optional<double> run_ended_s;
+  RunEnd end;
+  while (!stop()) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(watch.poll_s));
+    sup.poll();
+    if (sup.any_failed()) {
+      end.failed = true;
+      break;
+    }
+    if (sup.all_exited() || (watch.wall_limit_s >= 0.0 && elapsed_s() >= watch.wall_limit_s)) break;
+    if (!run_ended_s && watch.first_ends_run && sup.children().front().exited) run_ended_s = elapsed_s();
+    if (run_ended_s && elapsed_s() - *run_ended_s > watch.teardown_grace_s) {
+      for (const auto& c : sup.children()) {
+        if (!c.exited) end.stuck_in_teardown.insert(c.spec.name);
+      }
+      break;
+    }
+  }
+  return end;
 }
 
 void Supervisor::stop_all(double grace_s) {

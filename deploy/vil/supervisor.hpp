@@ -2,6 +2,8 @@
 
 #include <sys/types.h>
 
+#include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,28 @@ class Supervisor {
   std::string bin_dir_;
   std::vector<Child> children_;
 };
+
+// How a run's processes are watched until it ends.
+struct RunWatch {
+  double wall_limit_s = -1.0;  // realtime: the run ends after this long; negative: when its processes end
+  // Lockstep: the first child, the time master, ends the run; the others
+  // then only tear down. Fast DDS 2.9.1 can deadlock there, deleting a
+  // reader while its event thread removes a writer proxy (both waiting in
+  // ResourceEvent::unregister_timer; seen once in 40 runs on a loaded
+  // machine, SIGTERM no longer heard). A child still alive this long after
+  // the first ended cleanly is given up on: the run, whose samples were all
+  // recorded by then, stands.
+  bool first_ends_run = false;
+  double teardown_grace_s = 20.0;
+  double poll_s = 0.02;
+};
+struct RunEnd {
+  bool failed = false;                      // a child exited with an error
+  std::set<std::string> stuck_in_teardown;  // children still alive teardown_grace_s after the run ended
+};
+// Polls the children until every one has exited, one failed, the wall limit
+// passed, the run ended and the grace ran out, or `stop` says so.
+RunEnd watch_run(Supervisor& sup, const RunWatch& watch, const std::function<bool()>& stop);
 
 // Every process of `specs` checks its configuration (--check-config: its
 // YAML, the scenario, the QoS profiles, the DDS Security files), all at once
