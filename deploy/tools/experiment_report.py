@@ -280,6 +280,24 @@ window.addEventListener('load', function () {
 </script>"""
 
 
+LANE_CHANGE_OUTCOMES = [  # key in lane_change_outcomes, heading
+    ("completed", "completed"),
+    ("gap_not_reachable", "gap not reachable"),
+    ("called_off", "called off"),
+    ("solver_failure", "solver failure"),
+    ("safety_rule", "safety rule"),
+]
+
+
+def lane_change_rows(runs, strategies):
+    rows = []
+    for s in strategies:
+        mine = [r for r in runs if r["strategy"] == s and not r["error"]]
+        rows.append([s, sum(r["lane_change_requests"] for r in mine)] +
+                    [sum(r["lane_change_outcomes"][k] for r in mine) for k, _ in LANE_CHANGE_OUTCOMES])
+    return rows
+
+
 def stop_cause_rows(runs, strategies):
     rows = []
     for s in strategies:
@@ -309,6 +327,8 @@ def scale_tables(experiment):
             "<h3>What the full stops stopped for, all seeds (other lane passed: the most a lane choice could avoid)"
             "</h3>",
             table(["strategy", "full stops"] + [h for _, h in STOP_CAUSES], stop_cause_rows(runs, strategies)),
+            "<h3>How the lane-change requests of the lane selector ended, all seeds</h3>",
+            table(["strategy", "requests"] + [h for _, h in LANE_CHANGE_OUTCOMES], lane_change_rows(runs, strategies)),
         ]
     return parts
 

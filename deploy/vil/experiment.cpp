@@ -144,6 +144,11 @@ void read_run(RunResult& r) {
         in.plans.push_back(
             {m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP, m.planner() == msg::PLANNER_EMERGENCY_STOP});
       }
+    } else if (s.topic == dds::topic::kLaneDecision) {
+      msg::LaneDecision m;
+      if (dds::from_cdr(s.data, m) && m.lane_change_outcome() != msg::LC_OUTCOME_NONE) {
+        in.lane_change_outcomes.push_back(static_cast<std::size_t>(m.lane_change_outcome()) - 1);
+      }
     } else if (s.topic == dds::topic::kSpat) {
       msg::Spat m;
       if (dds::from_cdr(s.data, m)) add_signal_samples(m, t, signals);
@@ -322,6 +327,26 @@ void print_stop_causes(const std::vector<RunResult>& runs, const std::vector<std
   }
 }
 
+// How the lane-change requests of each strategy ended, summed over its seeds.
+void print_lane_change_outcomes(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies,
+                                double scale) {
+  std::cout << "\nlane-change requests by outcome, all seeds\n"
+            << std::left << std::setw(14) << "strategy" << std::right << std::setw(10) << "requests";
+  for (const char* name : kLaneChangeOutcomeNames) std::cout << std::setw(19) << name;
+  std::cout << "\n";
+  for (const auto& s : strategies) {
+    std::array<int, kLaneChangeOutcomeCount> total{};
+    int requests = 0;
+    for (const auto* r : measured(runs, s, scale)) {
+      requests += r->metrics.lane_change_requests;
+      for (std::size_t k = 0; k < kLaneChangeOutcomeCount; ++k) total[k] += r->metrics.lane_change_outcomes[k];
+    }
+    std::cout << std::left << std::setw(14) << s << std::right << std::setw(10) << requests;
+    for (int n : total) std::cout << std::setw(19) << n;
+    std::cout << "\n";
+  }
+}
+
 // The figures compared seed by seed: name, unit, how to read it off a run, digits, and whether higher is better.
 struct PairedFigure {
   const char* name;
@@ -382,6 +407,7 @@ void print_results(const std::vector<RunResult>& runs, const ExperimentArgs& arg
     print_means(runs, args.strategies, scale);
     print_paired(runs, args.strategies, scale);
     print_stop_causes(runs, args.strategies, scale);
+    print_lane_change_outcomes(runs, args.strategies, scale);
   }
 }
 
@@ -418,6 +444,10 @@ RunRecord run_record(const RunResult& r) {
                        f.other_lane_passed, f.green_in_s});
   }
   for (const auto& e : m.lane_change_points) o.lane_change_points.push_back({e.t_s, e.s_m, e.lane_index});
+  o.lane_change_requests = m.lane_change_requests;
+  for (std::size_t k = 0; k < kLaneChangeOutcomeCount; ++k) {
+    o.lane_change_outcomes[kLaneChangeOutcomeKeys[k]] = m.lane_change_outcomes[k];
+  }
   o.route_complete = r.route_complete;
   o.error = r.error;
   return o;

@@ -41,6 +41,8 @@ struct RunRecord {
   double min_gap_m = -1.0, min_gap_ahead_m = -1.0;
   int ego_collisions = -1, failsafe_activations = 0, lane_change_failures = 0, emergency_stop_plans = 0;
   std::map<std::string, int> stops_by_cause;  // stop_cause_key -> stops
+  int lane_change_requests = 0;
+  std::map<std::string, int> lane_change_outcomes;  // kLaneChangeOutcomeKeys -> requests that ended so
   std::vector<StopRecord> stops;
   std::vector<EventRecord> lane_change_points;
   bool route_complete = false;

@@ -130,6 +130,11 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
   for (std::size_t i = 0; i < in.failsafe.size(); ++i) {
     m.failsafe_activations += in.failsafe[i] && (i == 0 || !in.failsafe[i - 1]) ? 1 : 0;
   }
+  for (const auto o : in.lane_change_outcomes) {
+    if (o >= kLaneChangeOutcomeCount) continue;
+    ++m.lane_change_outcomes[o];
+    ++m.lane_change_requests;
+  }
   for (const auto& p : in.plans) {
     m.lane_change_failures += p.lane_change_backup ? 1 : 0;
     m.emergency_stop_plans += p.emergency_stop ? 1 : 0;

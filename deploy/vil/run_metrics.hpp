@@ -27,6 +27,14 @@ struct TorqueSample {  // for the paper's two-parameter energy model
   double t_s = 0.0, wheel_torque_nm = 0.0, speed_mps = 0.0;
 };
 
+// How a lane-change request of the planner ended (plan/lane_decision's
+// lane_change_outcome), in the order of the message's enum after NONE.
+constexpr std::size_t kLaneChangeOutcomeCount = 5;
+constexpr const char* kLaneChangeOutcomeKeys[kLaneChangeOutcomeCount] = {"completed", "gap_not_reachable", "called_off",
+                                                                         "solver_failure", "safety_rule"};
+constexpr const char* kLaneChangeOutcomeNames[kLaneChangeOutcomeCount] = {
+    "completed", "gap not reachable", "called off", "solver failure", "safety rule"};
+
 struct PlanSample {                 // one published trajectory: which planner made it
   bool lane_change_backup = false;  // the lane-change planner failed; lane keeping took over
   bool emergency_stop = false;      // no planner found a plan; a stop was planned
@@ -56,7 +64,9 @@ struct RunMetrics {
   // fuel of its own; an electric launch or glide burns none).
   int engine_starts = 0;
   std::vector<RouteEvent> stops, lane_change_points;
-  std::vector<StopFinding> stop_findings;  // what each of `stops` stopped for
+  std::vector<StopFinding> stop_findings;                           // what each of `stops` stopped for
+  int lane_change_requests = 0;                                     // requests of the lane selector that ended
+  std::array<int, kLaneChangeOutcomeCount> lane_change_outcomes{};  // ... by kLaneChangeOutcomeKeys
   std::array<int, kStopCauseCount> stops_by_cause{};
 };
 
@@ -68,6 +78,7 @@ struct MetricsInputs {
   std::vector<SignalInterval> signals;  // every signal's phase intervals (signal_intervals)
   std::vector<bool> failsafe;           // actuator state samples: true while FAILSAFE
   std::vector<PlanSample> plans;
+  std::vector<std::size_t> lane_change_outcomes;  // each ended request, as an index of kLaneChangeOutcomeKeys
   double ego_length_m = 4.6;
   double c1 = 4.47, c2 = 1522.23;
 };

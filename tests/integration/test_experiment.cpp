@@ -83,6 +83,10 @@ TEST(Experiment, BothStrategiesAreRunMeasuredAndReproducible) {
     for (const auto& [cause, n] : run.stops_by_cause) by_cause += n;
     EXPECT_EQ(by_cause, run.full_stops) << "every full stop has one cause";
     EXPECT_EQ(run.stops.size(), static_cast<std::size_t>(run.full_stops));
+    int ended = 0;
+    for (const auto& [outcome, n] : run.lane_change_outcomes) ended += n;
+    EXPECT_EQ(ended, run.lane_change_requests) << "every lane-change request has one outcome";
+    EXPECT_EQ(run.lane_change_outcomes.size(), 5U);
   }
   EXPECT_EQ(figures(experiment("experiment_b", 132).json), figures(first.json)) << "the same seeds gave another table";
 }
@@ -192,6 +196,8 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
   EXPECT_EQ(proposed.full_stops, 0);
   // Out around the truck, and (keep_right) back in the right lane once past it.
   EXPECT_GE(proposed.lane_changes, 1);
+  EXPECT_GE(proposed.lane_change_outcomes.at("completed"), 1) << "the change out around the truck was counted";
+  EXPECT_EQ(baseline.lane_change_requests, 0) << "the baseline has no lane selector";
   EXPECT_GT(proposed.distance_m, kStopLineFromStartM + 100.0) << "the proposed strategy passed";
   // Seed by seed, the stop the proposed strategy saved.
   const auto stops = std::find_if(t.paired.begin(), t.paired.end(),

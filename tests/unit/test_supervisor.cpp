@@ -49,7 +49,7 @@ TEST(WatchRun, AStragglerAfterTheTimeMasterEndedIsGivenUpOnAfterTheGrace) {
   f::Supervisor sup("/bin");
   ASSERT_TRUE(sup.start(child("/bin/sleep", {"0.1"})));          // the time master
   ASSERT_TRUE(sup.start(child("/usr/bin/sleep", {"0.2"})));      // tears down in time
-  ASSERT_TRUE(sup.start(child("/bin/sh", {"-c", "sleep 30"})));  // hangs
+  ASSERT_TRUE(sup.start(child("/bin/sh", {"-c", "exec sleep 30"})));  // hangs
   f::RunWatch watch;
   watch.first_ends_run = true;
   watch.teardown_grace_s = 0.5;
@@ -67,7 +67,7 @@ TEST(WatchRun, AStragglerAfterTheTimeMasterEndedIsGivenUpOnAfterTheGrace) {
 TEST(WatchRun, WithoutATimeMasterNobodyIsGivenUpOnUntilTheWallLimit) {
   f::Supervisor sup("/bin");
   ASSERT_TRUE(sup.start(child("/bin/sleep", {"0.1"})));
-  ASSERT_TRUE(sup.start(child("/bin/sh", {"-c", "sleep 30"})));
+  ASSERT_TRUE(sup.start(child("/bin/sh", {"-c", "exec sleep 30"})));
   f::RunWatch watch;
   watch.teardown_grace_s = 0.2;
   watch.wall_limit_s = 1.0;

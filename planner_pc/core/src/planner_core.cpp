@@ -298,13 +298,13 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   return p;
 }
 
-bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
-                                   const std::optional<ObservedSignal>& signal, PlannerOutput& out) {
+LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
+                                                const std::optional<ObservedSignal>& signal, PlannerOutput& out) {
   auto problem = lane_change_problem(in, target_lane, decision, signal);
   const auto fs = select_free_space(problem, 0.5 * params_.road.lane_width_m, kEgoLengthM);
   if (!fs) {
     out.solver_status = "no free space in the target lane";
-    return false;
+    return LaneChangeAttempt::kNoFreeSpace;
   }
   problem.free_space = *fs;
   if (params_.lc_vehicles_per_lane_side > 0) {
@@ -314,13 +314,13 @@ bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, con
   out.solver_status = sol.nlp.solver_status;
   out.solver_iterations = sol.nlp.iterations;
   if (!sol.ok()) {
-    return false;
+    return LaneChangeAttempt::kSolverFailed;
   }
   if (!active_lc_ &&
       straddling_min_speed_mps(sol, problem.y_target_m, 0.5 * (params_.road.lane_width_m - problem.ego_width_m)) <
           params_.lane_change_min_speed_mps) {
     out.solver_status += "; rejected: slows below lane_change_min_speed_mps between the lanes";
-    return false;
+    return LaneChangeAttempt::kSafetyRejected;
   }
   out.planner = PlannerUsed::kLaneChange;
   out.target_lane = target_lane;
@@ -328,7 +328,7 @@ bool PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, con
   const int from = active_lc_ ? active_lc_->from_lane : in.ego.lane_index;
   const double started = active_lc_ ? active_lc_->start_time_s : in.time_s;
   active_lc_ = ActiveLaneChange{std::move(sol), from, target_lane, started};
-  return true;
+  return LaneChangeAttempt::kPlanned;
 }
 
 LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int target_lane,
@@ -420,6 +420,17 @@ double PlannerCore::green_elapsed_s(const PlannerInputs& in, const ObservedSigna
 }
 
 PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
+  std::vector<LaneChangeAttempt> attempts;
+  auto out = plan_cycle(in, attempts);
+  if (attempts.empty()) attempts.push_back(LaneChangeAttempt::kNone);
+  for (const auto a : attempts) {
+    const auto ended = lc_requests_.step(out.decision.lane_change, out.decision.target_lane, a);
+    if (ended != LaneChangeOutcome::kNone) out.lane_change_outcome = ended;
+  }
+  return out;
+}
+
+PlannerOutput PlannerCore::plan_cycle(const PlannerInputs& in, std::vector<LaneChangeAttempt>& attempts) {
   PlannerOutput out;
   const auto signal = next_signal(in);
   watch_green_onset(in, signal);
@@ -455,19 +466,28 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
     if (!arrived && !overdue && !called_off) {
       // Re-planned every cycle from the present state and traffic: a stored
       // plan replayed open-loop does not see a queue that came into range.
-      if (plan_lane_change(in, active_lc_->target_lane, out.decision, signal, out)) {
+      attempts.push_back(plan_lane_change(in, active_lc_->target_lane, out.decision, signal, out));
+      if (attempts.back() == LaneChangeAttempt::kPlanned) {
         return out;
       }
       out.lane_change_failed = true;
+    } else {
+      attempts.push_back(arrived   ? LaneChangeAttempt::kArrived
+                         : overdue ? LaneChangeAttempt::kSafetyRejected
+                                   : LaneChangeAttempt::kAbandoned);
     }
     active_lc_.reset();
   }
 
   const bool deferred =
       out.decision.lane_change && (in.ego.speed_mps < params_.lane_change_min_speed_mps || !confirmed);
+  if (out.decision.lane_change && in.ego.speed_mps < params_.lane_change_min_speed_mps) {
+    attempts.push_back(LaneChangeAttempt::kSafetyRejected);
+  }
   if (!out.lane_change_failed && !deferred && uses_selector(params_.strategy) && out.decision.lane_change) {
     const int step = out.decision.target_lane > in.ego.lane_index ? 1 : -1;
-    if (plan_lane_change(in, in.ego.lane_index + step, out.decision, signal, out)) {
+    attempts.push_back(plan_lane_change(in, in.ego.lane_index + step, out.decision, signal, out));
+    if (attempts.back() == LaneChangeAttempt::kPlanned) {
       return out;
     }
     out.lane_change_failed = true;

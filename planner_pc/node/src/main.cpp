@@ -55,6 +55,18 @@ vil::msg::PlannerKind to_msg(vp::PlannerUsed p) {
   return vil::msg::PLANNER_NONE;
 }
 
+vil::msg::LaneChangeOutcome to_msg(vp::LaneChangeOutcome o) {
+  switch (o) {
+    case vp::LaneChangeOutcome::kNone: return vil::msg::LC_OUTCOME_NONE;
+    case vp::LaneChangeOutcome::kCompleted: return vil::msg::LC_OUTCOME_COMPLETED;
+    case vp::LaneChangeOutcome::kGapNotReachable: return vil::msg::LC_OUTCOME_GAP_NOT_REACHABLE;
+    case vp::LaneChangeOutcome::kCalledOff: return vil::msg::LC_OUTCOME_CALLED_OFF;
+    case vp::LaneChangeOutcome::kSolverFailure: return vil::msg::LC_OUTCOME_SOLVER_FAILURE;
+    case vp::LaneChangeOutcome::kSafetyRule: return vil::msg::LC_OUTCOME_SAFETY_RULE;
+  }
+  return vil::msg::LC_OUTCOME_NONE;
+}
+
 vil::msg::PassDecision to_msg(vp::CPass c) {
   return c == vp::CPass::kPass ? vil::msg::PASS : vil::msg::NONPASS;
 }
@@ -228,6 +240,7 @@ class PlannerNode {
     decision_.c_pass(to_msg(out.decision.c_pass));
     decision_.rule(std::string(vp::to_string(out.decision.rule)) + "; planner " + vp::to_string(out.planner) +
                    (out.solver_status.empty() ? "" : " (" + out.solver_status + ")"));
+    decision_.lane_change_outcome(to_msg(out.lane_change_outcome));
     decision_.lanes().resize(out.decision.lanes.size());
     for (std::size_t i = 0; i < out.decision.lanes.size(); ++i) {
       const auto& a = out.decision.lanes[i];

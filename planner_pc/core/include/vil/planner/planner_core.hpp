@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "vil/planner/lane_change.hpp"
+#include "vil/planner/lane_change_requests.hpp"
 #include "vil/planner/lane_keeping.hpp"
 #include "vil/planner/lane_selector.hpp"
 #include "vil/planner/tracking_mpc.hpp"
@@ -85,6 +86,8 @@ struct PlannerOutput {
   std::string solver_status;
   int solver_iterations = 0;
   bool lane_change_failed = false;
+  // The lane-change request that ended in this cycle, and how (kNone: none ended).
+  LaneChangeOutcome lane_change_outcome = LaneChangeOutcome::kNone;
   std::vector<PlanPoint2> trajectory;  // 50 points, t from the plan's start
 };
 
@@ -164,8 +167,9 @@ class PlannerCore {
   LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
                                         const std::optional<ObservedSignal>& signal) const;
   // Solves a lane change toward `target_lane` and fills `out`; false if there is no free space or no solution.
-  bool plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
-                        const std::optional<ObservedSignal>& signal, PlannerOutput& out);
+  PlannerOutput plan_cycle(const PlannerInputs& in, std::vector<LaneChangeAttempt>& attempts);
+  LaneChangeAttempt plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
+                                     const std::optional<ObservedSignal>& signal, PlannerOutput& out);
   void watch_green_onset(const PlannerInputs& in, const std::optional<ObservedSignal>& signal);
   double green_elapsed_s(const PlannerInputs& in, const ObservedSignal& signal) const;
   void fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const;
@@ -187,6 +191,7 @@ class PlannerCore {
     int plans = 0;  // consecutive plans that asked for it
   };
   LaneChangeRequest lc_request_;
+  LaneChangeRequests lc_requests_;
   struct GreenWatch {
     double stop_line_s_m;
     bool green;
