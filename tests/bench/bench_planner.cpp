@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <optional>
 #include <random>
 #include <utility>
@@ -15,6 +16,15 @@
 using namespace vil::planner;
 
 namespace {
+
+// Solves that failed: their repetitions carry no time, so the figures above
+// leave them out; the benchmark then exits non-zero and says how many.
+int failed_solves = 0;
+
+void solve_failed(benchmark::State& state, const char* what) {
+  ++failed_solves;
+  state.SkipWithError(what);
+}
 
 double percentile(const std::vector<double>& v, double q) {
   std::vector<double> s = v;
@@ -47,7 +57,7 @@ void BM_LaneKeepingCold(benchmark::State& state) {
     auto sol = planner.solve_cold(lk_problem(0.0, 12.0, 60.0));
     benchmark::DoNotOptimize(sol);
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
-    if (!sol.ok()) state.SkipWithError("LK cold solve failed");
+    if (!sol.ok()) solve_failed(state, "LK cold solve failed");
   }
 }
 
@@ -62,7 +72,7 @@ void BM_LaneKeepingWarm(benchmark::State& state) {
     auto sol = planner.solve(next, kPlanPeriodSteps);
     benchmark::DoNotOptimize(sol);
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
-    if (!sol.ok()) state.SkipWithError("LK warm solve failed");
+    if (!sol.ok()) solve_failed(state, "LK warm solve failed");
   }
 }
 
@@ -89,6 +99,7 @@ std::vector<WarmStep> warm_sequence(const std::vector<Start>& starts) {
     p.front = start.front;
     p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, 0.0, p.v0_mps, kFlow);
     auto sol = planner.solve_cold(p);
+    if (!sol.ok()) ++failed_solves;
     for (int k = 0; k < 5 && sol.ok(); ++k) {
       p.s0_m = sol.s_m[kPlanPeriodSteps];
       p.v0_mps = sol.v_mps[kPlanPeriodSteps];
@@ -97,6 +108,7 @@ std::vector<WarmStep> warm_sequence(const std::vector<Start>& starts) {
       p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, p.s0_m, p.v0_mps, kFlow);
       steps.push_back({planner, p});
       sol = planner.solve(p, kPlanPeriodSteps);
+      if (!sol.ok()) ++failed_solves;
     }
   }
   return steps;
@@ -143,7 +155,7 @@ void solve_warm_steps_in_turn(benchmark::State& state, const std::vector<WarmSte
     auto sol = planner.solve(step.problem, kPlanPeriodSteps);
     benchmark::DoNotOptimize(sol);
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
-    if (!sol.ok()) state.SkipWithError("LK warm solve failed");
+    if (!sol.ok()) solve_failed(state, "LK warm solve failed");
   }
   state.counters["warm_solves_in_sequence"] = static_cast<double>(steps.size());
 }
@@ -179,7 +191,7 @@ void solve_each_repetition(benchmark::State& state, LaneChangeProblem& p) {
     benchmark::DoNotOptimize(sol);
     state.counters["ipopt_iterations"] = sol.nlp.iterations;
     state.counters["obca_pairs"] = sol.obca_pairs;
-    if (!sol.ok()) state.SkipWithError("LC solve failed");
+    if (!sol.ok()) solve_failed(state, "LC solve failed");
   }
 }
 
@@ -246,4 +258,14 @@ BENCHMARK(BM_TrackingMpcStep)
     ->ComputeStatistics("p50", p50)
     ->ComputeStatistics("p99", p99);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (failed_solves > 0) {
+    std::fprintf(stderr, "bench_planner: %d solves failed; the figures above leave them out\n", failed_solves);
+    return 1;
+  }
+  return 0;
+}

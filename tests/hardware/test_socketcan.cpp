@@ -74,7 +74,12 @@ TEST(SocketCan, EveryDbcFrameRoundTripsThroughTheKernel) {
   auto rx = open_bus();
   ASSERT_TRUE(tx && rx);
   const auto frames = every_dbc_frame();
-  ASSERT_EQ(frames.size(), static_cast<std::size_t>(dbc::kMessageCount));  // a new DBC message needs a sample here
+  // Every message of the DBC has its sample here, and nothing else: a new message needs one.
+  std::set<std::uint32_t> dbc_ids, sample_ids;
+  for (const auto& m : dbc::kMessages) dbc_ids.insert(m.id);
+  for (const auto& f : frames) sample_ids.insert(f.id);
+  ASSERT_EQ(sample_ids, dbc_ids);
+  ASSERT_EQ(frames.size(), dbc_ids.size()) << "one sample per message";
   for (const auto& f : frames) {
     ASSERT_TRUE(tx->send(f).ok());
   }

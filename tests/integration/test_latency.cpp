@@ -122,7 +122,13 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const std::string heartbeat = topics.substr(topics.find("\"topic\": \"health/heartbeat\""));
   EXPECT_GE(number_after(heartbeat, "baseline_count"), 4.0) << heartbeat.substr(0, 300);
   EXPECT_LE(number_after(heartbeat, "baseline_count"), 12.0) << heartbeat.substr(0, 300);
-  EXPECT_LT(number_after(heartbeat, "baseline_p99_us"), 50'000.0) << heartbeat.substr(0, 300);
+  // What the baseline measured is a figure for the report, not a test: a
+  // bound on its p99 from a dozen samples failed on busy machines (110 ms once).
+  // The ratio is the topic's p99 over the baseline's, as printed.
+  const double baseline_p99_us = number_after(heartbeat, "baseline_p99_us");
+  EXPECT_GT(baseline_p99_us, 0.0) << heartbeat.substr(0, 300);
+  EXPECT_NEAR(number_after(heartbeat, "ratio_p99"), number_after(heartbeat, "p99_us") / baseline_p99_us, 0.01)
+      << heartbeat.substr(0, 300);
   // Like each stack process's, the baseline's heartbeat has two readers in two processes.
   for (const char* reader : {"pong", "listener"}) {
     const std::string metrics = vil::test::read_file(dir + "/vil-dds-" + reader + ".json");
