@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -306,45 +307,64 @@ void print_means(const std::vector<RunResult>& runs, const std::vector<std::stri
   }
 }
 
-// What the full stops of each strategy stopped for, summed over its seeds.
-void print_stop_causes(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies, double scale) {
-  std::cout << "\nfull stops by cause, all seeds (\"other lane passed\": the most a lane choice could avoid)\n"
-            << std::left << std::setw(14) << "strategy" << std::right << std::setw(7) << "stops";
-  for (std::size_t c = 0; c < kStopCauseCount; ++c) {
-    std::cout << std::setw(24) << stop_cause_name(static_cast<StopCause>(c));
-  }
+// Counts of each strategy summed over its seeds: a total, and its classes
+// (named by `names`), read off each run's figures by `of`.
+struct CountTable {
+  std::string title;
+  const char* total_heading;
+  std::vector<std::string> names;
+  int width;
+  std::function<std::pair<int, std::vector<int>>(const RunMetrics&)> of;
+};
+
+void print_counts(const CountTable& t, const std::vector<RunResult>& runs, const std::vector<std::string>& strategies,
+                  double scale) {
+  std::cout << "\n"
+            << t.title << "\n"
+            << std::left << std::setw(14) << "strategy" << std::right << std::setw(10) << t.total_heading;
+  for (const auto& name : t.names) std::cout << std::setw(t.width) << name;
   std::cout << "\n";
   for (const auto& s : strategies) {
-    std::array<int, kStopCauseCount> total{};
-    int stops = 0;
+    int total = 0;
+    std::vector<int> classes(t.names.size(), 0);
     for (const auto* r : measured(runs, s, scale)) {
-      stops += r->metrics.full_stops;
-      for (std::size_t c = 0; c < kStopCauseCount; ++c) total[c] += r->metrics.stops_by_cause[c];
+      const auto [n, by_class] = t.of(r->metrics);
+      total += n;
+      for (std::size_t k = 0; k < classes.size(); ++k) classes[k] += by_class[k];
     }
-    std::cout << std::left << std::setw(14) << s << std::right << std::setw(7) << stops;
-    for (int n : total) std::cout << std::setw(24) << n;
+    std::cout << std::left << std::setw(14) << s << std::right << std::setw(10) << total;
+    for (int n : classes) std::cout << std::setw(t.width) << n;
     std::cout << "\n";
   }
 }
 
-// How the lane-change requests of each strategy ended, summed over its seeds.
-void print_lane_change_outcomes(const std::vector<RunResult>& runs, const std::vector<std::string>& strategies,
-                                double scale) {
-  std::cout << "\nlane-change requests by outcome, all seeds\n"
-            << std::left << std::setw(14) << "strategy" << std::right << std::setw(10) << "requests";
-  for (const char* name : kLaneChangeOutcomeNames) std::cout << std::setw(19) << name;
-  std::cout << "\n";
-  for (const auto& s : strategies) {
-    std::array<int, kLaneChangeOutcomeCount> total{};
-    int requests = 0;
-    for (const auto* r : measured(runs, s, scale)) {
-      requests += r->metrics.lane_change_requests;
-      for (std::size_t k = 0; k < kLaneChangeOutcomeCount; ++k) total[k] += r->metrics.lane_change_outcomes[k];
-    }
-    std::cout << std::left << std::setw(14) << s << std::right << std::setw(10) << requests;
-    for (int n : total) std::cout << std::setw(19) << n;
-    std::cout << "\n";
-  }
+const CountTable& stop_cause_table() {
+  static const CountTable t = [] {
+    CountTable c{"full stops by cause, all seeds (\"other lane passed\": the most a lane choice could avoid)",
+                 "stops",
+                 {},
+                 24,
+                 [](const RunMetrics& m) {
+                   return std::make_pair(m.full_stops,
+                                         std::vector<int>(m.stops_by_cause.begin(), m.stops_by_cause.end()));
+                 }};
+    for (std::size_t k = 0; k < kStopCauseCount; ++k) c.names.emplace_back(stop_cause_name(static_cast<StopCause>(k)));
+    return c;
+  }();
+  return t;
+}
+
+const CountTable& lane_change_outcome_table() {
+  static const CountTable t{"lane-change requests by outcome, all seeds",
+                            "requests",
+                            {std::begin(kLaneChangeOutcomeNames), std::end(kLaneChangeOutcomeNames)},
+                            19,
+                            [](const RunMetrics& m) {
+                              return std::make_pair(
+                                  m.lane_change_requests,
+                                  std::vector<int>(m.lane_change_outcomes.begin(), m.lane_change_outcomes.end()));
+                            }};
+  return t;
 }
 
 // The figures compared seed by seed: name, unit, how to read it off a run, digits, and whether higher is better.
@@ -406,8 +426,8 @@ void print_results(const std::vector<RunResult>& runs, const ExperimentArgs& arg
     print_run_rows(runs, scale);
     print_means(runs, args.strategies, scale);
     print_paired(runs, args.strategies, scale);
-    print_stop_causes(runs, args.strategies, scale);
-    print_lane_change_outcomes(runs, args.strategies, scale);
+    print_counts(stop_cause_table(), runs, args.strategies, scale);
+    print_counts(lane_change_outcome_table(), runs, args.strategies, scale);
   }
 }
 
