@@ -18,6 +18,7 @@
 #include "cpu_slots.hpp"
 #include "cpu_split.hpp"
 #include "domain_pick.hpp"
+#include "experiment_config.hpp"
 #include "experiment_table.hpp"
 #include "localization.h"
 #include "plan.h"
@@ -222,13 +223,6 @@ std::string signed_fixed(double v, int digits) {
   return (v >= 0.0 ? "+" : "") + fixed(v, digits);
 }
 
-// A demand scale as the run folders and the table name it: 0.6, 1.
-std::string scale_text(double scale) {
-  std::ostringstream o;
-  o << scale;
-  return o.str();
-}
-
 // Where the experiment's CPU went, summed over its runs.
 void print_cpu_split(const std::vector<RunResult>& runs) {
   std::vector<std::pair<std::string, double>> total;
@@ -422,7 +416,7 @@ void print_paired(const std::vector<RunResult>& runs, const std::vector<std::str
 
 void print_results(const std::vector<RunResult>& runs, const ExperimentArgs& args) {
   for (double scale : args.demand_scales) {
-    if (args.demand_scales.size() > 1) std::cout << "\n=== demand scale " << scale_text(scale) << " ===\n";
+    if (args.demand_scales.size() > 1) std::cout << "\n=== demand scale " << demand_scale_text(scale) << " ===\n";
     print_run_rows(runs, scale);
     print_means(runs, args.strategies, scale);
     print_paired(runs, args.strategies, scale);
@@ -512,7 +506,8 @@ std::string command_line(const ExperimentArgs& a) {
   if (!a.scenario.empty()) c += " --scenario " + a.scenario;
   if (a.demand_scales != std::vector<double>{1.0}) {
     c += " --demand-scale ";
-    for (std::size_t i = 0; i < a.demand_scales.size(); ++i) c += (i ? "," : "") + scale_text(a.demand_scales[i]);
+    for (std::size_t i = 0; i < a.demand_scales.size(); ++i)
+      c += (i ? "," : "") + demand_scale_text(a.demand_scales[i]);
   }
   return c;
 }
@@ -572,7 +567,7 @@ std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p, 
                              std::to_string(domain)};
   if (!args.scenario.empty()) a.insert(a.end(), {"--scenario", args.scenario});
   if (!args.planner_config.empty()) a.insert(a.end(), {"--planner-config", args.planner_config});
-  if (p.demand_scale != 1.0) a.insert(a.end(), {"--demand-scale", scale_text(p.demand_scale)});
+  if (p.demand_scale != 1.0) a.insert(a.end(), {"--demand-scale", demand_scale_text(p.demand_scale)});
   return a;
 }
 
@@ -595,7 +590,7 @@ namespace {
 std::vector<RunPlan> plan_runs(const ExperimentArgs& args, const std::string& dir) {
   std::vector<RunPlan> plans;
   for (double scale : args.demand_scales) {
-    const std::string tag = scale == 1.0 ? "" : "-scale" + scale_text(scale);
+    const std::string tag = scale == 1.0 ? "" : "-scale" + demand_scale_text(scale);
     for (const auto& s : args.strategies) {
       for (int k = 0; k < args.runs; ++k) {
         const int seed = args.first_seed + k;

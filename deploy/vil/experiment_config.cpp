@@ -14,15 +14,19 @@ constexpr int kMaxJobs = 16;
 
 }  // namespace
 
+std::string demand_scale_text(double scale) {
+  std::ostringstream o;
+  o << scale;
+  return o.str();
+}
+
 core::Status demand_scales_valid(const std::vector<double>& scales) {
   if (scales.empty())
     return core::make_error("the list is empty; name at least one scale (1 is the scenario's demand)");
   for (std::size_t i = 0; i < scales.size(); ++i) {
     if (std::find(scales.begin(), scales.begin() + static_cast<std::ptrdiff_t>(i), scales[i]) !=
         scales.begin() + static_cast<std::ptrdiff_t>(i)) {
-      std::ostringstream scale;
-      scale << scales[i];
-      return core::make_error("scale " + scale.str() + " is listed twice");
+      return core::make_error("scale " + demand_scale_text(scales[i]) + " is listed twice");
     }
   }
   return core::Ok{};

@@ -16,6 +16,9 @@ namespace vil::front {
 // The strategies `vil experiment` can run (`vil-planner --strategy`).
 inline const std::set<std::string> kExperimentStrategies = {"baseline", "proposed", "selector_only", "energy_only"};
 
+// A demand scale as flags, run folders, tables and messages write it: 0.6, 1.
+std::string demand_scale_text(double scale);
+
 // A list of demand scales to run: not empty, none twice.
 core::Status demand_scales_valid(const std::vector<double>& scales);
 

@@ -12,7 +12,6 @@
 #include <iostream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include "actuator.h"
@@ -104,9 +103,7 @@ std::vector<ChildSpec> run_children(const RunArgs& a, int domain) {
         s.args.insert(s.args.end(), {"--seed", std::to_string(a.seed)});
       }
       if (a.demand_scale >= 0.0) {
-        std::ostringstream scale;
-        scale << a.demand_scale;
-        s.args.insert(s.args.end(), {"--demand-scale", scale.str()});
+        s.args.insert(s.args.end(), {"--demand-scale", vil::front::demand_scale_text(a.demand_scale)});
       }
       if (!a.summary.empty()) {
         s.args.insert(s.args.end(), {"--summary", a.summary});
