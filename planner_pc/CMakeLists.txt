@@ -4,9 +4,12 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(vil_planner_core STATIC core/src/lane_selector.cpp core/src/nlp_ipopt.cpp
                                     core/src/lane_keeping.cpp core/src/energy_fit.cpp core/src/tracking_mpc.cpp core/src/lane_change.cpp core/src/planner_core.cpp
-                                    core/src/lane_change_requests.cpp
+                                    core/src/lane_change_requests.cpp core/src/lane_planner.cpp
                                     core/src/collision_guard.cpp)
 target_include_directories(vil_planner_core PUBLIC core/include)
+# The strategies' names alone (header-only), for the programs that name a strategy without planning.
+add_library(vil_planner_strategy INTERFACE)
+target_include_directories(vil_planner_strategy INTERFACE core/include)
 target_link_libraries(vil_planner_core PUBLIC PkgConfig::IPOPT Eigen3::Eigen)
 # Ipopt headers are not warning-clean under our flags.
 target_include_directories(vil_planner_core SYSTEM PUBLIC ${IPOPT_INCLUDE_DIRS})

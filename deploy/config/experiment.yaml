@@ -6,7 +6,7 @@ experiment:
   runs: 4                   # traffic seeds per strategy (the paper: 4)
   first_seed: 1             # the seeds are first_seed .. first_seed + runs - 1, the same for every strategy
   demand_scale: [1.0]       # SUMO's scale of the scenario's demand; every strategy runs the same seeds at each scale
-  strategies: [baseline, proposed]  # baseline | proposed | selector_only | energy_only; the first is the reference
+  strategies: [baseline, proposed]  # any strategy of config/planner.yaml; the first is the reference
   jobs: 2                   # runs at a time (one per core)
   cpu_per_run: true         # each of those runs on CPUs of its own (the allowed CPUs split into `jobs` groups)
   duration_s: 1500          # simulated seconds at most per run; a run ends when the ego reaches its route end

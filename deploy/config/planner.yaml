@@ -10,7 +10,7 @@ planner:
   planner_rate_hz: 1        # paper: trajectory planner at 1 Hz
   control_rate_hz: 20       # tracking MPC
   mpc_trigger: vehicle_state  # real time: MPC on vehicle/state arrival (at most control_rate_hz) | clock
-  strategy: proposed        # proposed | baseline | selector_only | energy_only
+  strategy: proposed        # proposed | baseline | selector_only | energy_only | energy_only_timed | lane_planner | lane_planner_lanes | lane_planner_speed (README)
   lane_count: 2             # road geometry of the corridor
   lane_width_m: 3.5
   speed_limit_mps: 13.9
@@ -29,6 +29,7 @@ planner:
   queue_restart_margin_s: 2          # ... and its slot is clear to roll into this much later
   lane_change_d_min_m: 1.0  # OBCA safety distance
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue, nor one whose plan crawls between the lanes
+  lane_change_gap_lookahead_s: 15  # no gap within the LC horizon: slow or speed up to one reachable this soon (0: give up, paper)
   lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)
   lane_change_confirm_plans: 1  # consecutive plans asking for a target before a lane change starts (1: paper; README)
   abandon_called_off_lane_change: true  # a change the selector calls off near the lane centre (0.5 m) is abandoned
@@ -38,5 +39,9 @@ planner:
   lane_change_margin_s: 2   # another passing lane must arrive this much earlier (0: paper)
   keep_right: true          # passing lanes arriving equally soon: the rightmost (true) or the current one (false)
   next_green_window: false  # in RED, a lane passes only if the ego arrives before the next green ends (SPaT's next phases; false: paper)
+  lane_planner_lights: 3    # lane planner: lights ahead searched
+  lane_planner_time_weight_j_per_s: 4000  # ... a second of travel time costs this much energy
+  lane_planner_lane_change_cost_j: 20000  # ... and a lane change this much
+  lane_planner_engine_restart_j: 42600    # ... each engine start: the twin's 1 g of fuel
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

@@ -199,6 +199,21 @@ def slow_truck_case(sc):
     return out + ["</routes>"]
 
 
+def gap_behind_case(sc):
+    """The slow-truck case with the left lane taken: two cars held to
+    12 m/s, 12 m apart, the second beside the ego as it enters
+    (scenarios/case_gap_behind.yaml). No gap beside the ego is long enough;
+    the ego gets to the left lane by dropping back behind the second car."""
+    out = slow_truck_case(sc)[:-1]
+    out.append('    <vType id="left_lane_car" vClass="passenger" length="4.6" width="1.8" accel="2.6" decel="4.5"'
+               ' emergencyDecel="9" sigma="0" tau="0.5" maxSpeed="12.0" lcSpeedGain="0" lcKeepRight="0"'
+               ' lcCooperative="0"/>')
+    for k, pos in enumerate((154, 142)):
+        out.append(f'    <vehicle id="left_lane_car_{k}" type="left_lane_car" route="through" depart="160"'
+                   f' departLane="1" departPos="{pos}" departSpeed="12"/>')
+    return out + ["</routes>"]
+
+
 def signal_plan(sc):
     """The same programmes as tllogics(), for vil-rsu: the roadside unit that
     broadcasts the "actual" lights' SPaT (J2735 intersection id = i)."""
@@ -236,6 +251,7 @@ def main():
         write(d / "demand.rou.xml", demand(sc))
         if name == "corridor_1km":
             write(d / "slow_truck.rou.xml", slow_truck_case(sc))
+            write(d / "gap_behind.rou.xml", gap_behind_case(sc))
 
 
 if __name__ == "__main__":

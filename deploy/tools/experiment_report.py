@@ -289,12 +289,12 @@ LANE_CHANGE_OUTCOMES = [  # key in lane_change_outcomes, heading
 ]
 
 
-def lane_change_rows(runs, strategies):
+def lane_change_rows(runs, strategies, total="lane_change_requests", outcomes="lane_change_outcomes"):
     rows = []
     for s in strategies:
         mine = [r for r in runs if r["strategy"] == s and not r["error"]]
-        rows.append([s, sum(r["lane_change_requests"] for r in mine)] +
-                    [sum(r["lane_change_outcomes"][k] for r in mine) for k, _ in LANE_CHANGE_OUTCOMES])
+        rows.append([s, sum(r[total] for r in mine)] +
+                    [sum(r[outcomes][k] for r in mine) for k, _ in LANE_CHANGE_OUTCOMES])
     return rows
 
 
@@ -329,6 +329,9 @@ def scale_tables(experiment):
             table(["strategy", "full stops"] + [h for _, h in STOP_CAUSES], stop_cause_rows(runs, strategies)),
             "<h3>How the lane-change requests of the lane selector ended, all seeds</h3>",
             table(["strategy", "requests"] + [h for _, h in LANE_CHANGE_OUTCOMES], lane_change_rows(runs, strategies)),
+            "<h3>How the lane changes the planner started ended, all seeds</h3>",
+            table(["strategy", "started"] + [h for _, h in LANE_CHANGE_OUTCOMES],
+                  lane_change_rows(runs, strategies, "lane_changes_committed", "committed_outcomes")),
         ]
     return parts
 

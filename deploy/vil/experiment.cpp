@@ -37,6 +37,9 @@ namespace vil::front {
 
 namespace {
 
+// Wide enough for the longest strategy name and a space.
+constexpr int kStrategyColumn = 20;
+
 // The lockstep protocol's own topics: about two thirds of a run's samples,
 // none of them read by the measurement or the report.
 constexpr std::string_view kUnmeasuredTopics = "clock/tick,clock/ack";
@@ -149,7 +152,8 @@ void read_run(RunResult& r) {
     } else if (s.topic == dds::topic::kLaneDecision) {
       msg::LaneDecision m;
       if (dds::from_cdr(s.data, m) && m.lane_change_outcome() != msg::LC_OUTCOME_NONE) {
-        in.lane_change_outcomes.push_back(static_cast<std::size_t>(m.lane_change_outcome()) - 1);
+        in.lane_change_ends.push_back(
+            {static_cast<std::size_t>(m.lane_change_outcome()) - 1, m.lane_change_committed()});
       }
     } else if (s.topic == dds::topic::kSpat) {
       msg::Spat m;
@@ -245,16 +249,17 @@ void print_cpu_split(const std::vector<RunResult>& runs) {
 
 void print_run_rows(const std::vector<RunResult>& runs, double scale) {
   std::cout << "\n"
-            << std::left << std::setw(14) << "strategy" << std::right << std::setw(5) << "seed" << std::setw(8)
-            << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7) << "stops"
-            << std::setw(8) << "time s" << std::setw(8) << "starts" << std::setw(6) << "LCs" << std::setw(8)
+            << std::left << std::setw(kStrategyColumn) << "strategy" << std::right << std::setw(5) << "seed"
+            << std::setw(8) << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7)
+            << "stops" << std::setw(8) << "time s" << std::setw(8) << "starts" << std::setw(6) << "LCs" << std::setw(8)
             << "LC fail" << std::setw(8) << "e-stop" << std::setw(10) << "gap ahead" << std::setw(9) << "min gap"
             << std::setw(7) << "coll." << std::setw(7) << "f-safe" << std::setw(9) << "complete"
             << "\n";
   for (const auto& r : runs) {
     if (r.plan.demand_scale != scale) continue;
     const auto& m = r.metrics;
-    std::cout << std::left << std::setw(14) << r.plan.strategy << std::right << std::setw(5) << r.plan.seed;
+    std::cout << std::left << std::setw(kStrategyColumn) << r.plan.strategy << std::right << std::setw(5)
+              << r.plan.seed;
     if (!r.error.empty()) {
       std::cout << "  " << r.error << "\n";
       continue;
@@ -281,12 +286,12 @@ void print_means(const std::vector<RunResult>& runs, const std::vector<std::stri
   for (const auto& s : strategies) {
     const auto mine = measured(runs, s, scale);
     if (mine.empty()) {
-      std::cout << std::left << std::setw(14) << s << std::right << " no run measured\n";
+      std::cout << std::left << std::setw(kStrategyColumn) << s << std::right << " no run measured\n";
       continue;
     }
     const auto a = spread(mine, mpge), b = spread(mine, stops), c = spread(mine, time), d = spread(mine, kwh),
                e = spread(mine, starts);
-    std::cout << std::left << std::setw(14) << s << std::right << " MPGe " << fixed(a.mean, 1) << " ± "
+    std::cout << std::left << std::setw(kStrategyColumn) << s << std::right << " MPGe " << fixed(a.mean, 1) << " ± "
               << fixed(a.sd, 1) << "   kWh " << fixed(d.mean, 3) << " ± " << fixed(d.sd, 3) << "   stops "
               << fixed(b.mean, 1) << " ± " << fixed(b.sd, 1) << "   time " << fixed(c.mean, 0) << " ± "
               << fixed(c.sd, 0) << " s   engine starts " << fixed(e.mean, 0) << " ± " << fixed(e.sd, 0) << " ("
@@ -315,7 +320,7 @@ void print_counts(const CountTable& t, const std::vector<RunResult>& runs, const
                   double scale) {
   std::cout << "\n"
             << t.title << "\n"
-            << std::left << std::setw(14) << "strategy" << std::right << std::setw(10) << t.total_heading;
+            << std::left << std::setw(kStrategyColumn) << "strategy" << std::right << std::setw(10) << t.total_heading;
   for (const auto& name : t.names) std::cout << std::setw(t.width) << name;
   std::cout << "\n";
   for (const auto& s : strategies) {
@@ -326,7 +331,7 @@ void print_counts(const CountTable& t, const std::vector<RunResult>& runs, const
       total += n;
       for (std::size_t k = 0; k < classes.size(); ++k) classes[k] += by_class[k];
     }
-    std::cout << std::left << std::setw(14) << s << std::right << std::setw(10) << total;
+    std::cout << std::left << std::setw(kStrategyColumn) << s << std::right << std::setw(10) << total;
     for (int n : classes) std::cout << std::setw(t.width) << n;
     std::cout << "\n";
   }
@@ -357,6 +362,19 @@ const CountTable& lane_change_outcome_table() {
                               return std::make_pair(
                                   m.lane_change_requests,
                                   std::vector<int>(m.lane_change_outcomes.begin(), m.lane_change_outcomes.end()));
+                            }};
+  return t;
+}
+
+const CountTable& committed_outcome_table() {
+  static const CountTable t{"lane changes started, by outcome, all seeds",
+                            "started",
+                            {std::begin(kLaneChangeOutcomeNames), std::end(kLaneChangeOutcomeNames)},
+                            19,
+                            [](const RunMetrics& m) {
+                              return std::make_pair(
+                                  m.lane_changes_committed,
+                                  std::vector<int>(m.committed_outcomes.begin(), m.committed_outcomes.end()));
                             }};
   return t;
 }
@@ -399,7 +417,7 @@ void print_paired(const std::vector<RunResult>& runs, const std::vector<std::str
   std::cout << "\nagainst " << base
             << " seed by seed (the same traffic): mean ± sd of the difference [95 % bootstrap interval]\n";
   for (std::size_t k = 1; k < strategies.size(); ++k) {
-    std::cout << std::left << std::setw(14) << strategies[k] << std::right;
+    std::cout << std::left << std::setw(kStrategyColumn) << strategies[k] << std::right;
     for (const auto& f : kPairedFigures) {
       const auto c = paired(runs, base, strategies[k], scale, f);
       if (c.seeds == 0) {
@@ -422,6 +440,7 @@ void print_results(const std::vector<RunResult>& runs, const ExperimentArgs& arg
     print_paired(runs, args.strategies, scale);
     print_counts(stop_cause_table(), runs, args.strategies, scale);
     print_counts(lane_change_outcome_table(), runs, args.strategies, scale);
+    print_counts(committed_outcome_table(), runs, args.strategies, scale);
   }
 }
 
@@ -459,8 +478,10 @@ RunRecord run_record(const RunResult& r) {
   }
   for (const auto& e : m.lane_change_points) o.lane_change_points.push_back({e.t_s, e.s_m, e.lane_index});
   o.lane_change_requests = m.lane_change_requests;
+  o.lane_changes_committed = m.lane_changes_committed;
   for (std::size_t k = 0; k < kLaneChangeOutcomeCount; ++k) {
     o.lane_change_outcomes[kLaneChangeOutcomeKeys[k]] = m.lane_change_outcomes[k];
+    o.committed_outcomes[kLaneChangeOutcomeKeys[k]] = m.committed_outcomes[k];
   }
   o.route_complete = r.route_complete;
   o.error = r.error;

@@ -9,12 +9,13 @@
 #include "experiment.hpp"
 #include "vil/config/config_reader.hpp"
 #include "vil/core/result.hpp"
+#include "vil/planner/strategy.hpp"
 #include "vil/twin/scenario.hpp"
 
 namespace vil::front {
 
 // The strategies `vil experiment` can run (`vil-planner --strategy`).
-inline const std::set<std::string> kExperimentStrategies = {"baseline", "proposed", "selector_only", "energy_only"};
+inline const std::set<std::string> kExperimentStrategies = planner::strategy_name_set();
 
 // A demand scale as flags, run folders, tables and messages write it: 0.6, 1.
 std::string demand_scale_text(double scale);

@@ -43,6 +43,8 @@ struct RunRecord {
   std::map<std::string, int> stops_by_cause;  // stop_cause_key -> stops
   int lane_change_requests = 0;
   std::map<std::string, int> lane_change_outcomes;  // kLaneChangeOutcomeKeys -> requests that ended so
+  int lane_changes_committed = 0;                   // requests with a lane change started
+  std::map<std::string, int> committed_outcomes;    // kLaneChangeOutcomeKeys -> those that ended so
   std::vector<StopRecord> stops;
   std::vector<EventRecord> lane_change_points;
   bool route_complete = false;

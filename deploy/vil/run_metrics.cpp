@@ -130,10 +130,13 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
   for (std::size_t i = 0; i < in.failsafe.size(); ++i) {
     m.failsafe_activations += in.failsafe[i] && (i == 0 || !in.failsafe[i - 1]) ? 1 : 0;
   }
-  for (const auto o : in.lane_change_outcomes) {
-    if (o >= kLaneChangeOutcomeCount) continue;
-    ++m.lane_change_outcomes[o];
+  for (const auto& e : in.lane_change_ends) {
+    if (e.outcome >= kLaneChangeOutcomeCount) continue;
+    ++m.lane_change_outcomes[e.outcome];
     ++m.lane_change_requests;
+    if (!e.committed) continue;
+    ++m.committed_outcomes[e.outcome];
+    ++m.lane_changes_committed;
   }
   for (const auto& p : in.plans) {
     m.lane_change_failures += p.lane_change_backup ? 1 : 0;

@@ -35,6 +35,11 @@ constexpr const char* kLaneChangeOutcomeKeys[kLaneChangeOutcomeCount] = {"comple
 constexpr const char* kLaneChangeOutcomeNames[kLaneChangeOutcomeCount] = {
     "completed", "gap not reachable", "called off", "solver failure", "safety rule"};
 
+struct LaneChangeEnd {      // one ended lane-change request
+  std::size_t outcome = 0;  // index of kLaneChangeOutcomeKeys
+  bool committed = false;   // a lane change of it had started
+};
+
 struct PlanSample {                 // one published trajectory: which planner made it
   bool lane_change_backup = false;  // the lane-change planner failed; lane keeping took over
   bool emergency_stop = false;      // no planner found a plan; a stop was planned
@@ -67,6 +72,8 @@ struct RunMetrics {
   std::vector<StopFinding> stop_findings;                           // what each of `stops` stopped for
   int lane_change_requests = 0;                                     // requests of the lane selector that ended
   std::array<int, kLaneChangeOutcomeCount> lane_change_outcomes{};  // ... by kLaneChangeOutcomeKeys
+  int lane_changes_committed = 0;                                   // ... those with a lane change started
+  std::array<int, kLaneChangeOutcomeCount> committed_outcomes{};    // ... by kLaneChangeOutcomeKeys
   std::array<int, kStopCauseCount> stops_by_cause{};
 };
 
@@ -78,7 +85,7 @@ struct MetricsInputs {
   std::vector<SignalInterval> signals;  // every signal's phase intervals (signal_intervals)
   std::vector<bool> failsafe;           // actuator state samples: true while FAILSAFE
   std::vector<PlanSample> plans;
-  std::vector<std::size_t> lane_change_outcomes;  // each ended request, as an index of kLaneChangeOutcomeKeys
+  std::vector<LaneChangeEnd> lane_change_ends;
   double ego_length_m = 4.6;
   double c1 = 4.47, c2 = 1522.23;
 };

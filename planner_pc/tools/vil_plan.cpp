@@ -26,7 +26,7 @@ vp::LightPhase read_phase(ConfigReader& r) {
 vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) {
   vp::PlannerInputs in;
   in.time_s = r.number("time_s", 0.0, 1e7);
-  const auto strategy = r.choice("strategy", {"proposed", "baseline", "selector_only", "energy_only"});
+  const auto strategy = r.choice("strategy", vp::strategy_name_set());
   params.strategy = vp::parse_strategy(strategy).value_or(vp::Strategy::kProposed);
   auto road = r.section("road");
   params.road.lane_count = static_cast<int>(road.integer("lane_count", 1, 6));

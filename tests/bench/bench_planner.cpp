@@ -11,6 +11,7 @@
 
 #include "vil/planner/lane_change.hpp"
 #include "vil/planner/lane_keeping.hpp"
+#include "vil/planner/lane_planner.hpp"
 #include "vil/planner/tracking_mpc.hpp"
 
 using namespace vil::planner;
@@ -233,6 +234,35 @@ void BM_TrackingMpcStep(benchmark::State& state) {
   }
 }
 
+// One decision of the lane planner (at 1 Hz; issue 37 bounds its p99 at
+// 20 ms): `lanes` lanes, `lights` lights ahead, queues in every lane, each
+// light with a red and two greens known.
+void BM_LanePlannerDecision(benchmark::State& state) {
+  const int lanes = static_cast<int>(state.range(0)), lights = static_cast<int>(state.range(1));
+  LanePlanInput in;
+  in.ego_speed_mps = 11.0;
+  in.current_lane = 0;
+  in.lane_speed_mps.assign(static_cast<std::size_t>(lanes), 13.9);
+  for (int j = 0; j < lights; ++j) {
+    PlannedLight l;
+    l.stop_line_s_m = 250.0 + 420.0 * j;
+    const double red_ends_s = 7.0 * j + 12.0;
+    l.green_by_lane.assign(static_cast<std::size_t>(lanes),
+                           {{red_ends_s, red_ends_s + 30.0}, {red_ends_s + 80.0, red_ends_s + 110.0}});
+    l.known_until_s = red_ends_s + 113.0;
+    for (int k = 0; k < lanes; ++k) l.queued_by_lane.push_back(2 * k + j);
+    l.blocked_by_lane.assign(static_cast<std::size_t>(lanes), false);
+    in.lights.push_back(l);
+  }
+  LanePlannerParams params;
+  params.lights = lights;
+  for (auto _ : state) {
+    auto plan = plan_lanes(in, params, PointMassParams{}, EnergyModel{});
+    if (!plan.found) solve_failed(state, "lane planner");
+    benchmark::DoNotOptimize(plan);
+  }
+}
+
 }  // namespace
 
 #define VIL_PER_SOLVE(bm, reps)       \
@@ -250,6 +280,7 @@ VIL_PER_SOLVE(BM_LaneKeepingWarmSequence, 80);
 VIL_PER_SOLVE(BM_LaneKeepingWarmRandomStarts, 160);
 VIL_PER_SOLVE(BM_LaneChange, 50)->Arg(0)->Arg(2)->Arg(6);
 VIL_PER_SOLVE(BM_LaneChangeDense, 50);
+VIL_PER_SOLVE(BM_LanePlannerDecision, 200)->Args({2, 3})->Args({3, 4});
 BENCHMARK(BM_TrackingMpcStep)
     ->Iterations(200)
     ->Repetitions(100)

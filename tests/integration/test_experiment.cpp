@@ -217,6 +217,36 @@ TEST(ExperimentCase, BaselineStopsBehindTheSlowTruckProposedChangesLaneAndPasses
   }
 }
 
+// scenarios/case_gap_behind.yaml: the slow truck ahead, and beside the ego
+// two cars at 12 m/s too close together for it. The lane planner's lane
+// change goes in behind the second of them and completes. The lane selector
+// of the paper asks for it too, but judged at the speed the drop back leaves,
+// neither lane passes the light any more, and it calls the change off.
+TEST(ExperimentCase, ALaneChangeIntoTheGapBehindMovingCarsCompletes) {
+  const auto dir = vil::test::temp_file("experiment_gap", "");
+  const auto r = vil::test::run_command(
+      bin("vil") +
+      " experiment --scenario scenarios/case_gap_behind.yaml --runs 1 --strategies proposed,lane_planner " +
+      "--duration-s 45 --first-domain 144 --no-report --record " + dir + " --json " + dir + ".json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto t = table(dir + ".json");
+  ASSERT_EQ(t.runs.size(), 2U);
+  const auto &proposed = t.runs[0], &planner = t.runs[1];
+  EXPECT_GE(planner.lane_changes, 1);
+  EXPECT_GE(planner.lane_changes_committed, 1);
+  EXPECT_EQ(planner.committed_outcomes.at("completed"), planner.lane_changes_committed)
+      << "every lane change started was completed";
+  EXPECT_EQ(planner.full_stops, 0) << "past the truck and through the first light's green";
+  EXPECT_GE(proposed.lane_change_requests, 1);
+  for (const auto& run : t.runs) {
+    int ended = 0;
+    for (const auto& [outcome, n] : run.lane_change_outcomes) ended += n;
+    EXPECT_EQ(ended, run.lane_change_requests) << run.stem;
+    EXPECT_EQ(run.ego_collisions, 0) << run.stem;
+    EXPECT_EQ(run.failsafe_activations, 0) << run.stem;
+  }
+}
+
 // Re-measuring a folder without recordings names each missing one, gives no
 // figures for a strategy that has none (not a mean of zeros), and fails.
 TEST(Experiment, MeasureOnlyWithoutRecordingsSaysSoAndFails) {
@@ -224,7 +254,7 @@ TEST(Experiment, MeasureOnlyWithoutRecordingsSaysSoAndFails) {
   const auto r = vil::test::run_command(bin("vil") + " experiment --runs 1 --measure-only --no-report --record " + dir);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("cannot open recording '" + dir + "/baseline-seed1.db'"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("baseline       no run measured"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("baseline             no run measured"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("MPGe 0.0"), std::string::npos) << r.output;
 }
 

@@ -263,3 +263,73 @@ TEST(LaneChange, AGapBehindAFasterTargetLaneCarAlongsideIsOutOfReachWithACarClos
   EXPECT_EQ(open->rear_vehicle, 0);
   EXPECT_EQ(open->front_vehicle, 1);
 }
+
+namespace {
+
+// A platoon in the target lane, 10 m apart (too close for the ego) from s = -30 to +30 m, at the ego's 10 m/s.
+LaneChangeProblem beside_a_platoon() {
+  auto p = base_problem(10.0);
+  for (int k = -3; k <= 3; ++k) p.vehicles.push_back(car(10.0 * k, 1, 10.0));
+  return p;
+}
+
+}  // namespace
+
+TEST(GapApproach, APlatoonAlongsideLeavesNoGapWithinTheHorizonButOneBehindItWithinReach) {
+  const auto p = beside_a_platoon();
+  ASSERT_FALSE(select_free_space(p, 0.5 * kLaneWidth, p.ego_length_m));
+  GapApproachLimits limits;
+  const auto gap = reach_gap(p, 0.5 * kLaneWidth, limits);
+  ASSERT_TRUE(gap);
+  EXPECT_EQ(gap->rear_vehicle, -1) << "the only gap long enough is behind the platoon";
+  EXPECT_EQ(gap->front_vehicle, 0) << "behind its last car";
+  EXPECT_GT(gap->beside_in_s, kHorizonSteps * kHorizonDt_s);
+  // Beside the gap then: behind the last car's enlarged rectangle, at an average speed of at least min_speed.
+  const double last_car_s = -30.0 + 10.0 * gap->beside_in_s;
+  EXPECT_LE(gap->beside_s_m, last_car_s - (p.ego_length_m + p.enlarge_long_m + p.d_min_m));
+  EXPECT_GE(gap->beside_s_m, limits.min_speed_mps * gap->beside_in_s);
+}
+
+TEST(GapApproach, TheReferenceSlowsToArriveBesideTheGapInTime) {
+  const auto p = beside_a_platoon();
+  const auto gap = reach_gap(p, 0.5 * kLaneWidth, GapApproachLimits{});
+  ASSERT_TRUE(gap);
+  const auto ref = gap_approach_reference(p, *gap);
+  ASSERT_EQ(ref.size(), static_cast<std::size_t>(kHorizonSteps));
+  EXPECT_DOUBLE_EQ(ref.front(), p.v0_mps);
+  EXPECT_LT(ref.back(), p.v0_mps - 1.0);
+  for (std::size_t i = 1; i < ref.size(); ++i) {
+    EXPECT_LE(ref[i - 1] - ref[i], p.gap_decel_max_mps2 * kHorizonDt_s + 1e-9) << "within the comfort deceleration";
+  }
+  // Held after the horizon, the reference's speed covers the way to the gap in the time the approach says.
+  const double held_s = gap->beside_in_s - kHorizonSteps * kHorizonDt_s;
+  double covered = 0.0;
+  for (const double v : ref) covered += v * kHorizonDt_s;
+  covered += ref.back() * held_s;
+  EXPECT_NEAR(covered, gap->beside_s_m - p.s0_m, 1.0);
+}
+
+TEST(GapApproach, TheDecisionPointTheLookaheadAndTheMinimumSpeedBoundTheGapsReached) {
+  const auto p = beside_a_platoon();
+  GapApproachLimits before_the_light;
+  before_the_light.last_s_m = 30.0;  // a stop line close ahead
+  EXPECT_FALSE(reach_gap(p, 0.5 * kLaneWidth, before_the_light));
+  GapApproachLimits brisk;
+  brisk.min_speed_mps = 9.0;  // dropping behind the platoon takes slowing well below that
+  const auto ahead = reach_gap(p, 0.5 * kLaneWidth, brisk);
+  ASSERT_TRUE(ahead);
+  EXPECT_EQ(ahead->rear_vehicle, 6) << "it speeds up past the platoon instead";
+  GapApproachLimits short_sight;
+  short_sight.lookahead_s = 6.0;
+  EXPECT_FALSE(reach_gap(p, 0.5 * kLaneWidth, short_sight));
+}
+
+TEST(GapApproach, WithACarCloseBehindInItsOwnLaneTheEgoSpeedsUpPastThePlatoonInstead) {
+  auto p = beside_a_platoon();
+  p.vehicles.push_back(car(-8.0, 0, 10.0));
+  const auto gap = reach_gap(p, 0.5 * kLaneWidth, GapApproachLimits{});
+  ASSERT_TRUE(gap);
+  EXPECT_EQ(gap->rear_vehicle, 6) << "ahead of the platoon's first car";
+  EXPECT_EQ(gap->front_vehicle, -1);
+  EXPECT_GT(gap->beside_s_m, 30.0 + 10.0 * gap->beside_in_s);
+}

@@ -83,3 +83,20 @@ TEST(LaneChangeRequests, AnotherTargetEndsTheRequestAndStartsTheNext) {
 TEST(LaneChangeRequests, NoRequestNoOutcome) {
   EXPECT_TRUE(run({{false, 0, kNone}, {false, 0, kNone}}).empty());
 }
+
+TEST(LaneChangeRequests, ApproachingAGapKeepsTheRequestOpenAndOnlyAStartedChangeIsCommitted) {
+  LaneChangeRequests requests;
+  EXPECT_EQ(requests.step(true, 1, LaneChangeAttempt::kApproachingGap), LaneChangeOutcome::kNone);
+  EXPECT_EQ(requests.step(true, 1, LaneChangeAttempt::kApproachingGap), LaneChangeOutcome::kNone);
+  EXPECT_EQ(requests.step(true, 1, kPlanned), LaneChangeOutcome::kNone);
+  EXPECT_EQ(requests.step(true, 1, LaneChangeAttempt::kArrived), LaneChangeOutcome::kCompleted);
+  EXPECT_TRUE(requests.last_ended_committed());
+  EXPECT_EQ(requests.step(true, 0, LaneChangeAttempt::kApproachingGap), LaneChangeOutcome::kNone);
+  EXPECT_EQ(requests.step(false, 0, kNone), LaneChangeOutcome::kCalledOff) << "the gap was never reached";
+  EXPECT_FALSE(requests.last_ended_committed());
+  // A change that started and then lost its gap was committed to and not completed.
+  EXPECT_EQ(requests.step(true, 1, kPlanned), LaneChangeOutcome::kNone);
+  EXPECT_EQ(requests.step(true, 1, LaneChangeAttempt::kNoFreeSpace), LaneChangeOutcome::kNone);
+  EXPECT_EQ(requests.step(false, 1, kNone), LaneChangeOutcome::kGapNotReachable);
+  EXPECT_TRUE(requests.last_ended_committed());
+}

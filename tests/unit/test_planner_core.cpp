@@ -186,7 +186,9 @@ TEST(PlannerCore, NoNewLaneChangeStartsBelowTheMinimumSpeed) {
 }
 
 TEST(PlannerCore, BlockedTargetLaneFallsBackToLaneKeepingAndReportsIt) {
-  PlannerCore core(params(Strategy::kProposed));
+  auto paper = params(Strategy::kProposed);
+  paper.gap_approach_lookahead_s = 0.0;  // no approach to the gap behind the platoon: the paper's lane change
+  PlannerCore core(paper);
   auto in = approaching_red(95.0);
   for (int k = -8; k <= 14; ++k) {
     in.vehicles.push_back(ObservedVehicle{1, 5.5 * k, 0.0, 10.0, 4.6, 1.8});
@@ -463,4 +465,71 @@ TEST(PlannerCore, TheSpatsNextGreenBoundsAPassAtRedOnlyWithTheNextGreenWindowRul
   EXPECT_EQ(with_rule.arrival_case, ArrivalCase::kAfterTheNextGreen);
   in.signals[0].next_phases.front().duration_s = 45.0;  // ends at 65 s
   EXPECT_EQ(PlannerCore(p).plan(in).decision.lanes.at(0).c_pass, CPass::kPass);
+}
+
+namespace {
+
+// A truck ahead in the ego's lane; in the left lane, three cars at the ego's
+// speed, 12 m apart (no gap long enough), the first just ahead of the ego; a
+// green light far ahead. The selector asks for the left lane.
+PlannerInputs behind_a_truck_beside_a_platoon() {
+  PlannerInputs in;
+  in.time_s = 10.0;
+  in.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
+  in.signals.push_back(ObservedSignal{400.0, {0, 1}, LightPhase::kGreen, 60.0, std::nullopt, {}});
+  in.vehicles.push_back(ObservedVehicle{0, 40.0, 0.0, 6.0, 12.0, 2.5});
+  for (const double s : {4.0, -8.0, -20.0}) in.vehicles.push_back(ObservedVehicle{1, s, 0.0, 10.0, 4.6, 1.8});
+  return in;
+}
+
+void advance(PlannerInputs& in, const PlannerOutput& plan, double lane_width_m) {
+  const auto& next = plan.trajectory[10];  // one second on
+  in.time_s += 1.0;
+  in.ego.s_m = next.s_m;
+  in.ego.speed_mps = next.speed_mps;
+  in.ego.e_y_m = next.e_y_m;
+  in.ego.e_psi_rad = next.heading_rad;
+  if (in.ego.e_y_m > 0.5 * lane_width_m) {
+    in.ego.lane_index += 1;
+    in.ego.e_y_m -= lane_width_m;
+  }
+  for (auto& v : in.vehicles) v.s_m += v.speed_mps;
+}
+
+}  // namespace
+
+TEST(PlannerCore, WithNoGapInTheHorizonTheEgoSlowsTowardOneAndChangesLaneBehindTheMovingCars) {
+  auto paper = params(Strategy::kProposed);
+  paper.gap_approach_lookahead_s = 0.0;
+  PlannerCore gives_up(paper);
+  const auto failed = gives_up.plan(behind_a_truck_beside_a_platoon());
+  ASSERT_TRUE(failed.decision.lane_change);
+  EXPECT_EQ(failed.planner, PlannerUsed::kLaneKeepingBackup) << failed.solver_status;
+
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = behind_a_truck_beside_a_platoon();
+  const auto first = core.plan(in);
+  ASSERT_TRUE(first.decision.lane_change);
+  EXPECT_EQ(first.planner, PlannerUsed::kLaneKeeping) << first.solver_status;
+  EXPECT_FALSE(first.lane_change_failed);
+  EXPECT_NE(first.solver_status.find("approaching a gap in lane 1"), std::string::npos) << first.solver_status;
+  EXPECT_LT(first.trajectory.back().speed_mps, failed.trajectory.back().speed_mps - 0.5)
+      << "it slows to drop behind the cars, more than following the truck would";
+  advance(in, first, 3.5);
+  int cycles = 1;
+  auto out = core.plan(in);
+  for (; cycles < 16 && in.ego.lane_index == 0; ++cycles) {
+    ASSERT_NE(out.planner, PlannerUsed::kLaneKeepingBackup) << "cycle " << cycles << ": " << out.solver_status;
+    advance(in, out, 3.5);
+    out = core.plan(in);
+  }
+  ASSERT_EQ(in.ego.lane_index, 1) << "in the left lane within " << cycles << " s";
+  const double last_car_s = in.vehicles.back().s_m;
+  EXPECT_LT(in.ego.s_m, last_car_s) << "behind the last of the cars";
+  for (; cycles < 20 && out.lane_change_outcome == LaneChangeOutcome::kNone; ++cycles) {
+    advance(in, out, 3.5);
+    out = core.plan(in);
+  }
+  EXPECT_EQ(out.lane_change_outcome, LaneChangeOutcome::kCompleted) << out.solver_status;
+  EXPECT_TRUE(out.lane_change_committed);
 }

@@ -521,6 +521,88 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ha
   return best;
 }
 
+namespace {
+
+struct GapBounds {
+  double lo_m, hi_m;
+};
+
+// Where the ego's s may be at t_s to stand between vehicles `rear` and `front` (-1: none) with the OBCA margins.
+GapBounds between(const LaneChangeProblem& p, int rear, int front, double t_s) {
+  const auto reach = [&](int m) {
+    const auto& v = p.vehicles[static_cast<std::size_t>(m)];
+    return 0.5 * (v.length_m + p.ego_length_m) + p.enlarge_long_m + p.d_min_m;
+  };
+  const auto at = [&](int m) { return predicted_s_m(p.vehicles[static_cast<std::size_t>(m)], t_s); };
+  return {rear >= 0 ? at(rear) + reach(rear) : -kInf, front >= 0 ? at(front) - reach(front) : kInf};
+}
+
+std::vector<int> target_lane_vehicles(const LaneChangeProblem& p, double half_width, double t_s) {
+  std::vector<int> lane;
+  for (int m = 0; m < static_cast<int>(p.vehicles.size()); ++m) {
+    if (std::fabs(p.vehicles[static_cast<std::size_t>(m)].e_y_m - p.y_target_m) <= half_width) lane.push_back(m);
+  }
+  const auto at = [&](int m) { return predicted_s_m(p.vehicles[static_cast<std::size_t>(m)], t_s); };
+  std::sort(lane.begin(), lane.end(), [&](int a, int b) { return at(a) < at(b); });
+  return lane;
+}
+
+// The gap among `lane` (sorted) that admits the ego's s at t_s, nearest `want_m`, behind on ties.
+std::optional<GapApproach> open_gap_at(const LaneChangeProblem& p, const std::vector<int>& lane, GapBounds own,
+                                       double t_s, double want_m) {
+  std::optional<GapApproach> best;
+  double best_cost = 0.0;
+  for (std::size_t g = 0; g <= lane.size(); ++g) {
+    const int rear = g > 0 ? lane[g - 1] : -1;
+    const int front = g < lane.size() ? lane[g] : -1;
+    const auto gap = between(p, rear, front, t_s);
+    const double lo = std::max(gap.lo_m, own.lo_m), hi = std::min(gap.hi_m, own.hi_m);
+    if (hi <= lo) continue;
+    const double cost = std::max({lo - want_m, 0.0, want_m - hi}) + (hi < want_m ? 0.0 : 1e-6);
+    if (!best || cost < best_cost) {
+      best = GapApproach{t_s, 0.5 * (lo + hi), rear, front};
+      best_cost = cost;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<GapApproach> reach_gap(const LaneChangeProblem& p, double half_width, const GapApproachLimits& limits) {
+  const auto [own_front, own_rear] = own_lane_neighbours(p, half_width);
+  for (double t = N * kDt + limits.step_s; t <= limits.lookahead_s + 1e-9; t += limits.step_s) {
+    auto own = between(p, own_rear, own_front, t);
+    own.lo_m = std::max({own.lo_m, comfort_reach_lo_m(p, t), p.s0_m + limits.min_speed_mps * t});
+    own.hi_m = std::min({own.hi_m, comfort_reach_hi_m(p, t), limits.last_s_m});
+    if (own.hi_m <= own.lo_m) continue;
+    if (auto gap = open_gap_at(p, target_lane_vehicles(p, half_width, t), own, t, p.s0_m + p.v0_mps * t)) return gap;
+  }
+  return std::nullopt;
+}
+
+std::vector<double> gap_approach_reference(const LaneChangeProblem& p, const GapApproach& gap) {
+  const double T = gap.beside_in_s, D = gap.beside_s_m - p.s0_m;
+  const auto covered_m = [&](double v_hold) {
+    const double rate = v_hold > p.v0_mps ? p.gap_accel_max_mps2 : p.gap_decel_max_mps2;
+    const double ramp_s = std::min(T, std::fabs(v_hold - p.v0_mps) / rate);
+    return 0.5 * (p.v0_mps + v_hold) * ramp_s + v_hold * (T - ramp_s);
+  };
+  double lo = 0.0, hi = p.v_max_mps;
+  for (int k = 0; k < 50; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (covered_m(mid) < D ? lo : hi) = mid;
+  }
+  const double v_hold = 0.5 * (lo + hi);
+  const double rate = v_hold > p.v0_mps ? p.gap_accel_max_mps2 : p.gap_decel_max_mps2;
+  std::vector<double> ref;
+  for (int i = 0; i < N; ++i) {
+    const double step = std::min(rate * i * kDt, std::fabs(v_hold - p.v0_mps));
+    ref.push_back(v_hold > p.v0_mps ? p.v0_mps + step : p.v0_mps - step);
+  }
+  return ref;
+}
+
 LaneChangeSolution solve_lane_change(const LaneChangeProblem& problem, const NlpSettings& settings) {
   auto pairs = obca_pairs(problem);
   LaneChangeSolution sol;

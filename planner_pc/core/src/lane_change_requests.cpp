@@ -28,11 +28,14 @@ const char* to_string(LaneChangeOutcome o) {
   return "safety rule";
 }
 
-LaneChangeOutcome LaneChangeRequests::close() {
-  const auto ended =
-      open_->last_failure == LaneChangeOutcome::kNone ? LaneChangeOutcome::kCalledOff : open_->last_failure;
+LaneChangeOutcome LaneChangeRequests::end(LaneChangeOutcome outcome) {
+  last_ended_committed_ = open_->committed;
   open_.reset();
-  return ended;
+  return outcome;
+}
+
+LaneChangeOutcome LaneChangeRequests::close() {
+  return end(open_->last_failure == LaneChangeOutcome::kNone ? LaneChangeOutcome::kCalledOff : open_->last_failure);
 }
 
 LaneChangeOutcome LaneChangeRequests::step(bool requested, int target_lane, LaneChangeAttempt attempt) {
@@ -44,10 +47,11 @@ LaneChangeOutcome LaneChangeRequests::step(bool requested, int target_lane, Lane
   if (!open_ && (requested || attempt == LaneChangeAttempt::kPlanned)) open_ = Open{target_lane};
   if (!open_) return ended;
   switch (attempt) {
-    case LaneChangeAttempt::kArrived: open_.reset(); return LaneChangeOutcome::kCompleted;
-    case LaneChangeAttempt::kAbandoned: open_.reset(); return LaneChangeOutcome::kCalledOff;
-    case LaneChangeAttempt::kPlanned: open_->under_way = true; return ended;
-    case LaneChangeAttempt::kNone: break;
+    case LaneChangeAttempt::kArrived: return end(LaneChangeOutcome::kCompleted);
+    case LaneChangeAttempt::kAbandoned: return end(LaneChangeOutcome::kCalledOff);
+    case LaneChangeAttempt::kPlanned: open_->under_way = open_->committed = true; return ended;
+    case LaneChangeAttempt::kNone:
+    case LaneChangeAttempt::kApproachingGap: break;
     default: open_->under_way = false; open_->last_failure = failure_of(attempt);
   }
   if (!open_->under_way && !requested) return close();

@@ -236,6 +236,7 @@ const char* to_string(TargetRule rule) {
     case TargetRule::kSomePassLeastArrival: return "several lanes PASS: least arrival time among them";
     case TargetRule::kNoLanes: return "no lanes observed: keep";
     case TargetRule::kSelectorDisabled: return "lane selector off (strategy): keep";
+    case TargetRule::kLanePlanner: return "lane planner: least predicted energy and time over the next lights";
     case TargetRule::kNoSignalAhead: return "no signal ahead: keep";
   }
   return "?";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace vil::planner {
 
@@ -9,12 +10,22 @@ namespace {
 
 constexpr int N = kHorizonSteps;
 constexpr double kDt = kHorizonDt_s;
+constexpr double kGapApproachSpeedMarginMps = 2.0;
 
+bool uses_lane_planner(Strategy s) {
+  return s == Strategy::kLanePlanner || s == Strategy::kLanePlannerLanes || s == Strategy::kLanePlannerSpeed;
+}
+// Changes lanes: the lane selector's strategies and the lane planner's with lanes.
 bool uses_selector(Strategy s) {
-  return s == Strategy::kProposed || s == Strategy::kSelectorOnly;
+  return s == Strategy::kProposed || s == Strategy::kSelectorOnly || s == Strategy::kLanePlanner ||
+         s == Strategy::kLanePlannerLanes;
 }
 bool uses_energy(Strategy s) {
-  return s == Strategy::kProposed || s == Strategy::kEnergyOnly;
+  return s == Strategy::kProposed || s == Strategy::kEnergyOnly || s == Strategy::kEnergyOnlyTimed ||
+         s == Strategy::kLanePlanner || s == Strategy::kLanePlannerSpeed;
+}
+bool always_timed(Strategy s) {
+  return s == Strategy::kEnergyOnlyTimed || s == Strategy::kLanePlanner || s == Strategy::kLanePlannerSpeed;
 }
 
 void cap(std::vector<double>& speeds_mps, double cap_mps) {
@@ -119,24 +130,6 @@ QueueAhead queue_before_the_line(const PlannerInputs& in, double stop_line_s_m, 
 
 }  // namespace
 
-std::optional<Strategy> parse_strategy(const std::string& text) {
-  if (text == "proposed") return Strategy::kProposed;
-  if (text == "baseline") return Strategy::kBaseline;
-  if (text == "selector_only") return Strategy::kSelectorOnly;
-  if (text == "energy_only") return Strategy::kEnergyOnly;
-  return std::nullopt;
-}
-
-const char* to_string(Strategy s) {
-  switch (s) {
-    case Strategy::kProposed: return "proposed";
-    case Strategy::kBaseline: return "baseline";
-    case Strategy::kSelectorOnly: return "selector_only";
-    case Strategy::kEnergyOnly: return "energy_only";
-  }
-  return "?";
-}
-
 const char* to_string(PlannerUsed p) {
   switch (p) {
     case PlannerUsed::kLaneKeeping: return "lane_keeping";
@@ -208,8 +201,7 @@ LaneSelectorInput PlannerCore::selector_input(const PlannerInputs& in, const Obs
 // stop. The lanes' assessments stay those at the ego's speed.
 bool PlannerCore::change_passes_only_at_the_crawl(const PlannerInputs& in, LaneSelectorInput sel,
                                                   const LaneDecision& d) const {
-  if (!params_.timed_approach || !uses_energy(params_.strategy) || !d.lane_change ||
-      in.ego.speed_mps < params_.selector.min_ego_speed_mps) {
+  if (!timed() || !d.lane_change || in.ego.speed_mps < params_.selector.min_ego_speed_mps) {
     return false;
   }
   const auto flow = own_lane_flow_speed_mps(in, own_lane_front(in));
@@ -256,8 +248,108 @@ std::optional<HeldPoint> PlannerCore::held_point(const PlannerInputs& in, const 
   return HeldPoint{last_s_m - params_.d_safe_m - in.ego.s_m, clears_in_s};
 }
 
+bool PlannerCore::timed() const {
+  return uses_energy(params_.strategy) && (params_.timed_approach || always_timed(params_.strategy));
+}
+
+namespace {
+
+// The colour intervals of a signal from now, as green windows, and how far they reach.
+void green_windows(const ObservedSignal& s, std::vector<GreenWindow>& windows, double& known_until_s) {
+  if (s.phase == LightPhase::kUnknown) return;
+  double t = 0.0;
+  const auto add = [&](LightPhase phase, double duration_s) {
+    if (phase == LightPhase::kGreen) windows.push_back({t, t + duration_s});
+    t += duration_s;
+  };
+  add(s.phase, s.remaining_s);
+  for (const auto& n : s.next_phases) add(n.phase, n.duration_s);
+  known_until_s = std::max(known_until_s, t);
+}
+
+// A vehicle standing farther from the line than the queue of those before
+// it would reach: it stands for something else (a bus at its stop, a
+// breakdown), and its lane does not move past it.
+bool stands_away_from_a_queue(const PlannerInputs& in, const ObservedVehicle& v, double stop_line_s_m,
+                              const LaneSelectorParams& q) {
+  if (v.speed_mps >= q.standstill_speed_mps) return false;
+  int before_it = 0;
+  for (const auto& o : in.vehicles) {
+    before_it += o.lane_index == v.lane_index && o.s_m > v.s_m && o.s_m < stop_line_s_m;
+  }
+  return stop_line_s_m - v.s_m > (before_it + 1) * q.jam_spacing_m + 0.5 * v.length_m + 5.0;
+}
+
+}  // namespace
+
+LanePlanInput PlannerCore::lane_plan_input(const PlannerInputs& in) const {
+  const int lanes = params_.road.lane_count;
+  LanePlanInput out;
+  out.ego_s_m = in.ego.s_m;
+  out.ego_speed_mps = in.ego.speed_mps;
+  out.current_lane = in.ego.lane_index;
+  out.speed_limit_mps = params_.road.speed_limit_mps;
+  std::vector<const ObservedSignal*> ahead;
+  for (const auto& s : in.signals) {
+    if (s.stop_line_s_m > in.ego.s_m) ahead.push_back(&s);
+  }
+  std::sort(ahead.begin(), ahead.end(),
+            [](const ObservedSignal* a, const ObservedSignal* b) { return a->stop_line_s_m < b->stop_line_s_m; });
+  double previous_line_s_m = in.ego.s_m;
+  for (std::size_t i = 0; i < ahead.size(); ++i) {
+    const double line_s_m = ahead[i]->stop_line_s_m;
+    if (!out.lights.empty() && line_s_m - out.lights.back().stop_line_s_m < 1.0) continue;  // grouped below
+    PlannedLight light;
+    light.stop_line_s_m = line_s_m;
+    light.green_by_lane.resize(static_cast<std::size_t>(lanes));
+    light.queued_by_lane.assign(static_cast<std::size_t>(lanes), 0);
+    light.blocked_by_lane.assign(static_cast<std::size_t>(lanes), false);
+    for (std::size_t k = i; k < ahead.size() && ahead[k]->stop_line_s_m - line_s_m < 1.0; ++k) {
+      for (int lane = 0; lane < lanes; ++lane) {
+        if (!controls_lane(*ahead[k], lane)) continue;
+        green_windows(*ahead[k], light.green_by_lane[static_cast<std::size_t>(lane)], light.known_until_s);
+      }
+    }
+    for (const auto& v : in.vehicles) {
+      if (v.lane_index < 0 || v.lane_index >= lanes || v.s_m <= previous_line_s_m || v.s_m >= line_s_m) continue;
+      const auto l = static_cast<std::size_t>(v.lane_index);
+      light.queued_by_lane[l] += v.speed_mps < params_.lane_planner.queue_speed_mps ? 1 : 0;
+      const bool turner = params_.selector.left_turner_blocks && v.turn_signal == TurnSignal::kLeft;
+      if (turner || stands_away_from_a_queue(in, v, line_s_m, params_.selector)) light.blocked_by_lane[l] = true;
+    }
+    out.lights.push_back(std::move(light));
+    previous_line_s_m = line_s_m;
+  }
+  for (int lane = 0; lane < lanes; ++lane) {
+    double speed_mps = params_.road.speed_limit_mps;
+    if (const auto f = nearest_ahead(in, lane);
+        f && f->s_m - in.ego.s_m < params_.follow_range_m && f->speed_mps >= params_.selector.standstill_speed_mps) {
+      speed_mps = std::min(speed_mps, f->speed_mps);
+    }
+    out.lane_speed_mps.push_back(speed_mps);
+  }
+  return out;
+}
+
+LaneDecision PlannerCore::lane_planner_decision(const PlannerInputs& in, const LaneSelectorInput& sel,
+                                                const ObservedSignal& signal) {
+  auto input = lane_plan_input(in);
+  input.keep_lane = params_.strategy == Strategy::kLanePlannerSpeed;
+  const auto plan = plan_lanes(input, params_.lane_planner, params_.vehicle, params_.energy);
+  LaneDecision d;
+  for (const auto& lane : sel.lanes) d.lanes.push_back(assess_lane(sel, lane, params_.selector));
+  keep_lane(d, plan.found ? plan.lanes.front() : in.ego.lane_index, TargetRule::kLanePlanner);
+  d.lane_change = d.target_lane != in.ego.lane_index;
+  const bool waits = plan.next_approach == LightApproach::kTimed || plan.next_approach == LightApproach::kStop;
+  if (plan.found && waits && !d.lane_change) {
+    planned_arrival_ = HeldPoint{signal.stop_line_s_m - in.ego.s_m, plan.next_arrival_s};
+  }
+  return d;
+}
+
 LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
-                                                     const std::optional<ObservedSignal>& signal) const {
+                                                     const std::optional<ObservedSignal>& signal,
+                                                     const std::vector<double>& cap_mps) const {
   LaneKeepingProblem p;
   p.s0_m = in.ego.s_m;
   p.v0_mps = in.ego.speed_mps;
@@ -274,11 +366,15 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   // speed from which a comfortable stop (approach_decel_mps2) still ends at
   // it, and held there by the virtual vehicle's gap constraint.
   p.v_ref_mps = own_lane_flow_speed_mps(in, p.front);
-  if (signal && p.energy_term && params_.timed_approach) {
-    if (const auto held = held_point(in, *signal)) {
-      if (const auto timed = timed_approach_reference(p.v_max_mps, p.v0_mps, *held, params_.timed)) {
+  for (std::size_t i = 0; i < p.v_ref_mps.size() && i < cap_mps.size(); ++i) {
+    p.v_ref_mps[i] = std::min(p.v_ref_mps[i], cap_mps[i]);
+  }
+  if (signal && timed()) {
+    for (const auto& held : {held_point(in, *signal), planned_arrival_}) {
+      if (!held) continue;
+      if (const auto slow_down = timed_approach_reference(p.v_max_mps, p.v0_mps, *held, params_.timed)) {
         for (std::size_t i = 0; i < p.v_ref_mps.size(); ++i) {
-          p.v_ref_mps[i] = std::min(p.v_ref_mps[i], (*timed)[i]);
+          p.v_ref_mps[i] = std::min(p.v_ref_mps[i], (*slow_down)[i]);
         }
       }
     }
@@ -298,11 +394,35 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   return p;
 }
 
+std::optional<GapApproach> PlannerCore::approach_gap(const LaneChangeProblem& problem,
+                                                     const std::optional<ObservedSignal>& signal) const {
+  if (params_.gap_approach_lookahead_s <= N * kDt) return std::nullopt;
+  GapApproachLimits limits;
+  limits.lookahead_s = params_.gap_approach_lookahead_s;
+  // Above the lane change's own minimum: the OBCA plan that follows the approach slows further to fit the gap.
+  limits.min_speed_mps = params_.lane_change_min_speed_mps + kGapApproachSpeedMarginMps;
+  // The lane change must end before the light's stop line, held at d_safe as a standing vehicle there would be.
+  if (signal && signal->stop_line_s_m > problem.s0_m) limits.last_s_m = signal->stop_line_s_m - params_.d_safe_m;
+  return reach_gap(problem, 0.5 * params_.road.lane_width_m, limits);
+}
+
 LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
-                                                const std::optional<ObservedSignal>& signal, PlannerOutput& out) {
+                                                const std::optional<ObservedSignal>& signal, PlannerOutput& out,
+                                                std::vector<double>* approach_reference_mps) {
   auto problem = lane_change_problem(in, target_lane, decision, signal);
   const auto fs = select_free_space(problem, 0.5 * params_.road.lane_width_m, kEgoLengthM);
+  const auto approach = [&](const char* why) {
+    const auto gap = approach_reference_mps ? approach_gap(problem, signal) : std::nullopt;
+    if (!gap) return false;
+    *approach_reference_mps = gap_approach_reference(problem, *gap);
+    char text[160];
+    std::snprintf(text, sizeof text, "%s; approaching a gap in lane %d: beside it in %.1f s at s = %.1f m", why,
+                  target_lane, gap->beside_in_s, gap->beside_s_m);
+    out.solver_status = text;
+    return true;
+  };
   if (!fs) {
+    if (approach("no free space within the horizon")) return LaneChangeAttempt::kApproachingGap;
     out.solver_status = "no free space in the target lane";
     return LaneChangeAttempt::kNoFreeSpace;
   }
@@ -319,6 +439,9 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
   if (!active_lc_ &&
       straddling_min_speed_mps(sol, problem.y_target_m, 0.5 * (params_.road.lane_width_m - problem.ego_width_m)) <
           params_.lane_change_min_speed_mps) {
+    if (approach("the plan into it slows below lane_change_min_speed_mps between the lanes")) {
+      return LaneChangeAttempt::kApproachingGap;
+    }
     out.solver_status += "; rejected: slows below lane_change_min_speed_mps between the lanes";
     return LaneChangeAttempt::kSafetyRejected;
   }
@@ -425,7 +548,10 @@ PlannerOutput PlannerCore::plan(const PlannerInputs& in) {
   if (attempts.empty()) attempts.push_back(LaneChangeAttempt::kNone);
   for (const auto a : attempts) {
     const auto ended = lc_requests_.step(out.decision.lane_change, out.decision.target_lane, a);
-    if (ended != LaneChangeOutcome::kNone) out.lane_change_outcome = ended;
+    if (ended != LaneChangeOutcome::kNone) {
+      out.lane_change_outcome = ended;
+      out.lane_change_committed = lc_requests_.last_ended_committed();
+    }
   }
   return out;
 }
@@ -434,13 +560,16 @@ PlannerOutput PlannerCore::plan_cycle(const PlannerInputs& in, std::vector<LaneC
   PlannerOutput out;
   const auto signal = next_signal(in);
   watch_green_onset(in, signal);
+  planned_arrival_.reset();
   if (!signal) {
     out.decision.rule = TargetRule::kNoSignalAhead;
     out.decision.target_lane = in.ego.lane_index;
     out.decision.c_pass = CPass::kPass;
   } else {
     const auto sel = selector_input(in, *signal);
-    if (uses_selector(params_.strategy)) {
+    if (uses_lane_planner(params_.strategy)) {
+      out.decision = lane_planner_decision(in, sel, *signal);
+    } else if (uses_selector(params_.strategy)) {
       out.decision = select_lane(sel, params_.selector);
       if (change_passes_only_at_the_crawl(in, sel, out.decision)) {
         keep_lane(out.decision, in.ego.lane_index, TargetRule::kCrawlOnlyPassKeep);
@@ -484,29 +613,35 @@ PlannerOutput PlannerCore::plan_cycle(const PlannerInputs& in, std::vector<LaneC
   if (out.decision.lane_change && in.ego.speed_mps < params_.lane_change_min_speed_mps) {
     attempts.push_back(LaneChangeAttempt::kSafetyRejected);
   }
+  std::vector<double> approach_reference_mps;
+  bool approaching = false;
   if (!out.lane_change_failed && !deferred && uses_selector(params_.strategy) && out.decision.lane_change) {
     const int step = out.decision.target_lane > in.ego.lane_index ? 1 : -1;
-    attempts.push_back(plan_lane_change(in, in.ego.lane_index + step, out.decision, signal, out));
+    attempts.push_back(
+        plan_lane_change(in, in.ego.lane_index + step, out.decision, signal, out, &approach_reference_mps));
     if (attempts.back() == LaneChangeAttempt::kPlanned) {
       return out;
     }
-    out.lane_change_failed = true;
+    approaching = attempts.back() == LaneChangeAttempt::kApproachingGap;
+    out.lane_change_failed = !approaching;
   }
-  // Lane keeping: the normal planner and the backup of a failed lane change.
+  // Lane keeping: the normal planner, the approach to a gap, and the backup of a failed lane change.
   LaneDecision keep = out.decision;
-  if (out.lane_change_failed || deferred || !uses_selector(params_.strategy)) {
+  if (out.lane_change_failed || deferred || approaching || !uses_selector(params_.strategy)) {
     keep.c_pass = out.decision.lanes.empty() ? out.decision.c_pass : CPass::kNonPass;
     for (const auto& a : out.decision.lanes) {
       if (a.lane_index == in.ego.lane_index) keep.c_pass = a.c_pass;
     }
   }
-  const auto problem = lane_keeping_problem(in, keep, signal);
+  const auto problem = lane_keeping_problem(in, keep, signal, approach_reference_mps);
   const int elapsed_steps = std::clamp(static_cast<int>(std::lround((in.time_s - last_lane_keeping_s_) / kDt)), 0, N);
   last_lane_keeping_s_ = in.time_s;
   const auto sol = lane_keeping_.solve(problem, elapsed_steps);
   out.planner = out.lane_change_failed ? PlannerUsed::kLaneKeepingBackup : PlannerUsed::kLaneKeeping;
   out.target_lane = in.ego.lane_index;
-  if (!out.lane_change_failed) {
+  if (approaching) {
+    out.solver_status += "; " + sol.nlp.solver_status;
+  } else if (!out.lane_change_failed) {
     out.solver_status = sol.nlp.solver_status;
   } else {
     out.solver_status += "; backup: " + sol.nlp.solver_status;

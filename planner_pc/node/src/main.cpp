@@ -241,6 +241,7 @@ class PlannerNode {
     decision_.rule(std::string(vp::to_string(out.decision.rule)) + "; planner " + vp::to_string(out.planner) +
                    (out.solver_status.empty() ? "" : " (" + out.solver_status + ")"));
     decision_.lane_change_outcome(to_msg(out.lane_change_outcome));
+    decision_.lane_change_committed(out.lane_change_committed);
     decision_.lanes().resize(out.decision.lanes.size());
     for (std::size_t i = 0; i < out.decision.lanes.size(); ++i) {
       const auto& a = out.decision.lanes[i];
@@ -316,8 +317,8 @@ int main(int argc, char** argv) {
   vil::node::ProcessCli cli;
   vil::node::add_process_options(app, cli, "config/planner.yaml");
   std::string strategy_override;
-  app.add_option("--strategy", strategy_override, "proposed|baseline|selector_only|energy_only (overrides the file)")
-      ->check(CLI::IsMember({"proposed", "baseline", "selector_only", "energy_only"}));
+  app.add_option("--strategy", strategy_override, "a strategy of deploy/config/planner.yaml (overrides the file)")
+      ->check(CLI::IsMember(vp::strategy_name_set()));
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-planner", cli.log_level);
   PlannerConfig config;

@@ -7,7 +7,7 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.planner_rate_hz = r.number("planner_rate_hz", 0.1, 20.0);
   c.control_rate_hz = r.number("control_rate_hz", 1.0, 200.0);
   c.mpc_on_vehicle_state = r.choice("mpc_trigger", {"vehicle_state", "clock"}) == "vehicle_state";
-  const std::string strategy = r.choice("strategy", {"proposed", "baseline", "selector_only", "energy_only"});
+  const std::string strategy = r.choice("strategy", vp::strategy_name_set());
   c.core.strategy = vp::parse_strategy(strategy).value_or(vp::Strategy::kProposed);
   c.core.road.lane_count = static_cast<int>(r.integer("lane_count", 1, 6));
   c.core.road.lane_width_m = r.number("lane_width_m", 2.5, 5.0);
@@ -27,6 +27,7 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.timed.restart_margin_s = r.number("queue_restart_margin_s", 0.0, 10.0);
   c.core.lc_d_min_m = r.number("lane_change_d_min_m", 0.0, 10.0);
   c.core.lane_change_min_speed_mps = r.number("lane_change_min_speed_mps", 0.0, 30.0);
+  c.core.gap_approach_lookahead_s = r.number("lane_change_gap_lookahead_s", 0.0, 60.0);
   c.core.lane_change_heading_max_rad = r.number("lane_change_heading_max_rad", 0.05, 1.6);
   c.core.lane_change_confirm_plans = static_cast<int>(r.integer("lane_change_confirm_plans", 1, 10));
   c.core.abandon_called_off_lane_change = r.flag("abandon_called_off_lane_change");
@@ -36,6 +37,10 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.selector.lane_change_margin_s = r.number("lane_change_margin_s", 0.0, 30.0);
   c.core.selector.keep_right = r.flag("keep_right");
   c.core.selector.next_green_window = r.flag("next_green_window");
+  c.core.lane_planner.lights = static_cast<int>(r.integer("lane_planner_lights", 1, 6));
+  c.core.lane_planner.time_weight_j_per_s = r.number("lane_planner_time_weight_j_per_s", 0.0, 1e6);
+  c.core.lane_planner.lane_change_cost_j = r.number("lane_planner_lane_change_cost_j", 0.0, 1e7);
+  c.core.lane_planner.engine_restart_j = r.number("lane_planner_engine_restart_j", 0.0, 1e7);
   c.mpc.dt_s = 1.0 / c.control_rate_hz;
   c.mpc.accel_min_mps2 = r.number("accel_min_mps2", -10.0, 0.0);
   c.mpc.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 5.0);

@@ -102,6 +102,35 @@ struct LaneChangeSolution {
 std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double target_lane_half_width_m,
                                            double ego_length_m);
 
+// A gap of the target lane that the ego can be beside later than the lane
+// change's horizon: the first moment, in steps of step_s up to lookahead_s,
+// at which some gap between consecutive target-lane vehicles (constant-speed
+// prediction) admits the ego's s within the comfort limits, behind its own
+// lane's vehicle ahead and before last_s_m, at an average speed of at least
+// min_speed_mps (slower, the lane change may not start). Among the gaps open
+// then, the one nearest the constant-speed point, behind on ties. The ego
+// adjusts its speed toward it (gap_approach_reference) and the lane change
+// starts once select_free_space finds the gap within its horizon.
+struct GapApproachLimits {
+  double lookahead_s = 15.0;
+  double step_s = 0.5;
+  double min_speed_mps = 5.0;
+  double last_s_m = 1e9;  // the light's decision point
+};
+struct GapApproach {
+  double beside_in_s = 0.0;
+  double beside_s_m = 0.0;  // the middle of the s the gap admits then
+  int rear_vehicle = -1;    // into vehicles, -1: none
+  int front_vehicle = -1;
+};
+std::optional<GapApproach> reach_gap(const LaneChangeProblem& p, double target_lane_half_width_m,
+                                     const GapApproachLimits& limits);
+
+// The speed reference (N values) that brings the ego beside the gap: a change
+// of speed at the comfort limit to a speed then held, covering the distance in
+// the time the approach says.
+std::vector<double> gap_approach_reference(const LaneChangeProblem& p, const GapApproach& gap);
+
 // Keeps, of the lane change's obstacles, the `per_side` nearest ahead of the
 // ego and behind it in each lane, and the two that bound the free space, and
 // renumbers the free space's references. The ego cannot reach a vehicle of a

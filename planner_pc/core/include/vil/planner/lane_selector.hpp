@@ -111,6 +111,7 @@ enum class TargetRule {
   kSomePassLeastArrival,
   kNoLanes,
   kSelectorDisabled,
+  kLanePlanner,  // the lane planner's least-cost plan (lane_planner.hpp)
   kNoSignalAhead
 };
 

@@ -7,20 +7,12 @@
 #include "vil/planner/lane_change.hpp"
 #include "vil/planner/lane_change_requests.hpp"
 #include "vil/planner/lane_keeping.hpp"
+#include "vil/planner/lane_planner.hpp"
 #include "vil/planner/lane_selector.hpp"
+#include "vil/planner/strategy.hpp"
 #include "vil/planner/tracking_mpc.hpp"
 
 namespace vil::planner {
-
-// What the paper compares, and its two halves (for the ablation).
-enum class Strategy {
-  kProposed,      // lane selector + energy-aware lane keeping + lane changes
-  kBaseline,      // lane keeping without the energy term, no lane selector
-  kSelectorOnly,  // lane selector + baseline speed planner
-  kEnergyOnly,    // energy-aware lane keeping, no lane changes
-};
-std::optional<Strategy> parse_strategy(const std::string& text);
-const char* to_string(Strategy s);
 
 struct RoadGeometry {
   int lane_count = 2;
@@ -88,6 +80,7 @@ struct PlannerOutput {
   bool lane_change_failed = false;
   // The lane-change request that ended in this cycle, and how (kNone: none ended).
   LaneChangeOutcome lane_change_outcome = LaneChangeOutcome::kNone;
+  bool lane_change_committed = false;  // ... and a lane change of it had started
   std::vector<PlanPoint2> trajectory;  // 50 points, t from the plan's start
 };
 
@@ -106,6 +99,7 @@ struct PlannerCoreParams {
   // Off: the paper's flow speed.
   bool timed_approach = false;
   TimedApproachParams timed;
+  LanePlannerParams lane_planner;
   double lc_vehicle_range_m = 80.0;
   // The lane change avoids this many nearest ahead and behind per lane (and
   // the free space's bounds); 0: every vehicle within lc_vehicle_range_m.
@@ -117,6 +111,11 @@ struct PlannerCoreParams {
   // queue is where cut-ins and merges of the surrounding traffic leave no
   // margin, and a car left straddling the lanes at a crawl is hit from behind.
   double lane_change_min_speed_mps = 5.0;
+  // A new lane change whose target lane has no gap within the lane change's
+  // horizon slows or speeds up toward one it can be beside within this time
+  // (reach_gap), and starts once the gap is within the horizon; 0: it fails
+  // at once, as the paper's.
+  double gap_approach_lookahead_s = 15.0;
   // Heading bound of the lane-change OCP. The paper's pi/2 lets a slow lane
   // change swing the car 25 degrees across the lane; a bound near what a
   // driver uses keeps the manoeuvre recoverable if it is abandoned.
@@ -156,20 +155,31 @@ class PlannerCore {
 
  private:
   std::optional<ObservedSignal> next_signal(const PlannerInputs& in) const;
+  LanePlanInput lane_plan_input(const PlannerInputs& in) const;
+  LaneDecision lane_planner_decision(const PlannerInputs& in, const LaneSelectorInput& sel,
+                                     const ObservedSignal& signal);
   LaneSelectorInput selector_input(const PlannerInputs& in, const ObservedSignal& signal) const;
   FlowSpeedParams flow_speed_params() const;
+  // Energy-aware lane keeping that times its arrival at a held point.
+  bool timed() const;
   std::vector<double> own_lane_flow_speed_mps(const PlannerInputs& in,
                                               const std::optional<FrontVehiclePrediction>& front) const;
   bool change_passes_only_at_the_crawl(const PlannerInputs& in, LaneSelectorInput sel, const LaneDecision& d) const;
   std::optional<HeldPoint> held_point(const PlannerInputs& in, const ObservedSignal& signal) const;
   LaneKeepingProblem lane_keeping_problem(const PlannerInputs& in, const LaneDecision& d,
-                                          const std::optional<ObservedSignal>& signal) const;
+                                          const std::optional<ObservedSignal>& signal,
+                                          const std::vector<double>& cap_mps) const;
   LaneChangeProblem lane_change_problem(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
                                         const std::optional<ObservedSignal>& signal) const;
   // Solves a lane change toward `target_lane` and fills `out`; false if there is no free space or no solution.
   PlannerOutput plan_cycle(const PlannerInputs& in, std::vector<LaneChangeAttempt>& attempts);
+  // A new lane change with no gap in its horizon may approach one: then
+  // `approach_reference_mps` is the speed reference that does.
   LaneChangeAttempt plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
-                                     const std::optional<ObservedSignal>& signal, PlannerOutput& out);
+                                     const std::optional<ObservedSignal>& signal, PlannerOutput& out,
+                                     std::vector<double>* approach_reference_mps = nullptr);
+  std::optional<GapApproach> approach_gap(const LaneChangeProblem& problem,
+                                          const std::optional<ObservedSignal>& signal) const;
   void watch_green_onset(const PlannerInputs& in, const std::optional<ObservedSignal>& signal);
   double green_elapsed_s(const PlannerInputs& in, const ObservedSignal& signal) const;
   void fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const;
@@ -199,6 +209,8 @@ class PlannerCore {
   };
   std::optional<GreenWatch> green_watch_;  // the next light's phase as last seen, and its green onset
   double last_lane_keeping_s_ = 0.0;
+  // This cycle's arrival at the next line as the lane planner timed it, for the lane keeping.
+  std::optional<HeldPoint> planned_arrival_;
 };
 
 // Samples a 50-point plan (t from its start) for the tracking MPC starting
