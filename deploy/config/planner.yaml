@@ -43,5 +43,8 @@ planner:
   lane_planner_time_weight_j_per_s: 4000  # ... a second of travel time costs this much energy
   lane_planner_lane_change_cost_j: 20000  # ... and a lane change this much
   lane_planner_engine_restart_j: 42600    # ... each engine start: the twin's 1 g of fuel
+  lane_planner_keep_right_cost_j: 30000   # ... each light passed left of the rightmost lane (keep right)
+  lane_planner_times_arrival: true        # ... the timed approach aims at its arrival at the next line too
+  lane_planner_left_turners_block: true   # ... a lane with a left indicator ahead does not discharge in the through green
   accel_min_mps2: -4.0      # tracking MPC input bounds
   accel_max_mps2: 2.0

@@ -26,22 +26,41 @@ LanePlanInput two_lanes(double ego_speed_mps) {
   return in;
 }
 
-LanePlan plan(const LanePlanInput& in) {
-  return plan_lanes(in, LanePlannerParams{}, PointMassParams{}, EnergyModel{});
+LanePlan plan(const LanePlanInput& in, const LanePlannerParams& params = {}) {
+  return plan_lanes(in, params, PointMassParams{}, EnergyModel{});
 }
 
 }  // namespace
 
 TEST(LanePlanner, AGreenReachedAtTheLanesSpeedIsPassedInTheCurrentLane) {
   auto in = two_lanes(12.0);
-  in.current_lane = 1;
   in.lights = {light(200.0, {{0.0, 30.0}})};
   const auto p = plan(in);
   ASSERT_TRUE(p.found);
-  EXPECT_EQ(p.lanes, std::vector<int>{1});
+  EXPECT_EQ(p.lanes, std::vector<int>{0});
   EXPECT_EQ(p.next_approach, LightApproach::kPass);
   EXPECT_EQ(p.lane_changes, 0);
   EXPECT_EQ(p.sequences, 2) << "each lane at the one light";
+}
+
+TEST(LanePlanner, EqualLanesKeepRightAndALaneChosenIsKeptUnlessTheOtherIsBetterByALaneChange) {
+  auto in = two_lanes(12.0);
+  in.current_lane = 1;
+  in.lights = {light(200.0, {{0.0, 30.0}}), light(600.0, {{10.0, 60.0}})};
+  EXPECT_EQ(plan(in).lanes, (std::vector<int>{0, 0}));
+  LanePlannerParams no_keep_right;
+  no_keep_right.keep_right_cost_j = 0.0;
+  EXPECT_EQ(plan(in, no_keep_right).lanes, (std::vector<int>{1, 1}));
+  // Red for 30 s more, two cars queued in the right lane: 4 s later there, which costs about what keeping right
+  // saves. From the left lane, the last plan's lane holds.
+  in.lights = {light(200.0, {{30.0, 60.0}})};
+  in.lights[0].queued_by_lane = {2, 0};
+  in.previous_target_lane = 1;
+  const auto kept = plan(in);
+  in.previous_target_lane = 0;
+  const auto other = plan(in);
+  EXPECT_EQ(kept.lanes.front(), 1);
+  EXPECT_EQ(other.lanes.front(), 0);
 }
 
 TEST(LanePlanner, ALaneBlockedByAStandingBusAwayFromAQueueIsLeft) {
@@ -59,6 +78,10 @@ TEST(LanePlanner, ALaneBlockedByAStandingBusAwayFromAQueueIsLeft) {
   world.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
   world.signals.push_back(ObservedSignal{300.0, {0, 1}, LightPhase::kGreen, 60.0, std::nullopt, {}});
   world.vehicles.push_back(ObservedVehicle{0, 60.0, 0.0, 0.0, 12.0, 2.5});
+  auto crawling = world;
+  crawling.ego.speed_mps = 3.0;
+  PlannerCore slow(params);
+  EXPECT_FALSE(slow.plan(crawling).decision.lane_change) << "below lane_change_min_speed_mps it plans no change now";
   const auto out = core.plan(world);
   EXPECT_EQ(out.decision.rule, TargetRule::kLanePlanner);
   EXPECT_EQ(out.decision.target_lane, 1);
@@ -101,7 +124,9 @@ TEST(LanePlanner, TiesAreBrokenTowardTheCurrentLaneAndTheSameInputGivesTheSamePl
     auto in = two_lanes(10.0);
     in.current_lane = current;
     in.lights = {light(200.0, {{5.0, 35.0}}), light(500.0, {{30.0, 60.0}}), light(800.0, {{50.0, 90.0}})};
-    const auto a = plan(in), b = plan(in);
+    LanePlannerParams no_keep_right;
+    no_keep_right.keep_right_cost_j = 0.0;
+    const auto a = plan(in, no_keep_right), b = plan(in, no_keep_right);
     EXPECT_EQ(a.lanes, (std::vector<int>{current, current, current}));
     EXPECT_EQ(a.lanes, b.lanes);
     EXPECT_EQ(a.cost, b.cost);

@@ -19,6 +19,7 @@ struct PlanState {
   bool coasted = false;  // it slowed or stopped: driving again starts the engine
   double energy_j = 0.0;
   int lane_changes = 0;
+  int lights_left_of_right = 0;
 };
 
 struct Search {
@@ -54,7 +55,10 @@ struct Search {
   }
 
   void leaf(const PlanState& st) {
-    const double cost = st.energy_j + p.time_weight_j_per_s * st.t_s + p.lane_change_cost_j * st.lane_changes;
+    const bool turns_back = in.previous_target_lane >= 0 && lanes.front() != in.previous_target_lane;
+    const double cost = st.energy_j + p.time_weight_j_per_s * st.t_s +
+                        p.lane_change_cost_j * (st.lane_changes + (turns_back ? 1 : 0)) +
+                        p.keep_right_cost_j * st.lights_left_of_right;
     ++best.sequences;
     if (best.found && cost >= best.cost - kCostTieJ) return;
     best.found = true;
@@ -77,6 +81,7 @@ struct Search {
     next.energy_j += energy_j;
     next.lane = lane;
     next.lane_changes += lane != st.lane ? 1 : 0;
+    next.lights_left_of_right += lane > 0 ? 1 : 0;
     if (light == 0) {
       first_approach = how;
       first_arrival_s = t_s;
@@ -133,6 +138,7 @@ struct Search {
     for (int k = 0; k < lane_count; ++k) {
       const int lane = k == 0 ? st.lane : (k <= st.lane ? k - 1 : k);
       if (lane >= lane_count || std::abs(lane - st.lane) > 1 || (in.keep_lane && lane != st.lane)) continue;
+      if (light == 0 && in.next_light_lane >= 0 && lane != in.next_light_lane) continue;
       approaches(st, lane, light);
     }
   }

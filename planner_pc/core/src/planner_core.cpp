@@ -314,7 +314,7 @@ LanePlanInput PlannerCore::lane_plan_input(const PlannerInputs& in) const {
       if (v.lane_index < 0 || v.lane_index >= lanes || v.s_m <= previous_line_s_m || v.s_m >= line_s_m) continue;
       const auto l = static_cast<std::size_t>(v.lane_index);
       light.queued_by_lane[l] += v.speed_mps < params_.lane_planner.queue_speed_mps ? 1 : 0;
-      const bool turner = params_.selector.left_turner_blocks && v.turn_signal == TurnSignal::kLeft;
+      const bool turner = params_.lane_planner.left_turners_block && v.turn_signal == TurnSignal::kLeft;
       if (turner || stands_away_from_a_queue(in, v, line_s_m, params_.selector)) light.blocked_by_lane[l] = true;
     }
     out.lights.push_back(std::move(light));
@@ -335,13 +335,20 @@ LaneDecision PlannerCore::lane_planner_decision(const PlannerInputs& in, const L
                                                 const ObservedSignal& signal) {
   auto input = lane_plan_input(in);
   input.keep_lane = params_.strategy == Strategy::kLanePlannerSpeed;
+  input.previous_target_lane = previous_planned_lane_;
+  if (active_lc_) {
+    input.next_light_lane = active_lc_->target_lane;
+  } else if (in.ego.speed_mps < params_.lane_change_min_speed_mps) {
+    input.next_light_lane = in.ego.lane_index;
+  }
   const auto plan = plan_lanes(input, params_.lane_planner, params_.vehicle, params_.energy);
   LaneDecision d;
   for (const auto& lane : sel.lanes) d.lanes.push_back(assess_lane(sel, lane, params_.selector));
   keep_lane(d, plan.found ? plan.lanes.front() : in.ego.lane_index, TargetRule::kLanePlanner);
+  previous_planned_lane_ = d.target_lane;
   d.lane_change = d.target_lane != in.ego.lane_index;
   const bool waits = plan.next_approach == LightApproach::kTimed || plan.next_approach == LightApproach::kStop;
-  if (plan.found && waits && !d.lane_change) {
+  if (params_.lane_planner.times_arrival && plan.found && waits && !d.lane_change) {
     planned_arrival_ = HeldPoint{signal.stop_line_s_m - in.ego.s_m, plan.next_arrival_s};
   }
   return d;

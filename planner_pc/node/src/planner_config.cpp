@@ -41,6 +41,9 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.lane_planner.time_weight_j_per_s = r.number("lane_planner_time_weight_j_per_s", 0.0, 1e6);
   c.core.lane_planner.lane_change_cost_j = r.number("lane_planner_lane_change_cost_j", 0.0, 1e7);
   c.core.lane_planner.engine_restart_j = r.number("lane_planner_engine_restart_j", 0.0, 1e7);
+  c.core.lane_planner.keep_right_cost_j = r.number("lane_planner_keep_right_cost_j", 0.0, 1e7);
+  c.core.lane_planner.left_turners_block = r.flag("lane_planner_left_turners_block");
+  c.core.lane_planner.times_arrival = r.flag("lane_planner_times_arrival");
   c.mpc.dt_s = 1.0 / c.control_rate_hz;
   c.mpc.accel_min_mps2 = r.number("accel_min_mps2", -10.0, 0.0);
   c.mpc.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 5.0);

@@ -37,6 +37,14 @@ struct LanePlanInput {
   std::vector<double> lane_speed_mps;
   std::vector<PlannedLight> lights;  // nearest first
   bool keep_lane = false;            // plan the arrivals in the current lane only
+  // The lane to be in at the next light, where that is settled (-1: to be
+  // planned): the target of a lane change under way, or the current lane
+  // while the ego is too slow for a lane change to start.
+  int next_light_lane = -1;
+  // The lane the previous plan chose for the next light (-1: none): another
+  // costs a lane change more, so that estimates a little apart between two
+  // plans do not turn a lane change back.
+  int previous_target_lane = -1;
 };
 
 struct LanePlannerParams {
@@ -45,6 +53,10 @@ struct LanePlannerParams {
   // exchange rate between its two costs).
   double time_weight_j_per_s = 4000.0;
   double lane_change_cost_j = 20000.0;
+  // Keep right except to pass, as traffic law asks: each light passed in a
+  // lane left of the rightmost costs this much. The left lane is also where
+  // left-turners wait for their arrow.
+  double keep_right_cost_j = 30000.0;
   // The twin's powertrain charges each engine start 1 g of fuel (42.6 kJ);
   // the engine starts to drive again after a coast or a stop.
   double engine_restart_j = 42600.0;
@@ -55,6 +67,13 @@ struct LanePlannerParams {
   // Past what the SPaT says, a light is red on arrival with this probability, for as long as half a red.
   double unknown_red_probability = 0.5;
   double unknown_red_wait_s = 15.0;
+  // The lane keeping's timed approach also aims at the plan's arrival at the
+  // next line; false: at the queue model's held point only (the timed
+  // approach of energy_only_timed).
+  bool times_arrival = true;
+  // A vehicle ahead signalling a left turn waits at the line for its arrow:
+  // its lane does not discharge in the through green.
+  bool left_turners_block = true;
   // Vehicles ahead slower than this before a line are counted in its queue.
   double queue_speed_mps = 2.0;
 };

@@ -211,6 +211,7 @@ class PlannerCore {
   double last_lane_keeping_s_ = 0.0;
   // This cycle's arrival at the next line as the lane planner timed it, for the lane keeping.
   std::optional<HeldPoint> planned_arrival_;
+  int previous_planned_lane_ = -1;
 };
 
 // Samples a 50-point plan (t from its start) for the tracking MPC starting
