@@ -19,7 +19,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -470,9 +469,9 @@ class DrillRun {
       o.fault_recorded = true;
     } else if (s.topic == dds::topic::kHeartbeat && s.source == dds::process::kSpatIngest) {
       msg::Heartbeat hb;
-      std::smatch m;
-      if (dds::from_cdr(s.data, hb) && std::regex_search(hb.detail(), m, std::regex("rejected=([0-9]+)"))) {
-        o.rejected_packets = std::max<std::uint64_t>(o.rejected_packets, std::stoull(m[1]));
+      if (!dds::from_cdr(s.data, hb)) return;
+      for (const auto& c : hb.counters()) {
+        if (c.name() == "rejected_packets") o.rejected_packets = std::max<std::uint64_t>(o.rejected_packets, c.value());
       }
     }
   }

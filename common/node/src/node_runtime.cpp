@@ -242,6 +242,13 @@ void NodeRuntime::delay_main_thread_tasks(std::int64_t delay_ns) {
   }
 }
 
+void NodeRuntime::add_counter(std::string name, const std::uint64_t* value) {
+  msg::Counter c;
+  c.name(name);
+  heartbeat_.counters().push_back(std::move(c));
+  counters_.emplace_back(std::move(name), value);
+}
+
 void NodeRuntime::set_health(msg::HealthState state, std::string detail) {
   heartbeat_.state(state);
   if (heartbeat_.detail() != detail) {
@@ -261,6 +268,7 @@ std::vector<std::string> NodeRuntime::heartbeat_peers() const {
 
 void NodeRuntime::publish_heartbeat(std::int64_t /*now_ns*/) {
   heartbeat_.peers_matched(participant_->writers_matched(options_.run_processes, nullptr));
+  for (std::size_t i = 0; i < counters_.size(); ++i) heartbeat_.counters()[i].value(*counters_[i].second);
   peers_ever_matched_ = peers_ever_matched_ || heartbeat_.peers_matched();
   heartbeat_writer_->publish(heartbeat_);
 }

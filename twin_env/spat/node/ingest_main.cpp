@@ -72,6 +72,8 @@ class IngestNode {
       spdlog::info("listening for J2735 on udp {}", config_.listen);
     }
     packet_.reserve(65536);
+    runtime_.add_counter("received_packets", &core_.counters().received);
+    runtime_.add_counter("rejected_packets", &rejected_packets_);
     runtime_.add_periodic("ingest", config_.poll_rate_hz, [this](std::int64_t) { poll(); });
     return vil::core::Ok{};
   }
@@ -106,8 +108,8 @@ class IngestNode {
         runtime_.request_finish();
       }
     }
-    runtime_.set_health(core_.counters().rejected_total() > 0 ? vil::msg::HEALTH_DEGRADED : vil::msg::HEALTH_OK,
-                        core_.counters_text());
+    rejected_packets_ = core_.counters().rejected_total();
+    runtime_.set_health(rejected_packets_ > 0 ? vil::msg::HEALTH_DEGRADED : vil::msg::HEALTH_OK, core_.counters_text());
   }
 
   void take(const std::vector<std::uint8_t>& packet) {
@@ -165,6 +167,7 @@ class IngestNode {
   const vil::core::SteadyClock steady_;
   std::int64_t last_rejection_log_ns_ = -1;
   std::uint64_t rejections_not_logged_ = 0;
+  std::uint64_t rejected_packets_ = 0;
   std::optional<vil::spat::UdpSocket> socket_;
   std::vector<std::vector<std::uint8_t>> replay_;
   std::size_t next_replay_ = 0;

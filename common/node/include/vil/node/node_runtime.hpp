@@ -122,7 +122,8 @@ class NodeRuntime {
     histograms_.emplace_back(std::move(name), histogram);
   }
   // A count the metrics file reports beside the histograms (the actuator unit's fail-safe entries).
-  void add_counter(std::string name, const std::uint64_t* value) { counters_.emplace_back(std::move(name), value); }
+  // A count reported in the metrics and in every heartbeat; `value` outlives the runtime's run.
+  void add_counter(std::string name, const std::uint64_t* value);
   // Called for every heartbeat received (the actuator unit watches the planner's).
   void on_heartbeat(std::function<void(const msg::Heartbeat&, std::int64_t receive_ns)> fn) {
     heartbeat_callbacks_.push_back(std::move(fn));
