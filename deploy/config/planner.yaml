@@ -41,7 +41,7 @@ planner:
   next_green_window: false  # in RED, a lane passes only if the ego arrives before the next green ends (SPaT's next phases; false: paper)
   lane_planner_lights: 3    # lane planner: lights ahead searched
   lane_planner_time_weight_j_per_s: 4000  # ... a second of travel time costs this much energy
-  lane_planner_lane_change_cost_j: 20000  # ... and a lane change this much
+  lane_planner_lane_change_cost_j: 60000  # ... and a lane change this much (docs/measurements.md, "The lane planner")
   lane_planner_engine_restart_j: 42600    # ... each engine start: the twin's 1 g of fuel
   lane_planner_keep_right_cost_j: 30000   # ... each light passed left of the rightmost lane (keep right)
   lane_planner_times_arrival: true        # ... the timed approach aims at its arrival at the next line too

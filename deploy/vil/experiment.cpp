@@ -353,29 +353,29 @@ const CountTable& stop_cause_table() {
   return t;
 }
 
+using LaneChangeCounts = std::array<int, kLaneChangeOutcomeCount>;
+
+// Lane-change requests (or the started ones) by outcome: `total` and `by_outcome` of each run.
+CountTable lane_change_table(std::string title, const char* total_heading, int RunMetrics::*total,
+                             LaneChangeCounts RunMetrics::*by_outcome) {
+  return {std::move(title),
+          total_heading,
+          {std::begin(kLaneChangeOutcomeNames), std::end(kLaneChangeOutcomeNames)},
+          19,
+          [total, by_outcome](const RunMetrics& m) {
+            return std::make_pair(m.*total, std::vector<int>((m.*by_outcome).begin(), (m.*by_outcome).end()));
+          }};
+}
+
 const CountTable& lane_change_outcome_table() {
-  static const CountTable t{"lane-change requests by outcome, all seeds",
-                            "requests",
-                            {std::begin(kLaneChangeOutcomeNames), std::end(kLaneChangeOutcomeNames)},
-                            19,
-                            [](const RunMetrics& m) {
-                              return std::make_pair(
-                                  m.lane_change_requests,
-                                  std::vector<int>(m.lane_change_outcomes.begin(), m.lane_change_outcomes.end()));
-                            }};
+  static const CountTable t = lane_change_table("lane-change requests by outcome, all seeds", "requests",
+                                                &RunMetrics::lane_change_requests, &RunMetrics::lane_change_outcomes);
   return t;
 }
 
 const CountTable& committed_outcome_table() {
-  static const CountTable t{"lane changes started, by outcome, all seeds",
-                            "started",
-                            {std::begin(kLaneChangeOutcomeNames), std::end(kLaneChangeOutcomeNames)},
-                            19,
-                            [](const RunMetrics& m) {
-                              return std::make_pair(
-                                  m.lane_changes_committed,
-                                  std::vector<int>(m.committed_outcomes.begin(), m.committed_outcomes.end()));
-                            }};
+  static const CountTable t = lane_change_table("lane changes started, by outcome, all seeds", "started",
+                                                &RunMetrics::lane_changes_committed, &RunMetrics::committed_outcomes);
   return t;
 }
 

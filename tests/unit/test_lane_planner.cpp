@@ -44,11 +44,13 @@ TEST(LanePlanner, AGreenReachedAtTheLanesSpeedIsPassedInTheCurrentLane) {
 }
 
 TEST(LanePlanner, EqualLanesKeepRightAndALaneChosenIsKeptUnlessTheOtherIsBetterByALaneChange) {
+  LanePlannerParams params;
+  params.lane_change_cost_j = 20000.0;  // less than keeping right saves over two lights
   auto in = two_lanes(12.0);
   in.current_lane = 1;
   in.lights = {light(200.0, {{0.0, 30.0}}), light(600.0, {{10.0, 60.0}})};
-  EXPECT_EQ(plan(in).lanes, (std::vector<int>{0, 0}));
-  LanePlannerParams no_keep_right;
+  EXPECT_EQ(plan(in, params).lanes, (std::vector<int>{0, 0}));
+  auto no_keep_right = params;
   no_keep_right.keep_right_cost_j = 0.0;
   EXPECT_EQ(plan(in, no_keep_right).lanes, (std::vector<int>{1, 1}));
   // Red for 30 s more, two cars queued in the right lane: 4 s later there, which costs about what keeping right
@@ -56,9 +58,9 @@ TEST(LanePlanner, EqualLanesKeepRightAndALaneChosenIsKeptUnlessTheOtherIsBetterB
   in.lights = {light(200.0, {{30.0, 60.0}})};
   in.lights[0].queued_by_lane = {2, 0};
   in.previous_target_lane = 1;
-  const auto kept = plan(in);
+  const auto kept = plan(in, params);
   in.previous_target_lane = 0;
-  const auto other = plan(in);
+  const auto other = plan(in, params);
   EXPECT_EQ(kept.lanes.front(), 1);
   EXPECT_EQ(other.lanes.front(), 0);
 }

@@ -52,7 +52,7 @@ struct LanePlannerParams {
   // What a second of travel time is worth in joules of energy (the planner's
   // exchange rate between its two costs).
   double time_weight_j_per_s = 4000.0;
-  double lane_change_cost_j = 20000.0;
+  double lane_change_cost_j = 60000.0;
   // Keep right except to pass, as traffic law asks: each light passed in a
   // lane left of the rightmost costs this much. The left lane is also where
   // left-turners wait for their arrow.
