@@ -5,7 +5,7 @@
 # lanes counted from the right (0), lateral offsets from the lane centre.
 # `vil dump RECORDING --snapshot-at T` writes one from a recording.
 time_s: 120.0
-strategy: proposed            # proposed | baseline | selector_only | energy_only
+strategy: proposed            # any strategy of config/planner.yaml
 road: {lane_count: 2, lane_width_m: 3.5, speed_limit_mps: 13.9}
 ego:
   s_m: 1000.0

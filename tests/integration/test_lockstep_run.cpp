@@ -304,6 +304,27 @@ TEST(LockstepRun, ExampleSnapshotChangesLaneAwayFromTheQueue) {
   EXPECT_EQ(points, 50u) << "expected 50 trajectory points";
 }
 
+// The lane planner (issue 37) replays offline: its decision is the
+// snapshot's alone, the same on every replay.
+TEST(LockstepRun, TheLanePlannerReplaysASnapshotToTheSameDecision) {
+  const auto path = vil::test::temp_file("lane_planner_snapshot", ".yaml");
+  std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/snapshot_example.yaml");
+  const std::string key = "strategy: proposed";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "strategy: lane_planner");
+  std::ofstream(path) << text;
+  const auto decision = [&] {
+    const auto r = run_command(bin("vil") + " plan " + path);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.output.substr(0, r.output.find("\"planner\":"));
+  };
+  const auto first = decision();
+  EXPECT_NE(first.find("\"rule\":\"lane planner: least predicted energy and time over the next lights\""),
+            std::string::npos)
+      << first;
+  EXPECT_EQ(decision(), first);
+}
+
 TEST(LockstepRun, ASnapshotIsPlannedAsTheOneThatConfirmsALaneChange) {
   const auto config = vil::test::temp_file("planner_confirm", ".yaml");
   std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml");
