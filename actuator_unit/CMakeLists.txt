@@ -2,8 +2,9 @@ add_library(vil_actuator_control STATIC control/src/actuator_controller.cpp)
 target_include_directories(vil_actuator_control PUBLIC control/include)
 vil_target_defaults(vil_actuator_control)
 
-add_library(vil_safety STATIC safety/src/fail_safe.cpp)
+add_library(vil_safety STATIC safety/src/fail_safe.cpp safety/src/e2e_check.cpp safety/src/vehicle_frames.cpp)
 target_include_directories(vil_safety PUBLIC safety/include)
+target_link_libraries(vil_safety PUBLIC vil_can)
 vil_target_defaults(vil_safety)
 
 

@@ -1,6 +1,6 @@
 # Test tiers by ctest label: unit (pure cores, no middleware) and
 # integration (real processes over real DDS). Later tiers: hardware, drill,
-# fuzz, bench (bench is excluded from the default test command).
+# mutation, fuzz, bench (bench is excluded from the default test command).
 include(GoogleTest)
 
 function(vil_unit_test name)
@@ -21,9 +21,11 @@ vil_unit_test(test_signal_plan vil_twin_core)
 vil_unit_test(test_signal_programme vil_twin_core)
 vil_unit_test(test_route_frame vil_twin_core)
 vil_unit_test(test_ego_insertion vil_twin_core)
+vil_unit_test(test_vehicle_can_link vil_twin_core)
 vil_unit_test(test_lateral_closed_loop vil_planner_core vil_actuator_control vil_twin_core)
 vil_unit_test(test_powertrain_calibration vil_twin_core vil_planner_core)
 vil_unit_test(test_fail_safe vil_safety)
+vil_unit_test(test_e2e_check vil_safety)
 vil_unit_test(test_actuator_controller vil_actuator_control vil_twin_core)
 vil_unit_test(test_lane_selector vil_planner_core)
 vil_unit_test(test_lane_keeping vil_planner_core)
@@ -179,12 +181,19 @@ foreach(corpus j2735 can config)
   set_tests_properties(fuzz_${corpus} PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 300)
 endforeach()
 
+# Mutation tier: each mutant of the safety core (tests/mutation/mutate_safety.py)
+# must fail the safety unit tests; the core's line and branch coverage is printed.
+add_test(NAME mutation_safety_core
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutation/mutate_safety.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/common/can_gen ${PROJECT_BINARY_DIR}/mutation --cxx ${CMAKE_CXX_COMPILER})
+set_tests_properties(mutation_safety_core PROPERTIES LABELS mutation RUN_SERIAL TRUE TIMEOUT 600)
+
 # Drill tier: each drill of the catalogue (vil drill --list) starts the stack in
 # real time, injects its fault and judges the response from the recording.
-set(VIL_DRILLS planner_kill planner_stop twin_kill can_silence_commands can_silence_sensors can_frozen_counter
-               can_bad_checksum can_wrong_length can_delay_sensors_20ms can_delay_sensors_200ms
+set(VIL_DRILLS planner_kill planner_stop reset_without_engage twin_kill can_silence_commands can_silence_sensors can_frozen_counter
+               can_bad_checksum can_spaced_corruption can_counter_error_then_silence can_wrong_length can_delay_sensors_20ms can_delay_sensors_200ms
                can_stuck_vehicle_speed dds_loss_30 rogue_nan_command rogue_out_of_range_command
-               rogue_stale_command j2735_malformed_burst stale_spat rsu_clock_jump planner_partition)
+               rogue_stale_command rogue_future_command j2735_malformed_burst stale_spat rsu_clock_jump planner_partition)
 foreach(drill ${VIL_DRILLS})
   add_test(NAME drill_${drill} COMMAND vil drill ${drill} --dir ${PROJECT_BINARY_DIR}/drills)
   set_tests_properties(drill_${drill} PROPERTIES LABELS drill RUN_SERIAL TRUE TIMEOUT 180)

@@ -16,15 +16,35 @@ actuator:
   actuation_offset_s: 0.0035    # actuate 3.5 ms into each period: a command computed from its vehicle/state is applied in it
   late_frame_retry_s: 0.0015    # real time: the vehicle's frame not in at the period's start? read again every 0.5 ms for 1.5 ms (0: off)
   can_bus: auto               # none | auto (CAN over UDP on loopback, ports from the domain) | socketcan:<if> | udp:...
-  auto_engage: true           # engage as soon as READY (simulation); false: wait for an operator engage
+  # true: the first engagement after start is automatic (simulation); after any fault, driver
+  # override or reset only an operator's engage (vil operator engage) returns authority.
+  # false: every engagement waits for the operator.
+  auto_engage: true
   command_timeout_s: 0.2      # fail-safe limits
+  stale_stamp_s: 0.3          # a command stamped longer ago than this on arrival is refused
+  future_stamp_s: 0.1         # or stamped further ahead: the vehicle computers' clocks agree within this
   heartbeat_timeout_s: 1.5
-  can_rx_timeout_s: 0.05
+  can_rx_timeout_cycles: 5    # a CAN message is missing after 5 of its cycle times (the DBC's): 50 ms at 100 Hz, 500 ms at 10 Hz
+  # Each received CAN message's end-to-end check (the AUTOSAR E2E state machine): the outcomes of
+  # the checks of the last window_s (one per loop step) are kept and counted. Authority needs every
+  # message VALID; a VALID one with errors in its window is DEGRADED (authority kept, last good values held).
+  can_e2e:
+    window_s: 3.0             # the tolerated error rate is max_error_valid per 3 s: spaced corruption is a failing link
+    min_ok_init: 2            # two good frames in a row show the alive counter advancing
+    max_error_init: 0         # an error before the message was ever valid: the link is not fit to start on
+    min_ok_valid: 1           # VALID needs a good frame in the window (the receive timeout catches silence first)
+    max_error_valid: 1        # one corrupt frame (an EMC burst) tolerated; a second within 3 s is not
+    min_ok_invalid: 2         # back to VALID (INIT and READY only: FAILSAFE latches) on two good frames
+    max_error_invalid: 0      # and once the errors have left the window
+    max_delta_counter: 2      # the frame after a corrupt one may skip one counter value: the loss is already counted
   accel_min_mps2: -8.0
   accel_max_mps2: 4.0
   curvature_abs_max_1pm: 0.2
   failsafe_decel_mps2: 3.0    # minimal-risk stop
   failsafe_jerk_mps3: 5.0
-  speed_disagreement_mps: 1.0    # vehicle speed against the mean wheel speed: FAILSAFE when apart
-  speed_disagreement_window_s: 0.1  # by more than this (or 15 %) for this long
+  failsafe_hold_decel_mps2: 1.0  # standstill hold of the closed-loop stop
+  standstill_speed_mps: 0.1   # an operator reset clears FAILSAFE only below this speed
+  speed_disagreement_mps: 1.0    # vehicle speed against the mean wheel speed: FAILSAFE when apart by more than this
+  speed_disagreement_ratio: 0.15    # or by more than this share of the larger speed
+  speed_disagreement_window_s: 0.1  # for this long
   drive_engage_torque_nm: 60  # coasting or braking: a wheel torque request below this coasts (drive/coast hysteresis; docs/measurements.md, "Engine restarts")

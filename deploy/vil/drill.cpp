@@ -52,6 +52,7 @@ constexpr int kIngestBasePort = 48100;
 constexpr double kSteadySpeedMps = 5.0;
 constexpr double kSteadyHoldS = 2.0;
 constexpr double kSteadyTimeoutS = 60.0;
+constexpr double kHoldReadyS = 0.5;
 constexpr const char* kLibFaketime = "/usr/lib/x86_64-linux-gnu/faketime/libfaketimeMT.so.1";
 
 // The steady clock, `lag_ns` behind: a rogue publisher's stale stamps.
@@ -111,9 +112,9 @@ class CanLinkInjector {
     stop_ = true;
     thread_.join();
   }
-  void inject(bool to_vehicle, can::CanFault fault, unsigned id, std::int64_t delay_ns) {
+  void inject(bool to_vehicle, can::CanFault fault, unsigned id, std::int64_t time_ns) {
     pending_id_ = id;
-    pending_delay_ns_ = delay_ns;
+    pending_time_ns_ = time_ns;
     pending_fault_ = static_cast<int>(fault);
     pending_to_vehicle_ = to_vehicle;
     pending_ = true;
@@ -134,7 +135,7 @@ class CanLinkInjector {
     while (!stop_) {
       if (pending_.exchange(false)) {
         auto& injector = pending_to_vehicle_ ? to_vehicle_ : to_actuator_;
-        injector.set({static_cast<can::CanFault>(pending_fault_.load()), pending_id_.load(), pending_delay_ns_.load()});
+        injector.set({static_cast<can::CanFault>(pending_fault_.load()), pending_id_.load(), pending_time_ns_.load()});
       }
       forward(*actuator_side_, *vehicle_side_, to_vehicle_);
       forward(*vehicle_side_, *actuator_side_, to_actuator_);
@@ -146,7 +147,7 @@ class CanLinkInjector {
   std::atomic<bool> stop_{false}, pending_{false}, pending_to_vehicle_{false};
   std::atomic<int> pending_fault_{0};
   std::atomic<unsigned> pending_id_{0};
-  std::atomic<std::int64_t> pending_delay_ns_{0};
+  std::atomic<std::int64_t> pending_time_ns_{0};
   core::SteadyClock clock_;
   std::thread thread_;
 };
@@ -423,18 +424,30 @@ class DrillRun {
     if (spec_.injection == Injection::kStop) kill(pid_of(spec_.target), SIGCONT);
     if (spec_.injection == Injection::kPartition) (void)shell("ip -n " + spec_.target + " link set eth0 up");
     spin(1.0);
+    request(msg::OPERATOR_RESET);
+    recovery_ns_ = clock_.now_ns();
+    // READY, and held there for a while: a reset alone hands no authority back.
+    spin(1.0, [&] { return view_.actuator_state == "READY"; });
+    spin(kHoldReadyS);
+    if (spec_.expect.operator_engages) {
+      request(msg::OPERATOR_ENGAGE);
+      engage_ns_ = clock_.now_ns();
+    }
+    spin(spec_.expect.recovery_bound_s + 0.5);
+  }
+
+  void request(msg::OperatorAction action) {
     msg::OperatorRequest r;
-    r.action(msg::OPERATOR_RESET);
+    r.action(action);
     r.operator_name("vil drill");
     request_writer_->publish(r);
-    recovery_ns_ = clock_.now_ns();
-    spin(spec_.expect.recovery_bound_s + 0.5);
   }
 
   DrillObservations read_observations() {
     DrillObservations o;
     o.fault_ns = fault_ns_;
     o.recovery_ns = recovery_ns_;
+    o.engage_ns = engage_ns_;
     auto reader = recording::RecordingReader::open(paths_.db);
     if (!reader) return o;
     std::vector<StreamSample> streams;
@@ -489,7 +502,7 @@ class DrillRun {
   dds::Writer<msg::FaultInjection>* fault_writer_ = nullptr;
   dds::Writer<msg::OperatorRequest>* request_writer_ = nullptr;
   LiveView view_;
-  std::int64_t fault_ns_ = 0, recovery_ns_ = -1;
+  std::int64_t fault_ns_ = 0, recovery_ns_ = -1, engage_ns_ = -1;
 };
 
 std::string number(double v, int digits) {

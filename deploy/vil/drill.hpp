@@ -29,7 +29,7 @@ struct DrillSpec {
   std::string can_fault;  // kCanLink: a can::CanFault name (silence, stuck_values, delay, ...)
   unsigned can_id = 0;    // kCanLink: only this frame id (0: all)
   // kDdsLoss: percent; kJ2735Burst: packets; kRogueCommand: accel, 0 = NaN;
-  // kCanLink with delay: milliseconds; kClockJump: seconds.
+  // kCanLink with delay or spaced_bad_checksum: milliseconds; kClockJump: seconds.
   int magnitude = 0;
   bool spat_feed = false;  // the run includes vil-rsu and vil-spat-ingest (I1 actual)
   // The processes run on the three computers of deploy/netns/three_computers.sh
@@ -37,7 +37,7 @@ struct DrillSpec {
   bool three_computers = false;
   double observe_s = 9.0;  // after the fault
   DrillExpectation expect;
-  double stamp_age_s = 0.0;  // kRogueCommand: the commands are stamped this long ago
+  double stamp_age_s = 0.0;  // kRogueCommand: the commands are stamped this long ago (< 0: ahead)
 };
 
 const std::vector<DrillSpec>& drill_catalogue();

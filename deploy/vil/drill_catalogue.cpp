@@ -40,8 +40,13 @@ std::vector<DrillSpec> make_catalogue() {
   stop.recovery = true;
   stop.recovery_bound_s = 3.0;
   c.push_back({"planner_stop", "the planner PC hangs (SIGSTOP vil-planner), then resumes (SIGCONT)",
-               "FAILSAFE and a stop; after SIGCONT an operator reset re-engages", Injection::kStop, "vil-planner", "",
-               0, 0, false, false, 12.0, stop});
+               "FAILSAFE and a stop; after SIGCONT an operator reset, then the operator's engage, re-engage",
+               Injection::kStop, "vil-planner", "", 0, 0, false, false, 12.0, stop});
+  auto reset_only = stop;
+  reset_only.operator_engages = false;
+  c.push_back({"reset_without_engage", "the planner PC hangs and resumes; the operator resets and does not engage",
+               "FAILSAFE and a stop; after the reset the unit waits in READY: no authority without an engage",
+               Injection::kStop, "vil-planner", "", 0, 0, false, false, 12.0, reset_only});
   // The twin takes the virtual vehicle with it: the actuator unit hears no sensor frame for 50 ms
   // after the last one, which left up to one frame period (10 ms) before the fault.
   constexpr double kCanSilentS = 0.05 + 0.01 + 3 * kLoopS;
@@ -56,8 +61,9 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back(can_drill("can_silence_sensors", "the vehicle's frames no longer reach the actuator unit",
                         "vehicle->actuator", "silence", 0, failsafe({"CAN receive timeout"}, kCanSilentS),
                         "FAILSAFE on the CAN receive timeout; minimal-risk stop"));
-  // A second corrupt frame within 1 s latches FAILSAFE; VEHICLE_DYNAMICS comes every 10 ms, so the
-  // bound is the first frame the injector alters, the second one, and a loop each side.
+  // A second corrupt frame within the end-to-end check's 3 s window latches FAILSAFE; VEHICLE_DYNAMICS
+  // comes every 10 ms, so the bound is the first frame the injector alters, the second one, and a loop
+  // each side.
   constexpr unsigned kVehicleDynamics = 513;
   c.push_back(can_drill("can_frozen_counter", "VEHICLE_DYNAMICS' alive counter freezes", "vehicle->actuator",
                         "frozen_counter", kVehicleDynamics, failsafe({"CAN bad alive counter"}, 5 * kLoopS),
@@ -65,6 +71,18 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back(can_drill("can_bad_checksum", "VEHICLE_DYNAMICS' checksum is wrong", "vehicle->actuator", "bad_checksum",
                         kVehicleDynamics, failsafe({"CAN bad checksum"}, 5 * kLoopS),
                         "FAILSAFE on the second bad checksum; minimal-risk stop"));
+  auto spaced = can_drill("can_spaced_corruption", "one VEHICLE_DYNAMICS frame in every 1.5 s has a wrong checksum",
+                          "vehicle->actuator", "spaced_bad_checksum", kVehicleDynamics,
+                          failsafe({"CAN bad checksum"}, 1.5 + 2 * 0.01 + 3 * kLoopS),
+                          "DEGRADED at the first corrupt frame (authority kept); FAILSAFE at the second, 1.5 s "
+                          "later, within the 3 s window; minimal-risk stop");
+  spaced.magnitude = 1500;
+  c.push_back(spaced);
+  c.push_back(can_drill(
+      "can_counter_error_then_silence", "one VEHICLE_DYNAMICS frame's counter jumps, then the message falls silent",
+      "vehicle->actuator", "bad_counter_then_silence", kVehicleDynamics, failsafe({"CAN receive timeout"}, kCanSilentS),
+      "the tolerated counter error buys no time: FAILSAFE on the receive timeout, 50 ms after "
+      "the last good frame; minimal-risk stop"));
   c.push_back(can_drill("can_wrong_length", "VEHICLE_DYNAMICS arrives one byte short", "vehicle->actuator",
                         "wrong_length", kVehicleDynamics, failsafe({"CAN bad checksum"}, 5 * kLoopS),
                         "FAILSAFE on the second malformed frame; minimal-risk stop"));
@@ -115,6 +133,13 @@ std::vector<DrillSpec> make_catalogue() {
                         stale_command};
   rogue_stale.stamp_age_s = 1.0;
   c.push_back(rogue_stale);
+  auto future = rogue_stale;
+  future.name = "rogue_future_command";
+  future.fault = "a rogue participant publishes plausible commands stamped 1 s ahead";
+  future.response = "FAILSAFE on the first command stamped more than 0.1 s ahead, never applied; minimal-risk stop";
+  future.expect.reasons = {"command stamped in the future"};
+  future.stamp_age_s = -1.0;
+  c.push_back(future);
   auto burst = stays_engaged();
   burst.spat_stays_available = true;
   burst.min_rejected_packets = 500;
@@ -139,7 +164,7 @@ std::vector<DrillSpec> make_catalogue() {
   partition.cut_off_source = "vil-planner";
   DrillSpec p{"planner_partition",
               "the planner PC's network goes down (ip link set eth0 down in rugged-pc)",
-              "FAILSAFE and a stop; with the link back an operator reset re-engages",
+              "FAILSAFE and a stop; with the link back an operator reset, then the operator's engage, re-engage",
               Injection::kPartition,
               "rugged-pc",
               "",

@@ -126,11 +126,28 @@ void judge_recovery(const DrillExpectation& e, const DrillObservations& o, Drill
     v.failures.push_back("the recovery action was never taken");
     return;
   }
-  const auto* back = first_status(o.status, o.recovery_ns, "ENGAGED");
-  if (back == nullptr) {
-    v.failures.push_back("not ENGAGED again after the recovery action");
+  const auto* ready = first_status(o.status, o.recovery_ns, "READY");
+  const auto* engaged = first_status(o.status, o.recovery_ns, "ENGAGED");
+  if (ready == nullptr) v.failures.push_back("not READY after the operator's reset");
+  const bool engage_sent = e.operator_engages && o.engage_ns >= 0;
+  if (engaged != nullptr && (!engage_sent || engaged->t_ns < o.engage_ns)) {
+    v.failures.push_back("ENGAGED " + std::to_string(seconds(engaged->t_ns - o.recovery_ns)) +
+                         " s after the reset, without an operator's engage");
     return;
   }
+  const StatusSample* back = ready;
+  if (e.operator_engages) {
+    if (o.engage_ns < 0) {
+      v.failures.push_back("the operator's engage was never sent");
+      return;
+    }
+    back = first_status(o.status, o.engage_ns, "ENGAGED");
+    if (back == nullptr) {
+      v.failures.push_back("not ENGAGED again after the operator's engage");
+      return;
+    }
+  }
+  if (back == nullptr) return;
   v.recovery_s = seconds(back->t_ns - o.recovery_ns);
   if (v.recovery_s > e.recovery_bound_s) {
     v.failures.push_back(figure("recovery", v.recovery_s, "<=", e.recovery_bound_s, "s"));

@@ -25,8 +25,12 @@ struct DrillExpectation {
   double decel_margin = 1.2, jerk_margin = 1.6;
   bool spat_stays_available = false;  // the actual light's SPaT never goes unavailable
   std::uint64_t min_rejected_packets = 0;
-  bool recovery = false;  // ENGAGED again after the recovery action
-  double recovery_bound_s = 0.0;
+  // The recovery action: an operator's reset, then (when `operator_engages`)
+  // an engage. READY after the reset, never ENGAGED before the engage (no
+  // reset hands authority back by itself), ENGAGED after it.
+  bool recovery = false;
+  bool operator_engages = true;
+  double recovery_bound_s = 0.0;  // reset -> ENGAGED (or READY, without an engage)
   // A process cut off from the recorder by the fault itself: gaps in its
   // streams after the fault are the fault, not a loss (a partition).
   std::string cut_off_source;
@@ -65,7 +69,8 @@ std::vector<StreamGap> sequence_gaps(std::vector<StreamSample> samples);
 
 struct DrillObservations {
   std::int64_t fault_ns = 0;
-  std::int64_t recovery_ns = -1;  // when the recovery action was taken
+  std::int64_t recovery_ns = -1;  // when the operator's reset was sent
+  std::int64_t engage_ns = -1;    // when the operator's engage was sent (-1: none)
   std::int64_t end_ns = 0;        // end of the observation
   bool fault_recorded = false;    // the fault/injection sample is in the recording
   std::vector<StatusSample> status;
@@ -84,7 +89,7 @@ struct DrillVerdict {
   std::string state_reached, reason;
   double peak_decel_mps2 = 0.0, peak_jerk_mps3 = 0.0;
   double standstill_s = -1.0;  // fault -> standstill
-  double recovery_s = -1.0;    // recovery action -> ENGAGED
+  double recovery_s = -1.0;    // reset -> ENGAGED (READY without an engage)
 };
 
 DrillVerdict judge_drill(const DrillExpectation& expected, const DrillObservations& seen);

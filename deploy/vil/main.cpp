@@ -460,6 +460,7 @@ int cmd_operator(const std::string& action, int domain, double timeout_s, const 
   }
   std::cout << "vil-actuator: " << vil::front::actuator_state_name(before.state()) << " -> "
             << vil::front::actuator_state_name(latest->state()) << " (" << latest->reason() << ")\n";
+  if (action == "reset") std::cout << "authority returns with: vil operator engage --domain " << domain << "\n";
   return 0;
 }
 

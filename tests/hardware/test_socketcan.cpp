@@ -207,7 +207,7 @@ std::string emulation_config() {
   for (const auto& [shipped, widened] :
        {std::pair<std::string, std::string>{"command_timeout_s: 0.2", "command_timeout_s: 0.5"},
         {"heartbeat_timeout_s: 1.5", "heartbeat_timeout_s: 3.0"},
-        {"can_rx_timeout_s: 0.05", "can_rx_timeout_s: 0.25"}}) {
+        {"can_rx_timeout_cycles: 5", "can_rx_timeout_cycles: 25"}}) {
     const auto at = yaml.find(shipped);
     EXPECT_NE(at, std::string::npos) << "actuator.yaml has no '" << shipped << "' to widen";
     if (at != std::string::npos) yaml.replace(at, shipped.size(), widened);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "actuator.h"
 #include "localization.h"
@@ -38,6 +39,8 @@ TEST(ClosedLoopCan, ActuatorEngagesAndDrivesTheVirtualVehicleWithoutFailsafe) {
   std::map<std::string, std::uint64_t> count;
   bool engaged = false;
   bool failsafe = false;
+  std::set<std::string> valid_while_engaged;
+  std::uint64_t e2e_errors = 0;
   double first_s = -1.0, last_s = 0.0, max_speed = 0.0;
   ASSERT_TRUE(reader.value()
                   ->for_each("",
@@ -48,6 +51,11 @@ TEST(ClosedLoopCan, ActuatorEngagesAndDrivesTheVirtualVehicleWithoutFailsafe) {
                                  EXPECT_TRUE(vil::dds::from_cdr(s.data, st));
                                  engaged = engaged || st.state() == vil::msg::ACTUATOR_ENGAGED;
                                  failsafe = failsafe || st.state() == vil::msg::ACTUATOR_FAILSAFE;
+                                 for (const auto& c : st.e2e_checks()) {
+                                   e2e_errors += c.errors_total();
+                                   if (st.state() == vil::msg::ACTUATOR_ENGAGED && c.state() == vil::msg::E2E_VALID)
+                                     valid_while_engaged.insert(c.message());
+                                 }
                                } else if (s.topic == "localization") {
                                  vil::msg::Localization loc;
                                  EXPECT_TRUE(vil::dds::from_cdr(s.data, loc));
@@ -63,6 +71,10 @@ TEST(ClosedLoopCan, ActuatorEngagesAndDrivesTheVirtualVehicleWithoutFailsafe) {
                   .ok());
   EXPECT_TRUE(engaged);
   EXPECT_FALSE(failsafe);
+  // Every CAN message's end-to-end check on actuator/status, VALID while engaged, no error on a clean link.
+  EXPECT_EQ(valid_while_engaged,
+            (std::set<std::string>{"WHEEL_SPEEDS", "VEHICLE_DYNAMICS", "STEER_DRIVER", "POWERTRAIN_ENERGY"}));
+  EXPECT_EQ(e2e_errors, 0u);
   // 100 Hz vehicle state and 10 Hz energy from CAN, for 20 s.
   EXPECT_GE(count["vehicle/state"], 1990u);
   EXPECT_GE(count["energy/measurement"], 195u);

@@ -16,17 +16,23 @@ using vil::test::bin;
 
 namespace {
 
-struct LoopRun {
-  std::vector<std::pair<std::int64_t, ActuatorState>> states;
-  vil::test::CommandResult op;
-  std::int64_t op_started_ns = 0, op_finished_ns = 0;
+struct OperatorStep {
+  std::string action;
+  double at_s = 0.0;
+  vil::test::CommandResult result;
+  std::int64_t started_ns = 0;
 };
 
-// vil-actuator (with `config`) against the stand-in for `duration_s`; `vil
-// operator ACTION` runs at `op_at_s` (waiting up to `op_timeout_s` for the
-// unit: discovery on a loaded machine can take seconds); commands are sent
-// while `commanding(t)`.
-LoopRun run_loop(int domain, const std::string& config, const std::string& action, double op_at_s,
+struct LoopRun {
+  std::vector<std::pair<std::int64_t, ActuatorState>> states;
+  std::vector<OperatorStep> ops;
+};
+
+// vil-actuator (with `config`) against the stand-in for 11 s; each `vil
+// operator ACTION` of `ops` runs at its time (waiting up to `op_timeout_s`
+// for the unit: discovery on a loaded machine can take seconds); commands
+// are sent while `commanding(t)`.
+LoopRun run_loop(int domain, const std::string& config, const std::vector<std::pair<std::string, double>>& actions,
                  std::function<bool(double)> commanding, double op_timeout_s = 8.0) {
   const int port = 29500 + 2 * domain;
   const std::string actuator_uri = "udp:127.0.0.1:" + std::to_string(port) + ",127.0.0.1:" + std::to_string(port + 1);
@@ -39,6 +45,7 @@ LoopRun run_loop(int domain, const std::string& config, const std::string& actio
   auto runtime = vil::node::NodeRuntime::create(vil::test::planner_runtime_options(domain, 10.0));
   EXPECT_TRUE(runtime);
   LoopRun out;
+  for (const auto& [action, at_s] : actions) out.ops.push_back({action, at_s, {}, 0});
   if (!runtime) {
     return out;
   }
@@ -46,12 +53,16 @@ LoopRun run_loop(int domain, const std::string& config, const std::string& actio
   loop.commanding = std::move(commanding);
   EXPECT_TRUE(loop.wire());
   const vil::core::SteadyClock clock;
+  const std::int64_t start_ns = clock.now_ns();
   std::thread op([&] {
-    std::this_thread::sleep_for(std::chrono::duration<double>(op_at_s));
-    out.op_started_ns = clock.now_ns();
-    out.op = vil::test::run_command(bin("vil") + " operator " + action + " --domain " + std::to_string(domain) +
-                                    " --name test --timeout-s " + std::to_string(op_timeout_s));
-    out.op_finished_ns = clock.now_ns();
+    for (auto& step : out.ops) {
+      std::this_thread::sleep_until(
+          std::chrono::steady_clock::time_point(std::chrono::nanoseconds(start_ns + vil::core::s_to_ns(step.at_s))));
+      step.started_ns = clock.now_ns();
+      step.result =
+          vil::test::run_command(bin("vil") + " operator " + step.action + " --domain " + std::to_string(domain) +
+                                 " --name test --timeout-s " + std::to_string(op_timeout_s));
+    }
   });
   EXPECT_EQ(runtime.value()->run(), 0);
   op.join();
@@ -86,41 +97,52 @@ std::string actuator_config(bool auto_engage) {
 
 }  // namespace
 
-TEST(Operator, ALatchedFaultHoldsUntilTheOperatorResetsIt) {
+TEST(Operator, ALatchedFaultHoldsUntilTheOperatorResetsItAndOnlyTheOperatorEngagesAgain) {
   // Commands stop from 3 to 4.5 s: command timeout, FAILSAFE, a stop; they
-  // resume, the fault stays latched; the reset at 6.5 s clears it.
-  const auto r = run_loop(69, actuator_config(true), "reset", 6.5, [](double t) { return t < 3.0 || t > 4.5; });
+  // resume, the fault stays latched; the reset at 6.5 s clears it, and with
+  // auto_engage on the unit still waits in READY for the engage at 8.5 s.
+  const auto r = run_loop(69, actuator_config(true), {{"reset", 6.5}, {"engage", 8.5}},
+                          [](double t) { return t < 3.0 || t > 4.5; });
   ASSERT_FALSE(r.states.empty());
+  const auto& reset = r.ops[0];
+  const auto& engage = r.ops[1];
   const auto engaged = first(r, vil::msg::ACTUATOR_ENGAGED, 0);
   const auto failsafe = first(r, vil::msg::ACTUATOR_FAILSAFE, 0);
   ASSERT_GE(engaged, 0);
   ASSERT_GT(failsafe, engaged);
-  EXPECT_EQ(r.op.exit_code, 0) << r.op.output;
+  EXPECT_EQ(reset.result.exit_code, 0) << reset.result.output;
   // The 10 Hz status may already show READY (INIT passes in one cycle when
   // every stream is healthy): the reset is shown by leaving FAILSAFE.
-  EXPECT_NE(r.op.output.find("vil-actuator: FAILSAFE -> "), std::string::npos) << r.op.output;
-  EXPECT_EQ(r.op.output.find("-> FAILSAFE"), std::string::npos) << r.op.output;
+  EXPECT_NE(reset.result.output.find("vil-actuator: FAILSAFE -> "), std::string::npos) << reset.result.output;
+  EXPECT_EQ(reset.result.output.find("-> FAILSAFE"), std::string::npos) << reset.result.output;
   for (const auto& [t, s] : r.states) {
-    if (t > failsafe && t < r.op_started_ns) {
+    if (t > failsafe && t < reset.started_ns) {
       EXPECT_EQ(s, vil::msg::ACTUATOR_FAILSAFE) << "the fault did not stay latched";
     }
+    if (t > reset.started_ns && t < engage.started_ns) {
+      EXPECT_NE(s, vil::msg::ACTUATOR_ENGAGED) << "the reset handed authority back without an engage";
+    }
   }
-  EXPECT_GT(first(r, vil::msg::ACTUATOR_ENGAGED, r.op_started_ns), 0) << "not engaged again after the reset";
+  EXPECT_GT(first(r, vil::msg::ACTUATOR_READY, reset.started_ns), 0) << "not READY after the reset";
+  EXPECT_EQ(engage.result.exit_code, 0) << engage.result.output;
+  EXPECT_NE(engage.result.output.find("READY -> ENGAGED"), std::string::npos) << engage.result.output;
+  EXPECT_GT(first(r, vil::msg::ACTUATOR_ENGAGED, engage.started_ns), 0) << "not engaged after the operator's engage";
 }
 
 TEST(Operator, WithAutoEngageOffTheUnitEngagesOnlyWhenAsked) {
-  const auto r = run_loop(70, actuator_config(false), "engage", 4.0, [](double) { return true; });
+  const auto r = run_loop(70, actuator_config(false), {{"engage", 4.0}}, [](double) { return true; });
+  const auto& op = r.ops[0];
   const auto ready = first(r, vil::msg::ACTUATOR_READY, 0);
   ASSERT_GE(ready, 0);
-  EXPECT_EQ(first(r, vil::msg::ACTUATOR_ENGAGED, 0) < r.op_started_ns, false) << "engaged before it was asked";
-  EXPECT_EQ(r.op.exit_code, 0) << r.op.output;
-  EXPECT_NE(r.op.output.find("READY -> ENGAGED"), std::string::npos) << r.op.output;
-  EXPECT_GT(first(r, vil::msg::ACTUATOR_ENGAGED, r.op_started_ns), 0);
+  EXPECT_EQ(first(r, vil::msg::ACTUATOR_ENGAGED, 0) < op.started_ns, false) << "engaged before it was asked";
+  EXPECT_EQ(op.result.exit_code, 0) << op.result.output;
+  EXPECT_NE(op.result.output.find("READY -> ENGAGED"), std::string::npos) << op.result.output;
+  EXPECT_GT(first(r, vil::msg::ACTUATOR_ENGAGED, op.started_ns), 0);
 }
 
 TEST(Operator, AResetWithNoFaultHasNoEffectAndSaysSo) {
   const auto r = run_loop(
-      71, actuator_config(true), "reset", 2.0, [](double) { return true; }, 4.0);
-  EXPECT_EQ(r.op.exit_code, 1) << r.op.output;
-  EXPECT_NE(r.op.output.find("stays ENGAGED"), std::string::npos) << r.op.output;
+      71, actuator_config(true), {{"reset", 2.0}}, [](double) { return true; }, 4.0);
+  EXPECT_EQ(r.ops[0].result.exit_code, 1) << r.ops[0].result.output;
+  EXPECT_NE(r.ops[0].result.output.find("stays ENGAGED"), std::string::npos) << r.ops[0].result.output;
 }

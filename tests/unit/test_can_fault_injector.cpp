@@ -76,9 +76,9 @@ TEST(CanFaultInjector, BadChecksumAndWrongLengthAreRejectedByTheDecoder) {
 }
 
 TEST(CanFaultInjector, FaultNamesRoundTrip) {
-  for (auto f :
-       {can::CanFault::kNone, can::CanFault::kSilence, can::CanFault::kFrozenCounter, can::CanFault::kBadChecksum,
-        can::CanFault::kWrongLength, can::CanFault::kStuckValues, can::CanFault::kDelay}) {
+  for (auto f : {can::CanFault::kNone, can::CanFault::kSilence, can::CanFault::kFrozenCounter,
+                 can::CanFault::kBadChecksum, can::CanFault::kWrongLength, can::CanFault::kStuckValues,
+                 can::CanFault::kDelay, can::CanFault::kSpacedBadChecksum, can::CanFault::kBadCounterThenSilence}) {
     EXPECT_EQ(can::can_fault_from_string(can::to_string(f)), f);
   }
   EXPECT_FALSE(can::can_fault_from_string("jam").has_value());
@@ -138,4 +138,40 @@ TEST(CanFaultInjector, DelayCountsWhatItCannotHold) {
     EXPECT_TRUE(f.empty());
   }
   EXPECT_EQ(injector.delay_overflows(), 400U - 256U);
+}
+
+TEST(CanFaultInjector, SpacedBadChecksumCorruptsOneFrameInEachInterval) {
+  constexpr std::int64_t kMs = 1'000'000;
+  can::CanFaultInjector injector;
+  injector.set({can::CanFault::kSpacedBadChecksum, dbc::VehicleDynamics::kId, 1'500 * kMs});
+  std::vector<std::int64_t> corrupted_ms;
+  for (std::int64_t t = 0; t < 5'000; t += 10) {
+    auto f = frames(static_cast<std::uint8_t>((t / 10) & 0x0F));
+    injector.apply(f, t * kMs);
+    dbc::VehicleDynamics m;
+    std::uint8_t counter = 0;
+    if (dbc::decode(f[0], m, counter).error == can::CodecError::kBadChecksum) corrupted_ms.push_back(t);
+  }
+  EXPECT_EQ(corrupted_ms, (std::vector<std::int64_t>{0, 1'500, 3'000, 4'500}));
+}
+
+TEST(CanFaultInjector, BadCounterThenSilenceJumpsOneCounterAndDropsTheRest) {
+  can::CanFaultInjector injector;
+  injector.set({can::CanFault::kBadCounterThenSilence, dbc::VehicleDynamics::kId});
+  can::AliveCounterCheck check;
+  auto f = frames(3);
+  ASSERT_EQ(check.check(3), can::CodecError::kOk);
+  f = frames(4);
+  injector.apply(f, 0);
+  ASSERT_EQ(f.size(), 2U);
+  dbc::VehicleDynamics m;
+  std::uint8_t counter = 0;
+  ASSERT_TRUE(dbc::decode(f[0], m, counter).ok()) << "checksum must stay valid";
+  EXPECT_NE(check.check(counter), can::CodecError::kOk) << "counter " << int(counter);
+  for (std::uint8_t k = 5; k < 9; ++k) {
+    f = frames(k);
+    injector.apply(f, 0);
+    ASSERT_EQ(f.size(), 1U);
+    EXPECT_EQ(f[0].id, dbc::WheelSpeeds::kId) << "the named id falls silent, the other passes";
+  }
 }

@@ -49,6 +49,15 @@ TEST(ConfigReader, OutOfRangeNamesKeyValueAndRange) {
   EXPECT_NE(e.find("'rate_hz': value -3 is out of range [0.1, 10]"), std::string::npos) << e;
 }
 
+TEST(ConfigReader, ARefusedKeyIsNamedWithItsPathAndTheReason) {
+  auto r = ConfigReader::from_string("actuator:\n  e2e:\n    window_s: 20\n", "actuator.yaml");
+  auto e2e = r.section("actuator").section("e2e");
+  (void)e2e.number("window_s", 0.1, 60);
+  e2e.refuse("window_s", "2000 checks at 100 Hz: at most 1024");
+  const auto e = error_of(r);
+  EXPECT_NE(e.find("key 'actuator.e2e.window_s': 2000 checks at 100 Hz: at most 1024"), std::string::npos) << e;
+}
+
 TEST(ConfigReader, IntegerRejectsFractionAndRange) {
   auto r = ConfigReader::from_string("n: 2.5\nm: 99\n", "x.yaml");
   (void)r.integer("n", 0, 10);

@@ -118,17 +118,39 @@ TEST(DrillVerdict, SpatUnavailabilityIsTimedFromTheFault) {
   EXPECT_FALSE(f::judge_drill(e, o).passed) << "it went unavailable after the fault";
 }
 
-TEST(DrillVerdict, RecoveryIsTimedFromTheAction) {
+TEST(DrillVerdict, RecoveryIsTimedFromTheResetAndNeedsTheOperatorsEngage) {
   auto e = expect_failsafe(0.3);
   e.recovery = true;
   e.recovery_bound_s = 3.0;
   auto o = failsafe_at(kFault + 100 * kMs, "control command timeout");
   EXPECT_FALSE(f::judge_drill(e, o).passed) << "no recovery action";
   o.recovery_ns = 18'000 * kMs;
-  o.status.push_back({18'000 * kMs + 40 * kMs, "ENGAGED", "engage request"});
+  o.status.push_back({18'000 * kMs + 20 * kMs, "INIT", "operator reset"});
+  o.status.push_back({18'000 * kMs + 30 * kMs, "READY", "all streams healthy"});
+  EXPECT_FALSE(f::judge_drill(e, o).passed) << "no engage sent";
+  o.engage_ns = 18'500 * kMs;
+  o.status.push_back({18'540 * kMs, "ENGAGED", "engage request"});
   const auto v = f::judge_drill(e, o);
   EXPECT_TRUE(v.passed) << (v.failures.empty() ? "" : v.failures.front());
-  EXPECT_NEAR(v.recovery_s, 0.04, 1e-9);
+  EXPECT_NEAR(v.recovery_s, 0.54, 1e-9);
+  o.engage_ns = 18'600 * kMs;
+  EXPECT_FALSE(f::judge_drill(e, o).passed) << "engaged before the operator's engage";
+}
+
+TEST(DrillVerdict, AResetWithoutAnEngageMustLeaveTheUnitWithoutAuthority) {
+  auto e = expect_failsafe(0.3);
+  e.recovery = true;
+  e.operator_engages = false;
+  e.recovery_bound_s = 3.0;
+  auto o = failsafe_at(kFault + 100 * kMs, "control command timeout");
+  o.recovery_ns = 18'000 * kMs;
+  o.status.push_back({18'020 * kMs, "INIT", "operator reset"});
+  o.status.push_back({18'030 * kMs, "READY", "all streams healthy"});
+  const auto v = f::judge_drill(e, o);
+  EXPECT_TRUE(v.passed) << (v.failures.empty() ? "" : v.failures.front());
+  EXPECT_NEAR(v.recovery_s, 0.03, 1e-9);
+  o.status.push_back({18'040 * kMs, "ENGAGED", "first engagement, automatic (auto_engage)"});
+  EXPECT_FALSE(f::judge_drill(e, o).passed) << "the reset handed authority back by itself";
 }
 
 TEST(DrillVerdict, TheRecordingMustHoldTheFaultAndLoseNothing) {

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "vil/safety/fail_safe.hpp"
 
@@ -12,37 +16,41 @@ using namespace vil::safety;
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
+constexpr auto kDynamics = static_cast<std::size_t>(CanMessage::kVehicleDynamics);
 
 // Drives a FailSafe with healthy streams and lets a test inject one trigger.
 class Harness {
  public:
-  Harness() : fs_(SafetyLimits{}) {}
+  explicit Harness(AutoEngage auto_engage = AutoEngage::kNever) : fs_(SafetyLimits{}, auto_engage) {}
 
   SafetyInputs healthy() {
     now_ += 10 * kMs;
     stamp_ += 10 * kMs;
     SafetyInputs in;
     in.now_ns = now_;
-    in.command = CommandSample{0.5, 0.0, stamp_};
-    in.last_command_ns = now_;
+    in.command = CommandSample{0.5, 0.0, stamp_, now_};
     in.last_heartbeat_ns = now_ - 100 * kMs;
-    in.last_vehicle_frame_ns = now_ - 5 * kMs;
+    for (auto& r : in.frames) r = FrameReceipt{1, 0, 0, now_ - 5 * kMs};
     in.vehicle_speed_mps = 0.0;
     return in;
   }
   SafetyState step(const SafetyInputs& in) {
-    if (in.command && std::isfinite(in.command->accel_mps2) && std::fabs(in.command->accel_mps2) <= 4.0 &&
-        in.command->source_stamp_ns > accepted_stamp_ && in.now_ns - in.command->source_stamp_ns <= 300 * kMs) {
-      accepted_stamp_ = in.command->source_stamp_ns;
-    }
-    return fs_.step(in).state;
+    const auto& st = fs_.step(in);
+    if (st.command_accepted) accepted_stamp_ = in.command->source_stamp_ns;
+    return st.state;
+  }
+  // Time passes without a step.
+  void skip(std::int64_t ns) {
+    now_ += ns;
+    stamp_ += ns;
   }
   SafetyState state() const { return fs_.status().state; }
   std::int64_t accepted_stamp() const { return accepted_stamp_; }
   FailSafe& machine() { return fs_; }
 
   void reach(SafetyState target) {
-    step(healthy());  // -> READY
+    step(healthy());  // every CAN message's check INIT
+    step(healthy());  // VALID: -> READY
     if (target == SafetyState::kInit) {
       auto lost = healthy();  // a fault in READY returns to INIT, after a command was seen
       lost.last_heartbeat_ns = lost.now_ns - 5'000 * kMs;
@@ -55,7 +63,7 @@ class Harness {
     step(engage);  // -> ENGAGED
     if (target == SafetyState::kEngaged) return;
     auto in = healthy();
-    if (target == SafetyState::kDegraded) in.can_bad_counter = true;
+    if (target == SafetyState::kDegraded) in.frames[kDynamics] = FrameReceipt{0, 0, 1, -1};
     if (target == SafetyState::kFailsafe) in.last_heartbeat_ns = in.now_ns - 5'000 * kMs;
     if (target == SafetyState::kManual) in.brake_pedal = true;
     step(in);
@@ -74,6 +82,7 @@ enum class Trigger {
   kDeadlineMissed,
   kHeartbeatLost,
   kStale,
+  kFuture,
   kNonMonotonic,
   kNonFinite,
   kOutOfEnvelope,
@@ -85,36 +94,62 @@ enum class Trigger {
   kEngage,
   kReset,
 };
-const Trigger kAllTriggers[] = {Trigger::kHealthy,       Trigger::kCommandTimeout, Trigger::kDeadlineMissed,
-                                Trigger::kHeartbeatLost, Trigger::kStale,          Trigger::kNonMonotonic,
-                                Trigger::kNonFinite,     Trigger::kOutOfEnvelope,  Trigger::kCanTimeout,
-                                Trigger::kCanBadCounter, Trigger::kCanBadChecksum, Trigger::kActuatorFault,
-                                Trigger::kDriverBrake,   Trigger::kEngage,         Trigger::kReset};
+const Trigger kAllTriggers[] = {
+    Trigger::kHealthy,       Trigger::kCommandTimeout, Trigger::kDeadlineMissed, Trigger::kHeartbeatLost,
+    Trigger::kStale,         Trigger::kFuture,         Trigger::kNonMonotonic,   Trigger::kNonFinite,
+    Trigger::kOutOfEnvelope, Trigger::kCanTimeout,     Trigger::kCanBadCounter,  Trigger::kCanBadChecksum,
+    Trigger::kActuatorFault, Trigger::kDriverBrake,    Trigger::kEngage,         Trigger::kReset};
 
-SafetyInputs with_trigger(Harness& h, Trigger t) {
-  const std::int64_t previous_stamp = h.accepted_stamp();
-  auto in = h.healthy();
+// No good VEHICLE_DYNAMICS frame in this step.
+void drop_dynamics(SafetyInputs& in) {
+  in.frames[kDynamics].good = 0;
+  in.frames[kDynamics].last_good_ns = -1;
+}
+
+void apply(Trigger t, SafetyInputs& in, std::int64_t previous_stamp) {
   switch (t) {
     case Trigger::kHealthy: break;
-    case Trigger::kCommandTimeout:
-      in.command.reset();
-      in.last_command_ns = in.now_ns - 300 * kMs;
-      break;
+    case Trigger::kCommandTimeout: in.command.reset(); break;
     case Trigger::kDeadlineMissed: in.dds_deadline_missed = true; break;
     case Trigger::kHeartbeatLost: in.last_heartbeat_ns = in.now_ns - 2'000 * kMs; break;
     case Trigger::kStale: in.command->source_stamp_ns = in.now_ns - 400 * kMs; break;
+    case Trigger::kFuture: in.command->source_stamp_ns = in.now_ns + 200 * kMs; break;
     case Trigger::kNonMonotonic: in.command->source_stamp_ns = previous_stamp; break;
     case Trigger::kNonFinite: in.command->accel_mps2 = std::numeric_limits<double>::quiet_NaN(); break;
     case Trigger::kOutOfEnvelope: in.command->accel_mps2 = 10.0; break;
-    case Trigger::kCanTimeout: in.last_vehicle_frame_ns = in.now_ns - 100 * kMs; break;
-    case Trigger::kCanBadCounter: in.can_bad_counter = true; break;
-    case Trigger::kCanBadChecksum: in.can_bad_checksum = true; break;
+    case Trigger::kCanTimeout: drop_dynamics(in); break;
+    case Trigger::kCanBadCounter:
+      drop_dynamics(in);
+      ++in.frames[kDynamics].bad_counter;
+      break;
+    case Trigger::kCanBadChecksum:
+      drop_dynamics(in);
+      ++in.frames[kDynamics].bad_checksum;
+      break;
     case Trigger::kActuatorFault: in.vehicle_actuator_fault = true; break;
     case Trigger::kDriverBrake: in.brake_pedal = true; break;
     case Trigger::kEngage: in.engage_request = true; break;
     case Trigger::kReset: in.reset_request = true; break;
   }
+}
+
+// The next step's inputs with these triggers at once (time skipped first
+// where one needs it).
+SafetyInputs with_triggers(Harness& h, std::initializer_list<Trigger> triggers) {
+  const std::int64_t previous_stamp = h.accepted_stamp();
+  std::int64_t skip_ns = 0;
+  for (const Trigger t : triggers) {
+    if (t == Trigger::kCommandTimeout) skip_ns = std::max<std::int64_t>(skip_ns, 300 * kMs);
+    if (t == Trigger::kCanTimeout) skip_ns = std::max<std::int64_t>(skip_ns, 100 * kMs);
+  }
+  h.skip(skip_ns);
+  auto in = h.healthy();
+  for (const Trigger t : triggers) apply(t, in, previous_stamp);
   return in;
+}
+
+SafetyInputs with_trigger(Harness& h, Trigger t) {
+  return with_triggers(h, {t});
 }
 
 bool is_fault_trigger(Trigger t) {
@@ -158,16 +193,20 @@ TEST(FailSafe, EveryTriggerInEveryStateLeadsToTheExpectedState) {
       ++cases;
     }
   }
-  EXPECT_EQ(cases, 6 * 15);
+  EXPECT_EQ(cases, 6 * 16);
 }
 
 TEST(FailSafe, EachFaultIsReportedWithItsOwnReason) {
-  const std::map<Trigger, Reason> reasons = {
-      {Trigger::kCommandTimeout, Reason::kCommandTimeout},      {Trigger::kDeadlineMissed, Reason::kDeadlineMissed},
-      {Trigger::kHeartbeatLost, Reason::kPlannerHeartbeatLost}, {Trigger::kStale, Reason::kStaleTimestamp},
-      {Trigger::kNonMonotonic, Reason::kNonMonotonicTimestamp}, {Trigger::kNonFinite, Reason::kNonFiniteCommand},
-      {Trigger::kOutOfEnvelope, Reason::kCommandOutOfEnvelope}, {Trigger::kCanTimeout, Reason::kCanReceiveTimeout},
-      {Trigger::kActuatorFault, Reason::kVehicleActuatorFault}};
+  const std::map<Trigger, Reason> reasons = {{Trigger::kCommandTimeout, Reason::kCommandTimeout},
+                                             {Trigger::kDeadlineMissed, Reason::kDeadlineMissed},
+                                             {Trigger::kHeartbeatLost, Reason::kPlannerHeartbeatLost},
+                                             {Trigger::kStale, Reason::kStaleTimestamp},
+                                             {Trigger::kFuture, Reason::kFutureTimestamp},
+                                             {Trigger::kNonMonotonic, Reason::kNonMonotonicTimestamp},
+                                             {Trigger::kNonFinite, Reason::kNonFiniteCommand},
+                                             {Trigger::kOutOfEnvelope, Reason::kCommandOutOfEnvelope},
+                                             {Trigger::kCanTimeout, Reason::kCanReceiveTimeout},
+                                             {Trigger::kActuatorFault, Reason::kVehicleActuatorFault}};
   for (const auto& [trigger, reason] : reasons) {
     Harness h;
     h.reach(SafetyState::kEngaged);
@@ -176,6 +215,116 @@ TEST(FailSafe, EachFaultIsReportedWithItsOwnReason) {
     EXPECT_EQ(h.machine().status().reason, reason) << to_string(h.machine().status().reason);
     EXPECT_TRUE(is_fault(reason));
   }
+}
+
+namespace {
+
+// Two triggers at once from ENGAGED: the state reached and the reason that
+// wins, highest first. The frame errors alone are tolerated (DEGRADED).
+struct Outcome {
+  Trigger trigger;
+  SafetyState state;
+  Reason reason;
+};
+const Outcome kPrecedence[] = {
+    {Trigger::kDriverBrake, SafetyState::kManual, Reason::kDriverBrake},
+    {Trigger::kNonFinite, SafetyState::kFailsafe, Reason::kNonFiniteCommand},
+    {Trigger::kOutOfEnvelope, SafetyState::kFailsafe, Reason::kCommandOutOfEnvelope},
+    {Trigger::kStale, SafetyState::kFailsafe, Reason::kStaleTimestamp},
+    {Trigger::kFuture, SafetyState::kFailsafe, Reason::kFutureTimestamp},
+    {Trigger::kNonMonotonic, SafetyState::kFailsafe, Reason::kNonMonotonicTimestamp},
+    {Trigger::kDeadlineMissed, SafetyState::kFailsafe, Reason::kDeadlineMissed},
+    {Trigger::kCommandTimeout, SafetyState::kFailsafe, Reason::kCommandTimeout},
+    {Trigger::kHeartbeatLost, SafetyState::kFailsafe, Reason::kPlannerHeartbeatLost},
+    {Trigger::kActuatorFault, SafetyState::kFailsafe, Reason::kVehicleActuatorFault},
+    {Trigger::kCanTimeout, SafetyState::kFailsafe, Reason::kCanReceiveTimeout},
+    {Trigger::kCanBadChecksum, SafetyState::kDegraded, Reason::kCanFrameErrorTolerated},
+    {Trigger::kCanBadCounter, SafetyState::kDegraded, Reason::kCanFrameErrorTolerated},
+};
+
+// Triggers that write the same input (the command's stamp or acceleration,
+// or the command itself) cannot happen together.
+bool exclusive(Trigger a, Trigger b) {
+  const auto in = [](Trigger t, std::initializer_list<Trigger> group) {
+    return std::find(group.begin(), group.end(), t) != group.end();
+  };
+  const auto stamp = {Trigger::kStale, Trigger::kFuture, Trigger::kNonMonotonic};
+  const auto accel = {Trigger::kNonFinite, Trigger::kOutOfEnvelope};
+  const auto content = {Trigger::kStale, Trigger::kFuture, Trigger::kNonMonotonic, Trigger::kNonFinite,
+                        Trigger::kOutOfEnvelope};
+  if (in(a, stamp) && in(b, stamp)) return true;
+  if (in(a, accel) && in(b, accel)) return true;
+  return (a == Trigger::kCommandTimeout && in(b, content)) || (b == Trigger::kCommandTimeout && in(a, content));
+}
+
+}  // namespace
+
+TEST(FailSafe, EveryPairOfSimultaneousFaultsEndsAsTheHigherRankedOneSays) {
+  constexpr int n = static_cast<int>(std::size(kPrecedence));
+  int pairs = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const auto& a = kPrecedence[i];
+      const auto& b = kPrecedence[j];
+      if (exclusive(a.trigger, b.trigger)) continue;
+      for (const bool swapped : {false, true}) {
+        Harness h;
+        h.reach(SafetyState::kEngaged);
+        const auto in = swapped ? with_triggers(h, {b.trigger, a.trigger}) : with_triggers(h, {a.trigger, b.trigger});
+        h.step(in);
+        EXPECT_EQ(h.state(), a.state) << to_string(a.reason) << " with " << to_string(b.reason);
+        EXPECT_EQ(h.machine().status().reason, a.reason) << to_string(a.reason) << " with " << to_string(b.reason)
+                                                         << ": won " << to_string(h.machine().status().reason);
+      }
+      ++pairs;
+    }
+  }
+  EXPECT_EQ(pairs, n * (n - 1) / 2 - 3 - 1 - 5);
+}
+
+// Random streams of the vehicle's frames (good, corrupt, bad counter, late or
+// missing) against what the limits allow: authority only while every check is
+// VALID and no message is past its timeout, and lost at once otherwise.
+TEST(FailSafe, OnRandomFrameStreamsAuthorityIsHeldOnlyWhileEveryCheckIsValid) {
+  const SafetyLimits limits;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int failsafes = 0, degraded_steps = 0;
+  for (int run = 0; run < 200; ++run) {
+    Harness h;
+    h.reach(SafetyState::kEngaged);
+    std::array<std::int64_t, kCanMessageCount> last_good{};
+    const double p_bad = 0.002 * (run % 10);
+    for (int step = 0; step < 1000 && h.state() != SafetyState::kFailsafe; ++step) {
+      auto in = h.healthy();
+      if (step == 0) last_good.fill(in.now_ns - 15 * kMs);  // reach()'s last good frames
+      for (std::size_t m = 0; m < kCanMessageCount; ++m) {
+        auto& r = in.frames[m];
+        const double x = u(rng);
+        if (x < p_bad) {
+          r = FrameReceipt{0, 1, 0, -1};
+        } else if (x < 2 * p_bad) {
+          r = FrameReceipt{0, 0, 1, -1};
+        } else if (x < 2 * p_bad + 0.05) {
+          r = FrameReceipt{};  // late or missing this step
+        }
+        if (r.good > 0) last_good[m] = r.last_good_ns;
+      }
+      h.step(in);
+      bool all_valid = true, timed_out = false;
+      for (const auto m : kCanMessages) {
+        all_valid = all_valid && h.machine().can_check(m).state() == E2eState::kValid;
+        const auto i = static_cast<std::size_t>(m);
+        timed_out = timed_out || in.now_ns - last_good[i] > limits.can_rx_timeout_cycles * cycle_time_ns(m);
+      }
+      ASSERT_EQ(h.machine().has_authority(), all_valid && !timed_out)
+          << "run " << run << " step " << step << " state " << to_string(h.state());
+      degraded_steps += h.state() == SafetyState::kDegraded ? 1 : 0;
+    }
+    failsafes += h.state() == SafetyState::kFailsafe ? 1 : 0;
+  }
+  EXPECT_GT(failsafes, 50) << "the streams must reach the limits often";
+  EXPECT_GT(degraded_steps, 100) << "and stay within them often";
 }
 
 TEST(FailSafe, FaultsLatchUntilAResetAtStandstill) {
@@ -193,17 +342,127 @@ TEST(FailSafe, FaultsLatchUntilAResetAtStandstill) {
 }
 
 TEST(FailSafe, SecondCorruptFrameWithinTheWindowIsAFailsafeAndQuietWindowRecovers) {
+  const int window = SafetyLimits{}.can_e2e.window;
   Harness h;
   h.reach(SafetyState::kDegraded);
   EXPECT_TRUE(h.machine().has_authority());
   auto again = h.healthy();
-  again.can_bad_checksum = true;
+  again.frames[kDynamics] = FrameReceipt{0, 1, 0, -1};
   EXPECT_EQ(h.step(again), SafetyState::kFailsafe);
+  EXPECT_EQ(h.machine().status().reason, Reason::kCanBadChecksum);
+  EXPECT_EQ(h.machine().can_check(CanMessage::kVehicleDynamics).state(), E2eState::kInvalid);
 
   Harness quiet;
   quiet.reach(SafetyState::kDegraded);
-  for (int i = 0; i < 101; ++i) quiet.step(quiet.healthy());
-  EXPECT_EQ(quiet.state(), SafetyState::kEngaged);
+  for (int i = 0; i < window - 1; ++i) ASSERT_EQ(quiet.step(quiet.healthy()), SafetyState::kDegraded) << i;
+  EXPECT_EQ(quiet.step(quiet.healthy()), SafetyState::kEngaged) << "the error left the window";
+}
+
+// Spaced corruption: one corrupt frame in every `spacing` steps of VEHICLE_DYNAMICS.
+SafetyState corrupt_every(Harness& h, int spacing, int steps) {
+  for (int i = 1; i <= steps && h.state() != SafetyState::kFailsafe; ++i) {
+    auto in = h.healthy();
+    if (i % spacing == 0) in.frames[kDynamics] = FrameReceipt{0, 1, 0, -1};
+    h.step(in);
+  }
+  return h.state();
+}
+
+TEST(FailSafe, SpacedCorruptionWithdrawsAuthorityWhenTwoErrorsShareTheWindow) {
+  const int window = SafetyLimits{}.can_e2e.window;
+  Harness every_1_5_s;
+  every_1_5_s.reach(SafetyState::kEngaged);
+  EXPECT_EQ(corrupt_every(every_1_5_s, 150, 400), SafetyState::kFailsafe) << "a corrupt frame every 1.5 s";
+  EXPECT_EQ(every_1_5_s.machine().status().reason, Reason::kCanBadChecksum);
+  Harness rarer;
+  rarer.reach(SafetyState::kEngaged);
+  EXPECT_NE(corrupt_every(rarer, window + 1, 5 * window), SafetyState::kFailsafe)
+      << "one corrupt frame per window is the tolerated rate";
+  EXPECT_EQ(rarer.machine().can_check(CanMessage::kVehicleDynamics).errors_total(), 4U);
+}
+
+TEST(FailSafe, AMessageMissingFromTheStartKeepsTheUnitOutOfReady) {
+  Harness h;
+  for (int i = 0; i < 50; ++i) {
+    auto in = h.healthy();
+    in.frames[static_cast<std::size_t>(CanMessage::kPowertrainEnergy)] = FrameReceipt{};
+    EXPECT_EQ(h.step(in), SafetyState::kInit);
+  }
+  EXPECT_EQ(h.machine().can_check(CanMessage::kPowertrainEnergy).state(), E2eState::kNoData);
+}
+
+TEST(FailSafe, AFrameErrorWithAnotherFaultIsThatFaultAtOnce) {
+  for (const auto& [trigger, reason] : {std::pair{Trigger::kCanTimeout, Reason::kCanReceiveTimeout},
+                                        std::pair{Trigger::kHeartbeatLost, Reason::kPlannerHeartbeatLost},
+                                        std::pair{Trigger::kActuatorFault, Reason::kVehicleActuatorFault}}) {
+    Harness h;
+    h.reach(SafetyState::kEngaged);
+    auto in = with_trigger(h, trigger);
+    in.frames[kDynamics].bad_counter = 1;
+    EXPECT_EQ(h.step(in), SafetyState::kFailsafe) << to_string(reason);
+    EXPECT_EQ(h.machine().status().reason, reason) << to_string(h.machine().status().reason);
+  }
+}
+
+TEST(FailSafe, ACommandStampedInTheFutureIsNeverAppliedAndTheNextGoodOneIs) {
+  Harness h;
+  h.reach(SafetyState::kReady);
+  const std::int64_t before = h.accepted_stamp();
+  EXPECT_EQ(h.step(with_trigger(h, Trigger::kFuture)), SafetyState::kInit);
+  EXPECT_FALSE(h.machine().status().command_accepted);
+  EXPECT_EQ(h.machine().status().reason, Reason::kFutureTimestamp);
+  EXPECT_EQ(h.accepted_stamp(), before);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kReady) << to_string(h.machine().status().reason);
+  EXPECT_TRUE(h.machine().status().command_accepted) << "taken for out of order after the future one";
+}
+
+TEST(FailSafe, AutoEngageIsTheFirstEngagementOnlyAfterThatOnlyTheOperatorEngages) {
+  Harness h(AutoEngage::kFirstOnly);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kInit) << "the CAN messages' checks need two good frames";
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kReady);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kEngaged);
+  EXPECT_EQ(h.machine().status().reason, Reason::kAutoEngage);
+  for (const auto fault : {Trigger::kHeartbeatLost, Trigger::kDriverBrake}) {
+    h.step(with_trigger(h, fault));
+    ASSERT_FALSE(h.machine().has_authority());
+    EXPECT_EQ(h.step(with_trigger(h, Trigger::kReset)), SafetyState::kInit);
+    for (int i = 0; i < 300; ++i) EXPECT_EQ(h.step(h.healthy()), SafetyState::kReady) << "step " << i;
+    EXPECT_EQ(h.step(with_trigger(h, Trigger::kEngage)), SafetyState::kEngaged);
+    EXPECT_EQ(h.machine().status().reason, Reason::kEngageRequest);
+  }
+  Harness never(AutoEngage::kNever);
+  for (int i = 0; i < 10; ++i) EXPECT_NE(never.step(never.healthy()), SafetyState::kEngaged);
+}
+
+TEST(FailSafe, EveryBoundOfTheEnvelopeIsAFaultAndTheBoundsThemselvesAreNot) {
+  const SafetyLimits lim;
+  for (const auto& [accel, curvature, fault] :
+       {std::tuple{lim.accel_min_mps2 - 0.1, 0.0, true}, std::tuple{lim.accel_max_mps2 + 0.1, 0.0, true},
+        std::tuple{0.0, lim.curvature_abs_max_1pm + 0.01, true},
+        std::tuple{0.0, -lim.curvature_abs_max_1pm - 0.01, true},
+        std::tuple{lim.accel_min_mps2, lim.curvature_abs_max_1pm, false},
+        std::tuple{lim.accel_max_mps2, -lim.curvature_abs_max_1pm, false}}) {
+    const CommandSample c{accel, curvature, 1'000 * kMs, 1'000 * kMs};
+    EXPECT_EQ(check_command(c, 1'000 * kMs, lim, -1), fault ? Reason::kCommandOutOfEnvelope : Reason::kNone)
+        << "accel " << accel << " curvature " << curvature;
+  }
+}
+
+TEST(FailSafe, TheSensorsAreTrustedOnlyWithinTheReceiveTimeout) {
+  Harness h;
+  h.reach(SafetyState::kEngaged);
+  auto in = h.healthy();
+  h.step(in);
+  EXPECT_TRUE(h.machine().sensors_trusted(in.now_ns));
+  EXPECT_TRUE(h.machine().sensors_trusted(in.now_ns + 40 * kMs));
+  EXPECT_FALSE(h.machine().sensors_trusted(in.now_ns + 60 * kMs)) << "the newest frame is past 50 ms";
+}
+
+TEST(FailSafe, AResetFromManualIsRefusedWhileTheBrakeIsPressed) {
+  Harness h;
+  h.reach(SafetyState::kManual);
+  EXPECT_EQ(h.step(with_triggers(h, {Trigger::kReset, Trigger::kDriverBrake})), SafetyState::kManual);
+  EXPECT_EQ(h.step(with_trigger(h, Trigger::kReset)), SafetyState::kInit);
 }
 
 TEST(FailSafe, EngageIsRefusedWhileTheBrakeIsPressed) {

@@ -1,6 +1,7 @@
 // vil-actuator: the MicroAutoBox II (paper Sec. V-A): actuator controller and
 // fail-safe logic, and the only process that talks CAN to the vehicle.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -45,6 +46,24 @@ struct ActuatorConfig {
   vil::control::LongitudinalParams longitudinal;
 };
 
+// The window in seconds, the counts in checks (one per loop step).
+void read_e2e_limits(vil::config::ConfigReader r, double loop_rate_hz, safety::SafetyLimits& limits) {
+  auto& e = limits.can_e2e;
+  const double window_s = r.number("window_s", 0.01, 60.0);
+  e.window = static_cast<int>(std::lround(window_s * loop_rate_hz));
+  const auto count = [&](const char* key) { return static_cast<int>(r.integer(key, 0, safety::kE2eMaxWindow)); };
+  e.min_ok_init = count("min_ok_init");
+  e.max_error_init = count("max_error_init");
+  e.min_ok_valid = count("min_ok_valid");
+  e.max_error_valid = count("max_error_valid");
+  e.min_ok_invalid = count("min_ok_invalid");
+  e.max_error_invalid = count("max_error_invalid");
+  limits.can_max_delta_counter = static_cast<int>(r.integer("max_delta_counter", 1, 15));
+  if (const auto error = safety::e2e_limits_error(e)) {
+    r.refuse("window_s", "at loop_rate_hz " + std::to_string(loop_rate_hz) + ": " + *error);
+  }
+}
+
 ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   ActuatorConfig c;
   c.loop_rate_hz = r.number("loop_rate_hz", 10.0, 2000.0);
@@ -53,14 +72,20 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   c.can_bus = r.text("can_bus");
   c.auto_engage = r.flag("auto_engage");
   c.limits.command_timeout_ns = vil::core::s_to_ns(r.number("command_timeout_s", 0.01, 5.0));
+  c.limits.stale_stamp_ns = vil::core::s_to_ns(r.number("stale_stamp_s", 0.01, 5.0));
+  c.limits.future_stamp_ns = vil::core::s_to_ns(r.number("future_stamp_s", 0.0, 5.0));
   c.limits.heartbeat_timeout_ns = vil::core::s_to_ns(r.number("heartbeat_timeout_s", 0.1, 30.0));
-  c.limits.can_rx_timeout_ns = vil::core::s_to_ns(r.number("can_rx_timeout_s", 0.005, 5.0));
+  c.limits.can_rx_timeout_cycles = static_cast<int>(r.integer("can_rx_timeout_cycles", 1, 100));
+  read_e2e_limits(r.section("can_e2e"), c.loop_rate_hz, c.limits);
   c.limits.accel_min_mps2 = r.number("accel_min_mps2", -15.0, 0.0);
   c.limits.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 10.0);
   c.limits.curvature_abs_max_1pm = r.number("curvature_abs_max_1pm", 0.0, 1.0);
   c.stop.decel_mps2 = r.number("failsafe_decel_mps2", 0.5, 8.0);
   c.stop.jerk_mps3 = r.number("failsafe_jerk_mps3", 0.5, 20.0);
+  c.stop.hold_decel_mps2 = r.number("failsafe_hold_decel_mps2", 0.1, 8.0);
+  c.limits.standstill_speed_mps = r.number("standstill_speed_mps", 0.01, 1.0);
   c.limits.speed_disagreement_mps = r.number("speed_disagreement_mps", 0.1, 10.0);
+  c.limits.speed_disagreement_ratio = r.number("speed_disagreement_ratio", 0.01, 1.0);
   c.limits.speed_disagreement_window_ns = vil::core::s_to_ns(r.number("speed_disagreement_window_s", 0.01, 5.0));
   c.longitudinal.drive_engage_nm = r.number("drive_engage_torque_nm", 0.0, 500.0);
   return c;
@@ -78,6 +103,16 @@ vil::msg::ActuatorState to_msg(safety::SafetyState s) {
   return vil::msg::ACTUATOR_INIT;
 }
 
+vil::msg::EndToEndState to_msg(safety::E2eState s) {
+  switch (s) {
+    case safety::E2eState::kNoData: return vil::msg::E2E_NODATA;
+    case safety::E2eState::kInit: return vil::msg::E2E_INIT;
+    case safety::E2eState::kValid: return vil::msg::E2E_VALID;
+    case safety::E2eState::kInvalid: return vil::msg::E2E_INVALID;
+  }
+  return vil::msg::E2E_INVALID;
+}
+
 constexpr double kLateFrameRetryStep_s = 0.0005;
 // Frames often late (0 to about 2 ms after the period's start): the unit's
 // periods move this much later, so that the frames come in before they start.
@@ -88,10 +123,11 @@ class ActuatorNode {
   ActuatorNode(NodeRuntime& runtime, const ActuatorConfig& config)
       : runtime_(runtime),
         config_(config),
-        fail_safe_(config.limits),
+        fail_safe_(config.limits, config.auto_engage ? safety::AutoEngage::kFirstOnly : safety::AutoEngage::kNever),
         stop_(config.stop),
         longitudinal_(config.longitudinal),
-        lateral_(vil::control::LateralParams{}) {}
+        lateral_(vil::control::LateralParams{}),
+        frames_(config.limits.can_max_delta_counter) {}
   ~ActuatorNode() {
     if (state_publication_.retried() + state_publication_.stale() > 0) {
       spdlog::info(
@@ -113,9 +149,9 @@ class ActuatorNode {
                                             : status.error().message);
     }
     command.value().on_message([this](const vil::msg::ControlCommand& m, const vil::dds::SampleMeta& meta) {
-      pending_command_ = safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns()};
+      pending_command_ =
+          safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns(), meta.receive_ns};
       pending_vehicle_sensor_ns_ = m.vehicle_sensor_ns();
-      command_receive_ns_ = meta.receive_ns;
       // How long after its sensor frame a command arrives: what actuation_offset_s must cover.
       if (m.vehicle_sensor_ns() >= 0) sensor_to_command_.record(meta.receive_ns - m.vehicle_sensor_ns());
     });
@@ -145,6 +181,12 @@ class ActuatorNode {
     }
     status_.state(vil::msg::ACTUATOR_INIT);
     status_.reason("start");
+    status_.e2e_checks().resize(safety::kCanMessageCount);
+    for (const auto m : safety::kCanMessages) {
+      const auto i = static_cast<std::size_t>(m);
+      status_.e2e_checks()[i].message(safety::to_string(m));
+      runtime_.add_counter(std::string("e2e_errors_") + safety::to_string(m), &e2e_errors_[i]);
+    }
     runtime_.add_histogram("sensor_to_actuation", &sensor_to_actuation_);
     runtime_.add_counter("failsafe_entries", &failsafe_entries_);
     runtime_.add_histogram("sensor_to_command", &sensor_to_command_);
@@ -171,7 +213,7 @@ class ActuatorNode {
   void sense(std::int64_t now_ns) {
     const bool fresh = read_dynamics_frame(now_ns);
     // Before the vehicle's first frame there is nothing to wait for.
-    if (state_publication_.at_start(fresh || last_vehicle_frame_ns_ < 0) && state_writer_ != nullptr)
+    if (state_publication_.at_start(fresh || frames_.feedback().dynamics_ns < 0) && state_writer_ != nullptr)
       state_writer_->publish(vehicle_);
   }
 
@@ -184,65 +226,31 @@ class ActuatorNode {
 
   // Reads the vehicle's frames; true when a new valid dynamics frame was among them.
   bool read_dynamics_frame(std::int64_t now_ns) {
-    const std::int64_t before = last_vehicle_frame_ns_;
-    read_vehicle(now_ns, sensed_);
-    return last_vehicle_frame_ns_ != before;
+    const std::int64_t before = frames_.feedback().dynamics_ns;
+    read_vehicle(now_ns);
+    return frames_.feedback().dynamics_ns != before;
   }
 
-  void read_vehicle(std::int64_t now_ns, safety::SafetyInputs& in) {
+  void read_vehicle(std::int64_t now_ns) {
     if (!channel_) return;
     channel_->poll();
     channel_->take([&](const vil::can::CanFrame& f) {
-      std::uint8_t counter = 0;
-      vil::can::CodecResult r;
-      vil::can::AliveCounterCheck* check = nullptr;
-      if (f.id == dbc::VehicleDynamics::kId) {
-        dbc::VehicleDynamics m;
-        r = dbc::decode(f, m, counter);
-        check = &dyn_counter_;
-        if (r.ok()) {
-          vehicle_.sensor_receive_ns(now_ns);
-          vehicle_.speed_mps(m.vehicle_speed_mps);
-          vehicle_.yaw_rate_radps(m.yaw_rate_radps);
-          vehicle_.accel_long_mps2(m.accel_long_mps2);
-        }
-      } else if (f.id == dbc::WheelSpeeds::kId) {
-        dbc::WheelSpeeds m;
-        r = dbc::decode(f, m, counter);
-        check = &wheel_counter_;
-        if (r.ok()) {
-          vehicle_.wheel_speed_fl_mps(m.wheel_speed_fl_mps);
-          vehicle_.wheel_speed_fr_mps(m.wheel_speed_fr_mps);
-          vehicle_.wheel_speed_rl_mps(m.wheel_speed_rl_mps);
-          vehicle_.wheel_speed_rr_mps(m.wheel_speed_rr_mps);
-          wheel_frame_seen_ = true;
-        }
-      } else if (f.id == dbc::SteerDriver::kId) {
-        dbc::SteerDriver m;
-        r = dbc::decode(f, m, counter);
-        check = &steer_counter_;
-        if (r.ok()) {
-          vehicle_.steering_angle_rad(m.steering_angle_rad);
-          vehicle_.brake_pedal_pressed(m.brake_pedal);
-          vehicle_.driver_steering_torque_nm(m.driver_steer_torque_nm);
-          in.vehicle_actuator_fault = in.vehicle_actuator_fault || m.actuator_fault;
-        }
-      } else if (f.id == dbc::PowertrainEnergy::kId) {
-        dbc::PowertrainEnergy m;
-        r = dbc::decode(f, m, counter);
-        check = &energy_counter_;
-        if (r.ok()) publish_energy(m);
-      } else {
-        return;
-      }
-      if (r.error == vil::can::CodecError::kBadChecksum || r.error == vil::can::CodecError::kWrongLength) {
-        in.can_bad_checksum = true;
-      } else if (check->check(counter) != vil::can::CodecError::kOk) {
-        in.can_bad_counter = true;
-      } else if (f.id == dbc::VehicleDynamics::kId) {
-        last_vehicle_frame_ns_ = now_ns;
-      }
+      const auto r = frames_.receive(f, now_ns);
+      if (r && r->good && r->message == safety::CanMessage::kPowertrainEnergy)
+        publish_energy(frames_.feedback().energy);
     });
+    const auto& fb = frames_.feedback();
+    vehicle_.sensor_receive_ns(fb.dynamics_ns < 0 ? 0 : fb.dynamics_ns);
+    vehicle_.speed_mps(fb.dynamics.vehicle_speed_mps);
+    vehicle_.yaw_rate_radps(fb.dynamics.yaw_rate_radps);
+    vehicle_.accel_long_mps2(fb.dynamics.accel_long_mps2);
+    vehicle_.wheel_speed_fl_mps(fb.wheels.wheel_speed_fl_mps);
+    vehicle_.wheel_speed_fr_mps(fb.wheels.wheel_speed_fr_mps);
+    vehicle_.wheel_speed_rl_mps(fb.wheels.wheel_speed_rl_mps);
+    vehicle_.wheel_speed_rr_mps(fb.wheels.wheel_speed_rr_mps);
+    vehicle_.steering_angle_rad(fb.steer.steering_angle_rad);
+    vehicle_.brake_pedal_pressed(fb.steer.brake_pedal);
+    vehicle_.driver_steering_torque_nm(fb.steer.driver_steer_torque_nm);
   }
 
   void publish_energy(const dbc::PowertrainEnergy& m) {
@@ -261,33 +269,27 @@ class ActuatorNode {
 
   void step(std::int64_t now_ns) {
     const double dt = 1.0 / config_.loop_rate_hz;
-    safety::SafetyInputs in = sensed_;
-    sensed_ = safety::SafetyInputs{};
+    safety::SafetyInputs in;
     in.now_ns = now_ns;
-    if (pending_command_) {
-      in.command = pending_command_;
-      if (safety::check_command(in, config_.limits, accepted_stamp_ns_) == safety::Reason::kNone) {
-        command_ = *pending_command_;
-        command_vehicle_sensor_ns_ = pending_vehicle_sensor_ns_;
-        last_command_ns_ = command_receive_ns_;
-        accepted_stamp_ns_ = command_.source_stamp_ns;
-      }
-      pending_command_.reset();
-    }
-    in.last_command_ns = last_command_ns_;
+    in.frames = frames_.take_receipts();
+    in.vehicle_actuator_fault = frames_.take_actuator_fault();
+    in.command = pending_command_;
+    pending_command_.reset();
     in.last_heartbeat_ns = last_heartbeat_ns_;
-    in.last_vehicle_frame_ns = last_vehicle_frame_ns_;
-    in.brake_pedal = vehicle_.brake_pedal_pressed();
-    in.vehicle_speed_mps = vehicle_.speed_mps();
-    if (wheel_frame_seen_) {
-      in.wheel_speed_mean_mps = 0.25 * (vehicle_.wheel_speed_fl_mps() + vehicle_.wheel_speed_fr_mps() +
-                                        vehicle_.wheel_speed_rl_mps() + vehicle_.wheel_speed_rr_mps());
-    }
-    in.engage_request =
-        engage_pending_ || (config_.auto_engage && fail_safe_.status().state == safety::SafetyState::kReady);
+    in.brake_pedal = frames_.feedback().steer.brake_pedal;
+    in.vehicle_speed_mps = frames_.feedback().dynamics.vehicle_speed_mps;
+    if (frames_.feedback().wheels_seen) in.wheel_speed_mean_mps = frames_.wheel_speed_mean_mps();
+    in.engage_request = engage_pending_;
     in.reset_request = reset_pending_;
     engage_pending_ = reset_pending_ = false;  // an operator request is an edge: it acts in this step or not at all
     const auto& st = fail_safe_.step(in);
+    for (const auto m : safety::kCanMessages) {
+      e2e_errors_[static_cast<std::size_t>(m)] = fail_safe_.can_check(m).errors_total();
+    }
+    if (st.command_accepted) {
+      command_ = *in.command;
+      command_vehicle_sensor_ns_ = pending_vehicle_sensor_ns_;
+    }
     if (st.changed) {
       spdlog::info("fail-safe: {} ({})", safety::to_string(st.state), safety::to_string(st.reason));
       if (st.state == safety::SafetyState::kFailsafe) {
@@ -307,8 +309,7 @@ class ActuatorNode {
     if (!channel_) return;
     const bool failsafe = fail_safe_.status().state == safety::SafetyState::kFailsafe;
     const bool authority = fail_safe_.has_authority();
-    const bool sensors_trusted = fail_safe_.feedback_trusted() && last_vehicle_frame_ns_ >= 0 &&
-                                 now_ns - last_vehicle_frame_ns_ <= config_.limits.can_rx_timeout_ns;
+    const bool sensors_trusted = fail_safe_.sensors_trusted(now_ns);
     if (sensors_trusted) stop_.track(vehicle_.speed_mps());
     double accel = 0.0, kappa = 0.0;
     if (authority) {
@@ -342,7 +343,14 @@ class ActuatorNode {
     if (++iteration_ % 10 == 0 || st.changed) {
       status_.wheel_torque_request_nm(torque_nm_);
       status_.steering_angle_request_rad(angle_rad_);
-      status_.last_command_age_ns(last_command_ns_ < 0 ? -1 : now_ns - last_command_ns_);
+      status_.last_command_age_ns(st.last_command_ns < 0 ? -1 : now_ns - st.last_command_ns);
+      for (const auto m : safety::kCanMessages) {
+        const auto& check = fail_safe_.can_check(m);
+        auto& out = status_.e2e_checks()[static_cast<std::size_t>(m)];
+        out.state(to_msg(check.state()));
+        out.errors_in_window(check.error_count());
+        out.errors_total(check.errors_total());
+      }
       status_writer_->publish(status_);
     }
   }
@@ -355,21 +363,19 @@ class ActuatorNode {
   vil::control::LateralController lateral_;
   std::unique_ptr<vil::node::CanChannel> channel_;
   bool engage_pending_ = false, reset_pending_ = false;
-  vil::can::AliveCounterCheck dyn_counter_, wheel_counter_, steer_counter_, energy_counter_;
-  safety::SafetyInputs sensed_;  // CAN faults the sensor task saw since the last actuation
+  safety::VehicleFrames frames_;  // what the sensor task read since the last actuation
   std::optional<safety::CommandSample> pending_command_;
   safety::CommandSample command_;
-  std::int64_t command_receive_ns_ = -1, last_command_ns_ = -1, accepted_stamp_ns_ = -1;
-  bool wheel_frame_seen_ = false;
   vil::core::LateInputRetry state_publication_{false};
   int phase_shifts_ = 0;
-  std::int64_t last_heartbeat_ns_ = -1, last_vehicle_frame_ns_ = -1;
+  std::int64_t last_heartbeat_ns_ = -1;
   std::int64_t pending_vehicle_sensor_ns_ = -1, command_vehicle_sensor_ns_ = -1;
   vil::metrics::LatencyHistogram sensor_to_actuation_, sensor_to_command_;
   double torque_nm_ = 0.0, angle_rad_ = 0.0, energy_j_ = 0.0;
   std::uint8_t tx_counter_ = 0;
   std::uint64_t iteration_ = 0;
   std::uint64_t failsafe_entries_ = 0;
+  std::array<std::uint64_t, safety::kCanMessageCount> e2e_errors_{};
   vil::dds::Writer<vil::msg::ActuatorStatus>* status_writer_ = nullptr;
   vil::dds::Writer<vil::msg::VehicleState>* state_writer_ = nullptr;
   vil::dds::Writer<vil::msg::EnergyMeasurement>* energy_writer_ = nullptr;

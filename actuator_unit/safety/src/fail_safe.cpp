@@ -9,23 +9,21 @@ bool is_fault(Reason r) {
   return r != Reason::kNone && static_cast<int>(r) <= static_cast<int>(Reason::kVehicleActuatorFault);
 }
 
-Reason check_command(const SafetyInputs& in, const SafetyLimits& lim, std::int64_t previous_stamp_ns) {
-  if (!in.command) {
-    return Reason::kNone;
-  }
-  const auto& c = *in.command;
+Reason check_command(const CommandSample& c, std::int64_t now_ns, const SafetyLimits& lim,
+                     std::int64_t previous_stamp_ns) {
   if (!std::isfinite(c.accel_mps2) || !std::isfinite(c.curvature_1pm)) return Reason::kNonFiniteCommand;
   if (c.accel_mps2 < lim.accel_min_mps2 || c.accel_mps2 > lim.accel_max_mps2 ||
       std::fabs(c.curvature_1pm) > lim.curvature_abs_max_1pm)
     return Reason::kCommandOutOfEnvelope;
-  if (in.now_ns - c.source_stamp_ns > lim.stale_stamp_ns) return Reason::kStaleTimestamp;
+  if (now_ns - c.source_stamp_ns > lim.stale_stamp_ns) return Reason::kStaleTimestamp;
+  if (c.source_stamp_ns - now_ns > lim.future_stamp_ns) return Reason::kFutureTimestamp;
   if (previous_stamp_ns >= 0 && c.source_stamp_ns <= previous_stamp_ns) return Reason::kNonMonotonicTimestamp;
   return Reason::kNone;
 }
 
-Reason check_command_stream(const SafetyInputs& in, const SafetyLimits& lim) {
+Reason check_command_stream(const SafetyInputs& in, const SafetyLimits& lim, std::int64_t last_command_ns) {
   if (in.dds_deadline_missed) return Reason::kDeadlineMissed;
-  if (in.last_command_ns < 0 || in.now_ns - in.last_command_ns > lim.command_timeout_ns) return Reason::kCommandTimeout;
+  if (last_command_ns < 0 || in.now_ns - last_command_ns > lim.command_timeout_ns) return Reason::kCommandTimeout;
   return Reason::kNone;
 }
 
@@ -34,13 +32,43 @@ Reason check_planner(const SafetyInputs& in, const SafetyLimits& lim) {
   return lost ? Reason::kPlannerHeartbeatLost : Reason::kNone;
 }
 
-Reason check_can(const SafetyInputs& in, const SafetyLimits& lim) {
-  if (in.vehicle_actuator_fault) return Reason::kVehicleActuatorFault;
-  if (in.can_bad_checksum) return Reason::kCanBadChecksum;
-  if (in.can_bad_counter) return Reason::kCanBadCounter;
-  if (in.last_vehicle_frame_ns < 0 || in.now_ns - in.last_vehicle_frame_ns > lim.can_rx_timeout_ns)
-    return Reason::kCanReceiveTimeout;
-  return Reason::kNone;
+FrameCheck check_frames(const FrameReceipt& r, std::int64_t now_ns, std::int64_t last_good_ns,
+                        std::int64_t timeout_ns) {
+  // Checked first: a bad frame must not hide that no good one came in time.
+  if (r.good == 0 && last_good_ns >= 0 && now_ns - last_good_ns > timeout_ns)
+    return {E2eStatus::kError, Reason::kCanReceiveTimeout};
+  if (r.bad_checksum > 0) return {E2eStatus::kError, Reason::kCanBadChecksum};
+  if (r.bad_counter > 0) return {E2eStatus::kError, Reason::kCanBadCounter};
+  if (r.good > 0) return {E2eStatus::kOk, Reason::kNone};
+  return {};
+}
+
+Reason FailSafe::check_can_messages(const SafetyInputs& in) {
+  Reason fault = Reason::kNone;
+  tolerated_error_ = Reason::kNone;
+  for (const CanMessage m : kCanMessages) {
+    const auto i = static_cast<std::size_t>(m);
+    const FrameReceipt& r = in.frames[i];
+    if (r.last_good_ns >= 0) last_good_ns_[i] = r.last_good_ns;
+    const FrameCheck c = check_frames(r, in.now_ns, last_good_ns_[i], timeout_ns(m));
+    if (c.error != Reason::kNone) last_error_[i] = c.error;
+    const E2eState state = can_checks_[i].update(c.status);
+    if (c.error == Reason::kCanReceiveTimeout) {
+      // A missing message is a fault at once: its values are as old as the timeout.
+      if (fault == Reason::kNone) fault = c.error;
+    } else if (state == E2eState::kValid) {
+      if (tolerated_error_ == Reason::kNone && can_checks_[i].error_count() > 0) tolerated_error_ = last_error_[i];
+    } else if (fault == Reason::kNone) {
+      fault = state == E2eState::kInvalid ? last_error_[i] : Reason::kCanNotYetValid;
+    }
+  }
+  return fault;
+}
+
+bool FailSafe::sensors_trusted(std::int64_t now_ns) const {
+  const auto i = static_cast<std::size_t>(CanMessage::kVehicleDynamics);
+  return feedback_trusted_ && last_good_ns_[i] >= 0 &&
+         now_ns - last_good_ns_[i] <= timeout_ns(CanMessage::kVehicleDynamics);
 }
 
 Reason FailSafe::check_speed(const SafetyInputs& in) {
@@ -58,12 +86,16 @@ Reason FailSafe::check_speed(const SafetyInputs& in) {
 }
 
 Reason FailSafe::first_fault(const SafetyInputs& in) {
-  const Reason command = check_command(in, limits_, previous_stamp_ns_);
-  if (in.command && command == Reason::kNone) {
+  const Reason command =
+      in.command ? check_command(*in.command, in.now_ns, limits_, previous_stamp_ns_) : Reason::kNone;
+  status_.command_accepted = in.command && command == Reason::kNone;
+  if (status_.command_accepted) {
     previous_stamp_ns_ = in.command->source_stamp_ns;
+    status_.last_command_ns = in.command->receive_ns;
   }
-  for (const Reason r : {command, check_command_stream(in, limits_), check_planner(in, limits_), check_can(in, limits_),
-                         check_speed(in)}) {
+  const Reason vehicle = in.vehicle_actuator_fault ? Reason::kVehicleActuatorFault : Reason::kNone;
+  for (const Reason r : {command, check_command_stream(in, limits_, status_.last_command_ns),
+                         check_planner(in, limits_), vehicle, check_can_messages(in), check_speed(in)}) {
     if (r != Reason::kNone) return r;
   }
   return Reason::kNone;
@@ -85,31 +117,32 @@ void FailSafe::go(SafetyState next, Reason why) {
 const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
   status_.changed = false;
   const Reason fault = first_fault(in);
-  const bool frame_error = fault == Reason::kCanBadCounter || fault == Reason::kCanBadChecksum;
+  const bool auto_engage = auto_engage_ == AutoEngage::kFirstOnly && !engaged_before_;
+  // Without authority errors are not tolerated: authority is granted on clean checks only.
+  const Reason not_ready = fault != Reason::kNone ? fault : tolerated_error_;
   switch (status_.state) {
     case SafetyState::kInit:
       // No authority: faults are not latched, the unit just waits for healthy streams.
-      if (fault == Reason::kNone) go(SafetyState::kReady, Reason::kStreamsHealthy);
+      if (not_ready == Reason::kNone) go(SafetyState::kReady, Reason::kStreamsHealthy);
       break;
     case SafetyState::kReady:
-      if (fault != Reason::kNone) {
-        go(SafetyState::kInit, fault);
-      } else if (in.engage_request && !in.brake_pedal) {
-        go(SafetyState::kEngaged, Reason::kEngageRequest);
+      if (not_ready != Reason::kNone) {
+        go(SafetyState::kInit, not_ready);
+      } else if ((in.engage_request || auto_engage) && !in.brake_pedal) {
+        engaged_before_ = true;
+        go(SafetyState::kEngaged, in.engage_request ? Reason::kEngageRequest : Reason::kAutoEngage);
       }
       break;
     case SafetyState::kEngaged:
     case SafetyState::kDegraded:
       if (in.brake_pedal) {
         go(SafetyState::kManual, Reason::kDriverBrake);
-      } else if (frame_error && status_.state == SafetyState::kEngaged) {
-        // One corrupt frame is tolerated (last valid values held); a second within the window is not.
-        degraded_since_ns_ = in.now_ns;
-        go(SafetyState::kDegraded, Reason::kCanFrameErrorTolerated);
       } else if (fault != Reason::kNone) {
         go(SafetyState::kFailsafe, fault);
-      } else if (status_.state == SafetyState::kDegraded &&
-                 in.now_ns - degraded_since_ns_ > limits_.degraded_window_ns) {
+      } else if (tolerated_error_ != Reason::kNone) {
+        // Errors the end-to-end checks tolerate (the last good values held): authority kept.
+        go(SafetyState::kDegraded, Reason::kCanFrameErrorTolerated);
+      } else {
         go(SafetyState::kEngaged, Reason::kStreamsHealthy);
       }
       break;
@@ -168,19 +201,22 @@ const char* to_string(Reason r) {
     case Reason::kDeadlineMissed: return "control command DDS deadline missed";
     case Reason::kPlannerHeartbeatLost: return "planner heartbeat lost";
     case Reason::kStaleTimestamp: return "stale command timestamp";
+    case Reason::kFutureTimestamp: return "command stamped in the future";
     case Reason::kNonMonotonicTimestamp: return "non-monotonic command timestamp";
     case Reason::kNonFiniteCommand: return "NaN or infinite command";
     case Reason::kCommandOutOfEnvelope: return "command out of envelope";
     case Reason::kCanReceiveTimeout: return "CAN receive timeout";
     case Reason::kCanBadCounter: return "CAN bad alive counter";
     case Reason::kCanBadChecksum: return "CAN bad checksum";
+    case Reason::kCanNotYetValid: return "CAN message not yet received or not yet valid";
     case Reason::kSpeedImplausible: return "vehicle speed implausible";
     case Reason::kVehicleActuatorFault: return "vehicle actuator fault";
     case Reason::kDriverBrake: return "driver brake override";
     case Reason::kStreamsHealthy: return "all streams healthy";
     case Reason::kEngageRequest: return "engage request";
+    case Reason::kAutoEngage: return "first engagement, automatic (auto_engage)";
     case Reason::kOperatorReset: return "operator reset";
-    case Reason::kCanFrameErrorTolerated: return "one corrupt CAN frame tolerated";
+    case Reason::kCanFrameErrorTolerated: return "CAN frame errors within the end-to-end check's tolerance";
   }
   return "?";
 }

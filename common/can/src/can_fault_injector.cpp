@@ -22,8 +22,9 @@ const SignalSpec* find_signal(std::uint32_t id, const char* name) {
 }  // namespace
 
 std::optional<CanFault> can_fault_from_string(const std::string& name) {
-  for (auto f : {CanFault::kNone, CanFault::kSilence, CanFault::kFrozenCounter, CanFault::kBadChecksum,
-                 CanFault::kWrongLength, CanFault::kStuckValues, CanFault::kDelay}) {
+  for (auto f :
+       {CanFault::kNone, CanFault::kSilence, CanFault::kFrozenCounter, CanFault::kBadChecksum, CanFault::kWrongLength,
+        CanFault::kStuckValues, CanFault::kDelay, CanFault::kSpacedBadChecksum, CanFault::kBadCounterThenSilence}) {
     if (name == to_string(f)) return f;
   }
   return std::nullopt;
@@ -38,6 +39,8 @@ const char* to_string(CanFault f) {
     case CanFault::kWrongLength: return "wrong_length";
     case CanFault::kStuckValues: return "stuck_values";
     case CanFault::kDelay: return "delay";
+    case CanFault::kSpacedBadChecksum: return "spaced_bad_checksum";
+    case CanFault::kBadCounterThenSilence: return "bad_counter_then_silence";
   }
   return "?";
 }
@@ -81,18 +84,42 @@ void CanFaultInjector::stick(CanFrame& f) {
   if (checksum != nullptr) (void)pack_signal(*checksum, frame_checksum(f), f);
 }
 
+bool CanFaultInjector::delay(const CanFrame& f, std::int64_t now_ns) {
+  if (delayed_count_ == delayed_.size()) {
+    ++delay_overflows_;
+    return false;
+  }
+  delayed_[(delayed_head_ + delayed_count_) % delayed_.size()] = {f, now_ns + plan_.time_ns};
+  ++delayed_count_;
+  return false;
+}
+
 bool CanFaultInjector::alter(CanFrame& f, std::int64_t now_ns) {
   const SignalSpec* checksum = find_signal(f.id, "Checksum");
+  const auto corrupt_checksum = [&] {
+    if (checksum == nullptr) return;
+    const auto good = static_cast<std::uint8_t>(unpack_signal(*checksum, f));
+    (void)pack_signal(*checksum, static_cast<std::uint8_t>(good ^ 0x5A), f);
+  };
   switch (plan_.fault) {
     case CanFault::kNone: return true;
     case CanFault::kSilence: return false;
     case CanFault::kWrongLength: f.dlc = static_cast<std::uint8_t>(std::max(0, f.dlc - 1)); return true;
-    case CanFault::kBadChecksum:
-      if (checksum != nullptr) {
-        const auto good = static_cast<std::uint8_t>(unpack_signal(*checksum, f));
-        (void)pack_signal(*checksum, static_cast<std::uint8_t>(good ^ 0x5A), f);
+    case CanFault::kBadChecksum: corrupt_checksum(); return true;
+    case CanFault::kSpacedBadChecksum:
+      if (last_corrupted_ns_ < 0 || now_ns - last_corrupted_ns_ >= plan_.time_ns) {
+        last_corrupted_ns_ = now_ns;
+        corrupt_checksum();
       }
       return true;
+    case CanFault::kBadCounterThenSilence: {
+      if (counter_jumped_) return false;
+      counter_jumped_ = true;
+      const SignalSpec* counter = find_signal(f.id, "Counter");
+      if (counter != nullptr) (void)pack_signal(*counter, (static_cast<int>(unpack_signal(*counter, f)) + 5) & 0x0F, f);
+      if (checksum != nullptr) (void)pack_signal(*checksum, frame_checksum(f), f);
+      return true;
+    }
     case CanFault::kFrozenCounter: {
       const SignalSpec* counter = find_signal(f.id, "Counter");
       if (counter == nullptr || f.id >= frozen_counter_.size()) return true;
@@ -103,14 +130,7 @@ bool CanFaultInjector::alter(CanFrame& f, std::int64_t now_ns) {
       return true;
     }
     case CanFault::kStuckValues: stick(f); return true;
-    case CanFault::kDelay:
-      if (delayed_count_ == delayed_.size()) {
-        ++delay_overflows_;
-        return false;
-      }
-      delayed_[(delayed_head_ + delayed_count_) % delayed_.size()] = {f, now_ns + plan_.delay_ns};
-      ++delayed_count_;
-      return false;
+    case CanFault::kDelay: return delay(f, now_ns);
   }
   return true;
 }

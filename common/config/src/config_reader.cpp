@@ -65,6 +65,10 @@ std::string ConfigReader::key_path(const std::string& key) const {
   return state_->path.empty() ? key : state_->path + "." + key;
 }
 
+void ConfigReader::refuse(const std::string& key, const std::string& message) {
+  fail("key '" + key_path(key) + "': " + message);
+}
+
 void ConfigReader::fail(const std::string& message) {
   shared_->errors.push_back(message);
 }

@@ -18,27 +18,32 @@ void VehicleCanLink::step(std::int64_t now_ns, double dt_s, const std::vector<ca
       continue;
     }
     ++counters_.commands_accepted;
+    released_ = !cmd.enable;
     if (cmd.enable) {
       torque_request_nm_ = cmd.wheel_torque_req_nm;
       angle_request_rad_ = cmd.steer_angle_req_rad;
       last_valid_ns_ = now_ns;
     }
   }
-  const bool starved = last_valid_ns_ < 0 || now_ns - last_valid_ns_ > link_.watchdog_ns;
-  if (starved && !watchdog_active_ && last_valid_ns_ >= 0) {
+  const bool timed_out = last_valid_ns_ >= 0 && now_ns - last_valid_ns_ > link_.watchdog_ns;
+  const bool watchdog = timed_out && !released_;
+  // No command to obey: never engaged, released, or the watchdog's.
+  const bool starved = last_valid_ns_ < 0 || released_ || timed_out;
+  if (watchdog && !watchdog_active_) {
     ++counters_.watchdog_activations;
   }
-  watchdog_active_ = starved && last_valid_ns_ >= 0;
+  watchdog_active_ = watchdog;
   double torque = torque_request_nm_;
-  if (!watchdog_active_) {
+  if (!starved) {
     watchdog_accel_mps2_ = car_.state().accel_mps2;
   }
   if (starved) {
-    // By-wire watchdog: a jerk-limited stop from the acceleration it found; never engaged: hold.
+    // By-wire watchdog or released after an engagement: a jerk-limited stop from the acceleration it
+    // found; never engaged: hold.
     const auto& p = car_.params();
     const auto& s = car_.state();
     watchdog_accel_mps2_ = std::max(-link_.watchdog_decel_mps2, watchdog_accel_mps2_ - link_.watchdog_jerk_mps3 * dt_s);
-    const double accel_mps2 = watchdog_active_ ? watchdog_accel_mps2_ : -link_.watchdog_decel_mps2;
+    const double accel_mps2 = last_valid_ns_ >= 0 ? watchdog_accel_mps2_ : -link_.watchdog_decel_mps2;
     const double force_n = p.mass_kg * accel_mps2 + car_.resistance_force_n(s.speed_mps);
     torque = s.speed_mps > 0.0 ? force_n * p.wheel_radius_m : -500.0;
   }

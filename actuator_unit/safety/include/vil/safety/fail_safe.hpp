@@ -1,7 +1,11 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
+
+#include "vil/safety/e2e_check.hpp"
+#include "vil/safety/vehicle_frames.hpp"
 
 namespace vil::safety {
 
@@ -18,30 +22,43 @@ enum class Reason {
   kDeadlineMissed,
   kPlannerHeartbeatLost,
   kStaleTimestamp,
+  kFutureTimestamp,
   kNonMonotonicTimestamp,
   kNonFiniteCommand,
   kCommandOutOfEnvelope,
   kCanReceiveTimeout,
   kCanBadCounter,
   kCanBadChecksum,
+  kCanNotYetValid,
   kSpeedImplausible,
   kVehicleActuatorFault,
   kDriverBrake,
   kStreamsHealthy,
   kEngageRequest,
+  kAutoEngage,
   kOperatorReset,
   kCanFrameErrorTolerated,
 };
 constexpr int kReasonCount = static_cast<int>(Reason::kCanFrameErrorTolerated) + 1;
 bool is_fault(Reason r);
 
-// Limits are constant data; every check below is a small pure predicate.
+// Limits are constant data, loaded once from deploy/config/actuator.yaml
+// (these initial values are that file's); every check below is a small pure
+// predicate.
 struct SafetyLimits {
   std::int64_t command_timeout_ns = 200'000'000;
   std::int64_t heartbeat_timeout_ns = 1'500'000'000;
   std::int64_t stale_stamp_ns = 300'000'000;  // command older than this on arrival
-  std::int64_t can_rx_timeout_ns = 50'000'000;
-  std::int64_t degraded_window_ns = 1'000'000'000;  // a second CAN frame error within it: FAILSAFE
+  // Stamped further ahead of the unit's clock than the vehicle computers'
+  // clocks can disagree: its sender's clock is wrong, and a command accepted
+  // from it would make every later, correctly stamped one look out of order.
+  std::int64_t future_stamp_ns = 100'000'000;
+  // A CAN message is missing after this many of its cycle times (the DBC's).
+  int can_rx_timeout_cycles = 5;
+  // Each CAN message's end-to-end check, in steps of the loop: the values
+  // are deploy/config/actuator.yaml's at 100 Hz, with their reasons there.
+  E2eLimits can_e2e{300, 2, 0, 1, 1, 2, 0};
+  int can_max_delta_counter = 2;
   double accel_min_mps2 = -8.0, accel_max_mps2 = 4.0;
   double curvature_abs_max_1pm = 0.2;
   double standstill_speed_mps = 0.1;
@@ -57,41 +74,62 @@ struct CommandSample {
   double accel_mps2 = 0.0;
   double curvature_1pm = 0.0;
   std::int64_t source_stamp_ns = 0;
+  std::int64_t receive_ns = 0;
 };
 
 struct SafetyInputs {
   std::int64_t now_ns = 0;
-  std::optional<CommandSample> command;     // arrived since the last step
-  std::int64_t last_command_ns = -1;        // receive time of the last valid command (-1 none)
-  std::int64_t last_heartbeat_ns = -1;      // planner heartbeat, receive time
-  bool dds_deadline_missed = false;         // command topic's DDS deadline status
-  std::int64_t last_vehicle_frame_ns = -1;  // last valid sensor frame from CAN
-  bool can_bad_counter = false;             // a frame with a bad alive counter arrived
-  bool can_bad_checksum = false;
+  std::optional<CommandSample> command;  // arrived since the last step
+  std::int64_t last_heartbeat_ns = -1;   // planner heartbeat, receive time
+  bool dds_deadline_missed = false;      // command topic's DDS deadline status
+  FrameReceipts frames{};                // the vehicle's CAN frames since the last step
   bool vehicle_actuator_fault = false;
   bool brake_pedal = false;
-  bool engage_request = false;  // operator's engage edge
+  bool engage_request = false;  // the operator's engage edge
   bool reset_request = false;   // operator's reset
   double vehicle_speed_mps = 0.0;
   std::optional<double> wheel_speed_mean_mps;  // of the four wheels; none before the first frame
 };
 
 // Each returns the fault it detects, or kNone.
-Reason check_command(const SafetyInputs& in, const SafetyLimits& lim, std::int64_t previous_stamp_ns);
-Reason check_command_stream(const SafetyInputs& in, const SafetyLimits& lim);
+Reason check_command(const CommandSample& c, std::int64_t now_ns, const SafetyLimits& lim,
+                     std::int64_t previous_stamp_ns);
+Reason check_command_stream(const SafetyInputs& in, const SafetyLimits& lim, std::int64_t last_command_ns);
 Reason check_planner(const SafetyInputs& in, const SafetyLimits& lim);
-Reason check_can(const SafetyInputs& in, const SafetyLimits& lim);
+// One step's outcome of a CAN message's end-to-end check, and the fault it
+// would be: a corrupt frame or a bad counter (tolerated within the check's
+// limits), or none within the timeout (a fault at once).
+struct FrameCheck {
+  E2eStatus status = E2eStatus::kNoNewData;
+  Reason error = Reason::kNone;
+};
+FrameCheck check_frames(const FrameReceipt& r, std::int64_t now_ns, std::int64_t last_good_ns, std::int64_t timeout_ns);
 
 struct SafetyStatus {
   SafetyState state = SafetyState::kInit;
   Reason reason = Reason::kNone;  // of the last transition
   bool changed = false;           // this step
   std::uint32_t transitions = 0;
+  // This step's command passed every check: the one the unit applies.
+  bool command_accepted = false;
+  std::int64_t last_command_ns = -1;  // receive time of the last accepted command (-1 none)
+};
+
+// When the unit engages without an operator's request.
+enum class AutoEngage {
+  kNever,
+  // The first engagement after start only (simulation); after any fault,
+  // driver override or reset, authority returns on an operator's engage.
+  kFirstOnly,
 };
 
 class FailSafe {
  public:
-  explicit FailSafe(const SafetyLimits& limits) : limits_(limits) {}
+  FailSafe(const SafetyLimits& limits, AutoEngage auto_engage)
+      : limits_(limits),
+        auto_engage_(auto_engage),
+        can_checks_{E2eCheck(limits.can_e2e), E2eCheck(limits.can_e2e), E2eCheck(limits.can_e2e),
+                    E2eCheck(limits.can_e2e)} {}
   const SafetyStatus& step(const SafetyInputs& in);
   const SafetyStatus& status() const { return status_; }
   // Vehicle commands are applied only in these states.
@@ -102,17 +140,29 @@ class FailSafe {
   // frames, an implausible speed) until the operator reset: frames that
   // failed once (late, stuck) are not fit to close the stop's loop on.
   bool feedback_trusted() const { return feedback_trusted_; }
+  // The vehicle's dynamics frames can close a loop now: trusted, and the
+  // newest good one within the receive timeout.
+  bool sensors_trusted(std::int64_t now_ns) const;
+  const E2eCheck& can_check(CanMessage m) const { return can_checks_[static_cast<std::size_t>(m)]; }
 
  private:
   Reason first_fault(const SafetyInputs& in);
   Reason check_speed(const SafetyInputs& in);
+  Reason check_can_messages(const SafetyInputs& in);
+  std::int64_t timeout_ns(CanMessage m) const { return limits_.can_rx_timeout_cycles * cycle_time_ns(m); }
   void go(SafetyState next, Reason why);
 
-  SafetyLimits limits_;
+  const SafetyLimits limits_;
+  const AutoEngage auto_engage_;
+  bool engaged_before_ = false;
   SafetyStatus status_;
   std::int64_t previous_stamp_ns_ = -1;
-  std::int64_t degraded_since_ns_ = -1;
   std::int64_t speeds_apart_since_ns_ = -1;
+  std::array<E2eCheck, kCanMessageCount> can_checks_;
+  std::array<std::int64_t, kCanMessageCount> last_good_ns_{-1, -1, -1, -1};
+  std::array<Reason, kCanMessageCount> last_error_{};
+  // A check VALID with errors in its window: the first such one's error.
+  Reason tolerated_error_ = Reason::kNone;
   bool feedback_trusted_ = true;
 };
 

@@ -14,12 +14,14 @@ namespace vil::can {
 // Every alteration goes through the DBC's signal tables; nothing is hand-packed.
 enum class CanFault {
   kNone,
-  kSilence,        // the frames are not delivered
-  kFrozenCounter,  // the alive counter stops advancing; checksum recomputed, so only the counter is wrong
-  kBadChecksum,    // the checksum byte is wrong
-  kWrongLength,    // one byte short
-  kStuckValues,    // every signal holds its value of the first altered frame; counter and checksum stay valid
-  kDelay,          // delivered `delay_ns` late, in order
+  kSilence,                // the frames are not delivered
+  kFrozenCounter,          // the alive counter stops advancing; checksum recomputed, so only the counter is wrong
+  kBadChecksum,            // the checksum byte is wrong
+  kWrongLength,            // one byte short
+  kStuckValues,            // every signal holds its value of the first altered frame; counter and checksum stay valid
+  kDelay,                  // delivered `time_ns` late, in order
+  kSpacedBadChecksum,      // one frame in every `time_ns` gets a wrong checksum, the first one at once
+  kBadCounterThenSilence,  // one frame's alive counter jumps (checksum kept valid), then nothing is delivered
 };
 
 std::optional<CanFault> can_fault_from_string(const std::string& name);
@@ -27,8 +29,8 @@ const char* to_string(CanFault f);
 
 struct CanFaultPlan {
   CanFault fault = CanFault::kNone;
-  std::uint32_t id = 0;       // only frames of this id; 0: every frame
-  std::int64_t delay_ns = 0;  // kDelay
+  std::uint32_t id = 0;      // only frames of this id; 0: every frame
+  std::int64_t time_ns = 0;  // kDelay: the delay; kSpacedBadChecksum: the spacing
 };
 
 // Pure: frames in, frames out. One injector per direction of the link.
@@ -55,6 +57,7 @@ class CanFaultInjector {
   };
   bool alter(CanFrame& f, std::int64_t now_ns);  // false: not delivered now
   void stick(CanFrame& f);
+  bool delay(const CanFrame& f, std::int64_t now_ns);
   void release_due(std::vector<CanFrame>& frames, std::int64_t now_ns);
 
   CanFaultPlan plan_;
@@ -63,6 +66,8 @@ class CanFaultInjector {
   std::array<StuckPayload, 16> stuck_{};             // per id, first come
   std::array<HeldFrame, 256> delayed_{};             // ring, in arrival order
   std::size_t delayed_head_ = 0, delayed_count_ = 0;
+  std::int64_t last_corrupted_ns_ = -1;
+  bool counter_jumped_ = false;
 };
 
 }  // namespace vil::can

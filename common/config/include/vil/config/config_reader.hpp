@@ -42,6 +42,10 @@ class ConfigReader {
   // An optional key (for example a section present only in some deployments).
   std::optional<ConfigReader> optional_section(const std::string& key);
 
+  // Records that `key`, read and in range, still cannot work (with another
+  // key, say): "key 'path.key': message".
+  void refuse(const std::string& key, const std::string& message);
+
   // Marks a key as known without reading it (a section another component owns).
   void skip(const std::string& key) { state_->read_keys.insert(key); }
 

@@ -14,7 +14,10 @@ namespace vil::twin {
 // ACT_CMD frames, sends the sensor frames, and has its own by-wire watchdog:
 // no valid, enabled command for `watchdog_ns` -> it brakes to a stop with
 // bounded jerk, and reports the by-wire fault on STEER_DRIVER's
-// ActuatorFault until commands return.
+// ActuatorFault until commands return. Valid commands without `enable` are
+// the actuator unit releasing the car (no authority: before it engages, or
+// after a reset): the driverless vehicle holds itself on the brake, with the
+// same jerk bound, and reports no fault.
 struct VehicleLinkParams {
   std::int64_t watchdog_ns = 100'000'000;
   double watchdog_decel_mps2 = 3.0;
@@ -50,6 +53,7 @@ class VehicleCanLink {
   double torque_request_nm_ = 0.0;
   double angle_request_rad_ = 0.0;
   std::int64_t last_valid_ns_ = -1;
+  bool released_ = false;  // the last valid command had no `enable`
   bool watchdog_active_ = false;
   double watchdog_accel_mps2_ = 0.0;  // the watchdog's deceleration ramp
   std::uint8_t tx_counter_ = 0;         // shared by the three 100 Hz frames, sent together
