@@ -527,8 +527,9 @@ nlohmann::json verdict_json(const DrillSpec& d, const DrillVerdict& v) {
 
 void print_catalogue() {
   for (const auto& d : drill_catalogue()) {
-    std::cout << std::left << std::setw(28) << d.name << d.fault << "\n"
-              << std::setw(28) << ""
+    // At least one space after the name, however long: tests/drill/check_catalogue.cmake reads it.
+    std::cout << std::left << std::setw(31) << d.name << ' ' << d.fault << "\n"
+              << std::setw(32) << ""
               << "-> " << d.response << "\n";
   }
 }
