@@ -84,7 +84,12 @@ std::string read_file(const std::string& path) {
 
 std::string write_config(const std::string& tag, const std::string& from, const std::string& pattern,
                          const std::string& replacement) {
-  const std::string text = read_file(std::string(VIL_DEPLOY_DIR) + "/config/" + from);
+  return write_deploy_file(tag, "config/" + from, pattern, replacement);
+}
+
+std::string write_deploy_file(const std::string& tag, const std::string& from, const std::string& pattern,
+                              const std::string& replacement) {
+  const std::string text = read_file(std::string(VIL_DEPLOY_DIR) + "/" + from);
   const std::string changed =
       std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
   EXPECT_NE(text, changed) << "pattern did not match: " << pattern;

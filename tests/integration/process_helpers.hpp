@@ -30,8 +30,11 @@ std::string read_file(const std::string& path);
 // Can this process make a thread SCHED_FIFO (root or CAP_SYS_NICE)?
 bool may_use_sched_fifo();
 
-// A copy of deploy/config/<from> with the first match of `pattern` (a regex)
+// A copy of deploy/<from> with the first match of `pattern` (a regex)
 // replaced, in a temporary file; fails the test if the pattern is not there.
+std::string write_deploy_file(const std::string& tag, const std::string& from, const std::string& pattern,
+                              const std::string& replacement);
+// The same for deploy/config/<from>.
 std::string write_config(const std::string& tag, const std::string& from, const std::string& pattern,
                          const std::string& replacement);
 

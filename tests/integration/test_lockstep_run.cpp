@@ -307,12 +307,8 @@ TEST(LockstepRun, ExampleSnapshotChangesLaneAwayFromTheQueue) {
 // The lane planner (issue 37) replays offline: its decision is the
 // snapshot's alone, the same on every replay.
 TEST(LockstepRun, TheLanePlannerReplaysASnapshotToTheSameDecision) {
-  const auto path = vil::test::temp_file("lane_planner_snapshot", ".yaml");
-  std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/scenarios/snapshot_example.yaml");
-  const std::string key = "strategy: proposed";
-  ASSERT_NE(text.find(key), std::string::npos);
-  text.replace(text.find(key), key.size(), "strategy: lane_planner");
-  std::ofstream(path) << text;
+  const auto path = vil::test::write_deploy_file("lane_planner_snapshot", "scenarios/snapshot_example.yaml",
+                                                 "strategy: proposed", "strategy: lane_planner");
   const auto decision = [&] {
     const auto r = run_command(bin("vil") + " plan " + path);
     EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -326,12 +322,8 @@ TEST(LockstepRun, TheLanePlannerReplaysASnapshotToTheSameDecision) {
 }
 
 TEST(LockstepRun, ASnapshotIsPlannedAsTheOneThatConfirmsALaneChange) {
-  const auto config = vil::test::temp_file("planner_confirm", ".yaml");
-  std::string text = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/planner.yaml");
-  const std::string key = "lane_change_confirm_plans: 1";
-  ASSERT_NE(text.find(key), std::string::npos);
-  text.replace(text.find(key), key.size(), "lane_change_confirm_plans: 3");
-  std::ofstream(config) << text;
+  const auto config = vil::test::write_config("planner_confirm", "planner.yaml", "lane_change_confirm_plans: 1",
+                                              "lane_change_confirm_plans: 3");
   const auto r =
       run_command(bin("vil") + " plan --config " + config + " " + VIL_DEPLOY_DIR + "/scenarios/snapshot_example.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -134,10 +134,10 @@ def compile_object(cxx, flags, source, obj):
     subprocess.run([cxx, *flags, "-c", str(source), "-o", str(obj)], check=True)
 
 
-def build_and_run(cxx, flags, objects, tests_dir, work):
+def build_and_run(cxx, objects, work):
     for test in TESTS:
         exe = work / test.replace(".cpp", "")
-        link = subprocess.run([cxx, *objects, str(tests_dir / (test + ".o")), "-lgtest", "-lgtest_main", "-pthread",
+        link = subprocess.run([cxx, *objects, str(work / (test + ".o")), "-lgtest", "-lgtest_main", "-pthread",
                                "-o", str(exe)], capture_output=True, text=True)
         if link.returncode != 0:
             return "does not build"
@@ -147,7 +147,7 @@ def build_and_run(cxx, flags, objects, tests_dir, work):
     return "survived"
 
 
-def coverage(cxx, flags, root, src, fixed, work):
+def coverage(cxx, flags, src, fixed, work):
     """Runs the tests on a --coverage build; returns the unexplained lines never run."""
     cov = work / "coverage"
     cov.mkdir()
@@ -207,11 +207,11 @@ def main():
     originals = {s: (src / s).read_text() for s in SOURCES}
     for s in SOURCES:
         compile_object(args.cxx, flags, src / s, work / (s + ".o"))
-    baseline = build_and_run(args.cxx, flags, fixed + [str(work / (s + ".o")) for s in SOURCES], work, work)
+    baseline = build_and_run(args.cxx, fixed + [str(work / (s + ".o")) for s in SOURCES], work)
     if baseline != "survived":
         print(f"mutation: the unmutated safety core does not pass its tests ({baseline})")
         return 1
-    unexplained = coverage(args.cxx, flags, root, src, fixed, work)
+    unexplained = coverage(args.cxx, flags, src, fixed, work)
     survivors, killed = [], 0
     for file, original, mutant, what in MUTANTS:
         text = originals[file]
@@ -227,7 +227,7 @@ def main():
             print(f"mutation: '{what}' does not compile: fix the mutant")
             return 1
         objects = fixed + [str(obj) if s == file else str(work / (s + ".o")) for s in SOURCES]
-        outcome = build_and_run(args.cxx, flags, objects, work, work)
+        outcome = build_and_run(args.cxx, objects, work)
         print(f"  {outcome:9s} {file}: {what}")
         if outcome == "killed":
             killed += 1
