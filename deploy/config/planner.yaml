@@ -31,6 +31,10 @@ planner:
   lane_change_min_speed_mps: 5.0  # no new lane change in a crawling queue, nor one whose plan crawls between the lanes
   lane_change_gap_lookahead_s: 15  # no gap within the LC horizon: slow or speed up to one reachable this soon (0: give up, paper)
   lane_change_heading_max_rad: 0.25  # LC OCP heading bound (paper: pi/2)
+  lane_change_rear_reaction_s: 0.4   # no LC starts that the car behind in the target lane follows only by
+  lane_change_rear_decel_mps2: 3.0   # ... braking harder than this after this reaction, to keep
+  lane_change_rear_time_gap_s: 1.0   # ... this many seconds of the ego's travel (UN R157, 5.2.6.5)
+  lane_change_commit_lookahead_s: 1.0  # a failed LC re-plan: the last plan is followed if the ego is over the line this soon
   lane_change_confirm_plans: 1  # consecutive plans asking for a target before a lane change starts (1: paper; README)
   abandon_called_off_lane_change: true  # a change the selector calls off near the lane centre (0.5 m) is abandoned
   lane_change_obstacles_per_lane_side: 0  # LC avoids the N nearest ahead/behind per lane; 0: all within 80 m

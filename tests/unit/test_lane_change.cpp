@@ -333,3 +333,24 @@ TEST(GapApproach, WithACarCloseBehindInItsOwnLaneTheEgoSpeedsUpPastThePlatoonIns
   EXPECT_EQ(gap->front_vehicle, -1);
   EXPECT_GT(gap->beside_s_m, 30.0 + 10.0 * gap->beside_in_s);
 }
+
+TEST(LaneChange, TheRearGapRuleIsUnRegulation157s) {
+  const RearGapRule rule;  // 0.4 s, 3 m/s^2, 1 s
+  EXPECT_NEAR(rear_gap_needed_m(7.8, 10.5, rule), 2.7 * 0.4 + 2.7 * 2.7 / 6.0 + 7.8, 1e-9);
+  EXPECT_NEAR(rear_gap_needed_m(12.0, 9.0, rule), 12.0, 1e-9) << "a slower car behind: the time gap alone";
+  LaneChangeProblem p;
+  p.s0_m = 100.0;
+  p.v0_mps = 7.8;
+  p.vehicles.push_back({100.0 - 4.6 - 6.3, 3.5, 10.5});  // 6.3 m bumper to bumper behind
+  p.vehicles.push_back({120.0, 3.5, 10.5});
+  FreeSpace fs;
+  fs.rear_vehicle = 0;
+  ASSERT_TRUE(rear_gap_short_m(p, fs, rule).has_value());
+  EXPECT_NEAR(*rear_gap_short_m(p, fs, rule), 6.3, 1e-9);
+  p.vehicles[0].s_m -= 4.0;
+  EXPECT_FALSE(rear_gap_short_m(p, fs, rule).has_value()) << "10.3 m: enough";
+  fs.rear_vehicle = 1;
+  EXPECT_FALSE(rear_gap_short_m(p, fs, rule).has_value()) << "a rear vehicle ahead of the ego is passed by slowing";
+  fs.rear_vehicle = -1;
+  EXPECT_FALSE(rear_gap_short_m(p, fs, rule).has_value());
+}

@@ -100,3 +100,11 @@ TEST(LaneChangeRequests, ApproachingAGapKeepsTheRequestOpenAndOnlyAStartedChange
   EXPECT_EQ(requests.step(false, 1, kNone), LaneChangeOutcome::kGapNotReachable);
   EXPECT_TRUE(requests.last_ended_committed());
 }
+
+TEST(LaneChangeRequests, AHeldPlanKeepsTheChangeUnderWayEvenOnceTheSelectorStopsAsking) {
+  EXPECT_EQ(run({{true, 1, kPlanned},
+                 {false, 0, LaneChangeAttempt::kHeld},
+                 {false, 0, LaneChangeAttempt::kHeld},
+                 {false, 0, LaneChangeAttempt::kArrived}}),
+            std::vector<LaneChangeOutcome>{LaneChangeOutcome::kCompleted});
+}

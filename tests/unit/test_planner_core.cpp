@@ -533,3 +533,63 @@ TEST(PlannerCore, WithNoGapInTheHorizonTheEgoSlowsTowardOneAndChangesLaneBehindT
   EXPECT_EQ(out.lane_change_outcome, LaneChangeOutcome::kCompleted) << out.solver_status;
   EXPECT_TRUE(out.lane_change_committed);
 }
+
+TEST(PlannerCore, ALaneChangeOverTheLineWhoseReplanFailsGoesOnIntoTheTargetLane) {
+  PlannerCore core(params(Strategy::kProposed));
+  const auto started = core.plan(approaching_red(95.0));
+  ASSERT_EQ(started.planner, PlannerUsed::kLaneChange) << started.solver_status;
+  std::size_t over = 0;
+  while (over < started.trajectory.size() && started.trajectory[over].e_y_m < 1.2) ++over;
+  ASSERT_LT(over, 40u) << "the plan crosses within 4 s";
+  auto next = approaching_red(95.0);
+  next.time_s += static_cast<double>(over) * kHorizonDt_s;
+  next.ego.s_m = started.trajectory[over].s_m;
+  next.ego.e_y_m = started.trajectory[over].e_y_m;
+  next.ego.e_psi_rad = started.trajectory[over].heading_rad;
+  // A car that has just turned in behind, in the lane the ego is leaving, faster and already beside its rear.
+  next.vehicles.push_back(ObservedVehicle{0, next.ego.s_m - 3.0, 0.0, 16.0, 4.6, 1.8});
+  const auto held = core.plan(next);
+  EXPECT_EQ(held.planner, PlannerUsed::kLaneChange) << held.solver_status;
+  EXPECT_NE(held.solver_status.find("over the line"), std::string::npos) << held.solver_status;
+  EXPECT_EQ(held.target_lane, 1);
+  EXPECT_TRUE(core.lane_change_active());
+  ASSERT_EQ(held.trajectory.size(), static_cast<std::size_t>(kHorizonSteps));
+  EXPECT_NEAR(held.trajectory.front().e_y_m, next.ego.e_y_m, 0.05);
+  for (const auto& pt : held.trajectory) EXPECT_GE(pt.e_y_m, next.ego.e_y_m - 0.05) << "never back toward lane 0";
+  EXPECT_NEAR(held.trajectory.back().e_y_m, 3.5, 0.3) << "it ends in lane 1";
+
+  // Not yet over the line, the same failure falls back to the own lane, as before.
+  PlannerCore early(params(Strategy::kProposed));
+  ASSERT_EQ(early.plan(approaching_red(95.0)).planner, PlannerUsed::kLaneChange);
+  auto near_centre = next;
+  near_centre.ego.s_m = started.trajectory[2].s_m;
+  near_centre.ego.e_y_m = started.trajectory[2].e_y_m;
+  near_centre.ego.e_psi_rad = started.trajectory[2].heading_rad;
+  near_centre.time_s = 10.0 + 2 * kHorizonDt_s;
+  near_centre.vehicles.back().s_m = near_centre.ego.s_m - 3.0;
+  const auto back = early.plan(near_centre);
+  EXPECT_EQ(back.planner, PlannerUsed::kLaneKeepingBackup) << back.solver_status;
+  EXPECT_EQ(back.target_lane, 0);
+
+  // Near the centre but swinging out: a second on, its heading has taken it over the line.
+  PlannerCore swinging(params(Strategy::kProposed));
+  ASSERT_EQ(swinging.plan(approaching_red(95.0)).planner, PlannerUsed::kLaneChange);
+  near_centre.ego.e_psi_rad = 0.15;
+  EXPECT_NE(swinging.plan(near_centre).solver_status.find("over the line"), std::string::npos);
+}
+
+TEST(PlannerCore, NoLaneChangeStartsThatTheCarBehindInTheTargetLaneCouldFollowOnlyByBrakingHard) {
+  // Lane 1's car behind at 11 m/s against the ego's 10, still behind it at the horizon's end: by UN R157
+  // it needs 1 * 0.4 + 1^2 / (2 * 3) + 10 * 1 = 10.6 m bumper to bumper.
+  for (const auto& [behind_m, starts] : {std::pair{12.0, false}, std::pair{25.0, true}}) {
+    PlannerCore core(params(Strategy::kProposed));
+    auto in = approaching_red(95.0);
+    in.vehicles.push_back(ObservedVehicle{1, -behind_m, 0.0, 11.0, 4.6, 1.8});
+    const auto out = core.plan(in);
+    ASSERT_TRUE(out.decision.lane_change);
+    EXPECT_EQ(out.planner == PlannerUsed::kLaneChange, starts) << behind_m << " m: " << out.solver_status;
+    EXPECT_EQ(out.solver_status.find("nearer than it could brake for") != std::string::npos, !starts)
+        << out.solver_status;
+    EXPECT_EQ(core.lane_change_active(), starts);
+  }
+}

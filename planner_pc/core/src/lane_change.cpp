@@ -521,6 +521,21 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ha
   return best;
 }
 
+double rear_gap_needed_m(double ego_speed_mps, double rear_speed_mps, const RearGapRule& rule) {
+  const double closing_mps = std::max(0.0, rear_speed_mps - ego_speed_mps);
+  return closing_mps * rule.reaction_s + closing_mps * closing_mps / (2.0 * rule.decel_mps2) +
+         ego_speed_mps * rule.time_gap_s;
+}
+
+std::optional<double> rear_gap_short_m(const LaneChangeProblem& p, const FreeSpace& fs, const RearGapRule& rule) {
+  if (fs.rear_vehicle < 0) return std::nullopt;
+  const auto& rear = p.vehicles[static_cast<std::size_t>(fs.rear_vehicle)];
+  if (rear.s_m >= p.s0_m) return std::nullopt;
+  const double gap_m = (p.s0_m - 0.5 * p.ego_length_m) - (rear.s_m + 0.5 * rear.length_m);
+  if (gap_m >= rear_gap_needed_m(p.v0_mps, rear.speed_mps, rule)) return std::nullopt;
+  return gap_m;
+}
+
 namespace {
 
 struct GapBounds {

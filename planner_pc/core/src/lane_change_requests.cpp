@@ -51,6 +51,7 @@ LaneChangeOutcome LaneChangeRequests::step(bool requested, int target_lane, Lane
     case LaneChangeAttempt::kAbandoned: return end(LaneChangeOutcome::kCalledOff);
     case LaneChangeAttempt::kPlanned: open_->under_way = open_->committed = true; return ended;
     case LaneChangeAttempt::kNone:
+    case LaneChangeAttempt::kHeld:
     case LaneChangeAttempt::kApproachingGap: break;
     default: open_->under_way = false; open_->last_failure = failure_of(attempt);
   }

@@ -422,16 +422,26 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
     const auto gap = approach_reference_mps ? approach_gap(problem, signal) : std::nullopt;
     if (!gap) return false;
     *approach_reference_mps = gap_approach_reference(problem, *gap);
-    char text[160];
-    std::snprintf(text, sizeof text, "%s; approaching a gap in lane %d: beside it in %.1f s at s = %.1f m", why,
-                  target_lane, gap->beside_in_s, gap->beside_s_m);
-    out.solver_status = text;
+    char text[96];
+    std::snprintf(text, sizeof text, "; approaching a gap in lane %d: beside it in %.1f s at s = %.1f m", target_lane,
+                  gap->beside_in_s, gap->beside_s_m);
+    out.solver_status = std::string(why) + text;
     return true;
   };
   if (!fs) {
     if (approach("no free space within the horizon")) return LaneChangeAttempt::kApproachingGap;
     out.solver_status = "no free space in the target lane";
     return LaneChangeAttempt::kNoFreeSpace;
+  }
+  if (!active_lc_) {
+    if (const auto gap_m = rear_gap_short_m(problem, *fs, params_.lane_change_rear_gap)) {
+      char why[160];
+      std::snprintf(why, sizeof why, "the vehicle behind in lane %d is %.1f m back, nearer than it could brake for",
+                    target_lane, *gap_m);
+      if (approach(why)) return LaneChangeAttempt::kApproachingGap;
+      out.solver_status = std::string("rejected: ") + why;
+      return LaneChangeAttempt::kSafetyRejected;
+    }
   }
   problem.free_space = *fs;
   if (params_.lc_vehicles_per_lane_side > 0) {
@@ -457,8 +467,37 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
   fill_from_lane_change(sol, out);
   const int from = active_lc_ ? active_lc_->from_lane : in.ego.lane_index;
   const double started = active_lc_ ? active_lc_->start_time_s : in.time_s;
-  active_lc_ = ActiveLaneChange{std::move(sol), from, target_lane, started};
+  active_lc_ = ActiveLaneChange{std::move(sol), from, target_lane, started, in.ego.lane_index, in.time_s};
   return LaneChangeAttempt::kPlanned;
+}
+
+bool PlannerCore::past_the_line(const PlannerInputs& in, const ActiveLaneChange& lc) const {
+  const double w = params_.road.lane_width_m;
+  const double heading_drift_m = in.ego.speed_mps * std::sin(in.ego.e_psi_rad) * params_.lane_change_commit_lookahead_s;
+  const double from_centre_m = (in.ego.lane_index - lc.from_lane) * w + in.ego.e_y_m + heading_drift_m;
+  const double toward_target_m = lc.target_lane > lc.from_lane ? from_centre_m : -from_centre_m;
+  return toward_target_m > 0.5 * (w - LaneChangeProblem{}.ego_width_m);
+}
+
+bool PlannerCore::hold_lane_change(const PlannerInputs& in, const ActiveLaneChange& lc, PlannerOutput& out) const {
+  const auto first = static_cast<int>(std::lround((in.time_s - lc.solved_time_s) / kDt));
+  if (first >= N) return false;
+  const auto& sol = lc.solution;
+  const double shift_m = (lc.solved_in_lane - in.ego.lane_index) * params_.road.lane_width_m;
+  out.trajectory.clear();
+  for (int i = 0; i < N; ++i) {
+    const int k = std::min(first + i, N);
+    const auto u = static_cast<std::size_t>(k);
+    const double beyond_s = (first + i - k) * kDt;  // past the plan's end: on at its last speed, straight
+    const bool planned = k < N;
+    out.trajectory.push_back({i * kDt, sol.s_m[u] + beyond_s * sol.v_mps[u], sol.e_y_m[u] + shift_m,
+                              planned ? sol.e_psi_rad[u] : 0.0, planned ? sol.kappa_1pm[u] : 0.0, sol.v_mps[u],
+                              planned ? (sol.v_mps[u + 1] - sol.v_mps[u]) / kDt : 0.0});
+  }
+  out.planner = PlannerUsed::kLaneChange;
+  out.target_lane = lc.target_lane;
+  out.solver_status += "; over the line: the last plan into the target lane is followed";
+  return true;
 }
 
 LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int target_lane,
@@ -604,6 +643,10 @@ PlannerOutput PlannerCore::plan_cycle(const PlannerInputs& in, std::vector<LaneC
       // plan replayed open-loop does not see a queue that came into range.
       attempts.push_back(plan_lane_change(in, active_lc_->target_lane, out.decision, signal, out));
       if (attempts.back() == LaneChangeAttempt::kPlanned) {
+        return out;
+      }
+      if (past_the_line(in, *active_lc_) && hold_lane_change(in, *active_lc_, out)) {
+        attempts.back() = LaneChangeAttempt::kHeld;
         return out;
       }
       out.lane_change_failed = true;

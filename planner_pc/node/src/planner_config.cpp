@@ -29,6 +29,10 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.lane_change_min_speed_mps = r.number("lane_change_min_speed_mps", 0.0, 30.0);
   c.core.gap_approach_lookahead_s = r.number("lane_change_gap_lookahead_s", 0.0, 60.0);
   c.core.lane_change_heading_max_rad = r.number("lane_change_heading_max_rad", 0.05, 1.6);
+  c.core.lane_change_rear_gap.reaction_s = r.number("lane_change_rear_reaction_s", 0.0, 5.0);
+  c.core.lane_change_rear_gap.decel_mps2 = r.number("lane_change_rear_decel_mps2", 0.5, 10.0);
+  c.core.lane_change_rear_gap.time_gap_s = r.number("lane_change_rear_time_gap_s", 0.0, 5.0);
+  c.core.lane_change_commit_lookahead_s = r.number("lane_change_commit_lookahead_s", 0.0, 5.0);
   c.core.lane_change_confirm_plans = static_cast<int>(r.integer("lane_change_confirm_plans", 1, 10));
   c.core.abandon_called_off_lane_change = r.flag("abandon_called_off_lane_change");
   c.core.lc_vehicles_per_lane_side = static_cast<int>(r.integer("lane_change_obstacles_per_lane_side", 0, 20));

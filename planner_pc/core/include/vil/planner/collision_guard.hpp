@@ -18,7 +18,7 @@ struct CollisionGuardParams {
   // (SUMO registers a collision below the follower's minGap, 2.5 m).
   double margin_m = 3.0;
   double leader_braking_mps2 = 0.5;  // a leader decelerating harder than this is predicted to stop
-  double comfort_decel_mps2 = 3.0;  // the guard stays silent while the plan needs no more than this
+  double comfort_decel_mps2 = 3.0;   // the guard stays silent while the plan needs no more than this
   double max_decel_mps2 = 6.0;
   double ego_length_m = kEgoLengthM;
   double ego_width_m = 1.8;

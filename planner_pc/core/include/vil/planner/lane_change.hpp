@@ -102,6 +102,21 @@ struct LaneChangeSolution {
 std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double target_lane_half_width_m,
                                            double ego_length_m);
 
+// The vehicle that will follow the ego once it is in the target lane may be
+// caught up with only as UN Regulation 157 (ALKS, lane change, 5.2.6.5)
+// allows: reacting after reaction_s and braking at no more than decel_mps2,
+// it keeps at least the distance the ego covers in time_gap_s.
+struct RearGapRule {
+  double reaction_s = 0.4;
+  double decel_mps2 = 3.0;
+  double time_gap_s = 1.0;
+};
+// Bumper to bumper, between the ego now and a vehicle behind it in the target lane.
+double rear_gap_needed_m(double ego_speed_mps, double rear_speed_mps, const RearGapRule& rule);
+// The free space's rear vehicle, if it is behind the ego and nearer than the
+// rule allows: the bumper-to-bumper gap it has (else none).
+std::optional<double> rear_gap_short_m(const LaneChangeProblem& p, const FreeSpace& fs, const RearGapRule& rule);
+
 // A gap of the target lane that the ego can be beside later than the lane
 // change's horizon: the first moment, in steps of step_s up to lookahead_s,
 // at which some gap between consecutive target-lane vehicles (constant-speed

@@ -23,6 +23,7 @@ const char* to_string(LaneChangeOutcome o);
 enum class LaneChangeAttempt {
   kNone,            // none tried (no request, or a request still waiting to be confirmed)
   kPlanned,         // a lane-change plan was made (started or continued)
+  kHeld,            // no new plan, the ego over the line: the last one is followed on
   kArrived,         // the lane change under way reached its target lane
   kAbandoned,       // the lane change under way was abandoned, the selector having called it off
   kApproachingGap,  // no gap within the lane change's horizon; the ego adjusts its speed toward one it can reach

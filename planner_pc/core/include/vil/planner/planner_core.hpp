@@ -120,6 +120,12 @@ struct PlannerCoreParams {
   // change swing the car 25 degrees across the lane; a bound near what a
   // driver uses keeps the manoeuvre recoverable if it is abandoned.
   double lane_change_heading_max_rad = 0.25;
+  // No lane change starts that the vehicle behind in the target lane could
+  // only follow by braking harder than the rule allows.
+  RearGapRule lane_change_rear_gap;
+  // A lane change whose re-plan fails is followed on along its last plan once
+  // the ego's body would be over the line this much later on its present heading.
+  double lane_change_commit_lookahead_s = 1.0;
   // A lane change starts once this many consecutive plans ask for the same
   // target lane (1: at the first, as the paper). The queue estimates behind
   // C_pass can flip from one plan to the next.
@@ -193,7 +199,15 @@ class PlannerCore {
     int from_lane;
     int target_lane;
     double start_time_s;
+    int solved_in_lane;  // the ego's lane when `solution` was solved: its e_y is from that lane's centre
+    double solved_time_s;
   };
+  // The ego's body is over the line into the target lane: a failed re-plan
+  // must not steer it back across in front of the from-lane's traffic.
+  bool past_the_line(const PlannerInputs& in, const ActiveLaneChange& lc) const;
+  // The last lane-change plan from now on (its e_y from the ego's present
+  // lane), or false once its horizon has run out.
+  bool hold_lane_change(const PlannerInputs& in, const ActiveLaneChange& lc, PlannerOutput& out) const;
   std::optional<ActiveLaneChange> active_lc_;
   bool lane_change_confirmed(const LaneDecision& d);
   struct LaneChangeRequest {
