@@ -593,3 +593,28 @@ TEST(PlannerCore, NoLaneChangeStartsThatTheCarBehindInTheTargetLaneCouldFollowOn
     EXPECT_EQ(core.lane_change_active(), starts);
   }
 }
+
+TEST(PlannerCore, ALaneChangeAcrossTheLineStaysInItsTargetLaneAroundACarStoppingThere) {
+  // Seed 8 at demand 0.6 (lane planner): just across into the target lane at
+  // 8.6 m/s, a car braking 18 m ahead there; in the lane left behind a queue
+  // moving off, a car 9 m ahead at 3.3 m/s.
+  PlannerCore core(params(Strategy::kProposed));
+  const auto started = core.plan(approaching_red(95.0));
+  ASSERT_EQ(started.planner, PlannerUsed::kLaneChange) << started.solver_status;
+  std::size_t across = 0;
+  while (across < started.trajectory.size() && started.trajectory[across].e_y_m < 2.3) ++across;
+  ASSERT_LT(across, started.trajectory.size());
+  auto next = approaching_red(0.0);
+  const auto& at = started.trajectory[across];
+  next.time_s += static_cast<double>(across) * kHorizonDt_s;
+  next.signals.front().phase = LightPhase::kGreen;
+  next.signals.front().stop_line_s_m = at.s_m + 300.0;
+  next.ego = EgoObservation{at.s_m, 8.6, -1.1, -0.09, 1, 0.0, 0.0};
+  next.vehicles = {ObservedVehicle{1, at.s_m + 18.5, 0.0, 4.5, 4.6, 1.8, -2.9, TurnSignal::kNone},
+                   ObservedVehicle{0, at.s_m + 8.6, 0.0, 3.3, 4.6, 1.8, 0.1, TurnSignal::kNone},
+                   ObservedVehicle{0, at.s_m + 19.3, 0.0, 2.7, 4.6, 1.8, -0.4, TurnSignal::kNone}};
+  const auto out = core.plan(next);
+  for (const auto& pt : out.trajectory) {
+    EXPECT_GE(pt.e_y_m, -1.75 - 0.05) << out.solver_status << ": back into lane 0 at t = " << pt.t_s << " s";
+  }
+}

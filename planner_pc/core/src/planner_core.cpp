@@ -513,15 +513,19 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
   p.torque0_nm = in.ego.torque_nm;
   p.kappa0_1pm = in.ego.curvature_1pm;
   p.y_target_m = (target_lane - current) * w;
-  p.e_y_min_m = -(current + 0.5) * w;
-  p.e_y_max_m = (params_.road.lane_count - current - 0.5) * w;
+  // The ego's centre stays within the lanes it changes between: once across,
+  // within the target lane (a swerve around a car braking ahead there would
+  // cross back in front of the traffic it has just left).
+  const int lo = std::min(current, target_lane), hi = std::max(current, target_lane);
+  p.e_y_min_m = std::min((lo - current - 0.5) * w, in.ego.e_y_m - 0.05);
+  p.e_y_max_m = std::max((hi - current + 0.5) * w, in.ego.e_y_m + 0.05);
   p.v_max_mps = params_.road.speed_limit_mps;
   p.e_psi_bound_rad = std::max(params_.lane_change_heading_max_rad, std::fabs(in.ego.e_psi_rad) + 0.01);
   p.d_min_m = params_.lc_d_min_m;
   p.vehicle = params_.vehicle;
+  // Every lane's vehicles: the lane the ego leaves stays beside it until the change ends.
   for (const auto& v : in.vehicles) {
-    if ((v.lane_index == current || v.lane_index == target_lane) &&
-        std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
+    if (std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
       // A vehicle behind is predicted at no less than its present speed, and
       // one accelerating goes on up to its leader's speed: that it brakes now
       // is no licence to merge in front of it (it may stop braking).
