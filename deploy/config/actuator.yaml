@@ -43,6 +43,13 @@ actuator:
   failsafe_decel_mps2: 3.0    # minimal-risk stop
   failsafe_jerk_mps3: 5.0
   failsafe_hold_decel_mps2: 1.0  # standstill hold of the closed-loop stop
+  # The stop steers to the centre of the lane the planner gave with the last accepted command (its own, or
+  # a lane change's target once the car is committed to it), dead-reckoned on the vehicle's speed and yaw rate.
+  failsafe_off_centre_m: 0.5            # farther than this from that centre, the stop brakes at no more than
+  failsafe_off_centre_decel_mps2: 1.5   # ... this: from 5 m/s at 3 m/s^2 it is 6 m long, too short to steer 1.7 m
+  failsafe_lane_correction_time_s: 0.6  # an offset is corrected critically damped with this time constant
+  failsafe_lane_correction_min_length_m: 1.0  # ... over no less than this distance
+  failsafe_lateral_accel_max_mps2: 3.0  # and within this lateral acceleration (the paper's lane-change bound)
   standstill_speed_mps: 0.1   # an operator reset clears FAILSAFE only below this speed
   speed_disagreement_mps: 1.0    # vehicle speed against the mean wheel speed: FAILSAFE when apart by more than this
   speed_disagreement_ratio: 0.15    # or by more than this share of the larger speed

@@ -156,6 +156,7 @@ class CanLinkInjector {
 struct LiveView {
   std::string actuator_state;
   double speed_mps = 0.0;
+  double lane_offset_m = 0.0;
   bool light_available = false;
 };
 
@@ -251,7 +252,9 @@ class DrillRun {
       extra.insert(extra.begin(), common.begin(), common.end());
       return extra;
     };
-    const std::string scenario = spec_.spat_feed ? "scenarios/short_actual.yaml" : "scenarios/short.yaml";
+    const std::string scenario = !spec_.scenario.empty() ? spec_.scenario
+                                 : spec_.spat_feed       ? "scenarios/short_actual.yaml"
+                                                         : "scenarios/short.yaml";
     std::vector<std::string> planner = {};
     if (spec_.injection == Injection::kDdsLoss) planner = {"--dds-drop-percent", std::to_string(spec_.magnitude)};
     for (auto s :
@@ -304,8 +307,10 @@ class DrillRun {
     status.value().on_message([this](const msg::ActuatorStatus& s, const dds::SampleMeta&) {
       view_.actuator_state = actuator_state_name(s.state());
     });
-    loc.value().on_message(
-        [this](const msg::Localization& l, const dds::SampleMeta&) { view_.speed_mps = l.speed_mps(); });
+    loc.value().on_message([this](const msg::Localization& l, const dds::SampleMeta&) {
+      view_.speed_mps = l.speed_mps();
+      view_.lane_offset_m = l.e_y_m();
+    });
     spat.value().on_message([this](const msg::Spat& s, const dds::SampleMeta&) {
       for (const auto& g : s.signals()) {
         if (g.intersection_id() == "I1" && g.signal_group() == 1) view_.light_available = g.available();
@@ -332,7 +337,14 @@ class DrillRun {
            (!spec_.spat_feed || view_.light_available);
   }
 
+  // Steady, and far enough from the lane's centre: a lane change under way.
+  bool off_centre_now() const { return steady_now() && std::fabs(view_.lane_offset_m) >= spec_.inject_off_centre_m; }
+
   bool wait_steady() {
+    if (spec_.inject_off_centre_m > 0.0) {
+      spin(kSteadyTimeoutS, [&] { return off_centre_now(); });
+      return off_centre_now();
+    }
     std::int64_t since = -1;
     bool steady = false;
     spin(kSteadyTimeoutS, [&] {
@@ -471,7 +483,7 @@ class DrillRun {
       if (dds::from_cdr(s.data, a)) o.status.push_back({s.source_stamp_ns, actuator_state_name(a.state()), a.reason()});
     } else if (s.topic == dds::topic::kLocalization) {
       msg::Localization l;
-      if (dds::from_cdr(s.data, l)) o.motion.push_back({s.source_stamp_ns, l.speed_mps(), l.accel_mps2()});
+      if (dds::from_cdr(s.data, l)) o.motion.push_back({s.source_stamp_ns, l.speed_mps(), l.accel_mps2(), l.e_y_m()});
     } else if (s.topic == dds::topic::kSpat && spec_.spat_feed) {
       msg::Spat sp;
       if (!dds::from_cdr(s.data, sp)) return;
@@ -521,6 +533,7 @@ nlohmann::json verdict_json(const DrillSpec& d, const DrillVerdict& v) {
           {"peak_decel_mps2", v.peak_decel_mps2},
           {"peak_jerk_mps3", v.peak_jerk_mps3},
           {"standstill_s", v.standstill_s},
+          {"standstill_offset_m", v.standstill_offset_m},
           {"recovery_s", v.recovery_s},
           {"failures", v.failures}};
 }
@@ -570,10 +583,12 @@ int cmd_drill(const DrillArgs& args) {
     DrillRun run(*spec, index, dir);
     const auto v = run.run();
     failed += v.passed ? 0 : 1;
-    spdlog::info("drill {}: {}  detection {} s  {} ({})  peak decel {} m/s^2  peak jerk {} m/s^3  standstill {} s{}",
-                 spec->name, v.passed ? "PASSED" : "FAILED", number(v.detection_s, 3), v.state_reached, v.reason,
-                 number(v.peak_decel_mps2, 2), number(v.peak_jerk_mps3, 2), number(v.standstill_s, 2),
-                 v.recovery_s >= 0 ? "  recovery " + number(v.recovery_s, 2) + " s" : "");
+    spdlog::info(
+        "drill {}: {}  detection {} s  {} ({})  peak decel {} m/s^2  peak jerk {} m/s^3  standstill {} s, {} m off "
+        "its lane's centre{}",
+        spec->name, v.passed ? "PASSED" : "FAILED", number(v.detection_s, 3), v.state_reached, v.reason,
+        number(v.peak_decel_mps2, 2), number(v.peak_jerk_mps3, 2), number(v.standstill_s, 2),
+        number(v.standstill_offset_m, 2), v.recovery_s >= 0 ? "  recovery " + number(v.recovery_s, 2) + " s" : "");
     for (const auto& f : v.failures) spdlog::error("  {}: {}", spec->name, f);
     verdicts.push_back(verdict_json(*spec, v));
     if (node::stop_requested()) break;

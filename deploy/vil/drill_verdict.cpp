@@ -69,6 +69,7 @@ void judge_failsafe(const DrillExpectation& e, const DrillObservations& o, Drill
   for (const auto& m : o.motion) {
     if (m.t_ns >= fs->t_ns && m.speed_mps < kStandstillMps) {
       v.standstill_s = seconds(m.t_ns - o.fault_ns);
+      v.standstill_offset_m = std::fabs(m.lane_offset_m);
       break;
     }
   }
@@ -78,6 +79,10 @@ void judge_failsafe(const DrillExpectation& e, const DrillObservations& o, Drill
     v.failures.push_back("the vehicle never came to a standstill");
   } else if (v.standstill_s > bound_s) {
     v.failures.push_back(figure("standstill", v.standstill_s, "<=", bound_s, "s"));
+  }
+  if (e.max_standstill_offset_m >= 0.0 && v.standstill_offset_m > e.max_standstill_offset_m) {
+    v.failures.push_back(figure("offset from the lane's centre at standstill", v.standstill_offset_m,
+                                "<=", e.max_standstill_offset_m, "m"));
   }
   if (v.peak_decel_mps2 > e.decel_mps2 * e.decel_margin) {
     v.failures.push_back(figure("peak deceleration", v.peak_decel_mps2, "<=", e.decel_mps2 * e.decel_margin, "m/s^2"));

@@ -23,6 +23,8 @@ struct DrillExpectation {
   // kFailsafe: the minimal-risk stop's bounds (configuration) and the margin allowed on them.
   double decel_mps2 = 3.0, jerk_mps3 = 5.0;
   double decel_margin = 1.2, jerk_margin = 1.6;
+  // kFailsafe: the stop ends at most this far from its lane's centre (< 0: not judged).
+  double max_standstill_offset_m = -1.0;
   bool spat_stays_available = false;  // the actual light's SPaT never goes unavailable
   std::uint64_t min_rejected_packets = 0;
   // The recovery action: an operator's reset, then (when `operator_engages`)
@@ -45,6 +47,7 @@ struct StatusSample {
 struct MotionSample {
   std::int64_t t_ns = 0;
   double speed_mps = 0.0, accel_mps2 = 0.0;
+  double lane_offset_m = 0.0;  // from the centre of the lane the car is in
 };
 
 struct SpatSample {
@@ -88,8 +91,9 @@ struct DrillVerdict {
   double detection_s = -1.0;  // fault -> response; -1: none
   std::string state_reached, reason;
   double peak_decel_mps2 = 0.0, peak_jerk_mps3 = 0.0;
-  double standstill_s = -1.0;  // fault -> standstill
-  double recovery_s = -1.0;    // reset -> ENGAGED (READY without an engage)
+  double standstill_s = -1.0;         // fault -> standstill
+  double standstill_offset_m = -1.0;  // from the lane's centre, at standstill
+  double recovery_s = -1.0;           // reset -> ENGAGED (READY without an engage)
 };
 
 DrillVerdict judge_drill(const DrillExpectation& expected, const DrillObservations& seen);

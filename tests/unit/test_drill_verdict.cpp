@@ -180,3 +180,20 @@ TEST(DrillVerdict, APartitionedProcessMayGapOnlyAfterTheFault) {
   o.gaps = {{"vehicle/state from vil-actuator", 43, 1, kFault + 5'000 * kMs}};
   EXPECT_FALSE(f::judge_drill(e, o).passed) << "not the cut-off process";
 }
+
+TEST(DrillVerdict, AStopEndingOffItsLanesCentreFailsOnlyWhereTheOffsetIsJudged) {
+  auto o = failsafe_at(kFault + 180 * kMs, "control command timeout");
+  for (auto& m : o.motion) m.lane_offset_m = -0.8;
+  auto e = expect_failsafe(0.23);
+  const auto unjudged = f::judge_drill(e, o);
+  EXPECT_TRUE(unjudged.passed);
+  EXPECT_NEAR(unjudged.standstill_offset_m, 0.8, 1e-9);
+  e.max_standstill_offset_m = 0.5;
+  const auto judged = f::judge_drill(e, o);
+  ASSERT_FALSE(judged.passed);
+  EXPECT_NE(judged.failures.front().find("offset from the lane's centre at standstill 0.800 m (bound <= 0.500 m)"),
+            std::string::npos)
+      << judged.failures.front();
+  for (auto& m : o.motion) m.lane_offset_m = 0.3;
+  EXPECT_TRUE(f::judge_drill(e, o).passed);
+}

@@ -28,7 +28,7 @@ class Harness {
     stamp_ += 10 * kMs;
     SafetyInputs in;
     in.now_ns = now_;
-    in.command = CommandSample{0.5, 0.0, stamp_, now_};
+    in.command = CommandSample{0.5, 0.0, stamp_, now_, {}};
     in.last_heartbeat_ns = now_ - 100 * kMs;
     for (auto& r : in.frames) r = FrameReceipt{1, 0, 0, now_ - 5 * kMs};
     in.vehicle_speed_mps = 0.0;
@@ -442,7 +442,7 @@ TEST(FailSafe, EveryBoundOfTheEnvelopeIsAFaultAndTheBoundsThemselvesAreNot) {
         std::tuple{0.0, -lim.curvature_abs_max_1pm - 0.01, true},
         std::tuple{lim.accel_min_mps2, lim.curvature_abs_max_1pm, false},
         std::tuple{lim.accel_max_mps2, -lim.curvature_abs_max_1pm, false}}) {
-    const CommandSample c{accel, curvature, 1'000 * kMs, 1'000 * kMs};
+    const CommandSample c{accel, curvature, 1'000 * kMs, 1'000 * kMs, {}};
     EXPECT_EQ(check_command(c, 1'000 * kMs, lim, -1), fault ? Reason::kCommandOutOfEnvelope : Reason::kNone)
         << "accel " << accel << " curvature " << curvature;
   }
@@ -538,7 +538,7 @@ TEST(MinimalRiskManeuver, StopsWithinTheDecelerationAndJerkBoundsThenHolds) {
       const double dt = 0.01;
       double t = 0.0;
       for (; t < 30.0 && v > 0.0; t += dt) {
-        const double a = mrm.step(dt, v);
+        const double a = mrm.step(dt, v, 0.0);
         EXPECT_GE(a, -lim.decel_mps2 - 1e-9) << "v0 " << v0 << " a0 " << a0;
         EXPECT_LE(std::fabs(a - a_prev) / dt, lim.jerk_mps3 + 1e-6) << "v0 " << v0 << " a0 " << a0 << " t " << t;
         a_prev = a;
@@ -546,7 +546,7 @@ TEST(MinimalRiskManeuver, StopsWithinTheDecelerationAndJerkBoundsThenHolds) {
       }
       EXPECT_EQ(v, 0.0) << "did not stop: v0 " << v0;
       EXPECT_LT(t, v0 / 1.0 + 5.0);
-      for (int i = 0; i < 300; ++i) a_prev = mrm.step(dt, 0.0);
+      for (int i = 0; i < 300; ++i) a_prev = mrm.step(dt, 0.0, 0.0);
       EXPECT_NEAR(a_prev, -lim.hold_decel_mps2, 1e-9) << "standstill hold";
     }
   }
@@ -592,4 +592,71 @@ TEST(MinimalRiskManeuver, WithoutTrustedSensorsALowLastSpeedStillStopsTheVehicle
   // 14 m/s at 3 m/s^2 is 4.7 s, plus the jerk-limited ramp in (0.6 s); at the standstill hold's
   // 1 m/s^2 once the estimate reached zero (after 3.9 s) it took over 8 s.
   EXPECT_LT(t, 14.0 / lim.decel_mps2 + lim.decel_mps2 / lim.jerk_mps3 + 0.1);
+}
+
+namespace {
+
+struct StopEnd {
+  double offset_m;
+  double max_lateral_accel_mps2;
+};
+
+// A minimal-risk stop from `place` at v0 on a straight road: the stop's
+// deceleration profile, and a kinematic car whose curvature follows the
+// command at the steering's rate limit (0.5 rad/s of road-wheel angle over a
+// 2.7 m wheelbase).
+StopEnd stop_from(const LanePlace& place, double v0_mps) {
+  MinimalRiskManeuver brake{StopProfileLimits{}};
+  MinimalRiskSteering steer{LaneHoldLimits{}};
+  brake.start(0.0);
+  steer.start(place);
+  const double dt = 0.01, kappa_rate = 0.5 / 2.7;
+  double v = v0_mps, y = place.offset_m, psi = place.heading_error_rad, kappa = 0.0, yaw_rate = 0.0, worst = 0.0;
+  double a_prev = 0.0;
+  for (double t = 0.0; t < 30.0 && v > 0.0; t += dt) {
+    const double wanted = steer.step(dt, v, yaw_rate);
+    kappa += std::clamp(wanted - kappa, -kappa_rate * dt, kappa_rate * dt);
+    const double a = brake.step(dt, v, steer.place().offset_m);
+    EXPECT_LE(std::fabs(a - a_prev) / dt, StopProfileLimits{}.jerk_mps3 + 1e-6) << "t " << t;
+    a_prev = a;
+    v = std::max(0.0, v + a * dt);
+    yaw_rate = v * kappa;
+    psi += yaw_rate * dt;
+    y += v * std::sin(psi) * dt;
+    worst = std::max(worst, std::fabs(v * v * kappa));
+  }
+  return {y, worst};
+}
+
+}  // namespace
+
+TEST(MinimalRiskSteering, TheStopEndsWithinHalfAMetreOfItsLanesCentre) {
+  // The places a planner gives: the car in the lane it will be in a second on (a lane change's target once
+  // it is committed to it), so heading out by at most what a second's travel keeps inside the lane.
+  int cases = 0;
+  for (const double v0 : {5.0, 10.0, 13.9}) {
+    for (const double offset_m : {-1.7, -1.0, 0.0, 0.8, 1.7}) {
+      for (const double heading_rad : {-0.25, -0.1, 0.0, 0.1, 0.25}) {
+        if (std::fabs(offset_m + v0 * std::sin(heading_rad)) > 1.75) continue;
+        const auto end = stop_from({offset_m, heading_rad, 0.0}, v0);
+        EXPECT_LE(std::fabs(end.offset_m), 0.5) << v0 << " m/s from " << offset_m << " m, " << heading_rad << " rad";
+        EXPECT_LE(end.max_lateral_accel_mps2, LaneHoldLimits{}.lateral_accel_max_mps2 + 0.05);
+        ++cases;
+      }
+    }
+  }
+  EXPECT_GT(cases, 40);
+}
+
+TEST(MinimalRiskSteering, ItDeadReckonsItsPlaceFromSpeedAndYawRate) {
+  MinimalRiskSteering steer{LaneHoldLimits{}};
+  steer.start({0.0, 0.0, 0.0});
+  for (int k = 0; k < 100; ++k) steer.step(0.01, 10.0, 0.1);  // 1 s turning left at 0.1 rad/s
+  EXPECT_NEAR(steer.place().heading_error_rad, 0.1, 1e-9);
+  EXPECT_NEAR(steer.place().offset_m, 10.0 * (1.0 - std::cos(0.1)) / 0.1, 0.01);
+  EXPECT_LT(steer.step(0.01, 10.0, 0.0), 0.0) << "left of the centre, heading left: it steers right";
+  MinimalRiskSteering curve{LaneHoldLimits{}};
+  curve.start({0.0, 0.0, 0.01});
+  for (int k = 0; k < 100; ++k)
+    EXPECT_NEAR(curve.step(0.01, 10.0, 0.1), 0.01, 1e-9) << "on a curve it follows the road";
 }

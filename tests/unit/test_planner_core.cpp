@@ -594,6 +594,18 @@ TEST(PlannerCore, NoLaneChangeStartsThatTheCarBehindInTheTargetLaneCouldFollowOn
   }
 }
 
+TEST(PlannerCore, AStopKeepsTheCarInTheLaneItsCentreWillBeInASecondOn) {
+  const RoadGeometry road;  // two lanes of 3.5 m
+  const auto own = stop_lane_place({0.0, 10.0, 1.0, 0.05, 0}, road, 1.0);
+  EXPECT_EQ(own.lane_index, 0);
+  EXPECT_DOUBLE_EQ(own.offset_m, 1.0);
+  const auto target = stop_lane_place({0.0, 10.0, 1.0, 0.1, 0}, road, 1.0);  // 1 + 10 sin 0.1 = 2.0 m out
+  EXPECT_EQ(target.lane_index, 1);
+  EXPECT_DOUBLE_EQ(target.offset_m, 1.0 - 3.5);
+  EXPECT_DOUBLE_EQ(target.heading_rad, 0.1);
+  EXPECT_EQ(stop_lane_place({0.0, 10.0, -1.0, -0.2, 0}, road, 1.0).lane_index, 0) << "no lane right of lane 0";
+}
+
 TEST(PlannerCore, ALaneChangeAcrossTheLineStaysInItsTargetLaneAroundACarStoppingThere) {
   // Seed 8 at demand 0.6 (lane planner): just across into the target lane at
   // 8.6 m/s, a car braking 18 m ahead there; in the lane left behind a queue

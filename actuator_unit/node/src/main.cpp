@@ -43,6 +43,7 @@ struct ActuatorConfig {
   bool auto_engage = true;
   safety::SafetyLimits limits;
   safety::StopProfileLimits stop;
+  safety::LaneHoldLimits lane_hold;
   vil::control::LongitudinalParams longitudinal;
 };
 
@@ -83,6 +84,12 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   c.stop.decel_mps2 = r.number("failsafe_decel_mps2", 0.5, 8.0);
   c.stop.jerk_mps3 = r.number("failsafe_jerk_mps3", 0.5, 20.0);
   c.stop.hold_decel_mps2 = r.number("failsafe_hold_decel_mps2", 0.1, 8.0);
+  c.stop.off_centre_decel_mps2 = r.number("failsafe_off_centre_decel_mps2", 0.5, c.stop.decel_mps2);
+  c.stop.off_centre_m = r.number("failsafe_off_centre_m", 0.0, 2.0);
+  c.lane_hold.correction_time_s = r.number("failsafe_lane_correction_time_s", 0.1, 5.0);
+  c.lane_hold.correction_min_length_m = r.number("failsafe_lane_correction_min_length_m", 0.1, 20.0);
+  c.lane_hold.lateral_accel_max_mps2 = r.number("failsafe_lateral_accel_max_mps2", 0.5, 8.0);
+  c.lane_hold.curvature_abs_max_1pm = c.limits.curvature_abs_max_1pm;
   c.limits.standstill_speed_mps = r.number("standstill_speed_mps", 0.01, 1.0);
   c.limits.speed_disagreement_mps = r.number("speed_disagreement_mps", 0.1, 10.0);
   c.limits.speed_disagreement_ratio = r.number("speed_disagreement_ratio", 0.01, 1.0);
@@ -125,6 +132,7 @@ class ActuatorNode {
         config_(config),
         fail_safe_(config.limits, config.auto_engage ? safety::AutoEngage::kFirstOnly : safety::AutoEngage::kNever),
         stop_(config.stop),
+        steer_(config.lane_hold),
         longitudinal_(config.longitudinal),
         lateral_(vil::control::LateralParams{}),
         frames_(config.limits.can_max_delta_counter) {}
@@ -150,7 +158,11 @@ class ActuatorNode {
     }
     command.value().on_message([this](const vil::msg::ControlCommand& m, const vil::dds::SampleMeta& meta) {
       pending_command_ =
-          safety::CommandSample{m.accel_mps2(), m.curvature_1pm(), m.header().source_stamp_ns(), meta.receive_ns};
+          safety::CommandSample{m.accel_mps2(),
+                                m.curvature_1pm(),
+                                m.header().source_stamp_ns(),
+                                meta.receive_ns,
+                                {m.stop_lane_offset_m(), m.stop_lane_heading_rad(), m.road_curvature_1pm()}};
       pending_vehicle_sensor_ns_ = m.vehicle_sensor_ns();
       // How long after its sensor frame a command arrives: what actuation_offset_s must cover.
       if (m.vehicle_sensor_ns() >= 0) sensor_to_command_.record(meta.receive_ns - m.vehicle_sensor_ns());
@@ -289,6 +301,7 @@ class ActuatorNode {
     if (st.command_accepted) {
       command_ = *in.command;
       command_vehicle_sensor_ns_ = pending_vehicle_sensor_ns_;
+      steer_.start(command_.stop_lane);
     }
     if (st.changed) {
       spdlog::info("fail-safe: {} ({})", safety::to_string(st.state), safety::to_string(st.reason));
@@ -311,18 +324,24 @@ class ActuatorNode {
     const bool authority = fail_safe_.has_authority();
     const bool sensors_trusted = fail_safe_.sensors_trusted(now_ns);
     if (sensors_trusted) stop_.track(vehicle_.speed_mps());
-    double accel = 0.0, kappa = 0.0;
+    // Stale feedback would wind the controllers up: without it, feedforward only (the yaw rate as commanded).
+    const double v = sensors_trusted ? vehicle_.speed_mps() : stop_.speed_estimate_mps();
+    const double yaw_rate = sensors_trusted ? vehicle_.yaw_rate_radps() : v * kappa_cmd_;
+    // The car's place in its stop lane, dead-reckoned from the last accepted command's.
+    const double stop_kappa = steer_.step(dt, v, yaw_rate);
+    double accel = 0.0;
     if (authority) {
       accel = command_.accel_mps2;
-      kappa = command_.curvature_1pm;
+      kappa_cmd_ = command_.curvature_1pm;
     } else if (failsafe) {
-      accel = sensors_trusted ? stop_.step(dt, vehicle_.speed_mps()) : stop_.step_open_loop(dt);
+      accel =
+          sensors_trusted ? stop_.step(dt, vehicle_.speed_mps(), steer_.place().offset_m) : stop_.step_open_loop(dt);
+      kappa_cmd_ = stop_kappa;
     }
-    // Stale feedback would wind the controller up: without it, feedforward only.
-    const double v = sensors_trusted ? vehicle_.speed_mps() : stop_.speed_estimate_mps();
     const double accel_measured = sensors_trusted ? vehicle_.accel_long_mps2() : accel;
     torque_nm_ = (authority || failsafe) ? longitudinal_.step(dt, accel, accel_measured, v) : 0.0;
-    angle_rad_ = authority ? lateral_.step(dt, kappa, vehicle_.yaw_rate_radps(), v) : 0.0;
+    angle_rad_ = (authority || failsafe) ? lateral_.step(dt, kappa_cmd_, yaw_rate, v) : 0.0;
+    if (!authority && !failsafe) kappa_cmd_ = 0.0;
     if (!authority && !failsafe) longitudinal_.reset(0.0);
     vil::can::CanFrame f;
     if (dbc::encode(dbc::ActCmd{torque_nm_, angle_rad_, authority || failsafe}, tx_counter_++, f).ok() &&
@@ -359,6 +378,8 @@ class ActuatorNode {
   ActuatorConfig config_;
   safety::FailSafe fail_safe_;
   safety::MinimalRiskManeuver stop_;
+  safety::MinimalRiskSteering steer_;
+  double kappa_cmd_ = 0.0;  // the curvature being applied
   vil::control::LongitudinalController longitudinal_;
   vil::control::LateralController lateral_;
   std::unique_ptr<vil::node::CanChannel> channel_;

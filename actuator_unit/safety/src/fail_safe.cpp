@@ -159,11 +159,11 @@ const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
   return status_;
 }
 
-double MinimalRiskManeuver::step(double dt_s, double speed_mps) {
+double MinimalRiskManeuver::step(double dt_s, double speed_mps, double offset_m) {
+  const double decel = std::fabs(offset_m) > limits_.off_centre_m ? limits_.off_centre_decel_mps2 : limits_.decel_mps2;
   // Near standstill, ease off so the stop itself stays within the jerk bound.
-  const double target = speed_mps > 0.05
-                            ? std::max(-limits_.decel_mps2, -std::sqrt(2.0 * limits_.jerk_mps3 * speed_mps))
-                            : -limits_.hold_decel_mps2;
+  const double target =
+      speed_mps > 0.05 ? std::max(-decel, -std::sqrt(2.0 * limits_.jerk_mps3 * speed_mps)) : -limits_.hold_decel_mps2;
   return ramp_to(target, dt_s);
 }
 
@@ -180,6 +180,18 @@ double MinimalRiskManeuver::ramp_to(double target_mps2, double dt_s) {
   const double max_step = limits_.jerk_mps3 * dt_s;
   accel_mps2_ += std::clamp(target_mps2 - accel_mps2_, -max_step, max_step);
   return accel_mps2_;
+}
+
+double MinimalRiskSteering::step(double dt_s, double speed_mps, double yaw_rate_radps) {
+  place_.heading_error_rad += (yaw_rate_radps - speed_mps * place_.road_curvature_1pm) * dt_s;
+  place_.offset_m += speed_mps * std::sin(place_.heading_error_rad) * dt_s;
+  const double length_m = std::max(limits_.correction_min_length_m, speed_mps * limits_.correction_time_s);
+  const double k_offset = 1.0 / (length_m * length_m);
+  const double k_heading = 2.0 / length_m;
+  const double wanted = place_.road_curvature_1pm - k_offset * place_.offset_m - k_heading * place_.heading_error_rad;
+  const double bound =
+      std::min(limits_.curvature_abs_max_1pm, limits_.lateral_accel_max_mps2 / std::max(speed_mps * speed_mps, 1e-3));
+  return std::clamp(wanted, -bound, bound);
 }
 
 const char* to_string(SafetyState s) {

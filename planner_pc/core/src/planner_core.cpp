@@ -156,6 +156,14 @@ double rear_vehicle_speed_cap_mps(const PlannerInputs& in, const ObservedVehicle
   return std::min(speed_limit_mps, std::max(rear.speed_mps, leader_speed_mps.value_or(speed_limit_mps)));
 }
 
+StopLanePlace stop_lane_place(const EgoObservation& ego, const RoadGeometry& road, double lookahead_s) {
+  const double w = road.lane_width_m;
+  const double ahead_m = ego.e_y_m + ego.speed_mps * std::sin(ego.e_psi_rad) * lookahead_s;
+  const int step = ahead_m > 0.5 * w ? 1 : ahead_m < -0.5 * w ? -1 : 0;
+  const int lane = std::clamp(ego.lane_index + step, 0, road.lane_count - 1);
+  return {lane, ego.e_y_m + (ego.lane_index - lane) * w, ego.e_psi_rad};
+}
+
 PlannerCore::PlannerCore(const PlannerCoreParams& params) : params_(params), lane_keeping_(params.nlp) {}
 
 std::optional<ObservedSignal> PlannerCore::next_signal(const PlannerInputs& in) const {

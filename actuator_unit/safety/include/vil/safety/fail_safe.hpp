@@ -69,12 +69,21 @@ struct SafetyLimits {
   std::int64_t speed_disagreement_window_ns = 100'000'000;
 };
 
+// Where the car is in the lane a minimal-risk stop keeps it in, as the
+// planner last gave it with an accepted command.
+struct LanePlace {
+  double offset_m = 0.0;           // lateral, from the lane's centre (left positive)
+  double heading_error_rad = 0.0;  // against the lane's direction
+  double road_curvature_1pm = 0.0;
+};
+
 // A command that arrived in this step (already the newest one).
 struct CommandSample {
   double accel_mps2 = 0.0;
   double curvature_1pm = 0.0;
   std::int64_t source_stamp_ns = 0;
   std::int64_t receive_ns = 0;
+  LanePlace stop_lane;
 };
 
 struct SafetyInputs {
@@ -172,6 +181,11 @@ struct StopProfileLimits {
   double decel_mps2 = 3.0;       // deceleration reached and held
   double jerk_mps3 = 5.0;        // |da/dt| bound
   double hold_decel_mps2 = 1.0;  // standstill hold of the closed-loop stop
+  // While the car is farther than off_centre_m from its lane's centre, the
+  // stop brakes at no more than this, leaving the steering the distance it
+  // needs (from 5 m/s at 3 m/s^2 the stop is 6 m long).
+  double off_centre_decel_mps2 = 1.5;
+  double off_centre_m = 0.5;
 };
 
 // Without trusted sensor frames (CAN silent, corrupt or stuck) the stop runs
@@ -181,8 +195,9 @@ class MinimalRiskManeuver {
  public:
   explicit MinimalRiskManeuver(const StopProfileLimits& limits) : limits_(limits) {}
   void start(double current_accel_mps2) { accel_mps2_ = current_accel_mps2; }
-  // Acceleration command for the next dt at the given (measured) speed.
-  double step(double dt_s, double speed_mps);
+  // Acceleration command for the next dt at the given (measured) speed,
+  // `offset_m` from the lane's centre.
+  double step(double dt_s, double speed_mps, double offset_m);
   // The last trusted speed, while the sensors are trusted.
   void track(double speed_mps) { speed_estimate_mps_ = speed_mps; }
   // Acceleration command for the next dt on the speed estimate.
@@ -195,6 +210,32 @@ class MinimalRiskManeuver {
   StopProfileLimits limits_;
   double accel_mps2_ = 0.0;
   double speed_estimate_mps_ = 0.0;
+};
+
+struct LaneHoldLimits {
+  // An offset is corrected critically damped with this time constant (the
+  // stop is short: 2.3 s from 5 m/s), over no less than the distance below.
+  double correction_time_s = 0.6;
+  double correction_min_length_m = 1.0;
+  double lateral_accel_max_mps2 = 3.0;  // the paper's lateral bound of the lane change
+  double curvature_abs_max_1pm = 0.2;
+};
+
+// The steering of the minimal-risk stop: it dead-reckons the car's place in
+// the lane from that starting place with the vehicle's own speed and yaw
+// rate, and steers it back to the lane's centre, within the lateral
+// acceleration bound.
+class MinimalRiskSteering {
+ public:
+  explicit MinimalRiskSteering(const LaneHoldLimits& limits) : limits_(limits) {}
+  void start(const LanePlace& place) { place_ = place; }
+  // The curvature to command for the next dt, after moving the place on by the last dt.
+  double step(double dt_s, double speed_mps, double yaw_rate_radps);
+  const LanePlace& place() const { return place_; }
+
+ private:
+  LaneHoldLimits limits_;
+  LanePlace place_;
 };
 
 const char* to_string(SafetyState s);

@@ -71,6 +71,15 @@ struct PlanPoint2 {
   double t_s, s_m, e_y_m, heading_rad, curvature_1pm, speed_mps, accel_mps2;
 };
 
+// The car's place in the lane a minimal-risk stop should keep it in: the
+// lane its centre will be in `lookahead_s` on along its present heading
+// (an adjacent one only if the road has it).
+struct StopLanePlace {
+  int lane_index = 0;
+  double offset_m = 0.0, heading_rad = 0.0;
+};
+StopLanePlace stop_lane_place(const EgoObservation& ego, const RoadGeometry& road, double lookahead_s);
+
 struct PlannerOutput {
   LaneDecision decision;
   PlannerUsed planner = PlannerUsed::kNone;
