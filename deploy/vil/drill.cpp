@@ -156,7 +156,6 @@ class CanLinkInjector {
 struct LiveView {
   std::string actuator_state;
   double speed_mps = 0.0;
-  double lane_offset_m = 0.0;
   bool light_available = false;
 };
 
@@ -252,9 +251,7 @@ class DrillRun {
       extra.insert(extra.begin(), common.begin(), common.end());
       return extra;
     };
-    const std::string scenario = !spec_.scenario.empty() ? spec_.scenario
-                                 : spec_.spat_feed       ? "scenarios/short_actual.yaml"
-                                                         : "scenarios/short.yaml";
+    const std::string scenario = spec_.spat_feed ? "scenarios/short_actual.yaml" : "scenarios/short.yaml";
     std::vector<std::string> planner = {};
     if (spec_.injection == Injection::kDdsLoss) planner = {"--dds-drop-percent", std::to_string(spec_.magnitude)};
     for (auto s :
@@ -307,10 +304,8 @@ class DrillRun {
     status.value().on_message([this](const msg::ActuatorStatus& s, const dds::SampleMeta&) {
       view_.actuator_state = actuator_state_name(s.state());
     });
-    loc.value().on_message([this](const msg::Localization& l, const dds::SampleMeta&) {
-      view_.speed_mps = l.speed_mps();
-      view_.lane_offset_m = l.e_y_m();
-    });
+    loc.value().on_message(
+        [this](const msg::Localization& l, const dds::SampleMeta&) { view_.speed_mps = l.speed_mps(); });
     spat.value().on_message([this](const msg::Spat& s, const dds::SampleMeta&) {
       for (const auto& g : s.signals()) {
         if (g.intersection_id() == "I1" && g.signal_group() == 1) view_.light_available = g.available();
@@ -337,14 +332,7 @@ class DrillRun {
            (!spec_.spat_feed || view_.light_available);
   }
 
-  // Steady, and far enough from the lane's centre: a lane change under way.
-  bool off_centre_now() const { return steady_now() && std::fabs(view_.lane_offset_m) >= spec_.inject_off_centre_m; }
-
   bool wait_steady() {
-    if (spec_.inject_off_centre_m > 0.0) {
-      spin(kSteadyTimeoutS, [&] { return off_centre_now(); });
-      return off_centre_now();
-    }
     std::int64_t since = -1;
     bool steady = false;
     spin(kSteadyTimeoutS, [&] {

@@ -38,9 +38,6 @@ struct DrillSpec {
   double observe_s = 9.0;  // after the fault
   DrillExpectation expect;
   double stamp_age_s = 0.0;  // kRogueCommand: the commands are stamped this long ago (< 0: ahead)
-  std::string scenario{};    // under deploy/ ("": the short scenario)
-  // > 0: the fault comes once the car is this far from its lane's centre (in a lane change).
-  double inject_off_centre_m = 0.0;
 };
 
 const std::vector<DrillSpec>& drill_catalogue();
