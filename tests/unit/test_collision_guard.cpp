@@ -104,3 +104,51 @@ TEST(CollisionGuard, StopsOutsideTheTwinsCollisionThresholdBehindAHardBrakingLea
   former.leader_braking_mps2 = 1e9;
   EXPECT_LT(standstill_gap_behind_braking_leader(former, &peak), 2.5);
 }
+
+namespace {
+
+// A plan that moves the ego's centre from e_y_from to e_y_to (about
+// lane_index's centre) in `change_s`, then keeps it there, over 5 s.
+std::vector<PlanPoint2> lateral_plan(double e_y_from, double e_y_to, double change_s, double speed_mps) {
+  std::vector<PlanPoint2> plan;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 0.1 * k;
+    const double share = std::min(t / change_s, 1.0);
+    plan.push_back(PlanPoint2{t, speed_mps * t, e_y_from + (e_y_to - e_y_from) * share, 0.0, 0.0, speed_mps, 0.0});
+  }
+  return plan;
+}
+
+}  // namespace
+
+TEST(CollisionGuard, ACarStandingInTheLaneAChangeLeavesDoesNotBrakeTheEgo) {
+  const CollisionGuardParams p;
+  // Lane planner, demand 0.6, seed 3 at t = 590 s: 0.43 m right of lane 1's centre on the way to lane 0, 9.1 m/s,
+  // a left-turner standing 19.6 m ahead in lane 1. Braking for it (3.4 m/s2) made the car behind in lane 0 hit
+  // the ego; by the time the ego reaches it, its plan has it in lane 0.
+  const auto ego = ego_at(0, 9.1, 1, -0.43);
+  const std::vector<ObservedVehicle> turner = {ObservedVehicle{1, 19.6, 0.0, 0.0, 4.6, 1.8}};
+  EXPECT_TRUE(guard_acceleration(p, ego, turner, 0.0).intervened);
+  const auto plan = lateral_plan(-0.43, -p.lane_width_m, 1.5, 9.1);
+  EXPECT_FALSE(guard_acceleration(p, ego, turner, 0.0, GuardLateralPlan{&plan, 1, 0.0}).intervened);
+}
+
+TEST(CollisionGuard, ACarStandingInTheLaneAChangeEntersBrakesTheEgo) {
+  const CollisionGuardParams p;
+  const auto ego = ego_at(0, 10, 0, 0.0);
+  const std::vector<ObservedVehicle> ahead_in_target = {ObservedVehicle{1, 16.0, 0.0, 0.0, 4.6, 1.8}};
+  EXPECT_FALSE(guard_acceleration(p, ego, ahead_in_target, 0.0).intervened);
+  const auto plan = lateral_plan(0.0, p.lane_width_m, 1.0, 10.0);
+  const auto d = guard_acceleration(p, ego, ahead_in_target, 0.0, GuardLateralPlan{&plan, 0, 0.0});
+  EXPECT_TRUE(d.intervened);
+  EXPECT_LT(d.accel_mps2, -3.0);
+}
+
+TEST(CollisionGuard, TheEgoIsPredictedToKeepItsOffsetFromThePlan) {
+  const CollisionGuardParams p;
+  // The plan keeps lane 0's centre, the ego has drifted 1.6 m left of it: the car ahead in lane 1 counts.
+  const auto ego = ego_at(0, 4, 0, 1.6);
+  const std::vector<ObservedVehicle> next_lane = {ObservedVehicle{1, 7.0, 0.0, 0.0, 4.6, 1.8}};
+  const auto plan = lateral_plan(0.0, 0.0, 1.0, 4.0);
+  EXPECT_TRUE(guard_acceleration(p, ego, next_lane, 0.0, GuardLateralPlan{&plan, 0, 2.0}).intervened);
+}

@@ -270,7 +270,8 @@ class PlannerNode {
     state.e_y_m = (inputs_.ego.lane_index - plan_lane_) * w + inputs_.ego.e_y_m - here.e_y_m;
     state.e_psi_rad = inputs_.ego.e_psi_rad - here.heading_rad;
     const auto cmd = mpc_.step(state, ref);
-    const auto guarded = vp::guard_acceleration(guard_, inputs_.ego, inputs_.vehicles, cmd.accel_mps2);
+    const auto guarded = vp::guard_acceleration(guard_, inputs_.ego, inputs_.vehicles, cmd.accel_mps2,
+                                                vp::GuardLateralPlan{&plan_, plan_lane_, elapsed});
     guard_interventions_ += guarded.intervened ? 1 : 0;
     inputs_.ego.curvature_1pm = cmd.curvature_1pm;
     command_.accel_mps2(guarded.accel_mps2);

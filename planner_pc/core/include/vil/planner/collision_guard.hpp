@@ -13,6 +13,11 @@ namespace vil::planner {
 // still stops the ego `margin_m` behind it, up to `max_decel_mps2`. A
 // braking leader is predicted to keep its deceleration until it stands. It
 // only ever lowers the commanded acceleration.
+//
+// A vehicle counts when it overlaps the ego laterally at the time the ego
+// would reach it, on the ego's plan: a car standing in the lane a lane
+// change is leaving does not brake the ego that will be out of it by then,
+// and a car in the lane it is entering does.
 struct CollisionGuardParams {
   // Bumper gap left at standstill: above the twin's collision threshold
   // (SUMO registers a collision below the follower's minGap, 2.5 m).
@@ -25,12 +30,22 @@ struct CollisionGuardParams {
   double lane_width_m = 3.5;
 };
 
+// The ego's plan across the road, read from `elapsed_s` on: points' e_y
+// about `lane_index`'s centre. The ego is predicted to keep its present
+// offset from the plan. Without points, its present place is used.
+struct GuardLateralPlan {
+  const std::vector<PlanPoint2>* points = nullptr;
+  int lane_index = 0;
+  double elapsed_s = 0.0;
+};
+
 struct GuardDecision {
   double accel_mps2 = 0.0;
   bool intervened = false;
 };
 
 GuardDecision guard_acceleration(const CollisionGuardParams& p, const EgoObservation& ego,
-                                 const std::vector<ObservedVehicle>& vehicles, double planned_accel_mps2);
+                                 const std::vector<ObservedVehicle>& vehicles, double planned_accel_mps2,
+                                 const GuardLateralPlan& plan = {});
 
 }  // namespace vil::planner
