@@ -193,7 +193,7 @@ set_tests_properties(mutation_safety_core PROPERTIES LABELS mutation RUN_SERIAL 
 set(VIL_DRILLS planner_kill planner_stop reset_without_engage twin_kill can_silence_commands can_silence_sensors can_frozen_counter
                can_bad_checksum can_spaced_corruption can_counter_error_then_silence can_wrong_length can_delay_sensors_20ms can_delay_sensors_200ms
                can_stuck_vehicle_speed dds_loss_30 rogue_nan_command rogue_out_of_range_command
-               rogue_stale_command rogue_future_command j2735_malformed_burst stale_spat rsu_clock_jump planner_partition)
+               rogue_stale_command rogue_future_command rogue_plausible_command j2735_malformed_burst stale_spat rsu_clock_jump planner_partition)
 foreach(drill ${VIL_DRILLS})
   add_test(NAME drill_${drill} COMMAND vil drill ${drill} --dir ${PROJECT_BINARY_DIR}/drills)
   set_tests_properties(drill_${drill} PROPERTIES LABELS drill RUN_SERIAL TRUE TIMEOUT 180)

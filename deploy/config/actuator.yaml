@@ -37,6 +37,19 @@ actuator:
     min_ok_invalid: 2         # back to VALID (INIT and READY only: FAILSAFE latches) on two good frames
     max_error_invalid: 0      # and once the errors have left the window
     max_delta_counter: 2      # the frame after a corrupt one may skip one counter value: the loss is already counted
+  # The control command's end-to-end check, on the newest command of each loop step: stamped within
+  # stale_stamp_s and future_stamp_s of the unit's clock and after the last accepted one, from the
+  # topic table's writer (vil-planner), its sequence number 1 to max_delta_sequence past the last
+  # accepted one's. A refused command is never applied.
+  command_e2e:
+    window_s: 0.01            # one step: a refused command is a fault at once, the next good one clears it (INIT, READY)
+    min_ok_init: 1            # one good command starts the check: the heartbeat, the timeout and the engage watch the rest
+    max_error_init: 0
+    min_ok_valid: 0           # the steps between commands (20 Hz against 100 Hz) have none: silence is the timeout's
+    max_error_valid: 0        # none tolerated: over a reliable DDS link a wrong command is a sender's or an attacker's
+    min_ok_invalid: 1
+    max_error_invalid: 0
+    max_delta_sequence: 4     # the commands the planner sends within command_timeout_s at 20 Hz: more lost, the timeout fires
   accel_min_mps2: -8.0
   accel_max_mps2: 4.0
   curvature_abs_max_1pm: 0.2

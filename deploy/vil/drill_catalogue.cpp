@@ -140,6 +140,15 @@ std::vector<DrillSpec> make_catalogue() {
   future.expect.reasons = {"command stamped in the future"};
   future.stamp_age_s = -1.0;
   c.push_back(future);
+  auto foreign = rogue_stale;
+  foreign.name = "rogue_plausible_command";
+  foreign.fault = "a rogue participant publishes plausible, freshly stamped commands";
+  foreign.response =
+      "FAILSAFE on the first command whose writer is not the topic table's (vil-planner), never applied; "
+      "minimal-risk stop";
+  foreign.expect.reasons = {"command from an unexpected source"};
+  foreign.stamp_age_s = 0.0;
+  c.push_back(foreign);
   auto burst = stays_engaged();
   burst.spat_stays_available = true;
   burst.min_rejected_packets = 500;

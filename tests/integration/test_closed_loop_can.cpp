@@ -71,9 +71,10 @@ TEST(ClosedLoopCan, ActuatorEngagesAndDrivesTheVirtualVehicleWithoutFailsafe) {
                   .ok());
   EXPECT_TRUE(engaged);
   EXPECT_FALSE(failsafe);
-  // Every CAN message's end-to-end check on actuator/status, VALID while engaged, no error on a clean link.
-  EXPECT_EQ(valid_while_engaged,
-            (std::set<std::string>{"WHEEL_SPEEDS", "VEHICLE_DYNAMICS", "STEER_DRIVER", "POWERTRAIN_ENERGY"}));
+  // Every CAN message's end-to-end check and the command's on actuator/status, VALID while engaged, no error on a
+  // clean link.
+  EXPECT_EQ(valid_while_engaged, (std::set<std::string>{"WHEEL_SPEEDS", "VEHICLE_DYNAMICS", "STEER_DRIVER",
+                                                        "POWERTRAIN_ENERGY", "control/command"}));
   EXPECT_EQ(e2e_errors, 0u);
   // 100 Hz vehicle state and 10 Hz energy from CAN, for 20 s.
   EXPECT_GE(count["vehicle/state"], 1990u);

@@ -21,14 +21,15 @@ constexpr auto kDynamics = static_cast<std::size_t>(CanMessage::kVehicleDynamics
 // Drives a FailSafe with healthy streams and lets a test inject one trigger.
 class Harness {
  public:
-  explicit Harness(AutoEngage auto_engage = AutoEngage::kNever) : fs_(SafetyLimits{}, auto_engage) {}
+  explicit Harness(AutoEngage auto_engage = AutoEngage::kNever, const SafetyLimits& limits = {})
+      : fs_(limits, auto_engage) {}
 
   SafetyInputs healthy() {
     now_ += 10 * kMs;
     stamp_ += 10 * kMs;
     SafetyInputs in;
     in.now_ns = now_;
-    in.command = CommandSample{0.5, 0.0, stamp_, now_, {}};
+    in.command = CommandSample{0.5, 0.0, stamp_, now_, {}, ++sequence_, true};
     in.last_heartbeat_ns = now_ - 100 * kMs;
     for (auto& r : in.frames) r = FrameReceipt{1, 0, 0, now_ - 5 * kMs};
     in.vehicle_speed_mps = 0.0;
@@ -44,6 +45,8 @@ class Harness {
     now_ += ns;
     stamp_ += ns;
   }
+  // The command's sender starts again (its sequence numbers from 1).
+  void restart_sender() { sequence_ = 0; }
   SafetyState state() const { return fs_.status().state; }
   std::int64_t accepted_stamp() const { return accepted_stamp_; }
   FailSafe& machine() { return fs_; }
@@ -74,6 +77,7 @@ class Harness {
   std::int64_t now_ = 1'000 * kMs;
   std::int64_t stamp_ = 1'000 * kMs;
   std::int64_t accepted_stamp_ = -1;
+  std::uint64_t sequence_ = 0;
 };
 
 enum class Trigger {
@@ -84,6 +88,8 @@ enum class Trigger {
   kStale,
   kFuture,
   kNonMonotonic,
+  kUnexpectedSource,
+  kBadSequence,
   kNonFinite,
   kOutOfEnvelope,
   kCanTimeout,
@@ -96,9 +102,10 @@ enum class Trigger {
 };
 const Trigger kAllTriggers[] = {
     Trigger::kHealthy,       Trigger::kCommandTimeout, Trigger::kDeadlineMissed, Trigger::kHeartbeatLost,
-    Trigger::kStale,         Trigger::kFuture,         Trigger::kNonMonotonic,   Trigger::kNonFinite,
-    Trigger::kOutOfEnvelope, Trigger::kCanTimeout,     Trigger::kCanBadCounter,  Trigger::kCanBadChecksum,
-    Trigger::kActuatorFault, Trigger::kDriverBrake,    Trigger::kEngage,         Trigger::kReset};
+    Trigger::kStale,         Trigger::kFuture,         Trigger::kNonMonotonic,   Trigger::kUnexpectedSource,
+    Trigger::kBadSequence,   Trigger::kNonFinite,      Trigger::kOutOfEnvelope,  Trigger::kCanTimeout,
+    Trigger::kCanBadCounter, Trigger::kCanBadChecksum, Trigger::kActuatorFault,  Trigger::kDriverBrake,
+    Trigger::kEngage,        Trigger::kReset};
 
 // No good VEHICLE_DYNAMICS frame in this step.
 void drop_dynamics(SafetyInputs& in) {
@@ -115,6 +122,8 @@ void apply(Trigger t, SafetyInputs& in, std::int64_t previous_stamp) {
     case Trigger::kStale: in.command->source_stamp_ns = in.now_ns - 400 * kMs; break;
     case Trigger::kFuture: in.command->source_stamp_ns = in.now_ns + 200 * kMs; break;
     case Trigger::kNonMonotonic: in.command->source_stamp_ns = previous_stamp; break;
+    case Trigger::kUnexpectedSource: in.command->from_planner_source = false; break;
+    case Trigger::kBadSequence: in.command->sequence += SafetyLimits{}.command_max_delta_sequence; break;
     case Trigger::kNonFinite: in.command->accel_mps2 = std::numeric_limits<double>::quiet_NaN(); break;
     case Trigger::kOutOfEnvelope: in.command->accel_mps2 = 10.0; break;
     case Trigger::kCanTimeout: drop_dynamics(in); break;
@@ -193,7 +202,7 @@ TEST(FailSafe, EveryTriggerInEveryStateLeadsToTheExpectedState) {
       ++cases;
     }
   }
-  EXPECT_EQ(cases, 6 * 16);
+  EXPECT_EQ(cases, 6 * 18);
 }
 
 TEST(FailSafe, EachFaultIsReportedWithItsOwnReason) {
@@ -203,6 +212,8 @@ TEST(FailSafe, EachFaultIsReportedWithItsOwnReason) {
                                              {Trigger::kStale, Reason::kStaleTimestamp},
                                              {Trigger::kFuture, Reason::kFutureTimestamp},
                                              {Trigger::kNonMonotonic, Reason::kNonMonotonicTimestamp},
+                                             {Trigger::kUnexpectedSource, Reason::kCommandUnexpectedSource},
+                                             {Trigger::kBadSequence, Reason::kCommandBadSequence},
                                              {Trigger::kNonFinite, Reason::kNonFiniteCommand},
                                              {Trigger::kOutOfEnvelope, Reason::kCommandOutOfEnvelope},
                                              {Trigger::kCanTimeout, Reason::kCanReceiveTimeout},
@@ -233,6 +244,8 @@ const Outcome kPrecedence[] = {
     {Trigger::kStale, SafetyState::kFailsafe, Reason::kStaleTimestamp},
     {Trigger::kFuture, SafetyState::kFailsafe, Reason::kFutureTimestamp},
     {Trigger::kNonMonotonic, SafetyState::kFailsafe, Reason::kNonMonotonicTimestamp},
+    {Trigger::kUnexpectedSource, SafetyState::kFailsafe, Reason::kCommandUnexpectedSource},
+    {Trigger::kBadSequence, SafetyState::kFailsafe, Reason::kCommandBadSequence},
     {Trigger::kDeadlineMissed, SafetyState::kFailsafe, Reason::kDeadlineMissed},
     {Trigger::kCommandTimeout, SafetyState::kFailsafe, Reason::kCommandTimeout},
     {Trigger::kHeartbeatLost, SafetyState::kFailsafe, Reason::kPlannerHeartbeatLost},
@@ -250,8 +263,8 @@ bool exclusive(Trigger a, Trigger b) {
   };
   const auto stamp = {Trigger::kStale, Trigger::kFuture, Trigger::kNonMonotonic};
   const auto accel = {Trigger::kNonFinite, Trigger::kOutOfEnvelope};
-  const auto content = {Trigger::kStale, Trigger::kFuture, Trigger::kNonMonotonic, Trigger::kNonFinite,
-                        Trigger::kOutOfEnvelope};
+  const auto content = {Trigger::kStale,       Trigger::kFuture,    Trigger::kNonMonotonic, Trigger::kUnexpectedSource,
+                        Trigger::kBadSequence, Trigger::kNonFinite, Trigger::kOutOfEnvelope};
   if (in(a, stamp) && in(b, stamp)) return true;
   if (in(a, accel) && in(b, accel)) return true;
   return (a == Trigger::kCommandTimeout && in(b, content)) || (b == Trigger::kCommandTimeout && in(a, content));
@@ -279,7 +292,7 @@ TEST(FailSafe, EveryPairOfSimultaneousFaultsEndsAsTheHigherRankedOneSays) {
       ++pairs;
     }
   }
-  EXPECT_EQ(pairs, n * (n - 1) / 2 - 3 - 1 - 5);
+  EXPECT_EQ(pairs, n * (n - 1) / 2 - 3 - 1 - 7);
 }
 
 // Random streams of the vehicle's frames (good, corrupt, bad counter, late or
@@ -442,10 +455,86 @@ TEST(FailSafe, EveryBoundOfTheEnvelopeIsAFaultAndTheBoundsThemselvesAreNot) {
         std::tuple{0.0, -lim.curvature_abs_max_1pm - 0.01, true},
         std::tuple{lim.accel_min_mps2, lim.curvature_abs_max_1pm, false},
         std::tuple{lim.accel_max_mps2, -lim.curvature_abs_max_1pm, false}}) {
-    const CommandSample c{accel, curvature, 1'000 * kMs, 1'000 * kMs, {}};
-    EXPECT_EQ(check_command(c, 1'000 * kMs, lim, -1), fault ? Reason::kCommandOutOfEnvelope : Reason::kNone)
+    const CommandSample c{accel, curvature, 1'000 * kMs, 1'000 * kMs, {}, 1, true};
+    EXPECT_EQ(check_command(c, lim), fault ? Reason::kCommandOutOfEnvelope : Reason::kNone)
         << "accel " << accel << " curvature " << curvature;
   }
+}
+
+TEST(FailSafe, TheCommandSequenceAdvancesByOneUpToTheLargestStep) {
+  const SafetyLimits lim;
+  const CommandHistory last{1'000 * kMs, 10};
+  const auto check = [&](std::uint64_t sequence, const CommandHistory& history) {
+    const CommandSample c{0.0, 0.0, 1'010 * kMs, 1'010 * kMs, {}, sequence, true};
+    return check_command_e2e(c, 1'010 * kMs, lim, history);
+  };
+  EXPECT_EQ(check(11, last), Reason::kNone);
+  EXPECT_EQ(check(10 + lim.command_max_delta_sequence, last), Reason::kNone);
+  EXPECT_EQ(check(11 + lim.command_max_delta_sequence, last), Reason::kCommandBadSequence) << "more lost than that";
+  EXPECT_EQ(check(10, last), Reason::kCommandBadSequence) << "repeated";
+  EXPECT_EQ(check(3, last), Reason::kCommandBadSequence) << "a second writer, or a restarted one";
+  EXPECT_EQ(check(3, CommandHistory{}), Reason::kNone) << "the first command of a stream";
+}
+
+TEST(FailSafe, APlausibleCommandFromAnotherWriterIsNeverApplied) {
+  Harness h;
+  h.reach(SafetyState::kEngaged);
+  EXPECT_EQ(h.machine().command_check().state(), E2eState::kValid);
+  const std::int64_t before = h.accepted_stamp();
+  EXPECT_EQ(h.step(with_trigger(h, Trigger::kUnexpectedSource)), SafetyState::kFailsafe);
+  EXPECT_FALSE(h.machine().status().command_accepted);
+  EXPECT_EQ(h.accepted_stamp(), before);
+  EXPECT_EQ(h.machine().command_check().state(), E2eState::kInvalid);
+  EXPECT_EQ(h.machine().command_check().errors_total(), 1U);
+}
+
+TEST(FailSafe, AResetStartsANewCommandStreamForARestartedPlanner) {
+  Harness h;
+  h.reach(SafetyState::kFailsafe);
+  h.restart_sender();  // its first commands are behind the last one accepted (4 steps of reach())
+  h.step(h.healthy());
+  EXPECT_EQ(h.machine().status().reason, Reason::kPlannerHeartbeatLost) << "latched: the first fault stays";
+  EXPECT_EQ(h.machine().command_check().state(), E2eState::kInvalid) << "sequence numbers from 1 again";
+  EXPECT_EQ(h.step(with_trigger(h, Trigger::kReset)), SafetyState::kInit);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kReady) << to_string(h.machine().status().reason);
+  EXPECT_TRUE(h.machine().status().command_accepted);
+}
+
+TEST(FailSafe, WithAToleranceAWrongCommandIsDegradedAndTheLastGoodOneHeld) {
+  SafetyLimits limits;
+  limits.command_e2e = E2eLimits{300, 1, 0, 0, 1, 1, 0};
+  Harness h(AutoEngage::kNever, limits);
+  h.reach(SafetyState::kEngaged);
+  const std::int64_t before = h.accepted_stamp();
+  EXPECT_EQ(h.step(with_trigger(h, Trigger::kStale)), SafetyState::kDegraded);
+  EXPECT_EQ(h.machine().status().reason, Reason::kCommandErrorTolerated);
+  EXPECT_TRUE(h.machine().has_authority());
+  EXPECT_EQ(h.accepted_stamp(), before);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kDegraded) << "the error is still in the window";
+  EXPECT_EQ(h.step(with_trigger(h, Trigger::kStale)), SafetyState::kFailsafe);
+  EXPECT_EQ(h.machine().status().reason, Reason::kStaleTimestamp);
+}
+
+TEST(FailSafe, BeforeTheFirstCommandItsCheckHasNoDataAndTheTimeoutKeepsTheUnitInInit) {
+  Harness h;
+  for (int i = 0; i < 3; ++i) {
+    auto in = h.healthy();
+    in.command.reset();
+    EXPECT_EQ(h.step(in), SafetyState::kInit);
+  }
+  EXPECT_EQ(h.machine().command_check().state(), E2eState::kNoData);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kReady) << "the first good command";
+  EXPECT_EQ(h.machine().command_check().state(), E2eState::kValid);
+}
+
+TEST(FailSafe, WithThreeGoodCommandsToStartTheFirstTwoKeepTheUnitOutOfReady) {
+  SafetyLimits limits;
+  limits.command_e2e = E2eLimits{300, 3, 0, 0, 0, 1, 0};
+  Harness h(AutoEngage::kNever, limits);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kInit);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kInit) << "CAN checks valid, the command's not yet";
+  EXPECT_EQ(h.machine().command_check().state(), E2eState::kInit);
+  EXPECT_EQ(h.step(h.healthy()), SafetyState::kReady);
 }
 
 TEST(FailSafe, TheSensorsAreTrustedOnlyWithinTheReceiveTimeout) {

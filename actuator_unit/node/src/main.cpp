@@ -48,8 +48,8 @@ struct ActuatorConfig {
 };
 
 // The window in seconds, the counts in checks (one per loop step).
-void read_e2e_limits(vil::config::ConfigReader r, double loop_rate_hz, safety::SafetyLimits& limits) {
-  auto& e = limits.can_e2e;
+safety::E2eLimits read_e2e_limits(vil::config::ConfigReader& r, double loop_rate_hz) {
+  safety::E2eLimits e;
   const double window_s = r.number("window_s", 0.01, 60.0);
   e.window = static_cast<int>(std::lround(window_s * loop_rate_hz));
   const auto count = [&](const char* key) { return static_cast<int>(r.integer(key, 0, safety::kE2eMaxWindow)); };
@@ -59,10 +59,20 @@ void read_e2e_limits(vil::config::ConfigReader r, double loop_rate_hz, safety::S
   e.max_error_valid = count("max_error_valid");
   e.min_ok_invalid = count("min_ok_invalid");
   e.max_error_invalid = count("max_error_invalid");
-  limits.can_max_delta_counter = static_cast<int>(r.integer("max_delta_counter", 1, 15));
   if (const auto error = safety::e2e_limits_error(e)) {
     r.refuse("window_s", "at loop_rate_hz " + std::to_string(loop_rate_hz) + ": " + *error);
   }
+  return e;
+}
+
+void read_can_e2e(vil::config::ConfigReader r, double loop_rate_hz, safety::SafetyLimits& limits) {
+  limits.can_e2e = read_e2e_limits(r, loop_rate_hz);
+  limits.can_max_delta_counter = static_cast<int>(r.integer("max_delta_counter", 1, 15));
+}
+
+void read_command_e2e(vil::config::ConfigReader r, double loop_rate_hz, safety::SafetyLimits& limits) {
+  limits.command_e2e = read_e2e_limits(r, loop_rate_hz);
+  limits.command_max_delta_sequence = static_cast<std::uint64_t>(r.integer("max_delta_sequence", 1, 1000));
 }
 
 ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
@@ -77,7 +87,8 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   c.limits.future_stamp_ns = vil::core::s_to_ns(r.number("future_stamp_s", 0.0, 5.0));
   c.limits.heartbeat_timeout_ns = vil::core::s_to_ns(r.number("heartbeat_timeout_s", 0.1, 30.0));
   c.limits.can_rx_timeout_cycles = static_cast<int>(r.integer("can_rx_timeout_cycles", 1, 100));
-  read_e2e_limits(r.section("can_e2e"), c.loop_rate_hz, c.limits);
+  read_can_e2e(r.section("can_e2e"), c.loop_rate_hz, c.limits);
+  read_command_e2e(r.section("command_e2e"), c.loop_rate_hz, c.limits);
   c.limits.accel_min_mps2 = r.number("accel_min_mps2", -15.0, 0.0);
   c.limits.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 10.0);
   c.limits.curvature_abs_max_1pm = r.number("curvature_abs_max_1pm", 0.0, 1.0);
@@ -162,7 +173,9 @@ class ActuatorNode {
                                 m.curvature_1pm(),
                                 m.header().source_stamp_ns(),
                                 meta.receive_ns,
-                                {m.stop_lane_offset_m(), m.stop_lane_heading_rad(), m.road_curvature_1pm()}};
+                                {m.stop_lane_offset_m(), m.stop_lane_heading_rad(), m.road_curvature_1pm()},
+                                m.header().sequence_number(),
+                                m.header().source() == command_writer_};
       pending_vehicle_sensor_ns_ = m.vehicle_sensor_ns();
       // How long after its sensor frame a command arrives: what actuation_offset_s must cover.
       if (m.vehicle_sensor_ns() >= 0) sensor_to_command_.record(meta.receive_ns - m.vehicle_sensor_ns());
@@ -193,12 +206,14 @@ class ActuatorNode {
     }
     status_.state(vil::msg::ACTUATOR_INIT);
     status_.reason("start");
-    status_.e2e_checks().resize(safety::kCanMessageCount);
+    status_.e2e_checks().resize(kE2eChecks);
     for (const auto m : safety::kCanMessages) {
       const auto i = static_cast<std::size_t>(m);
       status_.e2e_checks()[i].message(safety::to_string(m));
       runtime_.add_counter(std::string("e2e_errors_") + safety::to_string(m), &e2e_errors_[i]);
     }
+    status_.e2e_checks()[kCommandCheck].message(std::string(vil::dds::topic::kControlCommand));
+    runtime_.add_counter("e2e_errors_control_command", &e2e_errors_[kCommandCheck]);
     runtime_.add_histogram("sensor_to_actuation", &sensor_to_actuation_);
     runtime_.add_counter("failsafe_entries", &failsafe_entries_);
     runtime_.add_histogram("sensor_to_command", &sensor_to_command_);
@@ -298,6 +313,7 @@ class ActuatorNode {
     for (const auto m : safety::kCanMessages) {
       e2e_errors_[static_cast<std::size_t>(m)] = fail_safe_.can_check(m).errors_total();
     }
+    e2e_errors_[kCommandCheck] = fail_safe_.command_check().errors_total();
     if (st.command_accepted) {
       command_ = *in.command;
       command_vehicle_sensor_ns_ = pending_vehicle_sensor_ns_;
@@ -364,16 +380,24 @@ class ActuatorNode {
       status_.steering_angle_request_rad(angle_rad_);
       status_.last_command_age_ns(st.last_command_ns < 0 ? -1 : now_ns - st.last_command_ns);
       for (const auto m : safety::kCanMessages) {
-        const auto& check = fail_safe_.can_check(m);
-        auto& out = status_.e2e_checks()[static_cast<std::size_t>(m)];
-        out.state(to_msg(check.state()));
-        out.errors_in_window(check.error_count());
-        out.errors_total(check.errors_total());
+        fill(status_.e2e_checks()[static_cast<std::size_t>(m)], fail_safe_.can_check(m));
       }
+      fill(status_.e2e_checks()[kCommandCheck], fail_safe_.command_check());
       status_writer_->publish(status_);
     }
   }
 
+  static void fill(vil::msg::EndToEndCheck& out, const safety::E2eCheck& check) {
+    out.state(to_msg(check.state()));
+    out.errors_in_window(check.error_count());
+    out.errors_total(check.errors_total());
+  }
+
+  // The CAN messages' checks, then the control command's.
+  static constexpr std::size_t kCommandCheck = safety::kCanMessageCount;
+  static constexpr std::size_t kE2eChecks = kCommandCheck + 1;
+  // The one process the topic table lets write control/command.
+  const std::string command_writer_{vil::dds::find_topic(vil::dds::topic::kControlCommand)->writer};
   NodeRuntime& runtime_;
   ActuatorConfig config_;
   safety::FailSafe fail_safe_;
@@ -396,7 +420,7 @@ class ActuatorNode {
   std::uint8_t tx_counter_ = 0;
   std::uint64_t iteration_ = 0;
   std::uint64_t failsafe_entries_ = 0;
-  std::array<std::uint64_t, safety::kCanMessageCount> e2e_errors_{};
+  std::array<std::uint64_t, kE2eChecks> e2e_errors_{};
   vil::dds::Writer<vil::msg::ActuatorStatus>* status_writer_ = nullptr;
   vil::dds::Writer<vil::msg::VehicleState>* state_writer_ = nullptr;
   vil::dds::Writer<vil::msg::EnergyMeasurement>* energy_writer_ = nullptr;

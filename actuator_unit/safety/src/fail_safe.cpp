@@ -9,15 +9,22 @@ bool is_fault(Reason r) {
   return r != Reason::kNone && static_cast<int>(r) <= static_cast<int>(Reason::kVehicleActuatorFault);
 }
 
-Reason check_command(const CommandSample& c, std::int64_t now_ns, const SafetyLimits& lim,
-                     std::int64_t previous_stamp_ns) {
+Reason check_command(const CommandSample& c, const SafetyLimits& lim) {
   if (!std::isfinite(c.accel_mps2) || !std::isfinite(c.curvature_1pm)) return Reason::kNonFiniteCommand;
   if (c.accel_mps2 < lim.accel_min_mps2 || c.accel_mps2 > lim.accel_max_mps2 ||
       std::fabs(c.curvature_1pm) > lim.curvature_abs_max_1pm)
     return Reason::kCommandOutOfEnvelope;
+  return Reason::kNone;
+}
+
+Reason check_command_e2e(const CommandSample& c, std::int64_t now_ns, const SafetyLimits& lim,
+                         const CommandHistory& last) {
   if (now_ns - c.source_stamp_ns > lim.stale_stamp_ns) return Reason::kStaleTimestamp;
   if (c.source_stamp_ns - now_ns > lim.future_stamp_ns) return Reason::kFutureTimestamp;
-  if (previous_stamp_ns >= 0 && c.source_stamp_ns <= previous_stamp_ns) return Reason::kNonMonotonicTimestamp;
+  if (last.stamp_ns >= 0 && c.source_stamp_ns <= last.stamp_ns) return Reason::kNonMonotonicTimestamp;
+  if (!c.from_planner_source) return Reason::kCommandUnexpectedSource;
+  const bool in_step = c.sequence > last.sequence && c.sequence - last.sequence <= lim.command_max_delta_sequence;
+  if (last.stamp_ns >= 0 && !in_step) return Reason::kCommandBadSequence;
   return Reason::kNone;
 }
 
@@ -45,7 +52,6 @@ FrameCheck check_frames(const FrameReceipt& r, std::int64_t now_ns, std::int64_t
 
 Reason FailSafe::check_can_messages(const SafetyInputs& in) {
   Reason fault = Reason::kNone;
-  tolerated_error_ = Reason::kNone;
   for (const CanMessage m : kCanMessages) {
     const auto i = static_cast<std::size_t>(m);
     const FrameReceipt& r = in.frames[i];
@@ -57,7 +63,10 @@ Reason FailSafe::check_can_messages(const SafetyInputs& in) {
       // A missing message is a fault at once: its values are as old as the timeout.
       if (fault == Reason::kNone) fault = c.error;
     } else if (state == E2eState::kValid) {
-      if (tolerated_error_ == Reason::kNone && can_checks_[i].error_count() > 0) tolerated_error_ = last_error_[i];
+      if (tolerated_error_ == Reason::kNone && can_checks_[i].error_count() > 0) {
+        tolerated_error_ = last_error_[i];
+        tolerated_as_ = Reason::kCanFrameErrorTolerated;
+      }
     } else if (fault == Reason::kNone) {
       fault = state == E2eState::kInvalid ? last_error_[i] : Reason::kCanNotYetValid;
     }
@@ -85,14 +94,38 @@ Reason FailSafe::check_speed(const SafetyInputs& in) {
                                                                                     : Reason::kNone;
 }
 
-Reason FailSafe::first_fault(const SafetyInputs& in) {
-  const Reason command =
-      in.command ? check_command(*in.command, in.now_ns, limits_, previous_stamp_ns_) : Reason::kNone;
-  status_.command_accepted = in.command && command == Reason::kNone;
+Reason FailSafe::check_command_message(const SafetyInputs& in) {
+  status_.command_accepted = false;
+  if (!in.command) {
+    command_check_.update(E2eStatus::kNoNewData);
+  } else {
+    const Reason content = check_command(*in.command, limits_);
+    if (content != Reason::kNone) return content;
+    const Reason transport = check_command_e2e(*in.command, in.now_ns, limits_, accepted_);
+    if (transport != Reason::kNone) last_command_error_ = transport;
+    command_check_.update(transport == Reason::kNone ? E2eStatus::kOk : E2eStatus::kError);
+    status_.command_accepted = transport == Reason::kNone;
+  }
   if (status_.command_accepted) {
-    previous_stamp_ns_ = in.command->source_stamp_ns;
+    accepted_ = {in.command->source_stamp_ns, in.command->sequence};
     status_.last_command_ns = in.command->receive_ns;
   }
+  switch (command_check_.state()) {
+    case E2eState::kNoData: return Reason::kNone;  // the command timeout's to judge
+    case E2eState::kInit: return Reason::kCommandNotYetValid;
+    case E2eState::kInvalid: return last_command_error_;
+    case E2eState::kValid: break;
+  }
+  if (tolerated_error_ == Reason::kNone && command_check_.error_count() > 0) {
+    tolerated_error_ = last_command_error_;
+    tolerated_as_ = Reason::kCommandErrorTolerated;
+  }
+  return Reason::kNone;
+}
+
+Reason FailSafe::first_fault(const SafetyInputs& in) {
+  tolerated_error_ = Reason::kNone;
+  const Reason command = check_command_message(in);
   const Reason vehicle = in.vehicle_actuator_fault ? Reason::kVehicleActuatorFault : Reason::kNone;
   for (const Reason r : {command, check_command_stream(in, limits_, status_.last_command_ns),
                          check_planner(in, limits_), vehicle, check_can_messages(in), check_speed(in)}) {
@@ -111,7 +144,10 @@ void FailSafe::go(SafetyState next, Reason why) {
   const bool sensor_fault = why == Reason::kCanReceiveTimeout || why == Reason::kCanBadCounter ||
                             why == Reason::kCanBadChecksum || why == Reason::kSpeedImplausible;
   if (next == SafetyState::kFailsafe && sensor_fault) feedback_trusted_ = false;
-  if (why == Reason::kOperatorReset) feedback_trusted_ = true;
+  if (why == Reason::kOperatorReset) {
+    feedback_trusted_ = true;
+    accepted_ = {};  // the operator starts a new command stream: a restarted planner counts from 1
+  }
 }
 
 const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
@@ -141,7 +177,7 @@ const SafetyStatus& FailSafe::step(const SafetyInputs& in) {
         go(SafetyState::kFailsafe, fault);
       } else if (tolerated_error_ != Reason::kNone) {
         // Errors the end-to-end checks tolerate (the last good values held): authority kept.
-        go(SafetyState::kDegraded, Reason::kCanFrameErrorTolerated);
+        go(SafetyState::kDegraded, tolerated_as_);
       } else {
         go(SafetyState::kEngaged, Reason::kStreamsHealthy);
       }
@@ -215,6 +251,9 @@ const char* to_string(Reason r) {
     case Reason::kStaleTimestamp: return "stale command timestamp";
     case Reason::kFutureTimestamp: return "command stamped in the future";
     case Reason::kNonMonotonicTimestamp: return "non-monotonic command timestamp";
+    case Reason::kCommandUnexpectedSource: return "command from an unexpected source";
+    case Reason::kCommandBadSequence: return "command sequence number out of step";
+    case Reason::kCommandNotYetValid: return "control command not yet valid";
     case Reason::kNonFiniteCommand: return "NaN or infinite command";
     case Reason::kCommandOutOfEnvelope: return "command out of envelope";
     case Reason::kCanReceiveTimeout: return "CAN receive timeout";
@@ -229,6 +268,7 @@ const char* to_string(Reason r) {
     case Reason::kAutoEngage: return "first engagement, automatic (auto_engage)";
     case Reason::kOperatorReset: return "operator reset";
     case Reason::kCanFrameErrorTolerated: return "CAN frame errors within the end-to-end check's tolerance";
+    case Reason::kCommandErrorTolerated: return "control command errors within the end-to-end check's tolerance";
   }
   return "?";
 }

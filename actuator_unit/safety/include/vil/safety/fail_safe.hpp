@@ -24,6 +24,9 @@ enum class Reason {
   kStaleTimestamp,
   kFutureTimestamp,
   kNonMonotonicTimestamp,
+  kCommandUnexpectedSource,
+  kCommandBadSequence,
+  kCommandNotYetValid,
   kNonFiniteCommand,
   kCommandOutOfEnvelope,
   kCanReceiveTimeout,
@@ -38,8 +41,9 @@ enum class Reason {
   kAutoEngage,
   kOperatorReset,
   kCanFrameErrorTolerated,
+  kCommandErrorTolerated,
 };
-constexpr int kReasonCount = static_cast<int>(Reason::kCanFrameErrorTolerated) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::kCommandErrorTolerated) + 1;
 bool is_fault(Reason r);
 
 // Limits are constant data, loaded once from deploy/config/actuator.yaml
@@ -59,6 +63,10 @@ struct SafetyLimits {
   // are deploy/config/actuator.yaml's at 100 Hz, with their reasons there.
   E2eLimits can_e2e{300, 2, 0, 1, 1, 2, 0};
   int can_max_delta_counter = 2;
+  // The control command's end-to-end check, one check per loop step: the
+  // values are deploy/config/actuator.yaml's, with their reasons there.
+  E2eLimits command_e2e{1, 1, 0, 0, 0, 1, 0};
+  std::uint64_t command_max_delta_sequence = 4;
   double accel_min_mps2 = -8.0, accel_max_mps2 = 4.0;
   double curvature_abs_max_1pm = 0.2;
   double standstill_speed_mps = 0.1;
@@ -84,6 +92,14 @@ struct CommandSample {
   std::int64_t source_stamp_ns = 0;
   std::int64_t receive_ns = 0;
   LanePlace stop_lane;
+  std::uint64_t sequence = 0;       // the sender's, one more for each command it sends
+  bool from_planner_source = true;  // the sender named itself as the planner
+};
+
+// What the unit last accepted of the command stream (none: -1 and 0).
+struct CommandHistory {
+  std::int64_t stamp_ns = -1;
+  std::uint64_t sequence = 0;
 };
 
 struct SafetyInputs {
@@ -101,8 +117,13 @@ struct SafetyInputs {
 };
 
 // Each returns the fault it detects, or kNone.
-Reason check_command(const CommandSample& c, std::int64_t now_ns, const SafetyLimits& lim,
-                     std::int64_t previous_stamp_ns);
+// The command's values: finite and within the envelope.
+Reason check_command(const CommandSample& c, const SafetyLimits& lim);
+// The command as a message of the planner's stream: stamped within the
+// bounds of the unit's clock, after the last accepted one, from the planner,
+// its sequence number 1 to command_max_delta_sequence past the last one's.
+Reason check_command_e2e(const CommandSample& c, std::int64_t now_ns, const SafetyLimits& lim,
+                         const CommandHistory& last);
 Reason check_command_stream(const SafetyInputs& in, const SafetyLimits& lim, std::int64_t last_command_ns);
 Reason check_planner(const SafetyInputs& in, const SafetyLimits& lim);
 // One step's outcome of a CAN message's end-to-end check, and the fault it
@@ -137,6 +158,7 @@ class FailSafe {
   FailSafe(const SafetyLimits& limits, AutoEngage auto_engage)
       : limits_(limits),
         auto_engage_(auto_engage),
+        command_check_(limits.command_e2e),
         can_checks_{E2eCheck(limits.can_e2e), E2eCheck(limits.can_e2e), E2eCheck(limits.can_e2e),
                     E2eCheck(limits.can_e2e)} {}
   const SafetyStatus& step(const SafetyInputs& in);
@@ -153,9 +175,11 @@ class FailSafe {
   // newest good one within the receive timeout.
   bool sensors_trusted(std::int64_t now_ns) const;
   const E2eCheck& can_check(CanMessage m) const { return can_checks_[static_cast<std::size_t>(m)]; }
+  const E2eCheck& command_check() const { return command_check_; }
 
  private:
   Reason first_fault(const SafetyInputs& in);
+  Reason check_command_message(const SafetyInputs& in);
   Reason check_speed(const SafetyInputs& in);
   Reason check_can_messages(const SafetyInputs& in);
   std::int64_t timeout_ns(CanMessage m) const { return limits_.can_rx_timeout_cycles * cycle_time_ns(m); }
@@ -165,13 +189,17 @@ class FailSafe {
   const AutoEngage auto_engage_;
   bool engaged_before_ = false;
   SafetyStatus status_;
-  std::int64_t previous_stamp_ns_ = -1;
+  CommandHistory accepted_;
+  E2eCheck command_check_;
+  Reason last_command_error_ = Reason::kNone;
   std::int64_t speeds_apart_since_ns_ = -1;
   std::array<E2eCheck, kCanMessageCount> can_checks_;
   std::array<std::int64_t, kCanMessageCount> last_good_ns_{-1, -1, -1, -1};
   std::array<Reason, kCanMessageCount> last_error_{};
-  // A check VALID with errors in its window: the first such one's error.
+  // A check VALID with errors in its window: the first such one's error, and
+  // the reason DEGRADED gives for it.
   Reason tolerated_error_ = Reason::kNone;
+  Reason tolerated_as_ = Reason::kNone;
   bool feedback_trusted_ = true;
 };
 
