@@ -534,12 +534,22 @@ TEST(PlannerCore, WithNoGapInTheHorizonTheEgoSlowsTowardOneAndChangesLaneBehindT
   EXPECT_TRUE(out.lane_change_committed);
 }
 
+namespace {
+
+// The first point of a plan at least e_y_m left of its lane's centre (the plan's size if none is).
+std::size_t first_point_past(const std::vector<PlanPoint2>& plan, double e_y_m) {
+  std::size_t k = 0;
+  while (k < plan.size() && plan[k].e_y_m < e_y_m) ++k;
+  return k;
+}
+
+}  // namespace
+
 TEST(PlannerCore, ALaneChangeOverTheLineWhoseReplanFailsGoesOnIntoTheTargetLane) {
   PlannerCore core(params(Strategy::kProposed));
   const auto started = core.plan(approaching_red(95.0));
   ASSERT_EQ(started.planner, PlannerUsed::kLaneChange) << started.solver_status;
-  std::size_t over = 0;
-  while (over < started.trajectory.size() && started.trajectory[over].e_y_m < 1.2) ++over;
+  const std::size_t over = first_point_past(started.trajectory, 1.2);
   ASSERT_LT(over, 40u) << "the plan crosses within 4 s";
   auto next = approaching_red(95.0);
   next.time_s += static_cast<double>(over) * kHorizonDt_s;
@@ -613,8 +623,7 @@ TEST(PlannerCore, ALaneChangeAcrossTheLineStaysInItsTargetLaneAroundACarStopping
   PlannerCore core(params(Strategy::kProposed));
   const auto started = core.plan(approaching_red(95.0));
   ASSERT_EQ(started.planner, PlannerUsed::kLaneChange) << started.solver_status;
-  std::size_t across = 0;
-  while (across < started.trajectory.size() && started.trajectory[across].e_y_m < 2.3) ++across;
+  const std::size_t across = first_point_past(started.trajectory, 2.3);
   ASSERT_LT(across, started.trajectory.size());
   auto next = approaching_red(0.0);
   const auto& at = started.trajectory[across];
