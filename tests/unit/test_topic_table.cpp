@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "vil/dds/security_policy.hpp"
 #include "vil/dds/topics.hpp"
 
 namespace {
@@ -51,4 +52,24 @@ TEST(TopicTable, AProcessLeftOutIsNotCountedAsAWriter) {
   EXPECT_EQ(writers("clock/ack", kRun, "vil-twin"), 3) << "the time master acks nothing";
   EXPECT_EQ(writers("control/command", kRun, "vil-planner"), 0);
   EXPECT_EQ(writers("control/command", kRun, "vil-twin"), 1);
+}
+
+namespace {
+
+int occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(TopicTable, UnderDdsSecurityEveryTopicIsEncryptedAndEveryRtpsMessageSigned) {
+  const std::string g = vil::dds::governance_xml();
+  EXPECT_EQ(occurrences(g, "<topic_rule>"), 1) << g;
+  EXPECT_EQ(occurrences(g, "<topic_expression>*</topic_expression>"), 1) << "one rule, every topic: " << g;
+  EXPECT_EQ(occurrences(g, "<data_protection_kind>ENCRYPT</data_protection_kind>"), 1) << g;
+  EXPECT_EQ(occurrences(g, "<metadata_protection_kind>ENCRYPT</metadata_protection_kind>"), 1) << g;
+  EXPECT_EQ(occurrences(g, "<rtps_protection_kind>SIGN</rtps_protection_kind>"), 1) << g;
+  EXPECT_EQ(occurrences(g, "<discovery_protection_kind>ENCRYPT</discovery_protection_kind>"), 1) << g;
 }

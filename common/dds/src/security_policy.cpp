@@ -7,9 +7,6 @@
 namespace vil::dds {
 namespace {
 
-constexpr const char* kEncryptedTopics[] = {"control/command", "vehicle/*", "actuator/status", "plan/*",
-                                            "operator/request"};
-
 void topic_rule(std::ostringstream& o, const std::string& expression, const char* protection) {
   o << "        <topic_rule>\n"
     << "          <topic_expression>" << expression << "</topic_expression>\n"
@@ -44,13 +41,13 @@ std::string governance_xml() {
     << "      <enable_join_access_control>true</enable_join_access_control>\n"
     << "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
     << "      <liveliness_protection_kind>NONE</liveliness_protection_kind>\n"
-    << "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
+    << "      <rtps_protection_kind>SIGN</rtps_protection_kind>\n"
     << "      <topic_access_rules>\n";
-  for (const char* t : kEncryptedTopics) topic_rule(o, t, "ENCRYPT");
-  // Access-controlled but not payload-protected: with SIGN here, Debian's Fast
-  // DDS 2.9.1 failed to decode every remote health/heartbeat sample ("Error
-  // decoding encoded payload"), and without heartbeats nothing engages.
-  topic_rule(o, "*", "NONE");
+  // Every topic: a changed localization or SPaT sample misleads the planner
+  // as surely as a changed command. ENCRYPT rather than SIGN: with SIGN,
+  // Debian's Fast DDS 2.9.1 failed to decode every remote health/heartbeat
+  // sample ("Error decoding encoded payload").
+  topic_rule(o, "*", "ENCRYPT");
   o << "      </topic_access_rules>\n    </domain_rule>\n  </domain_access_rules>\n</dds>\n";
   return o.str();
 }
