@@ -14,6 +14,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
+  munge slurmctld slurmd slurm-client
 )
 
 SUDO=""

@@ -13,3 +13,9 @@ experiment:
   first_domain: 150         # runs take free DDS domains of first_domain .. first_domain + 79
   scenario: ""              # "" = the twin's configured scenario (config/twin.yaml)
   planner_config: ""        # "" = config/planner.yaml: the strategy weights of every run
+  executor: local           # local: the runs as child processes here | slurm: one Slurm job array (docs/cluster.md)
+  slurm:                    # --executor slurm only; the experiment folder must be on a file system every node shares
+    partition: ""           # "" = the cluster's default partition
+    time_limit: ""          # each task's sbatch --time, e.g. "00:30:00"; "" = the partition's
+    cpus_per_task: 2        # one run's twin, planner and actuator unit (docs/cluster.md: what a task needs)
+    sbatch_options: []      # passed to sbatch as they are, e.g. ["--mem=2G", "--account=vil"]

@@ -568,7 +568,8 @@ bool keep_planner_config(const ExperimentArgs& args, const std::string& dir) {
 
 namespace {
 
-std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p, int domain) {
+// A run's `vil run` arguments, its DDS domain left to whoever starts it.
+std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p) {
   std::vector<std::string> a{"run",
                              "--mode",
                              "lockstep",
@@ -583,9 +584,7 @@ std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p, 
                              "--summary",
                              p.stem + ".json",
                              "--duration-s",
-                             std::to_string(args.duration_s),
-                             "--domain",
-                             std::to_string(domain)};
+                             std::to_string(args.duration_s)};
   if (!args.scenario.empty()) a.insert(a.end(), {"--scenario", args.scenario});
   if (!args.planner_config.empty()) a.insert(a.end(), {"--planner-config", args.planner_config});
   if (p.demand_scale != 1.0) a.insert(a.end(), {"--demand-scale", demand_scale_text(p.demand_scale)});
@@ -597,8 +596,8 @@ std::vector<std::string> run_args(const ExperimentArgs& args, const RunPlan& p, 
 // refusing process's reason, instead of failing every run.
 bool configuration_valid(const ExperimentArgs& args, const RunPlan& first) {
   Supervisor sup(executable_dir());
-  std::vector<std::string> a = run_args(args, first, args.first_domain);
-  a.emplace_back("--check-config");
+  std::vector<std::string> a = run_args(args, first);
+  a.insert(a.end(), {"--domain", std::to_string(args.first_domain), "--check-config"});
   if (!sup.start({"vil", a, "", "", {}, {}})) return false;
   sup.wait_all();
   return sup.children().front().exit_code == 0;
@@ -717,12 +716,9 @@ class RunBatch {
     }
     domain_of_run_[next] = *domain;
     slot_of_run_[next] = free_slot(held_by_running(slot_of_run_, measured_), args_.jobs).value_or(0);
-    const ChildSpec spec{"vil",
-                         run_args(args_, p, *domain),
-                         p.stem + ".log",
-                         "",
-                         {},
-                         cpus_of_slot(cpus_, args_.jobs, slot_of_run_[next])};
+    std::vector<std::string> a = run_args(args_, p);
+    a.insert(a.end(), {"--domain", std::to_string(*domain)});
+    const ChildSpec spec{"vil", a, p.stem + ".log", "", {}, cpus_of_slot(cpus_, args_.jobs, slot_of_run_[next])};
     std::remove((p.stem + ".db").c_str());
     if (!sup_.start(spec)) {
       spdlog::error("experiment: cannot start run {}", p.stem);
@@ -765,10 +761,121 @@ void print_wall_time(const std::vector<RunResult>& results, std::chrono::steady_
             << " s simulated: " << fixed(simulated / std::max(wall, 1e-9), 1) << "x real time\n";
 }
 
+SlurmArray slurm_array(const ExperimentArgs& args, const std::vector<RunPlan>& plans, int domain_count) {
+  SlurmArray a;
+  a.vil = executable_dir() + "/vil";
+  a.first_domain = args.first_domain;
+  a.domain_count = domain_count;
+  a.strategies = args.strategies;
+  a.demand_scales = args.demand_scales;
+  a.runs = args.runs;
+  a.first_seed = args.first_seed;
+  for (const auto& p : plans) a.tasks.push_back({p.strategy, p.seed, p.demand_scale, p.stem, run_args(args, p)});
+  return a;
+}
+
+// The array's runs from the experiment folder: each measured from its
+// recording as a local run is, failed where its task failed or left no outcome.
+std::vector<RunResult> slurm_results(const std::string& dir, const SlurmArray& a) {
+  std::vector<RunResult> results(a.tasks.size());
+  for (std::size_t i = 0; i < a.tasks.size(); ++i) {
+    const auto& t = a.tasks[i];
+    auto& r = results[i];
+    r.plan = {t.strategy, t.seed, t.demand_scale, t.stem};
+    const auto outcome = read_task_outcome(t.stem);
+    if (!outcome) {
+      r.error = "no outcome: task " + std::to_string(i) + " did not finish (see " + dir + "/slurm/task-" +
+                std::to_string(i) + ".out)";
+      continue;
+    }
+    r.exit_code = outcome.value().exit_code;
+    r.wall_s = outcome.value().wall_s;
+    read_run(r);
+    if (r.exit_code != 0) r.error = "vil run: " + outcome.value().how + " (see " + t.stem + ".log)";
+  }
+  return results;
+}
+
+std::vector<std::size_t> unfinished_tasks(const SlurmArray& a) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < a.tasks.size(); ++i) {
+    const auto o = read_task_outcome(a.tasks[i].stem);
+    if (!o || o.value().exit_code != 0) out.push_back(i);
+  }
+  return out;
+}
+
+// The table of the array in `dir`; lists the runs to resubmit, if any, and
+// with `t0` the experiment's wall time.
+int publish_slurm_results(ExperimentArgs args, const std::string& dir, const SlurmArray& a,
+                          const std::chrono::steady_clock::time_point* t0 = nullptr) {
+  args.strategies = a.strategies;
+  args.demand_scales = a.demand_scales;
+  args.runs = a.runs;
+  args.first_seed = a.first_seed;
+  const auto results = slurm_results(dir, a);
+  print_results(results, args);
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].error.empty()) continue;
+    ++failed;
+    std::cout << "task " << i << " (" << results[i].plan.strategy << " seed " << results[i].plan.seed
+              << "): " << results[i].error << "\n";
+  }
+  if (failed > 0) {
+    std::cout << failed << " of " << results.size() << " runs failed or left no figures; resubmit them with "
+              << "vil experiment --resume " << dir << "\n";
+  }
+  if (t0 != nullptr) print_wall_time(results, *t0);
+  return publish_results(args, dir, results);
+}
+
+int run_on_slurm(const ExperimentArgs& args, const std::string& dir, const std::vector<RunPlan>& plans,
+                 int domain_count) {
+  SlurmArray a = slurm_array(args, plans, domain_count);
+  if (auto ok = write_slurm_array(dir, a); !ok) {
+    spdlog::error("experiment: {}", ok.error().message);
+    return 2;
+  }
+  std::vector<std::size_t> all(a.tasks.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (auto ok = submit_and_wait(args.slurm, dir, a, all); !ok) {
+    spdlog::error("experiment: {}", ok.error().message);
+    return 2;
+  }
+  return publish_slurm_results(args, dir, a, &t0);
+}
+
+// --collect DIR and --resume DIR.
+int collect_slurm(const ExperimentArgs& args) {
+  const bool resume = !args.resume_dir.empty();
+  const std::string dir = resume ? args.resume_dir : args.collect_dir;
+  auto array = read_slurm_array(dir);
+  if (!array) {
+    spdlog::error("experiment: {} (was the experiment run with --executor slurm --record {}?)", array.error().message,
+                  dir);
+    return 2;
+  }
+  auto& a = array.value();
+  const auto unfinished = unfinished_tasks(a);
+  if (resume && !unfinished.empty()) {
+    std::cout << "experiment: resubmitting " << unfinished.size() << " of " << a.tasks.size() << " runs\n";
+    if (auto ok = submit_and_wait(args.slurm, dir, a, unfinished); !ok) {
+      spdlog::error("experiment: {}", ok.error().message);
+      return 2;
+    }
+  }
+  return publish_slurm_results(args, dir, a);
+}
+
 }  // namespace
 
 int cmd_experiment(const ExperimentArgs& args) {
-  const std::string dir = args.dir.empty() ? default_dir() : args.dir;
+  if (!args.collect_dir.empty() || !args.resume_dir.empty()) return collect_slurm(args);
+  std::string dir = args.dir.empty() ? default_dir() : args.dir;
+  // Every task of a Slurm array finds the folder by this path, on its own node.
+  if (args.executor == "slurm") dir = std::filesystem::absolute(dir).lexically_normal().string();
   std::error_code made;
   std::filesystem::create_directories(dir, made);
   if (made) {
@@ -792,6 +899,7 @@ int cmd_experiment(const ExperimentArgs& args) {
     return 2;
   }
   if (!keep_planner_config(args, dir)) return 2;
+  if (args.executor == "slurm") return run_on_slurm(args, dir, plans, domain_count);
   std::cout << "experiment: " << plans.size() << " runs (" << args.runs << " seeds × " << args.strategies.size()
             << " strategies"
             << (args.demand_scales.size() > 1 ? " × " + std::to_string(args.demand_scales.size()) + " demand scales"

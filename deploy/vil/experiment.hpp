@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "slurm_executor.hpp"
+
 namespace vil::front {
 
 struct ExperimentArgs {
@@ -28,6 +30,11 @@ struct ExperimentArgs {
   bool measure_only = false;  // re-measure the runs already in `dir` (same strategies and seeds) without running
   std::string report;         // the HTML report's folder; empty: DIR/report
   bool no_report = false;
+  std::string executor = "local";  // local: child processes here; slurm: one Slurm job array
+  SlurmOptions slurm;
+  // Slurm: assemble the table of the array in this folder (collect), after
+  // resubmitting its runs that failed or left no figures (resume).
+  std::string collect_dir, resume_dir;
 };
 
 int cmd_experiment(const ExperimentArgs& args);

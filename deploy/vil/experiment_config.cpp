@@ -43,6 +43,12 @@ core::Status read_experiment_config(config::ConfigReader& file, ExperimentArgs& 
   args.scenario = e.text("scenario");
   args.planner_config = e.text("planner_config");
   args.demand_scales = e.number_list("demand_scale", twin::kMinDemandScale, twin::kMaxDemandScale);
+  args.executor = e.choice("executor", {"local", "slurm"});
+  auto slurm = e.section("slurm");
+  args.slurm.partition = slurm.text("partition");
+  args.slurm.time_limit = slurm.text("time_limit");
+  args.slurm.cpus_per_task = static_cast<int>(slurm.integer("cpus_per_task", 1, 256));
+  args.slurm.sbatch_options = slurm.text_list("sbatch_options");
   const bool listed = e.has("strategies");
   const auto strategies = e.choice_list("strategies", kExperimentStrategies);
   auto status = file.finish();

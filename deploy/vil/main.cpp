@@ -157,6 +157,11 @@ vil::core::Result<vil::front::ExperimentArgs> experiment_settings(const std::str
   if (given("--cpu-per-run")) e.cpu_per_run = flags.cpu_per_run;
   if (given("--first-domain")) e.first_domain = flags.first_domain;
   if (given("--duration-s")) e.duration_s = flags.duration_s;
+  if (given("--executor")) e.executor = flags.executor;
+  if (given("--partition")) e.slurm.partition = flags.slurm.partition;
+  if (given("--time-limit")) e.slurm.time_limit = flags.slurm.time_limit;
+  if (given("--cpus-per-task")) e.slurm.cpus_per_task = flags.slurm.cpus_per_task;
+  if (given("--sbatch-option")) e.slurm.sbatch_options = flags.slurm.sbatch_options;
   if (!e.planner_config.empty()) {
     e.planner_config = vil::config::resolve_config_path(e.planner_config, VIL_DEPLOY_DIR);
     if (!std::ifstream(e.planner_config).good()) {
@@ -537,9 +542,11 @@ struct Commands {
   vil::front::DrillArgs drill;
   std::string policy_dir;
   vil::front::LatencyArgs latency;
+  std::string task_dir;
+  int task_index = -1;
   CLI::App *run_cmd = nullptr, *record_cmd = nullptr, *plan_cmd = nullptr, *spat_decode_cmd = nullptr,
            *op_cmd = nullptr, *experiment_cmd = nullptr, *report_cmd = nullptr, *drill_cmd = nullptr,
-           *policy_cmd = nullptr, *latency_cmd = nullptr;
+           *policy_cmd = nullptr, *latency_cmd = nullptr, *task_cmd = nullptr;
 };
 
 void add_run_command(CLI::App& app, Commands& c) {
@@ -654,6 +661,26 @@ void add_experiment_and_report_commands(CLI::App& app, Commands& c) {
       ->check(vil::node::positive_number());
   exp_cmd->add_option("--report", exp.report, "the HTML report's folder (figures and tables; default DIR/report)");
   exp_cmd->add_flag("--no-report", exp.no_report, "no HTML report");
+  exp_cmd->add_option("--executor", exp.executor, "local: runs as child processes here; slurm: one Slurm job array")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  exp_cmd->add_option("--partition", exp.slurm.partition, "slurm: the partition (default: the cluster's)");
+  exp_cmd->add_option("--time-limit", exp.slurm.time_limit, "slurm: each task's time limit, as sbatch --time takes it");
+  exp_cmd->add_option("--cpus-per-task", exp.slurm.cpus_per_task, "slurm: CPUs of each task (one run)")
+      ->check(CLI::Range(1, 256));
+  exp_cmd->add_option("--sbatch-option", exp.slurm.sbatch_options, "slurm: passed to sbatch as it is (repeatable)")
+      ->allow_extra_args(false);
+  exp_cmd->add_option("--collect", exp.collect_dir,
+                      "slurm: make the table of the array recorded in this folder, without running anything");
+  exp_cmd->add_option("--resume", exp.resume_dir,
+                      "slurm: resubmit the runs of this folder's array that failed or left no figures, then "
+                      "make its table");
+
+  auto* task_cmd = c.task_cmd =
+      app.add_subcommand("experiment-task", "one task of an experiment's Slurm array (what DIR/slurm/task.sh runs)");
+  task_cmd->add_option("dir", c.task_dir, "the experiment folder")->required();
+  task_cmd->add_option("index", c.task_index, "the task's index ($SLURM_ARRAY_TASK_ID)")
+      ->required()
+      ->check(vil::node::non_negative_number());
 
   auto* report_cmd = c.report_cmd =
       app.add_subcommand("report", "the HTML report of an experiment recorded with --record DIR");
@@ -748,6 +775,7 @@ int cmd_experiment_from(const Commands& c) {
 int dispatch(const Commands& c) {
   if (*c.policy_cmd) return cmd_security_policy(c.policy_dir);
   if (*c.experiment_cmd) return cmd_experiment_from(c);
+  if (*c.task_cmd) return vil::front::cmd_experiment_task(c.task_dir, c.task_index);
   if (*c.report_cmd) return vil::front::cmd_report(c.report.dir, c.report.out, c.report.command);
   if (*c.op_cmd) return cmd_operator(c.op.action, c.op.domain, c.op.timeout_s, c.op.name);
   if (*c.spat_decode_cmd) return cmd_spat_decode(c.spat_input);

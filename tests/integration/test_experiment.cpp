@@ -282,7 +282,8 @@ TEST(ExperimentConfig, TheExperimentsYamlSetsTheRunsAndItsPlannerYamlReachesEver
              "experiment:\n  runs: 1\n  first_seed: 2\n  demand_scale: [1]\n  strategies: [baseline]\n  jobs: 1\n  "
              "cpu_per_run: true\n  "
              "duration_s: 15\n"
-             "  first_domain: 136\n  scenario: scenarios/short.yaml\n  planner_config: " +
+             "  first_domain: 136\n  scenario: scenarios/short.yaml\n  executor: local\n"
+             "  slurm: {partition: \"\", time_limit: \"\", cpus_per_task: 2, sbatch_options: []}\n  planner_config: " +
                  dir + "/slow_planner.yaml\n");
   const auto r = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +
                                         dir + "/runs --json " + dir + "/table.json --no-report");

@@ -16,7 +16,8 @@ std::string experiment_yaml(const std::string& strategies, const std::string& ru
   return "experiment:\n  runs: " + runs + "\n  first_seed: 5\n  demand_scale: " + scales +
          "\n  strategies: " + strategies +
          "\n  jobs: 1\n  cpu_per_run: false\n  duration_s: 900\n  first_domain: 160\n  scenario: scenarios/short.yaml\n"
-         "  planner_config: weights.yaml\n";
+         "  planner_config: weights.yaml\n  executor: slurm\n  slurm:\n    partition: batch\n    time_limit: "
+         "\"00:20:00\"\n    cpus_per_task: 4\n    sbatch_options: [--mem=2G]\n";
 }
 
 vil::core::Status read(const std::string& yaml, f::ExperimentArgs& args) {
@@ -40,6 +41,11 @@ TEST(ExperimentConfig, EveryKeyOfTheFileSetsItsSetting) {
   EXPECT_EQ(args.first_domain, 160);
   EXPECT_EQ(args.scenario, "scenarios/short.yaml");
   EXPECT_EQ(args.planner_config, "weights.yaml");
+  EXPECT_EQ(args.executor, "slurm");
+  EXPECT_EQ(args.slurm.partition, "batch");
+  EXPECT_EQ(args.slurm.time_limit, "00:20:00");
+  EXPECT_EQ(args.slurm.cpus_per_task, 4);
+  EXPECT_EQ(args.slurm.sbatch_options, (std::vector<std::string>{"--mem=2G"}));
   EXPECT_EQ(args.dir, "runs") << "the folders are the flags' alone";
 }
 
