@@ -53,6 +53,7 @@ constexpr double kSteadySpeedMps = 5.0;
 constexpr double kSteadyHoldS = 2.0;
 constexpr double kSteadyTimeoutS = 60.0;
 constexpr double kHoldReadyS = 0.5;
+constexpr double kRogueMatchTimeoutS = 10.0;
 constexpr const char* kLibFaketime = "/usr/lib/x86_64-linux-gnu/faketime/libfaketimeMT.so.1";
 
 // The steady clock, `lag_ns` behind: a rogue publisher's stale stamps.
@@ -379,10 +380,21 @@ class DrillRun {
   void publish_rogue_commands() {
     auto rogue = dds::Participant::create({"vil-rogue", domain_, std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml"},
                                           rogue_clock_);
-    if (!rogue) return;
+    if (!rogue) {
+      spdlog::error("drill: the rogue participant could not be created ({}); nothing injected", rogue.error().message);
+      return;
+    }
     auto writer = rogue.value()->writer<msg::ControlCommand>(dds::topic::kControlCommand);
-    if (!writer) return;
-    spin(3.0, [&] { return writer.value()->matched_readers() > 0; });
+    if (!writer) {
+      spdlog::error("drill: the rogue writer could not be created ({}); nothing injected", writer.error().message);
+      return;
+    }
+    // Discovery takes seconds on a loaded machine; a writer that matched no reader would publish into nothing.
+    spin(kRogueMatchTimeoutS, [&] { return writer.value()->matched_readers() > 0; });
+    if (writer.value()->matched_readers() == 0) {
+      spdlog::error("drill: the rogue writer matched no reader within {} s; nothing injected", kRogueMatchTimeoutS);
+      return;
+    }
     // The writer has matched the actuator unit's reader; the reader's side of
     // discovery may lag, and a sample it drops waits for a repair. Let it settle,
     // so that detection is timed from a NaN the actuator unit can receive.
