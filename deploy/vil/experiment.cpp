@@ -173,6 +173,10 @@ void read_run(RunResult& r) {
     r.error = status.error().message;
     return;
   }
+  if (in.ego.empty()) {
+    r.error = "no localization in " + r.plan.stem + ".db: the run never drove (see its log)";
+    return;
+  }
   std::size_t k = 0;
   for (const auto& [t, torque] : torque_at) {  // each torque with the ego's speed at its time
     while (k + 1 < in.ego.size() && in.ego[k + 1].t_s <= t) ++k;

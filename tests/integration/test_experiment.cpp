@@ -258,6 +258,22 @@ TEST(Experiment, MeasureOnlyWithoutRecordingsSaysSoAndFails) {
   EXPECT_EQ(r.output.find("MPGe 0.0"), std::string::npos) << r.output;
 }
 
+TEST(Experiment, MeasureOnlyRefusesARecordingInWhichTheEgoNeverDrove) {
+  // A run that failed at its start (its processes never matched) leaves a recording without one localization.
+  const auto dir = vil::test::temp_file("experiment_never_drove", "");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // The recorder alone, as in that run: it never matches its peers either, and keeps what it got.
+  const auto rec =
+      vil::test::run_command(bin("vil") + " record --domain 139 --duration-s 1 -o " + dir + "/baseline-seed1.db");
+  ASSERT_TRUE(std::filesystem::exists(dir + "/baseline-seed1.db")) << rec.output;
+  const auto r = vil::test::run_command(bin("vil") + " experiment --runs 1 --measure-only --no-report --record " + dir);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("no localization in " + dir + "/baseline-seed1.db: the run never drove"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("MPGe 0.0"), std::string::npos) << r.output;
+}
+
 namespace {
 
 void write_text(const std::string& path, const std::string& text) {
