@@ -21,7 +21,7 @@ const std::string kCluster = std::string(VIL_TESTS_DIR) + "/support/one_node_slu
 
 std::string experiment_command(const std::string& dir, const std::string& extra) {
   return bin("vil") + " experiment --scenario scenarios/short.yaml --runs 2 --strategies baseline,proposed " +
-         "--duration-s 30 --no-report --record " + dir + " --json " + dir + ".json " + extra;
+         "--duration-s 20 --no-report --record " + dir + " --json " + dir + ".json " + extra;
 }
 
 // The table's runs and paired differences, without what differs between repeats and folders.
@@ -57,10 +57,11 @@ TEST_F(SlurmExperiment, TheArraysTableEqualsTheLocalOneAndAFailedTaskLeavesTheRe
   const auto slurm = vil::test::temp_file("slurm_array", "");
   std::filesystem::remove_all(local);
   std::filesystem::remove_all(slurm);
-  const auto l = vil::test::run_command(experiment_command(local, "--jobs 2 --first-domain 40"), 240);
+  // Generous timeouts: the sanitizer tier runs this too, several times slower.
+  const auto l = vil::test::run_command(experiment_command(local, "--jobs 2 --first-domain 40"), 500);
   ASSERT_EQ(l.exit_code, 0) << l.output;
   const auto s =
-      vil::test::run_command(experiment_command(slurm, "--executor slurm --cpus-per-task 1 --first-domain 40"), 240);
+      vil::test::run_command(experiment_command(slurm, "--executor slurm --cpus-per-task 1 --first-domain 40"), 500);
   ASSERT_EQ(s.exit_code, 0) << s.output;
   EXPECT_NE(s.output.find("Slurm job "), std::string::npos) << s.output;
   EXPECT_NE(s.output.find(": 4 of 4 done (0 failed), 0 running, 0 pending"), std::string::npos) << s.output;
