@@ -139,7 +139,8 @@ target_sources(test_drill_verdict PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/drill
 target_include_directories(test_drill_verdict PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil)
 vil_integration_test(test_spat_actual)
 vil_integration_test(test_experiment)
-vil_integration_test(test_slurm_experiment TIMEOUT 1200)
+# Two runs at a time and a cluster beside them: not beside the real-time tests.
+vil_integration_test(test_slurm_experiment TIMEOUT 1200 RUN_SERIAL TRUE)
 target_compile_definitions(test_slurm_experiment PRIVATE VIL_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_experiment PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 target_sources(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/deploy/vil/experiment_table.cpp)
