@@ -9,5 +9,5 @@ vil_target_defaults(vil_safety)
 
 
 add_executable(vil-actuator node/src/main.cpp)
-target_link_libraries(vil-actuator PRIVATE vil_safety vil_actuator_control vil_node)
+target_link_libraries(vil-actuator PRIVATE vil_safety vil_actuator_control vil_node_can)
 vil_target_defaults(vil-actuator)

@@ -1,5 +1,5 @@
 # common/: shared building blocks. Dependencies point down only:
-# core <- metrics, config <- dds <- node. Only node-level code links vil_dds.
+# core <- metrics, config, lockstep <- dds <- node <- node_can. Only node-level code links vil_dds.
 
 add_library(vil_core STATIC core/src/clock.cpp metrics/src/latency_histogram.cpp metrics/src/loop_timing.cpp)
 target_include_directories(vil_core PUBLIC core/include metrics/include)
@@ -15,18 +15,31 @@ target_include_directories(vil_log PUBLIC log/include)
 target_link_libraries(vil_log PUBLIC spdlog::spdlog)
 vil_target_defaults(vil_log)
 
+# The lockstep protocol as plain values: no middleware.
+add_library(vil_lockstep STATIC lockstep/src/protocol.cpp lockstep/src/master.cpp lockstep/src/follower.cpp)
+target_include_directories(vil_lockstep PUBLIC lockstep/include)
+target_link_libraries(vil_lockstep PUBLIC vil_core)
+vil_target_defaults(vil_lockstep)
+
 add_library(vil_dds STATIC dds/src/json_writer.cpp dds/src/topics.cpp dds/src/participant.cpp dds/src/content_filters.cpp dds/src/security_policy.cpp ${VIL_MSG_REFLECT_SOURCE})
 add_dependencies(vil_dds vil_msg_reflect_gen)
 set_source_files_properties(${VIL_MSG_REFLECT_SOURCE} PROPERTIES GENERATED TRUE)
 target_include_directories(vil_dds PUBLIC dds/include)
-target_link_libraries(vil_dds PUBLIC vil_core vil_msgs fastrtps)
+target_link_libraries(vil_dds PUBLIC vil_core vil_lockstep vil_msgs fastrtps)
 vil_target_defaults(vil_dds)
 
-add_library(vil_node STATIC node/src/node_runtime.cpp node/src/node_cli.cpp node/src/can_channel.cpp node/src/realtime.cpp)
+add_library(vil_node STATIC node/src/node_runtime.cpp node/src/runtime_options.cpp node/src/heartbeat.cpp
+  node/src/realtime_loop.cpp node/src/lockstep_loop.cpp node/src/node_metrics.cpp node/src/node_cli.cpp node/src/realtime.cpp)
 target_include_directories(vil_node PUBLIC node/include)
-target_link_libraries(vil_node PUBLIC vil_dds vil_config vil_log vil_can CLI11::CLI11)
+target_link_libraries(vil_node PUBLIC vil_dds vil_config vil_log vil_artifacts CLI11::CLI11)
 target_compile_definitions(vil_node PUBLIC VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 vil_target_defaults(vil_node)
+
+# A CAN bus as a lockstep link of the node runtime: only the processes with a CAN link use it.
+add_library(vil_node_can STATIC node_can/src/can_channel.cpp)
+target_include_directories(vil_node_can PUBLIC node_can/include)
+target_link_libraries(vil_node_can PUBLIC vil_node vil_can)
+vil_target_defaults(vil_node_can)
 
 # Run artifacts (JSON files a program writes for another to read): one type,
 # one writer and one reader each.

@@ -15,7 +15,7 @@ target_link_libraries(vil_sumo_bridge PUBLIC vil_twin_core PRIVATE ${SUMO_LIBSUM
 vil_target_defaults(vil_sumo_bridge)
 
 add_executable(vil-twin node/src/main.cpp)
-target_link_libraries(vil-twin PRIVATE vil_twin_core vil_sumo_bridge vil_node vil_artifacts)
+target_link_libraries(vil-twin PRIVATE vil_twin_core vil_sumo_bridge vil_node_can vil_artifacts)
 target_compile_definitions(vil-twin PRIVATE VIL_SCENARIO_BUILD_DIR="${VIL_SCENARIO_BUILD_DIR}")
 add_dependencies(vil-twin scenario_networks)
 vil_target_defaults(vil-twin)

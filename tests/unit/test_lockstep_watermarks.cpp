@@ -3,25 +3,11 @@
 #include <string>
 #include <vector>
 
-#include "vil/core/lockstep_watermarks.hpp"
+#include "vil/lockstep/watermarks.hpp"
 
 namespace {
 
-// The accessors of an IDL-generated SampleRef.
-class Ref {
- public:
-  Ref(std::string topic, std::string source, std::uint64_t seq)
-      : topic_(std::move(topic)), source_(std::move(source)), seq_(seq) {}
-  const std::string& topic() const { return topic_; }
-  const std::string& source() const { return source_; }
-  std::uint64_t sequence_number() const { return seq_; }
-  void sequence_number(std::uint64_t seq) { seq_ = seq; }
-
- private:
-  std::string topic_;
-  std::string source_;
-  std::uint64_t seq_;
-};
+using Ref = vil::lockstep::SampleRef;
 
 // The accessors of an IDL-generated ClockTick that works_on_tick reads.
 struct Tick {
@@ -33,9 +19,9 @@ struct Tick {
   const std::vector<std::string>& working() const { return listed; }
 };
 
-using vil::core::first_tick_at_or_after;
-using vil::core::raise_watermark;
-using vil::core::works_on_tick;
+using vil::lockstep::first_tick_at_or_after;
+using vil::lockstep::raise_watermark;
+using vil::lockstep::works_on_tick;
 
 TEST(LockstepWatermarks, KeepsTheNewestSampleOfEachSourceAndTopic) {
   std::vector<Ref> marks;
@@ -43,7 +29,7 @@ TEST(LockstepWatermarks, KeepsTheNewestSampleOfEachSourceAndTopic) {
   raise_watermark(marks, Ref{"localization", "vil-twin", 5});
   raise_watermark(marks, Ref{"localization", "vil-twin", 3});  // an older ack arriving late changes nothing
   ASSERT_EQ(marks.size(), 1u);
-  EXPECT_EQ(marks[0].sequence_number(), 5u);
+  EXPECT_EQ(marks[0].sequence_number, 5u);
 }
 
 TEST(LockstepWatermarks, IsSortedBySourceThenTopicWhateverTheOrderOfArrival) {
@@ -57,13 +43,13 @@ TEST(LockstepWatermarks, IsSortedBySourceThenTopicWhateverTheOrderOfArrival) {
   for (auto it = refs.rbegin(); it != refs.rend(); ++it) raise_watermark(b, *it);
   ASSERT_EQ(a.size(), 4u);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].source(), b[i].source());
-    EXPECT_EQ(a[i].topic(), b[i].topic());
+    EXPECT_EQ(a[i].source, b[i].source);
+    EXPECT_EQ(a[i].topic, b[i].topic);
   }
-  EXPECT_EQ(a[0].topic(), "health/heartbeat");
-  EXPECT_EQ(a[1].topic(), "vehicle/state");
-  EXPECT_EQ(a[2].source(), "vil-planner");
-  EXPECT_EQ(a[3].source(), "vil-twin");
+  EXPECT_EQ(a[0].topic, "health/heartbeat");
+  EXPECT_EQ(a[1].topic, "vehicle/state");
+  EXPECT_EQ(a[2].source, "vil-planner");
+  EXPECT_EQ(a[3].source, "vil-twin");
 }
 
 TEST(LockstepWatermarks, ATaskDueBetweenTicksRunsInTheNextTick) {

@@ -16,6 +16,7 @@
 #include "vil/core/late_input_retry.hpp"
 #include "vil/log/log.hpp"
 #include "vil/metrics/latency_histogram.hpp"
+#include "vil/node/can_channel.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/safety/fail_safe.hpp"
 #include "vil_dbc.hpp"
@@ -196,7 +197,7 @@ class ActuatorNode {
       auto bus = vil::can::open_can_bus(uri);
       if (!bus) return bus.error();
       channel_ = std::make_unique<vil::node::CanChannel>("vehicle", std::move(bus.value()));
-      runtime_.add_can_channel(channel_.get());
+      runtime_.add_lockstep_link(channel_.get());
       auto state = p.writer<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
       auto energy = p.writer<vil::msg::EnergyMeasurement>(vil::dds::topic::kEnergyMeasurement);
       if (!state || !energy) return vil::core::make_error(!state ? state.error().message : energy.error().message);

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "clock.h"
-#include "vil/core/lockstep_watermarks.hpp"
 #include "vil/dds/participant.hpp"
+#include "vil/lockstep/watermarks.hpp"
 
 namespace vil::dds {
 
@@ -36,7 +36,7 @@ class WorkingProcessFilter final : public fdds::IContentFilter {
     } catch (const eprosima::fastcdr::exception::Exception&) {
       return true;  // the reader receives what it cannot judge, and fails on it as on any bad sample
     }
-    return core::works_on_tick(tick, process_);
+    return lockstep::works_on_tick(tick, process_);
   }
 
  private:

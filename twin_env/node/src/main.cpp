@@ -9,6 +9,7 @@
 #include "vil/artifacts/twin_summary.hpp"
 #include "vil/core/latest_value.hpp"
 #include "vil/log/log.hpp"
+#include "vil/node/can_channel.hpp"
 #include "vil/node/node_cli.hpp"
 #include "vil/twin/scenario.hpp"
 #include "vil/twin/sumo_world.hpp"
@@ -281,7 +282,7 @@ class TwinNode {
       return bus.error();
     }
     channel_ = std::make_unique<vil::node::CanChannel>("vehicle", std::move(bus.value()));
-    runtime_.add_can_channel(channel_.get());
+    runtime_.add_lockstep_link(channel_.get());
     vil::twin::VehicleTruth start;
     start.x_m = ego_.s_m;
     start.y_m = ego_.y_route_m;

@@ -14,6 +14,7 @@
 #include "vil/core/result.hpp"
 #include "vil/dds/message_registry.hpp"
 #include "vil/dds/topics.hpp"
+#include "vil/lockstep/protocol.hpp"
 #include "vil/metrics/latency_histogram.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -108,11 +109,10 @@ class ReaderBase {
   void set_gated(bool gated) { gated_ = gated; }
   bool gated() const { return gated_; }
   // Delivers held samples up to the sequence numbers the manifest lists for this topic.
-  template <class Refs>
-  void release(const Refs& manifest) {
+  void release(const lockstep::Manifest& manifest) {
     for (const auto& ref : manifest) {
-      if (ref.topic() == spec_.name) {
-        raise_release_mark(ref.source(), ref.sequence_number());
+      if (ref.topic == spec_.name) {
+        raise_release_mark(ref.source, ref.sequence_number);
       }
     }
     deliver_released();
@@ -235,7 +235,7 @@ struct ReaderFilter {
   std::string expression;
 };
 // On clock/tick: the ticks on which the process named by the expression works
-// (core::works_on_tick).
+// (lockstep::works_on_tick).
 inline constexpr const char* kWorkingProcessFilter = "VIL_WORKING_PROCESS";
 // On any topic: no sample. The reader still matches every writer (a run's
 // start-up handshake counts them); the recorder's reader of a topic it does

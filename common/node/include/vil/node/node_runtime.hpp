@@ -15,8 +15,10 @@
 #include "vil/core/periodic_schedule.hpp"
 #include "vil/core/result.hpp"
 #include "vil/dds/participant.hpp"
+#include "vil/lockstep/follower.hpp"
+#include "vil/lockstep/master.hpp"
 #include "vil/metrics/loop_timing.hpp"
-#include "vil/node/can_channel.hpp"
+#include "vil/node/lockstep_link.hpp"
 #include "vil/node/realtime.hpp"
 
 namespace vil::node {
@@ -115,8 +117,8 @@ class NodeRuntime {
   // Real time, from a task of the main thread: delays every task of that
   // thread by delay_ns from its next period on, keeping their phases to each other.
   void delay_main_thread_tasks(std::int64_t delay_ns);
-  // A CAN link taking part in lockstep (configure time only).
-  void add_can_channel(CanChannel* channel) { can_channels_.push_back(channel); }
+  // A link besides DDS taking part in lockstep, a CAN bus (configure time only).
+  void add_lockstep_link(LockstepLink* link) { links_.push_back(link); }
   // A histogram of the node's own (an end-to-end chain), reported with the others at exit.
   void add_histogram(std::string name, const metrics::LatencyHistogram* histogram) {
     histograms_.emplace_back(std::move(name), histogram);
@@ -142,8 +144,12 @@ class NodeRuntime {
   std::uint64_t ticks_completed() const { return ticks_completed_; }
 
  private:
+  static constexpr std::int64_t kWaitSliceNs = 20'000'000;  // bounds the reaction to a stop request
+
   explicit NodeRuntime(RuntimeOptions options);
   core::Status wire();
+  core::Status wire_lockstep_master();
+  core::Status wire_lockstep_follower();
   void publish_heartbeat(std::int64_t now_ns);
   std::vector<std::string> heartbeat_peers() const;
   // thread: only the tasks of that thread ("" the main one); nullptr: all of them.
@@ -151,23 +157,21 @@ class NodeRuntime {
   // The next due time of the tasks of `thread`, at most one wait slice after now.
   std::int64_t next_due_ns(std::int64_t now_ns, const std::string& thread) const;
   void run_task_thread(const std::string& thread, std::int64_t start_ns, std::int64_t duration_ns);
-  void release(const std::vector<msg::SampleRef>& manifest);
-  // What this process published since the last call (DDS samples, then CAN
-  // frames sent), as manifest refs; the publication log starts again.
-  void append_own_refs(std::vector<msg::SampleRef>& refs);
-  void poll_can();
-  bool manifest_satisfied(const std::vector<msg::SampleRef>& manifest, std::string* waiting_for) const;
+  void release(const lockstep::Manifest& manifest);
+  // What this process published since the last call (DDS samples, then the
+  // links' running send counts); the publication log starts again.
+  lockstep::Manifest take_own_publications();
+  lockstep::WorkPlan work_plan() const;
+  void poll_links();
   int run_realtime();
   int run_lockstep_master();
   int run_lockstep_follower();
-  bool awaits_ack_from(const std::string& peer) const;
-  std::uint64_t next_work_tick(const msg::ClockTick& tick) const;
   bool endpoints_matched(std::string* missing) const;
-  // What wakes a lockstep wait. CAN frames are not in the DDS wait set: they
-  // are polled for every 200 us. A wait for the lockstep protocol's own
+  // What wakes a lockstep wait. A link's frames are not in the DDS wait set:
+  // they are polled for every 200 us. A wait for the lockstep protocol's own
   // messages (ticks, acks) leaves the other samples in DDS until it ends:
   // each would wake the process for nothing.
-  enum class WakeOn { kAnySample, kAnySampleOrCanFrame, kProtocolSample };
+  enum class WakeOn { kAnySample, kAnySampleOrLinkFrame, kProtocolSample };
   bool wait_until(const std::function<bool()>& done, double timeout_s, const std::function<std::string()>& what,
                   WakeOn wake_on);
   void print_summary() const;
@@ -181,6 +185,7 @@ class NodeRuntime {
     metrics::LoopTiming timing;
     std::function<void(std::int64_t)> fn;
   };
+  class Holdings;
 
   RuntimeOptions options_;
   std::unique_ptr<core::Clock> clock_;
@@ -195,21 +200,13 @@ class NodeRuntime {
   dds::Writer<msg::ClockAck>* ack_writer_ = nullptr;
   // The master's clock/ack reader (never gated), or a follower's clock/tick reader.
   const dds::ReaderBase* protocol_reader_ = nullptr;
-  msg::ClockTick tick_;
-  msg::ClockAck ack_;
-  std::optional<msg::ClockTick> pending_tick_;
-  std::vector<std::string> acked_by_;
-  std::vector<msg::SampleRef> peer_refs_;
-  std::vector<msg::SampleRef> watermarks_;                                // master: what every tick's manifest lists
-  std::vector<std::pair<std::string, std::uint64_t>> next_tick_of_peer_;  // master: from their acks
-  std::uint64_t next_work_tick_ = 0;                                      // follower: the first tick it works on again
-  std::uint64_t awaited_ack_tick_ = 0;
+  std::unique_ptr<lockstep::Master> master_;
+  std::unique_ptr<lockstep::Follower> follower_;
   std::uint64_t ticks_completed_ = 0;
-  bool acked_any_ = false;
   bool finish_requested_ = false;
   std::atomic<bool> task_threads_stop_{false};
   bool peers_ever_matched_ = false;
-  std::vector<CanChannel*> can_channels_;
+  std::vector<LockstepLink*> links_;
   std::vector<std::function<void(const msg::Heartbeat&, std::int64_t)>> heartbeat_callbacks_;
 };
 

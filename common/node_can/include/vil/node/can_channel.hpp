@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -7,25 +8,22 @@
 #include <vector>
 
 #include "vil/can/can_bus.hpp"
+#include "vil/node/lockstep_link.hpp"
 
 namespace vil::node {
 
-// A CAN bus as the node runtime sees it. In lockstep mode the frames a peer
-// sent during a tick are announced in the tick manifest as "can/<name>" with
-// the peer's running send count; received frames are held back until a
-// manifest releases them, exactly like gated DDS readers, so a CAN link keeps
-// lockstep runs deterministic. In real time every received frame is released.
-class CanChannel {
+// A CAN bus as the node runtime sees it: a lockstep link whose frames are
+// announced in the manifest as "can/<name>".
+class CanChannel final : public LockstepLink {
  public:
   CanChannel(std::string name, std::unique_ptr<can::CanBus> bus);
 
   const std::string& name() const { return name_; }
-  std::string manifest_topic() const { return "can/" + name_; }
+  std::string manifest_topic() const override { return "can/" + name_; }
   core::Status send(const can::CanFrame& frame);
-  // Reads whatever arrived (non-blocking).
-  void poll();
-  void set_gated(bool gated) { gated_ = gated; }
-  void release_up_to(std::uint64_t received_count) { release_mark_ = std::max(release_mark_, received_count); }
+  void poll() override;
+  void set_gated(bool gated) override { gated_ = gated; }
+  void release_up_to(std::uint64_t received_count) override { release_mark_ = std::max(release_mark_, received_count); }
   // Frames released so far and not yet taken, in arrival order.
   template <class Fn>
   void take(Fn&& fn) {
@@ -35,8 +33,8 @@ class CanChannel {
       ++taken_;
     }
   }
-  std::uint64_t sent() const { return sent_; }
-  std::uint64_t received() const { return received_; }
+  std::uint64_t sent() const override { return sent_; }
+  std::uint64_t received() const override { return received_; }
   can::CanBus& bus() { return *bus_; }
 
  private:
