@@ -21,11 +21,11 @@ target_include_directories(vil_lockstep PUBLIC lockstep/include)
 target_link_libraries(vil_lockstep PUBLIC vil_core)
 vil_target_defaults(vil_lockstep)
 
-add_library(vil_dds STATIC dds/src/json_writer.cpp dds/src/topics.cpp dds/src/participant.cpp dds/src/content_filters.cpp dds/src/security_policy.cpp ${VIL_MSG_REFLECT_SOURCE})
+add_library(vil_dds STATIC dds/src/topics.cpp dds/src/participant.cpp dds/src/content_filters.cpp dds/src/security_policy.cpp ${VIL_MSG_REFLECT_SOURCE})
 add_dependencies(vil_dds vil_msg_reflect_gen)
 set_source_files_properties(${VIL_MSG_REFLECT_SOURCE} PROPERTIES GENERATED TRUE)
 target_include_directories(vil_dds PUBLIC dds/include)
-target_link_libraries(vil_dds PUBLIC vil_core vil_lockstep vil_msgs fastrtps)
+target_link_libraries(vil_dds PUBLIC vil_core vil_lockstep vil_msgs fastrtps nlohmann_json::nlohmann_json)
 vil_target_defaults(vil_dds)
 
 add_library(vil_node STATIC node/src/node_runtime.cpp node/src/runtime_options.cpp node/src/heartbeat.cpp
@@ -43,7 +43,7 @@ vil_target_defaults(vil_node_can)
 
 # Run artifacts (JSON files a program writes for another to read): one type,
 # one writer and one reader each.
-add_library(vil_artifacts STATIC artifacts/src/json_file.cpp artifacts/src/twin_summary.cpp)
+add_library(vil_artifacts STATIC artifacts/src/json_file.cpp artifacts/src/twin_summary.cpp artifacts/src/node_metrics.cpp)
 target_include_directories(vil_artifacts PUBLIC artifacts/include)
 target_link_libraries(vil_artifacts PUBLIC vil_core nlohmann_json::nlohmann_json)
 vil_target_defaults(vil_artifacts)

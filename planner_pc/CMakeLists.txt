@@ -30,6 +30,6 @@ target_link_libraries(vil-energy-fit PRIVATE vil_planner_core vil_dds vil_record
 vil_target_defaults(vil-energy-fit)
 
 add_executable(vil-plan tools/vil_plan.cpp)
-target_link_libraries(vil-plan PRIVATE vil_planner_config vil_dds CLI11::CLI11)
+target_link_libraries(vil-plan PRIVATE vil_planner_config nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(vil-plan PRIVATE VIL_DEPLOY_DIR="${VIL_DEPLOY_DIR}")
 vil_target_defaults(vil-plan)

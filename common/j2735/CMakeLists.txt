@@ -32,5 +32,5 @@ set_target_properties(vil_j2735_asn PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(vil_j2735 STATIC src/j2735.cpp src/j2735_spat.cpp src/j2735_map.cpp src/ieee1609.cpp src/time_mark.cpp
                              src/hex.cpp src/json.cpp)
 target_include_directories(vil_j2735 PUBLIC include)
-target_link_libraries(vil_j2735 PUBLIC vil_core PRIVATE vil_j2735_asn)
+target_link_libraries(vil_j2735 PUBLIC vil_core nlohmann_json::nlohmann_json PRIVATE vil_j2735_asn)
 vil_target_defaults(vil_j2735)

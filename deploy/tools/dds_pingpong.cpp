@@ -9,7 +9,7 @@
 // read as a ratio to what Fast DDS alone gives on this machine.
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <fstream>
+#include <cstdio>
 #include <thread>
 
 #include "control.h"
@@ -20,6 +20,7 @@
 #include "vil/log/log.hpp"
 #include "vil/metrics/latency_histogram.hpp"
 #include "vil/node/node_cli.hpp"
+#include "vil/node/node_metrics.hpp"
 #include "vil/node/node_runtime.hpp"
 
 namespace {
@@ -42,17 +43,15 @@ struct Args {
 
 void write_metrics(const Args& a, vil::dds::Participant& p, const vil::metrics::LatencyHistogram* rtt) {
   if (a.metrics.empty()) return;
-  std::ofstream out(a.metrics);
-  out << "{\"process\":\"vil-dds-" << a.role << "\",\"transport\":\"" << a.transport << "\",\"topics\":[";
-  const char* sep = "";
-  for (const auto& r : p.readers()) {
-    out << sep << "{\"topic\":\"" << r->spec().name << "\",\"received\":" << r->samples_received() << ","
-        << vil::dds::latency_json_members(*r) << "}";
-    sep = ",";
+  vil::artifacts::NodeMetrics m;
+  m.process = "vil-dds-" + a.role;
+  m.mode = "realtime";
+  m.transport = a.transport;
+  for (const auto& r : p.readers()) m.topics.push_back(vil::node::topic_metrics_of(*r));
+  if (rtt != nullptr) m.round_trip = vil::artifacts::record_of(*rtt);
+  if (auto ok = vil::artifacts::write_node_metrics(a.metrics, m); !ok) {
+    std::fprintf(stderr, "vil-dds-pingpong: %s\n", ok.error().message.c_str());
   }
-  out << "]";
-  if (rtt != nullptr) out << ",\"round_trip\":" << vil::metrics::to_json(*rtt);
-  out << "}\n";
 }
 
 int run(const Args& a) {

@@ -29,6 +29,7 @@
 #include "localization.h"
 #include "msg_names.hpp"
 #include "operator.h"
+#include "recording_decoder.hpp"
 #include "spat.h"
 #include "supervisor.hpp"
 #include "three_computers.hpp"
@@ -463,11 +464,18 @@ class DrillRun {
     auto reader = recording::RecordingReader::open(paths_.db);
     if (!reader) return o;
     std::vector<StreamSample> streams;
-    (void)reader.value()->for_each("", [&](const recording::RecordedSample& s) {
+    RecordingDecoder decoder;
+    decoder.on_any([&](const recording::RecordedSample& s) {
       streams.push_back({s.topic + " from " + s.source, s.sequence_number, s.source_stamp_ns});
-      take(s, o);
-      return true;
+      if (s.topic == dds::topic::kFaultInjection) o.fault_recorded = true;
     });
+    observe(decoder, o);
+    if (auto read = decoder.read(*reader.value()); !read) {
+      spdlog::warn("drill {}: {}", spec_.name, read.error().message);
+    }
+    if (!decoder.undecodable().empty()) {
+      spdlog::warn("drill {}: samples that do not decode, left out: {}", spec_.name, decoder.undecodable_summary());
+    }
     o.gaps = sequence_gaps(std::move(streams));
     if (auto summary = artifacts::read_twin_summary(paths_.summary)) {
       o.collisions = static_cast<int>(summary.value().ego_collisions);
@@ -477,28 +485,28 @@ class DrillRun {
     return o;
   }
 
-  void take(const recording::RecordedSample& s, DrillObservations& o) const {
-    if (s.topic == dds::topic::kActuatorStatus) {
-      msg::ActuatorStatus a;
-      if (dds::from_cdr(s.data, a)) o.status.push_back({s.source_stamp_ns, actuator_state_name(a.state()), a.reason()});
-    } else if (s.topic == dds::topic::kLocalization) {
-      msg::Localization l;
-      if (dds::from_cdr(s.data, l)) o.motion.push_back({s.source_stamp_ns, l.speed_mps(), l.accel_mps2(), l.e_y_m()});
-    } else if (s.topic == dds::topic::kSpat && spec_.spat_feed) {
-      msg::Spat sp;
-      if (!dds::from_cdr(s.data, sp)) return;
-      for (const auto& g : sp.signals()) {
-        if (g.intersection_id() == "I1" && g.signal_group() == 1) o.spat.push_back({s.source_stamp_ns, g.available()});
-      }
-    } else if (s.topic == dds::topic::kFaultInjection) {
-      o.fault_recorded = true;
-    } else if (s.topic == dds::topic::kHeartbeat && s.source == dds::process::kSpatIngest) {
-      msg::Heartbeat hb;
-      if (!dds::from_cdr(s.data, hb)) return;
+  void observe(RecordingDecoder& decoder, DrillObservations& o) const {
+    using Sample = recording::RecordedSample;
+    decoder.on<msg::ActuatorStatus>(dds::topic::kActuatorStatus, [&o](const msg::ActuatorStatus& a, const Sample& s) {
+      o.status.push_back({s.source_stamp_ns, actuator_state_name(a.state()), a.reason()});
+    });
+    decoder.on<msg::Localization>(dds::topic::kLocalization, [&o](const msg::Localization& l, const Sample& s) {
+      o.motion.push_back({s.source_stamp_ns, l.speed_mps(), l.accel_mps2(), l.e_y_m()});
+    });
+    if (spec_.spat_feed) {
+      decoder.on<msg::Spat>(dds::topic::kSpat, [&o](const msg::Spat& sp, const Sample& s) {
+        for (const auto& g : sp.signals()) {
+          if (g.intersection_id() == "I1" && g.signal_group() == 1)
+            o.spat.push_back({s.source_stamp_ns, g.available()});
+        }
+      });
+    }
+    decoder.on<msg::Heartbeat>(dds::topic::kHeartbeat, [&o](const msg::Heartbeat& hb, const Sample& s) {
+      if (s.source != dds::process::kSpatIngest) return;
       for (const auto& c : hb.counters()) {
         if (c.name() == "rejected_packets") o.rejected_packets = std::max<std::uint64_t>(o.rejected_packets, c.value());
       }
-    }
+    });
   }
 
   const DrillSpec& spec_;

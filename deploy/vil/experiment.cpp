@@ -22,6 +22,7 @@
 #include "experiment_table.hpp"
 #include "localization.h"
 #include "plan.h"
+#include "recording_decoder.hpp"
 #include "run_metrics.hpp"
 #include "spat.h"
 #include "supervisor.hpp"
@@ -129,46 +130,48 @@ void read_run(RunResult& r) {
   std::vector<std::pair<double, double>> torque_at;  // t, wheel torque request
   std::vector<SignalSample> signals;
   std::map<std::string, int> vehicle_ids;
-  const auto status = reader.value()->for_each("", [&](const recording::RecordedSample& s) {
-    const double t = seconds(s.source_stamp_ns);
-    if (s.topic == dds::topic::kLocalization) {
-      msg::Localization m;
-      if (dds::from_cdr(s.data, m)) in.ego.push_back({t, m.s_m(), m.speed_mps(), m.lane_index()});
-    } else if (s.topic == dds::topic::kEnergyMeasurement) {
-      msg::EnergyMeasurement m;
-      if (dds::from_cdr(s.data, m)) in.energy.push_back({t, m.fuel_power_w(), m.battery_power_w()});
-    } else if (s.topic == dds::topic::kActuatorStatus) {
-      msg::ActuatorStatus m;
-      if (dds::from_cdr(s.data, m)) {
-        in.failsafe.push_back(m.state() == msg::ACTUATOR_FAILSAFE);
-        torque_at.emplace_back(t, m.wheel_torque_request_nm());
-      }
-    } else if (s.topic == dds::topic::kTrajectory) {
-      msg::Trajectory m;
-      if (dds::from_cdr(s.data, m)) {
-        in.plans.push_back(
-            {m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP, m.planner() == msg::PLANNER_EMERGENCY_STOP});
-      }
-    } else if (s.topic == dds::topic::kLaneDecision) {
-      msg::LaneDecision m;
-      if (dds::from_cdr(s.data, m) && m.lane_change_outcome() != msg::LC_OUTCOME_NONE) {
-        in.lane_change_ends.push_back(
-            {static_cast<std::size_t>(m.lane_change_outcome()) - 1, m.lane_change_committed()});
-      }
-    } else if (s.topic == dds::topic::kSpat) {
-      msg::Spat m;
-      if (dds::from_cdr(s.data, m)) add_signal_samples(m, t, signals);
-    } else if (s.topic == dds::topic::kWorldVehicles) {
-      msg::WorldVehicles m;
-      if (dds::from_cdr(s.data, m)) {
+  const auto t_of = [](const recording::RecordedSample& s) { return seconds(s.source_stamp_ns); };
+  using Sample = recording::RecordedSample;
+  RecordingDecoder decoder;
+  decoder
+      .on<msg::Localization>(dds::topic::kLocalization,
+                             [&](const msg::Localization& m, const Sample& s) {
+                               in.ego.push_back({t_of(s), m.s_m(), m.speed_mps(), m.lane_index()});
+                             })
+      .on<msg::EnergyMeasurement>(dds::topic::kEnergyMeasurement,
+                                  [&](const msg::EnergyMeasurement& m, const Sample& s) {
+                                    in.energy.push_back({t_of(s), m.fuel_power_w(), m.battery_power_w()});
+                                  })
+      .on<msg::ActuatorStatus>(dds::topic::kActuatorStatus,
+                               [&](const msg::ActuatorStatus& m, const Sample& s) {
+                                 in.failsafe.push_back(m.state() == msg::ACTUATOR_FAILSAFE);
+                                 torque_at.emplace_back(t_of(s), m.wheel_torque_request_nm());
+                               })
+      .on<msg::Trajectory>(dds::topic::kTrajectory,
+                           [&](const msg::Trajectory& m, const Sample&) {
+                             in.plans.push_back({m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP,
+                                                 m.planner() == msg::PLANNER_EMERGENCY_STOP});
+                           })
+      .on<msg::LaneDecision>(dds::topic::kLaneDecision,
+                             [&](const msg::LaneDecision& m, const Sample&) {
+                               if (m.lane_change_outcome() == msg::LC_OUTCOME_NONE) return;
+                               in.lane_change_ends.push_back(
+                                   {static_cast<std::size_t>(m.lane_change_outcome()) - 1, m.lane_change_committed()});
+                             })
+      .on<msg::Spat>(dds::topic::kSpat,
+                     [&](const msg::Spat& m, const Sample& s) { add_signal_samples(m, t_of(s), signals); })
+      .on<msg::WorldVehicles>(dds::topic::kWorldVehicles, [&](const msg::WorldVehicles& m, const Sample& s) {
         for (const auto& v : m.vehicles()) {
           const int id = vehicle_ids.emplace(v.id(), static_cast<int>(vehicle_ids.size())).first->second;
-          in.neighbours.push_back({t, v.s_m(), v.length_m(), v.lane_index(), v.speed_mps(), id});
+          in.neighbours.push_back({t_of(s), v.s_m(), v.length_m(), v.lane_index(), v.speed_mps(), id});
         }
-      }
-    }
-    return true;
-  });
+      });
+  const auto status = decoder.read(*reader.value());
+  if (status && !decoder.undecodable().empty()) {
+    r.error = r.plan.stem + ".db has samples that do not decode (" + decoder.undecodable_summary() +
+              "): its figures would leave them out";
+    return;
+  }
   if (!status) {
     r.error = status.error().message;
     return;

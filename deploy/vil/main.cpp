@@ -24,6 +24,7 @@
 #include "localization.h"
 #include "msg_names.hpp"
 #include "operator.h"
+#include "recording_decoder.hpp"
 #include "spat.h"
 #include "supervisor.hpp"
 #include "vil/dds/cdr.hpp"
@@ -292,15 +293,32 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
     }
   };
   std::int64_t last_stamp_ns = -1;
-  auto ok = reader.value()->for_each("", [&](const vil::recording::RecordedSample& s) {
-    last_stamp_ns = std::max(last_stamp_ns, static_cast<std::int64_t>(s.source_stamp_ns));
-    if (s.source_stamp_ns > t_ns) return true;
-    if (s.topic == vil::dds::topic::kLocalization) have_loc = vil::dds::from_cdr(s.data, loc) || have_loc;
-    if (s.topic == vil::dds::topic::kWorldVehicles) (void)vil::dds::from_cdr(s.data, world);
-    if (s.topic == vil::dds::topic::kSpat && vil::dds::from_cdr(s.data, spat)) watch_greens(s.source_stamp_ns);
-    if (s.topic == vil::dds::topic::kActuatorStatus) (void)vil::dds::from_cdr(s.data, status);
-    return true;
-  });
+  using Sample = vil::recording::RecordedSample;
+  vil::front::RecordingDecoder decoder;
+  const auto upto = [t_ns](auto& into) {
+    return [t_ns, &into](const auto& m, const Sample& s) {
+      if (s.source_stamp_ns <= t_ns) into = m;
+    };
+  };
+  decoder.on_any([&](const Sample& s) { last_stamp_ns = std::max(last_stamp_ns, s.source_stamp_ns); })
+      .on<vil::msg::Localization>(vil::dds::topic::kLocalization,
+                                  [&](const vil::msg::Localization& m, const Sample& s) {
+                                    if (s.source_stamp_ns > t_ns) return;
+                                    loc = m;
+                                    have_loc = true;
+                                  })
+      .on<vil::msg::WorldVehicles>(vil::dds::topic::kWorldVehicles, upto(world))
+      .on<vil::msg::Spat>(vil::dds::topic::kSpat,
+                          [&](const vil::msg::Spat& m, const Sample& s) {
+                            if (s.source_stamp_ns > t_ns) return;
+                            spat = m;
+                            watch_greens(s.source_stamp_ns);
+                          })
+      .on<vil::msg::ActuatorStatus>(vil::dds::topic::kActuatorStatus, upto(status));
+  const auto ok = decoder.read(*reader.value());
+  if (!decoder.undecodable().empty()) {
+    spdlog::warn("{}: samples that do not decode, left out: {}", file, decoder.undecodable_summary());
+  }
   if (ok && t_ns > last_stamp_ns) {
     spdlog::error("--snapshot-at: {} s is after the end of {} (its last sample at {:.3f} s)", t_s, file,
                   1e-9 * static_cast<double>(last_stamp_ns));
@@ -366,7 +384,7 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
       return 2;
     }
     for (const auto& [name, hex] : digests.value()) {
-      std::printf("{\"topic\":\"%s\",\"digest\":\"%s\"}\n", name.c_str(), hex.c_str());
+      std::printf("%s\n", nlohmann::ordered_json{{"topic", name}, {"digest", hex}}.dump().c_str());
     }
     return 0;
   }
@@ -376,37 +394,27 @@ int cmd_dump(const std::string& file, const std::string& topic, bool digest) {
   }
   std::map<std::string, std::unique_ptr<eprosima::fastdds::dds::TopicDataType>> types;
   std::uint64_t undecodable = 0, printed = 0;
-  vil::dds::JsonWriter w;
   auto status = reader.value()->for_each(topic, [&](const vil::recording::RecordedSample& s) {
     const auto* info = vil::dds::find_message_type(s.type);
     auto& type = types[s.type];
     if (info != nullptr && !type) {
       type = info->make_type_support();
     }
-    w.clear();
-    w.begin_object();
-    w.key("topic");
-    w.string(s.topic);
-    w.key("source");
-    w.string(s.source);
-    w.key("sequence_number");
-    w.integer(s.sequence_number);
-    w.key("source_stamp_ns");
-    w.integer(static_cast<std::int64_t>(s.source_stamp_ns));
-    w.key("receive_stamp_ns");
-    w.integer(static_cast<std::int64_t>(s.receive_stamp_ns));
+    nlohmann::ordered_json line{{"topic", s.topic},
+                                {"source", s.source},
+                                {"sequence_number", s.sequence_number},
+                                {"source_stamp_ns", static_cast<std::int64_t>(s.source_stamp_ns)},
+                                {"receive_stamp_ns", static_cast<std::int64_t>(s.receive_stamp_ns)}};
     void* sample = type ? type->createData() : nullptr;
     if (sample != nullptr && vil::dds::from_cdr(*type, s.data, sample)) {
-      w.key("data");
-      info->to_json(sample, w);
+      line["data"] = info->to_json(sample);
     } else {
       ++undecodable;
     }
     if (sample != nullptr) {
       type->deleteData(sample);
     }
-    w.end_object();
-    std::printf("%s\n", w.str().c_str());
+    std::printf("%s\n", line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     ++printed;
     return true;
   });
@@ -488,10 +496,10 @@ int cmd_spat_decode(const std::string& input) {
     if (bytes && bytes.value().empty()) {
       continue;
     }
-    const std::string out =
-        bytes ? vil::j2735::decode_to_json(bytes.value()) : "{\"error\":\"" + bytes.error().message + "\"}";
-    bad += out.rfind("{\"error\"", 0) == 0 ? 1 : 0;
-    std::cout << out << "\n";
+    const nlohmann::ordered_json out =
+        bytes ? vil::j2735::decode_to_json(bytes.value()) : nlohmann::ordered_json{{"error", bytes.error().message}};
+    bad += out.contains("error") ? 1 : 0;
+    std::cout << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   }
   return bad > 0 ? 1 : 0;
 }

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "actuator.h"
@@ -94,17 +95,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vil-energy-fit: %s: not enough informative samples (need moving data)\n", fit_path.c_str());
     return 2;
   }
-  std::printf("{\"c1\":%.6g,\"c2\":%.6g,\"fit\":{\"samples\":%zu,\"rmse_w\":%.6g,\"r_squared\":%.6g}", fit->model.c1,
-              fit->model.c2, fit->quality.samples, fit->quality.rmse_w, fit->quality.r_squared);
+  const auto quality = [](const vil::planner::FitQuality& q) {
+    return nlohmann::ordered_json{{"samples", q.samples}, {"rmse_w", q.rmse_w}, {"r_squared", q.r_squared}};
+  };
+  nlohmann::ordered_json out{{"c1", fit->model.c1}, {"c2", fit->model.c2}, {"fit", quality(fit->quality)}};
   if (!validate_path.empty()) {
     const auto check = load(validate_path);
     if (!check) {
       return 2;
     }
-    const auto q = vil::planner::evaluate_energy_model(fit->model, *check);
-    std::printf(",\"validation\":{\"samples\":%zu,\"rmse_w\":%.6g,\"r_squared\":%.6g}", q.samples, q.rmse_w,
-                q.r_squared);
+    out["validation"] = quality(vil::planner::evaluate_energy_model(fit->model, *check));
   }
-  std::printf("}\n");
+  std::printf("%s\n", out.dump().c_str());
   return 0;
 }

@@ -6,9 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "planner_config.hpp"
-#include "vil/dds/json_writer.hpp"
 
 namespace {
 
@@ -78,67 +78,40 @@ vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) 
 }
 
 void write_output(const vp::PlannerOutput& out, double solve_ms, vp::Strategy strategy) {
-  vil::dds::JsonWriter w;
-  w.begin_object();
-  w.key("strategy");
-  w.string(vp::to_string(strategy));
-  w.key("lane_decision");
-  w.begin_object();
-  w.key("target_lane");
-  w.integer(static_cast<std::int64_t>(out.decision.target_lane));
-  w.key("lane_change");
-  w.boolean(out.decision.lane_change);
-  w.key("c_pass");
-  w.string(out.decision.c_pass == vp::CPass::kPass ? "PASS" : "NONPASS");
-  w.key("rule");
-  w.string(vp::to_string(out.decision.rule));
-  w.key("lanes");
-  w.begin_array();
+  using json = nlohmann::ordered_json;
+  const auto c_pass = [](vp::CPass c) { return c == vp::CPass::kPass ? "PASS" : "NONPASS"; };
+  auto lanes = json::array();
   for (const auto& a : out.decision.lanes) {
-    w.begin_object();
-    w.key("lane_index");
-    w.integer(static_cast<std::int64_t>(a.lane_index));
-    w.key("c_pass");
-    w.string(a.c_pass == vp::CPass::kPass ? "PASS" : "NONPASS");
-    w.key("arrival_time_s");
-    w.number(a.arrival_time_s);
-    w.key("arrival_case");
-    w.string(vp::to_string(a.arrival_case));
-    w.end_object();
+    lanes.push_back(json{{"lane_index", a.lane_index},
+                         {"c_pass", c_pass(a.c_pass)},
+                         {"arrival_time_s", a.arrival_time_s},
+                         {"arrival_case", vp::to_string(a.arrival_case)}});
   }
-  w.end_array();
-  w.end_object();
-  w.key("planner");
-  w.string(vp::to_string(out.planner));
-  w.key("target_lane");
-  w.integer(static_cast<std::int64_t>(out.target_lane));
-  w.key("lane_change_failed");
-  w.boolean(out.lane_change_failed);
-  w.key("solver_status");
-  w.string(out.solver_status);
-  w.key("solver_iterations");
-  w.integer(static_cast<std::int64_t>(out.solver_iterations));
-  w.key("solve_time_ms");
-  w.number(solve_ms);
-  w.key("trajectory");
-  w.begin_array();
+  auto trajectory = json::array();
   for (const auto& p : out.trajectory) {
-    w.begin_object();
-    for (const auto& [k, v] : {std::pair<const char*, double>{"t_s", p.t_s},
-                               {"s_m", p.s_m},
-                               {"e_y_m", p.e_y_m},
-                               {"heading_rad", p.heading_rad},
-                               {"curvature_1pm", p.curvature_1pm},
-                               {"speed_mps", p.speed_mps},
-                               {"accel_mps2", p.accel_mps2}}) {
-      w.key(k);
-      w.number(v);
-    }
-    w.end_object();
+    trajectory.push_back(json{{"t_s", p.t_s},
+                              {"s_m", p.s_m},
+                              {"e_y_m", p.e_y_m},
+                              {"heading_rad", p.heading_rad},
+                              {"curvature_1pm", p.curvature_1pm},
+                              {"speed_mps", p.speed_mps},
+                              {"accel_mps2", p.accel_mps2}});
   }
-  w.end_array();
-  w.end_object();
-  std::printf("%s\n", w.str().c_str());
+  const json decision{{"target_lane", out.decision.target_lane},
+                      {"lane_change", out.decision.lane_change},
+                      {"c_pass", c_pass(out.decision.c_pass)},
+                      {"rule", vp::to_string(out.decision.rule)},
+                      {"lanes", lanes}};
+  const json output{{"strategy", vp::to_string(strategy)},
+                    {"lane_decision", decision},
+                    {"planner", vp::to_string(out.planner)},
+                    {"target_lane", out.target_lane},
+                    {"lane_change_failed", out.lane_change_failed},
+                    {"solver_status", out.solver_status},
+                    {"solver_iterations", out.solver_iterations},
+                    {"solve_time_ms", solve_ms},
+                    {"trajectory", trajectory}};
+  std::printf("%s\n", output.dump().c_str());
 }
 
 }  // namespace

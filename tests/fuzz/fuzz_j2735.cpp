@@ -46,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }());
   const vil::j2735::UtcTime now{1000, 30000};
   (void)ingest.ingest(data, size, now);
-  (void)vil::j2735::decode_to_json(std::vector<std::uint8_t>(data, data + size));
+  (void)vil::j2735::decode_to_json(std::vector<std::uint8_t>(data, data + size))
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   re_encode(data, size);
   return 0;
 }

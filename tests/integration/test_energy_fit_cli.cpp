@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "actuator.h"
 #include "process_helpers.hpp"
@@ -24,6 +25,14 @@ std::string write_csv(const std::string& tag, double c1, double c2) {
   }
   return path;
 }
+// The coefficients to six significant digits: the fit is of noisy samples.
+constexpr double kSixDigits = 5e-6;
+
+// The JSON line the tool prints (its last line of output).
+nlohmann::json printed_json(const std::string& output) {
+  const auto start = output.rfind("\n{");
+  return nlohmann::json::parse(output.substr(start == std::string::npos ? 0 : start + 1));
+}
 }  // namespace
 
 TEST(EnergyFitCli, PrintsCoefficientsAndValidation) {
@@ -31,9 +40,10 @@ TEST(EnergyFitCli, PrintsCoefficientsAndValidation) {
   const auto check = write_csv("check", 4.0, 1500.0);
   const auto r = run_command(bin("vil-energy-fit") + " " + fit + " --validate " + check, 30);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("\"c1\":4.47"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"c2\":1522.23"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"validation\":{\"samples\":400"), std::string::npos) << r.output;
+  const auto out = printed_json(r.output);
+  EXPECT_NEAR(out.at("c1").get<double>(), 4.47, 4.47 * kSixDigits) << r.output;
+  EXPECT_NEAR(out.at("c2").get<double>(), 1522.23, 1522.23 * kSixDigits) << r.output;
+  EXPECT_EQ(out.at("validation").at("samples").get<int>(), 400) << r.output;
 }
 
 TEST(EnergyFitCli, BadCsvIsRefusedWithTheLine) {
@@ -71,8 +81,9 @@ TEST(EnergyFitCli, FitsFromARecordingOfStateTorqueAndEnergyTopics) {
   }
   const auto r = run_command(bin("vil-energy-fit") + " " + db, 30);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("\"c1\":4.47"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"c2\":1522.23"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"samples\":300"), std::string::npos) << r.output;
+  const auto out = printed_json(r.output);
+  EXPECT_NEAR(out.at("c1").get<double>(), 4.47, 4.47 * kSixDigits) << r.output;
+  EXPECT_NEAR(out.at("c2").get<double>(), 1522.23, 1522.23 * kSixDigits) << r.output;
+  EXPECT_EQ(out.at("fit").at("samples").get<int>(), 300) << r.output;
   vil::test::remove_recording(db);
 }

@@ -4,21 +4,48 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <nlohmann/json.hpp>
 
 #include "process_helpers.hpp"
+#include "vil/artifacts/node_metrics.hpp"
 
 namespace {
 
-double number_after(const std::string& text, const std::string& key) {
-  std::smatch m;
-  const std::regex re("\"" + key + "\": ?(-?[0-9.]+)");
-  return std::regex_search(text, m, re) ? std::stod(m[1]) : -1.0;
+using json = nlohmann::json;
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    ADD_FAILURE() << "cannot open " << path;
+    return json::object();
+  }
+  return json::parse(in);
+}
+
+// The entry of `list` whose `key` is `name`, or nullptr.
+const json* entry_named(const json& list, const char* key, const std::string& name) {
+  for (const auto& e : list) {
+    if (e.value(key, std::string()) == name) return &e;
+  }
+  return nullptr;
+}
+
+// The actuator unit's actuation offset into its period, from its configuration.
+double actuation_offset_s() {
+  const YAML::Node actuator = YAML::LoadFile(std::string(VIL_DEPLOY_DIR) + "/config/actuator.yaml");
+  for (const auto& section : actuator) {
+    if (section.second.IsMap() && section.second["actuation_offset_s"]) {
+      return section.second["actuation_offset_s"].as<double>();
+    }
+  }
+  ADD_FAILURE() << "no actuation_offset_s in actuator.yaml";
+  return 0.0;
 }
 
 // CPU seconds (user + system) the child used, once it has exited; -1 if it did not.
@@ -80,38 +107,28 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   const auto r = vil::test::run_command(
       vil::test::bin("vil") + " latency --duration-s 10 --baseline-s 4 --domain 96 --dir " + dir, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string json = vil::test::read_file(dir + "/latency.json");
-  ASSERT_FALSE(json.empty());
+  const json report = read_json(dir + "/latency.json");
   // Every topic of the closed loop was measured at its receiver, with a ratio to the DDS baseline.
   for (const char* topic : {"localization", "world/vehicles", "spat", "plan/trajectory", "control/command",
                             "vehicle/state", "actuator/status", "health/heartbeat"}) {
-    EXPECT_NE(json.find("\"topic\": \"" + std::string(topic) + "\""), std::string::npos) << topic;
+    EXPECT_TRUE(entry_named(report["topics"], "topic", topic)) << topic;
   }
-  EXPECT_NE(json.find("\"ratio_p99\""), std::string::npos);
   // A p99 of fewer than 1000 samples, the topic's or its baseline's, is
   // marked: the 1 Hz heartbeat's in 10 s always.
-  const std::string topics = json.substr(0, json.find("\"chains\""));
-  const std::string few_key = "\"p99_few_samples\": ";
   int marked = 0;
-  for (auto at = topics.find("\"topic\": \""); at != std::string::npos; at = topics.find("\"topic\": \"", at + 1)) {
-    const std::string entry = topics.substr(at);
-    const auto flag = entry.find(few_key);
-    ASSERT_NE(flag, std::string::npos) << entry.substr(0, 200);
-    const bool few = entry.compare(flag + few_key.size(), 4, "true") == 0;
-    const double fewest = std::min(number_after(entry, "count"), number_after(entry, "baseline_count"));
-    EXPECT_EQ(few, fewest < 1000.0) << entry.substr(0, 200);
+  for (const auto& entry : report["topics"]) {
+    ASSERT_TRUE(entry.contains("ratio_p99")) << entry.dump().substr(0, 300);
+    const bool few = entry.at("p99_few_samples").get<bool>();
+    const double fewest = std::min(entry.at("count").get<double>(), entry.at("baseline_count").get<double>());
+    EXPECT_EQ(few, fewest < 1000.0) << entry.dump().substr(0, 300);
     marked += few ? 1 : 0;
     // Its latency in two parts at Fast DDS's reception, and its baseline's.
-    for (const char* parts : {"\"parts\"", "\"baseline_parts\""}) {
-      const auto parts_at = entry.find(parts);
-      ASSERT_NE(parts_at, std::string::npos) << parts << ": " << entry.substr(0, 600);
-      const std::string part = entry.substr(parts_at);
+    for (const char* parts : {"parts", "baseline_parts"}) {
       for (const char* key : {"source_to_reception", "reception_to_take"}) {
-        const auto key_at = part.find(key);
-        ASSERT_NE(key_at, std::string::npos) << parts << " " << key << ": " << entry.substr(0, 600);
-        const double p50_us = number_after(part.substr(key_at), "p50_us");
-        EXPECT_GT(p50_us, 0.0) << parts << " " << key << ": " << entry.substr(0, 600);
-        EXPECT_LT(p50_us, number_after(entry, "max_us")) << parts << " " << key << ": " << entry.substr(0, 600);
+        ASSERT_TRUE(entry.contains(parts) && entry[parts].contains(key)) << parts << " " << key;
+        const double p50_us = entry[parts][key].at("p50_us").get<double>();
+        EXPECT_GT(p50_us, 0.0) << parts << " " << key << ": " << entry.dump().substr(0, 600);
+        EXPECT_LT(p50_us, entry.at("max_us").get<double>()) << parts << " " << key;
       }
     }
   }
@@ -119,39 +136,37 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
   // The heartbeat is set against the ping-pong's own heartbeat, at the stack's
   // rate: a few samples at each of its two readers in 4 s of baseline, not
   // vehicle/state's hundreds, and none late for a reader that matched last.
-  const std::string heartbeat = topics.substr(topics.find("\"topic\": \"health/heartbeat\""));
-  EXPECT_GE(number_after(heartbeat, "baseline_count"), 4.0) << heartbeat.substr(0, 300);
-  EXPECT_LE(number_after(heartbeat, "baseline_count"), 12.0) << heartbeat.substr(0, 300);
+  const json* heartbeat = entry_named(report["topics"], "topic", "health/heartbeat");
+  ASSERT_NE(heartbeat, nullptr);
+  EXPECT_GE(heartbeat->at("baseline_count").get<double>(), 4.0) << heartbeat->dump().substr(0, 300);
+  EXPECT_LE(heartbeat->at("baseline_count").get<double>(), 12.0) << heartbeat->dump().substr(0, 300);
   // What the baseline measured is a figure for the report, not a test: a
   // bound on its p99 from a dozen samples failed on busy machines (110 ms once).
   // The ratio is the topic's p99 over the baseline's, as printed.
-  const double baseline_p99_us = number_after(heartbeat, "baseline_p99_us");
-  EXPECT_GT(baseline_p99_us, 0.0) << heartbeat.substr(0, 300);
-  EXPECT_NEAR(number_after(heartbeat, "ratio_p99"), number_after(heartbeat, "p99_us") / baseline_p99_us, 0.01)
-      << heartbeat.substr(0, 300);
+  const double baseline_p99_us = heartbeat->at("baseline_p99_us").get<double>();
+  EXPECT_GT(baseline_p99_us, 0.0);
+  EXPECT_NEAR(heartbeat->at("ratio_p99").get<double>(), heartbeat->at("p99_us").get<double>() / baseline_p99_us, 0.01);
   // Like each stack process's, the baseline's heartbeat has two readers in two processes.
   for (const char* reader : {"pong", "listener"}) {
-    const std::string metrics = vil::test::read_file(dir + "/vil-dds-" + reader + ".json");
-    EXPECT_NE(metrics.find("\"topic\":\"health/heartbeat\""), std::string::npos) << reader << metrics.substr(0, 300);
+    const auto metrics = vil::artifacts::read_node_metrics(dir + "/vil-dds-" + reader + ".json");
+    ASSERT_TRUE(metrics) << metrics.error().message;
+    EXPECT_NE(metrics.value().topic("health/heartbeat"), nullptr) << reader;
   }
-  const std::string baseline = json.substr(json.find("\"dds_one_way\""));
-  const std::string heartbeat_baseline = baseline.substr(baseline.find("\"health/heartbeat\""));
-  const std::string readers = heartbeat_baseline.substr(0, heartbeat_baseline.find(']'));
-  EXPECT_NE(readers.find("vil-dds-pong"), std::string::npos) << readers;
-  EXPECT_NE(readers.find("vil-dds-listener"), std::string::npos) << readers;
+  const json& baselines = report.at("baselines");
+  const json& heartbeat_readers = baselines.at("dds_one_way").at("health/heartbeat").at("readers");
+  EXPECT_TRUE(entry_named(heartbeat_readers, "receiver", "vil-dds-pong")) << heartbeat_readers.dump();
+  EXPECT_TRUE(entry_named(heartbeat_readers, "receiver", "vil-dds-listener")) << heartbeat_readers.dump();
   EXPECT_NE(r.output.find("DDS baseline of health/heartbeat: p99"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("* p99 of fewer than 1000 samples"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("where the time goes"), std::string::npos) << r.output;
   // Every ratio to a baseline has its interval from the run's own samples.
-  const std::string state = topics.substr(topics.find("\"topic\": \"vehicle/state\""));
-  std::smatch interval;
-  ASSERT_TRUE(std::regex_search(state, interval,
-                                std::regex("\"ratio_p99_interval_95\": \\[\\s*([0-9.]+),\\s*([0-9.]+)\\s*\\]")))
-      << state.substr(0, 800);
-  EXPECT_GT(std::stod(interval[1]), 0.0) << state.substr(0, 800);
-  EXPECT_LE(std::stod(interval[1]), std::stod(interval[2])) << state.substr(0, 800);
+  const json* state = entry_named(report["topics"], "topic", "vehicle/state");
+  ASSERT_NE(state, nullptr);
+  const auto interval = state->at("ratio_p99_interval_95").get<std::vector<double>>();
+  ASSERT_EQ(interval.size(), 2u);
+  EXPECT_GT(interval[0], 0.0);
+  EXPECT_LE(interval[0], interval[1]);
   EXPECT_NE(r.output.find("95 % interval: of the ratio, from this run's samples alone"), std::string::npos) << r.output;
-  EXPECT_NE(json.find("\"chain\": \"sensor_to_actuation\""), std::string::npos);
   // The report says how often the actuator unit failed safe: as often as its log says it entered FAILSAFE.
   const std::string actuator_log = vil::test::read_file(dir + "/vil-actuator.log");
   int failsafe_lines = 0;
@@ -159,63 +174,64 @@ TEST(Latency, ReportsTopicsChainLoopsAndBothBaselines) {
        at = actuator_log.find("fail-safe: FAILSAFE", at + 1)) {
     ++failsafe_lines;
   }
-  EXPECT_EQ(number_after(json, "actuator_failsafe_entries"), failsafe_lines) << actuator_log;
+  EXPECT_EQ(report.at("actuator_failsafe_entries").get<int>(), failsafe_lines) << actuator_log;
   EXPECT_EQ(r.output.find("warning: the actuator unit failed safe") != std::string::npos, failsafe_lines > 0);
   // The same run's files, as if the actuator unit had failed safe twice: the report warns.
   const auto failed = vil::test::temp_file("latency_failsafe", "");
   std::filesystem::remove_all(failed);
   std::filesystem::copy(dir, failed);
-  const std::string counted = vil::test::read_file(failed + "/vil-actuator.json");
-  std::ofstream(failed + "/vil-actuator.json")
-      << std::regex_replace(counted, std::regex("\"failsafe_entries\":[0-9]+"), "\"failsafe_entries\":2");
+  auto actuator_metrics = vil::artifacts::read_node_metrics(failed + "/vil-actuator.json");
+  ASSERT_TRUE(actuator_metrics) << actuator_metrics.error().message;
+  for (auto& [name, value] : actuator_metrics.value().counters) {
+    if (name == "failsafe_entries") value = 2;
+  }
+  ASSERT_TRUE(vil::artifacts::write_node_metrics(failed + "/vil-actuator.json", actuator_metrics.value()));
   const auto again =
       vil::test::run_command("/usr/bin/python3 " + std::string(VIL_DEPLOY_DIR) + "/tools/latency_report.py " + failed +
                                  " --json " + failed + "/again.json --png " + failed + "/again.png",
                              120);
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_EQ(number_after(vil::test::read_file(failed + "/again.json"), "actuator_failsafe_entries"), 2.0);
+  EXPECT_EQ(read_json(failed + "/again.json").at("actuator_failsafe_entries").get<int>(), 2);
   EXPECT_NE(again.output.find("warning: the actuator unit failed safe 2 time(s)"), std::string::npos) << again.output;
-  const auto chain_p99_us = number_after(json.substr(json.find("\"chains\"")), "p99_us");
-  EXPECT_GT(chain_p99_us, 0.0);
-  EXPECT_LT(chain_p99_us, 1e6) << "a chain longer than a second is a broken measurement";
+  const json* actuation = entry_named(report["chains"], "chain", "sensor_to_actuation");
+  const json* to_command = entry_named(report["chains"], "chain", "sensor_to_command");
+  ASSERT_NE(actuation, nullptr);
+  ASSERT_NE(to_command, nullptr);
+  EXPECT_GT(actuation->at("p99_us").get<double>(), 0.0);
+  EXPECT_LT(actuation->at("p99_us").get<double>(), 1e6) << "a chain longer than a second is a broken measurement";
   // The MPC runs on vehicle/state's arrival and the actuator unit actuates
   // actuation_offset_s into the same period: the chain's median is that
   // offset, not the actuator's period (10 ms) as when both ran on their clocks.
-  std::smatch offset;
-  const std::string actuator_yaml = vil::test::read_file(std::string(VIL_DEPLOY_DIR) + "/config/actuator.yaml");
-  ASSERT_TRUE(std::regex_search(actuator_yaml, offset, std::regex("actuation_offset_s: ([0-9.]+)")));
-  const double offset_us = std::stod(offset[1]) * 1e6;
-  const std::string chains = json.substr(json.find("\"chains\""));
-  const auto chain_p50_us = number_after(chains.substr(chains.find("\"chain\": \"sensor_to_actuation\"")), "p50_us");
-  EXPECT_GE(chain_p50_us, 0.95 * offset_us);
-  EXPECT_LT(chain_p50_us, offset_us + 2500.0);
-  const auto to_command = chains.find("\"chain\": \"sensor_to_command\"");
-  ASSERT_NE(to_command, std::string::npos);
-  EXPECT_LT(number_after(chains.substr(to_command), "p50_us"), offset_us) << "commands miss their period";
-  EXPECT_GT(number_after(json.substr(json.find("\"dds_round_trip\"")), "count"), 100.0) << "ping-pong baseline";
-  EXPECT_GT(number_after(json.substr(json.find("\"cyclictest\"")), "count"), 100.0) << "cyclictest baseline";
-  EXPECT_NE(json.find("\"cyclictest_p99_us\""), std::string::npos) << "actuator loop set against cyclictest";
+  const double offset_us = actuation_offset_s() * 1e6;
+  EXPECT_GE(actuation->at("p50_us").get<double>(), 0.95 * offset_us);
+  EXPECT_LT(actuation->at("p50_us").get<double>(), offset_us + 2500.0);
+  EXPECT_LT(to_command->at("p50_us").get<double>(), offset_us) << "commands miss their period";
+  EXPECT_GT(baselines.at("dds_round_trip").at("count").get<double>(), 100.0) << "ping-pong baseline";
+  EXPECT_GT(baselines.at("cyclictest").at("count").get<double>(), 100.0) << "cyclictest baseline";
   // cyclictest's measure, the start lateness, is set against it too: one figure per period.
-  const std::string loops = json.substr(json.find("\"loops\""));
-  const std::string actuator_loop = loops.substr(loops.find("\"loop\": \"actuator\""));
-  const auto lateness = actuator_loop.find("\"lateness\"");
-  ASSERT_NE(lateness, std::string::npos) << actuator_loop.substr(0, 300);
-  EXPECT_GT(number_after(actuator_loop.substr(lateness), "p99_us"), 0.0);
+  const json* actuator_loop = nullptr;
+  for (const auto& l : report.at("loops")) {
+    if (l.at("process") == "vil-actuator" && l.at("loop") == "actuator") actuator_loop = &l;
+  }
+  ASSERT_NE(actuator_loop, nullptr);
+  EXPECT_TRUE(actuator_loop->contains("cyclictest_p99_us")) << "actuator loop set against cyclictest";
+  ASSERT_TRUE(actuator_loop->contains("lateness")) << actuator_loop->dump().substr(0, 300);
+  EXPECT_GT(actuator_loop->at("lateness").at("p99_us").get<double>(), 0.0);
   EXPECT_NE(r.output.find("vil-actuator actuator loop start lateness (cyclictest's own measure)"), std::string::npos)
       << r.output;
-  const std::string metrics = vil::test::read_file(dir + "/vil-actuator.json");
-  const std::string actuator_metrics = metrics.substr(metrics.find("{\"loop\":\"actuator\""));
-  const auto iterations = number_after(actuator_metrics, "iterations");
-  EXPECT_GT(iterations, 500.0) << "10 s at 100 Hz";
-  const std::string late_metrics = actuator_metrics.substr(actuator_metrics.find("\"start_lateness\""));
-  EXPECT_EQ(number_after(late_metrics, "count"), iterations);
+  const auto metrics = vil::artifacts::read_node_metrics(dir + "/vil-actuator.json");
+  ASSERT_TRUE(metrics) << metrics.error().message;
+  const auto& loops = metrics.value().loops;
+  const auto loop = std::find_if(loops.begin(), loops.end(), [](const auto& l) { return l.loop == "actuator"; });
+  ASSERT_NE(loop, loops.end());
+  EXPECT_GT(loop->iterations, 500u) << "10 s at 100 Hz";
+  EXPECT_EQ(loop->start_lateness.summary.count, loop->iterations);
   // The goal's ratio: the period jitter against cyclictest's own, from its per-cycle latencies.
-  const std::string cyclic_jitter = json.substr(json.find("\"cyclictest_period_jitter\": {"));
-  EXPECT_GT(number_after(cyclic_jitter, "count"), 100.0);
-  const double cyclic_jitter_p99_us = number_after(actuator_loop, "cyclictest_period_jitter_p99_us");
+  EXPECT_GT(baselines.at("cyclictest_period_jitter").at("count").get<double>(), 100.0);
+  const double cyclic_jitter_p99_us = actuator_loop->at("cyclictest_period_jitter_p99_us").get<double>();
   ASSERT_GT(cyclic_jitter_p99_us, 0.0);
-  EXPECT_NEAR(number_after(actuator_loop, "ratio_p99"), number_after(actuator_loop, "p99_us") / cyclic_jitter_p99_us,
-              0.01);
+  EXPECT_NEAR(actuator_loop->at("ratio_p99").get<double>(),
+              actuator_loop->at("p99_us").get<double>() / cyclic_jitter_p99_us, 0.01);
   EXPECT_NE(r.output.find("against cyclictest's wake-up latency p99 (two measures)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("end-to-end chain sensor_to_actuation"), std::string::npos) << r.output;
   ASSERT_TRUE(std::filesystem::exists(dir + "/latency.png"));

@@ -7,11 +7,11 @@
 
 #include <chrono>
 #include <filesystem>
-#include <regex>
 #include <thread>
 
 #include "control.h"
 #include "process_helpers.hpp"
+#include "vil/artifacts/node_metrics.hpp"
 #include "vil/core/clock.hpp"
 #include "vil/dds/participant.hpp"
 
@@ -46,13 +46,17 @@ long commands_received(int domain, const std::function<void(int domain)>& publis
   std::this_thread::sleep_for(std::chrono::seconds(1));
   publisher(domain);
   EXPECT_EQ(vil::test::wait_exit(actuator, 20), 0) << vil::test::read_file(log);
-  std::smatch m;
-  const std::string text = vil::test::read_file(metrics);
-  if (!std::regex_search(text, m, std::regex("\"topic\":\"control/command\",\"received\":([0-9]+)"))) {
-    ADD_FAILURE() << "no control/command figures in " << metrics << ": " << text;
+  const auto figures = vil::artifacts::read_node_metrics(metrics);
+  if (!figures) {
+    ADD_FAILURE() << figures.error().message;
     return -1;
   }
-  return std::stol(m[1]);
+  const auto* command = figures.value().topic("control/command");
+  if (command == nullptr) {
+    ADD_FAILURE() << "no control/command figures in " << metrics;
+    return -1;
+  }
+  return static_cast<long>(command->received);
 }
 
 // Publishes commands for 3 s as `process`, secured with `security_dir` (empty: no security),

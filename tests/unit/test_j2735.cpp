@@ -347,7 +347,7 @@ TEST(J2735Ieee1609, BareFramesPassAndOtherContentIsRefused) {
 
 TEST(J2735Json, OneObjectPerMessageWithTheOperatorsFields) {
   const auto bytes = j::encode_spat_frame(full_spat(1234, 100, 200)).value();
-  const auto json = j::decode_to_json(bytes);
+  const std::string json = j::decode_to_json(bytes).dump();
   for (const char* expected :
        {"\"messageId\":19", "\"id\":65535", "\"revision\":127", "\"moy\":100", "\"timeStamp\":200",
         "\"signalGroup\":255", "\"eventState\":\"caution-Conflicting-Traffic\"", "\"minEndTime\":1234",
@@ -356,8 +356,8 @@ TEST(J2735Json, OneObjectPerMessageWithTheOperatorsFields) {
   }
   EXPECT_EQ(json.find('\n'), std::string::npos);
   const std::vector<std::uint8_t> junk = {0x47, 0x45, 0x54};
-  EXPECT_EQ(j::decode_to_json(junk).rfind("{\"error\":", 0), 0U);
-  const auto map = j::decode_to_json(j::encode_map_frame({std::nullopt, 1, {}}).value());
+  EXPECT_TRUE(j::decode_to_json(junk).contains("error"));
+  const std::string map = j::decode_to_json(j::encode_map_frame({std::nullopt, 1, {}}).value()).dump();
   EXPECT_NE(map.find("\"messageId\":18"), std::string::npos) << map;
 }
 

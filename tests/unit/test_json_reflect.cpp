@@ -21,25 +21,22 @@ TEST(JsonReflect, MessagePrintsNestedFieldsEnumsAndSequences) {
   s.remaining_s(12.5);
   s.lane_indices({0, 1});
   spat.signals().push_back(s);
-  vil::dds::JsonWriter w;
-  vil::msg_reflect::to_json(spat, w);
-  const std::string& j = w.str();
+  const std::string j = vil::msg_reflect::to_json(spat).dump();
   EXPECT_NE(j.find("\"source\":\"vil-twin\""), std::string::npos) << j;
   EXPECT_NE(j.find("\"sequence_number\":7"), std::string::npos) << j;
   EXPECT_NE(j.find("\"phase\":\"PHASE_GREEN\""), std::string::npos) << j;
   EXPECT_NE(j.find("\"remaining_s\":12.5"), std::string::npos) << j;
   EXPECT_NE(j.find("\"lane_indices\":[0,1]"), std::string::npos) << j;
+  EXPECT_LT(j.find("\"header\""), j.find("\"signals\"")) << "fields in IDL order: " << j;
 }
 
 TEST(JsonReflect, NonFiniteNumbersBecomeNullAndStringsAreEscaped) {
-  vil::dds::JsonWriter w;
-  w.begin_object();
-  w.key("x");
-  w.number(std::numeric_limits<double>::quiet_NaN());
-  w.key("s");
-  w.string("a\"b\n");
-  w.end_object();
-  EXPECT_EQ(w.str(), "{\"x\":null,\"s\":\"a\\\"b\\n\"}");
+  vil::msg::SignalState s;
+  s.intersection_id("a\"b\n");
+  s.remaining_s(std::numeric_limits<double>::quiet_NaN());
+  const std::string j = vil::msg_reflect::to_json(s).dump();
+  EXPECT_NE(j.find("\"remaining_s\":null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"intersection_id\":\"a\\\"b\\n\""), std::string::npos) << j;
 }
 
 TEST(JsonReflect, RegistryHeaderAccessorReadsTheHeader) {

@@ -119,12 +119,6 @@ void ReaderBase::record_latency(std::int64_t latency_ns, const fdds::SampleInfo&
   source_to_reception_.record(latency_ns - take_wait_ns);
 }
 
-std::string latency_json_members(const ReaderBase& reader) {
-  return "\"latency\":" + metrics::to_json(reader.latency()) +
-         ",\"source_to_reception\":" + metrics::to_json(reader.source_to_reception()) +
-         ",\"reception_to_take\":" + metrics::to_json(reader.reception_to_take());
-}
-
 void ReaderBase::deliver(const SampleMeta& meta) {
   if (on_sample) {
     on_sample(sample_, meta);

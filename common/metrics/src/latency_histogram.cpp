@@ -1,7 +1,6 @@
 #include "vil/metrics/latency_histogram.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace vil::metrics {
 
@@ -86,30 +85,4 @@ LatencySummary LatencyHistogram::summary() const {
   return s;
 }
 
-std::string to_json(const LatencySummary& s) {
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "{\"count\":%llu,\"min_us\":%.3f,\"p50_us\":%.3f,\"p90_us\":%.3f,\"p99_us\":%.3f,"
-                "\"p99_9_us\":%.3f,\"max_us\":%.3f,\"mean_us\":%.3f,\"negative\":%llu}",
-                static_cast<unsigned long long>(s.count), static_cast<double>(s.min_ns) / 1e3,
-                static_cast<double>(s.p50_ns) / 1e3, static_cast<double>(s.p90_ns) / 1e3,
-                static_cast<double>(s.p99_ns) / 1e3, static_cast<double>(s.p999_ns) / 1e3,
-                static_cast<double>(s.max_ns) / 1e3, s.mean_ns / 1e3, static_cast<unsigned long long>(s.negative));
-  return buf;
-}
-
-std::string to_json(const LatencyHistogram& h) {
-  std::string out = "{\"summary\":" + to_json(h.summary()) + ",\"buckets_us\":[";
-  bool first = true;
-  char buf[64];
-  for (std::size_t i = 0; i < LatencyHistogram::kBucketCount; ++i) {
-    if (h.bucket_count(i) == 0) continue;
-    std::snprintf(buf, sizeof buf, "%s[%.3f,%llu]", first ? "" : ",",
-                  static_cast<double>(LatencyHistogram::bucket_upper_ns(i)) / 1e3,
-                  static_cast<unsigned long long>(h.bucket_count(i)));
-    out += buf;
-    first = false;
-  }
-  return out + "]}";
-}
 }  // namespace vil::metrics

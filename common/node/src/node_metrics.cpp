@@ -1,4 +1,4 @@
-#include <fstream>
+#include "vil/node/node_metrics.hpp"
 
 #include "vil/log/log.hpp"
 #include "vil/node/node_runtime.hpp"
@@ -30,42 +30,36 @@ void NodeRuntime::print_summary() const {
   }
 }
 
+artifacts::TopicMetrics topic_metrics_of(const dds::ReaderBase& reader) {
+  return artifacts::TopicMetrics{std::string(reader.spec().name),
+                                 reader.samples_received(),
+                                 reader.own_samples_received(),
+                                 reader.samples_before_measurement(),
+                                 reader.sequence_gaps(),
+                                 artifacts::record_of(reader.latency()),
+                                 artifacts::record_of(reader.source_to_reception()),
+                                 artifacts::record_of(reader.reception_to_take())};
+}
+
 void NodeRuntime::write_metrics() const {
   if (options_.metrics_path.empty()) return;
-  std::ofstream out(options_.metrics_path);
-  out << "{\"process\":\"" << options_.process << "\",\"mode\":\"" << to_string(options_.mode) << "\",\"transport\":\""
-      << options_.transport << "\",\"topics\":[";
-  const char* sep = "";
-  for (const auto& reader : participant_->readers()) {
-    out << sep << "{\"topic\":\"" << reader->spec().name << "\",\"received\":" << reader->samples_received()
-        << ",\"own_received\":" << reader->own_samples_received()
-        << ",\"before_run\":" << reader->samples_before_measurement() << ",\"gaps\":" << reader->sequence_gaps() << ","
-        << dds::latency_json_members(*reader) << "}";
-    sep = ",";
-  }
-  out << "],\"loops\":[";
-  sep = "";
+  artifacts::NodeMetrics m;
+  m.process = options_.process;
+  m.mode = to_string(options_.mode);
+  m.transport = options_.transport;
+  for (const auto& reader : participant_->readers()) m.topics.push_back(topic_metrics_of(*reader));
   for (const auto& task : tasks_) {
-    out << sep << "{\"loop\":\"" << task.name << "\",\"period_ns\":" << task.schedule.period_ns()
-        << ",\"iterations\":" << task.timing.iterations() << ",\"deadline_misses\":" << task.timing.deadline_misses()
-        << ",\"period_jitter\":" << metrics::to_json(task.timing.period_jitter())
-        << ",\"start_lateness\":" << metrics::to_json(task.timing.start_lateness()) << "}";
-    sep = ",";
+    m.loops.push_back(artifacts::LoopMetrics{
+        task.name, task.schedule.period_ns(), task.timing.iterations(), task.timing.deadline_misses(),
+        artifacts::record_of(task.timing.period_jitter()), artifacts::record_of(task.timing.start_lateness())});
   }
-  out << "],\"chains\":[";
-  sep = "";
   for (const auto& [name, histogram] : histograms_) {
-    out << sep << "{\"chain\":\"" << name << "\",\"latency\":" << metrics::to_json(*histogram) << "}";
-    sep = ",";
+    m.chains.push_back(artifacts::ChainMetrics{name, artifacts::record_of(*histogram)});
   }
-  out << "],\"counters\":{";
-  sep = "";
-  for (const auto& [name, value] : counters_) {
-    out << sep << "\"" << name << "\":" << *value;
-    sep = ",";
+  for (const auto& [name, value] : counters_) m.counters.emplace_back(name, *value);
+  if (auto ok = artifacts::write_node_metrics(options_.metrics_path, m); !ok) {
+    spdlog::error("cannot write the metrics: {}", ok.error().message);
   }
-  out << "}}\n";
-  if (!out) spdlog::error("cannot write the metrics to {}", options_.metrics_path);
 }
 
 }  // namespace vil::node

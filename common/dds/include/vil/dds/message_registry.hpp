@@ -3,11 +3,11 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "header.h"
-#include "vil/dds/json_writer.hpp"
 
 namespace vil::dds {
 
@@ -18,7 +18,8 @@ struct MessageTypeInfo {
   std::string type_name;
   std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>()> make_type_support;
   std::function<const msg::Header&(const void* sample)> header_of;
-  std::function<void(const void* sample, JsonWriter& w)> to_json;
+  // The sample's fields in IDL order (vil dump).
+  std::function<nlohmann::ordered_json(const void* sample)> to_json;
 };
 
 const std::vector<MessageTypeInfo>& message_types();
@@ -40,7 +41,7 @@ MessageTypeInfo make_message_type_info() {
   info.type_name = std::string(Traits::type_name);
   info.make_type_support = [] { return std::make_unique<typename Traits::PubSubType>(); };
   info.header_of = [](const void* sample) -> const msg::Header& { return static_cast<const T*>(sample)->header(); };
-  info.to_json = [](const void* sample, JsonWriter& w) { msg_reflect::to_json(*static_cast<const T*>(sample), w); };
+  info.to_json = [](const void* sample) { return msg_reflect::to_json(*static_cast<const T*>(sample)); };
   return info;
 }
 

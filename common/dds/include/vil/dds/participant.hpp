@@ -242,10 +242,6 @@ inline constexpr const char* kWorkingProcessFilter = "VIL_WORKING_PROCESS";
 // not record.
 inline constexpr const char* kNoSampleFilter = "VIL_NO_SAMPLE";
 
-// A reader's three latency histograms as JSON members, for a metrics file:
-// "latency":{..},"source_to_reception":{..},"reception_to_take":{..}.
-std::string latency_json_members(const ReaderBase& reader);
-
 struct ParticipantOptions {
   std::string process;
   int domain_id = 0;

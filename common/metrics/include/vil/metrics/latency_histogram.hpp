@@ -49,9 +49,4 @@ class LatencyHistogram {
   double sum_ns_ = 0.0;
 };
 
-// One line of JSON with the summary figures in microseconds.
-std::string to_json(const LatencySummary& s);
-// The summary plus the non-empty buckets: {"summary":{...},"buckets_us":[[upper, count], ...]}.
-std::string to_json(const LatencyHistogram& h);
-
 }  // namespace vil::metrics
