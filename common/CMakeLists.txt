@@ -5,7 +5,7 @@ add_library(vil_core STATIC core/src/clock.cpp metrics/src/latency_histogram.cpp
 target_include_directories(vil_core PUBLIC core/include metrics/include)
 vil_target_defaults(vil_core)
 
-add_library(vil_config STATIC config/src/config_reader.cpp)
+add_library(vil_config STATIC config/src/config_reader.cpp config/src/parameter_table.cpp)
 target_include_directories(vil_config PUBLIC config/include)
 target_link_libraries(vil_config PUBLIC vil_core yaml-cpp)
 vil_target_defaults(vil_config)

@@ -18,6 +18,7 @@ vil_unit_test(test_lockstep_watermarks vil_lockstep)
 vil_unit_test(test_lockstep_protocol vil_lockstep)
 vil_unit_test(test_latest_value vil_core)
 vil_unit_test(test_config_reader vil_config)
+vil_unit_test(test_parameter_table vil_config)
 vil_unit_test(test_signal_plan vil_twin_core)
 vil_unit_test(test_signal_programme vil_twin_core)
 vil_unit_test(test_route_frame vil_twin_core)
@@ -158,6 +159,11 @@ foreach(t test_operator test_transports test_task_threads)
   target_link_libraries(${t} PRIVATE vil_node vil_twin_core)
 endforeach()
 add_dependencies(test_spat_actual vil-rsu vil-spat-ingest)
+# Each process README's parameter table is what the process prints from its reader.
+add_test(NAME ParameterTables.MatchWhatEachProcessPrints
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/tools/parameter_tables.py --bin-dir
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --check)
+set_tests_properties(ParameterTables.MatchWhatEachProcessPrints PROPERTIES LABELS integration)
 # It measures latency and jitter: alone, not beside another test's load.
 vil_integration_test(test_latency RUN_SERIAL TRUE)
 vil_integration_test(test_late_frames RUN_SERIAL TRUE)

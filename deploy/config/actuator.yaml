@@ -1,11 +1,11 @@
 # vil-actuator configuration. Every key is required.
 runtime:
-  qos_file: qos/vil_qos.xml
-  heartbeat_rate_hz: 1
+  qos_file: qos/vil_qos.xml  # QoS profiles of every topic and the transports (relative to deploy/)
+  heartbeat_rate_hz: 1  # health/heartbeat, with the process's state and counters
   # Real time: sent this far into its period, off the control loops' instants (docs/deployment.md).
   heartbeat_phase_s: 0.0075
-  lockstep_timeout_s: 10
-  discovery_timeout_s: 20
+  lockstep_timeout_s: 10  # lockstep: a tick's samples or acks missing this long end the run (exit 3)
+  discovery_timeout_s: 20  # start-up: peers not matched within this end the run (exit 4)
   # Optional: start every period on a multiple of this on the steady clock (0 / absent: from the start).
   # period_grid_s: 0.01
   # Optional, for vehicle computers: the loop thread's scheduling, CPUs and
@@ -23,7 +23,7 @@ actuator:
   command_timeout_s: 0.2      # fail-safe limits
   stale_stamp_s: 0.3          # a command stamped longer ago than this on arrival is refused
   future_stamp_s: 0.1         # or stamped further ahead: the vehicle computers' clocks agree within this
-  heartbeat_timeout_s: 1.5
+  heartbeat_timeout_s: 1.5  # the planner's heartbeat missing this long: fail safe
   can_rx_timeout_cycles: 5    # a CAN message is missing after 5 of its cycle times (the DBC's): 50 ms at 100 Hz, 500 ms at 10 Hz
   # Each received CAN message's end-to-end check (the AUTOSAR E2E state machine): the outcomes of
   # the checks of the last window_s (one per loop step) are kept and counted. Authority needs every
@@ -44,17 +44,17 @@ actuator:
   command_e2e:
     window_s: 0.01            # one step: a refused command is a fault at once, the next good one clears it (INIT, READY)
     min_ok_init: 1            # one good command starts the check: the heartbeat, the timeout and the engage watch the rest
-    max_error_init: 0
+    max_error_init: 0  # errors tolerated before the message was ever valid
     min_ok_valid: 0           # the steps between commands (20 Hz against 100 Hz) have none: silence is the timeout's
     max_error_valid: 0        # none tolerated: over a reliable DDS link a wrong command is a sender's or an attacker's
-    min_ok_invalid: 1
-    max_error_invalid: 0
+    min_ok_invalid: 1  # good checks that make an invalid message valid again
+    max_error_invalid: 0  # errors in the window that keep it invalid
     max_delta_sequence: 4     # the commands the planner sends within command_timeout_s at 20 Hz: more lost, the timeout fires
-  accel_min_mps2: -8.0
-  accel_max_mps2: 4.0
-  curvature_abs_max_1pm: 0.2
+  accel_min_mps2: -8.0  # a command below this is refused (implausible)
+  accel_max_mps2: 4.0  # a command above this is refused (implausible)
+  curvature_abs_max_1pm: 0.2  # a command steering tighter than this is refused
   failsafe_decel_mps2: 3.0    # minimal-risk stop
-  failsafe_jerk_mps3: 5.0
+  failsafe_jerk_mps3: 5.0  # the minimal-risk stop's jerk limit
   failsafe_hold_decel_mps2: 1.0  # standstill hold of the closed-loop stop
   # The stop steers to the centre of the lane the planner gave with the last accepted command (its own, or
   # a lane change's target once the car is committed to it), dead-reckoned on the vehicle's speed and yaw rate.

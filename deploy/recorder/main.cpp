@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   vil::node::ProcessCli cli;
   vil::node::add_process_options(app, cli, "config/recorder.yaml");
   std::string output;
-  app.add_option("--output,-o", output, "recording file to create")->required();
+  app.add_option("--output,-o", output, "recording file to create (required to record)");
   std::vector<std::string> excluded;
   app.add_option("--exclude", excluded, "topics not to record (comma-separated or repeated)")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
@@ -33,8 +33,14 @@ int main(int argc, char** argv) {
   }
   options.value().receive_every_tick = !is_excluded(vil::dds::topic::kClockTick);
   options.value().heartbeats_from_peers_only = false;
+  if (options.value().print_parameters_only) {
+    return 0;
+  }
   if (options.value().check_config_only) {
     return vil::node::check_config_exit(options.value());
+  }
+  if (output.empty()) {
+    return vil::node::refuse_to_start(vil::core::Error{"--output is required: the recording file to create"});
   }
   auto recording = vil::recording::RecordingWriter::create(output);
   if (!recording) {

@@ -152,11 +152,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vil-plan: %s\n", ok.error().message.c_str());
     return 2;
   }
-  if (config.core.lane_change_confirm_plans > 1) {
+  if (config.core.lane_change.confirm_plans > 1) {
     // No plan came before the snapshot's: it is planned as the one that confirms a lane change.
-    std::fprintf(stderr, "vil-plan: lane_change_confirm_plans %d taken as 1 for a single snapshot\n",
-                 config.core.lane_change_confirm_plans);
-    config.core.lane_change_confirm_plans = 1;
+    std::fprintf(stderr, "vil-plan: lane_change.confirm_plans %d taken as 1 for a single snapshot\n",
+                 config.core.lane_change.confirm_plans);
+    config.core.lane_change.confirm_plans = 1;
   }
   if (no_cpu_limit) config.core.nlp.max_cpu_time_s = kNoCpuLimitS;
   vp::PlannerCore core(config.core);

@@ -75,6 +75,19 @@ int wait_exit(pid_t pid, double timeout_s) {
   return -1;
 }
 
+bool wait_until(const std::function<bool()>& done, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
+  return wait_until([&] { return read_file(path).find(text) != std::string::npos; }, timeout_s);
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;

@@ -3,6 +3,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path);
 int wait_exit(pid_t pid, double timeout_s);
 
 std::string read_file(const std::string& path);
+
+// Polls `done` every 20 ms for up to timeout_s; whether it became true.
+bool wait_until(const std::function<bool()>& done, double timeout_s);
+// Waits up to timeout_s for `text` to appear in the file at `path` (a process's log).
+bool wait_for_text(const std::string& path, const std::string& text, double timeout_s);
 
 // Can this process make a thread SCHED_FIFO (root or CAP_SYS_NICE)?
 bool may_use_sched_fifo();

@@ -322,13 +322,13 @@ TEST(LockstepRun, TheLanePlannerReplaysASnapshotToTheSameDecision) {
 }
 
 TEST(LockstepRun, ASnapshotIsPlannedAsTheOneThatConfirmsALaneChange) {
-  const auto config = vil::test::write_config("planner_confirm", "planner.yaml", "lane_change_confirm_plans: 1",
-                                              "lane_change_confirm_plans: 3");
+  const auto config = vil::test::write_config("planner_confirm", "planner.yaml", "confirm_plans: 1",
+                                              "confirm_plans: 3");
   const auto r =
       run_command(bin("vil") + " plan --config " + config + " " + VIL_DEPLOY_DIR + "/scenarios/snapshot_example.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("\"planner\":\"lane_change\""), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("lane_change_confirm_plans 3 taken as 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lane_change.confirm_plans 3 taken as 1"), std::string::npos) << r.output;
 }
 
 // A green 8 s old at 1120 m; in lane 0 a car stands 2 m before the line and
@@ -356,8 +356,8 @@ std::string shared_lane_config() {
   std::ofstream out(path);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.find("left_turner_rule:") != std::string::npos) line = "  left_turner_rule: true";
-    if (line.find("blocked_queue_rule:") != std::string::npos) line = "  blocked_queue_rule: true";
+    if (line.find("left_turner_blocks:") != std::string::npos) line = "    left_turner_blocks: true";
+    if (line.find("blocked_queue_rule:") != std::string::npos) line = "    blocked_queue_rule: true";
     out << line << "\n";
   }
   return " --config " + path;

@@ -28,21 +28,25 @@ struct LoopRun {
   std::vector<OperatorStep> ops;
 };
 
-// vil-actuator (with `config`) against the stand-in for 11 s; each `vil
+// vil-actuator (with `config`) against the stand-in for kRunS; each `vil
 // operator ACTION` of `ops` runs at its time (waiting up to `op_timeout_s`
-// for the unit: discovery on a loaded machine can take seconds); commands
-// are sent while `commanding(t)`.
+// for the unit: each is a new DDS participant, and its discovery on a
+// loaded machine can take seconds); commands are sent while `commanding(t)`.
+// The run outlasts the last action by more than two such waits, so a late
+// action still finds the unit running.
+constexpr double kRunS = 26.0;
+
 LoopRun run_loop(int domain, const std::string& config, const std::vector<std::pair<std::string, double>>& actions,
                  std::function<bool(double)> commanding, double op_timeout_s = 8.0) {
   const int port = 29500 + 2 * domain;
   const std::string actuator_uri = "udp:127.0.0.1:" + std::to_string(port) + ",127.0.0.1:" + std::to_string(port + 1);
   const std::string vehicle_uri = "udp:127.0.0.1:" + std::to_string(port + 1) + ",127.0.0.1:" + std::to_string(port);
   const auto log = vil::test::temp_file("operator_actuator", ".log");
-  const auto actuator =
-      vil::test::spawn({bin("vil-actuator"), "--domain", std::to_string(domain), "--config", config, "--can-bus",
-                        actuator_uri, "--peers", "vil-planner,vil-actuator", "--duration-s", "11"},
-                       log);
-  auto runtime = vil::node::NodeRuntime::create(vil::test::planner_runtime_options(domain, 10.0));
+  const auto actuator = vil::test::spawn(
+      {bin("vil-actuator"), "--domain", std::to_string(domain), "--config", config, "--can-bus", actuator_uri,
+       "--peers", "vil-planner,vil-actuator", "--duration-s", std::to_string(kRunS + 1.0)},
+      log);
+  auto runtime = vil::node::NodeRuntime::create(vil::test::planner_runtime_options(domain, kRunS));
   EXPECT_TRUE(runtime);
   LoopRun out;
   for (const auto& [action, at_s] : actions) out.ops.push_back({action, at_s, {}, 0});

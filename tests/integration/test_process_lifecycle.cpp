@@ -166,12 +166,9 @@ TEST(ProcessLifecycle, TwinStopsCleanlyWhenSigtermArrivesDuringTheSumoWarmUp) {
   const auto log = vil::test::temp_file("sigterm_warmup", ".log");
   const pid_t pid =
       vil::test::spawn({bin("vil-twin"), "--domain", "65", "--mode", "realtime", "--peers", "vil-twin"}, log);
-  // Signal once the twin is alive and into its start-up (it logs the scenario
-  // after installing its handlers), not after a fixed time a loaded machine may not meet.
-  for (int i = 0; i < 200 && vil::test::read_file(log).find("scenario '") == std::string::npos; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Signal once the twin is into the warm-up (SUMO has loaded the scenario),
+  // not after a fixed time a loaded machine may not meet.
+  ASSERT_TRUE(vil::test::wait_for_text(log, "SUMO warm-up:", 20.0)) << vil::test::read_file(log);
   const auto sent = std::chrono::steady_clock::now();
   kill(pid, SIGTERM);
   const int code = vil::test::wait_exit(pid, 5.0);
@@ -189,7 +186,7 @@ TEST(ProcessLifecycle, EachProcessShutsDownCleanlyWithinOneSecondOfSigterm) {
       args.insert(args.end(), {"--scenario", std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"});
     }
     const pid_t pid = vil::test::spawn(args, log);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    EXPECT_TRUE(vil::test::wait_for_text(log, "running in realtime mode", 20.0)) << p << vil::test::read_file(log);
     const auto sent = std::chrono::steady_clock::now();
     kill(pid, SIGTERM);
     const int code = vil::test::wait_exit(pid, 5.0);
@@ -219,7 +216,8 @@ TEST(ProcessLifecycle, RunFailsWhenAProcessDies) {
   const auto log = vil::test::temp_file("dies", ".log");
   const pid_t run =
       vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "20", "--domain", "47"}, log);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  ASSERT_TRUE(vil::test::wait_for_text(log, "[vil-planner] [info] running in realtime mode", 20.0))
+      << vil::test::read_file(log);
   const auto killed = run_command("pkill -9 -f '[v]il-planner --domain 47'", 10);
   EXPECT_EQ(killed.exit_code, 0) << "no vil-planner found to kill";
   const int code = vil::test::wait_exit(run, 15.0);
@@ -256,7 +254,8 @@ TEST(ProcessLifecycle, StandaloneRecorderRecordsALiveRealtimeDomain) {
   const pid_t run = vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50",
                                       "--scenario", std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"},
                                      log);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_TRUE(vil::test::wait_for_text(log, "[vil-planner] [info] running in realtime mode", 20.0))
+      << vil::test::read_file(log);
   const auto r = run_command(bin("vil") + " record --domain 50 -o " + db + " --duration-s 3", 30);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(vil::test::wait_exit(run, 20.0), 0) << vil::test::read_file(log);

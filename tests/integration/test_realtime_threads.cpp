@@ -50,21 +50,26 @@ std::vector<pid_t> thread_ids(pid_t pid, const std::string& name) {
   return out;
 }
 
-// Starts `args` and waits until the process runs its loops; its pid.
-pid_t start_and_wait_until_running(const std::vector<std::string>& args, const std::string& log) {
+// Starts `args` and waits until the process runs its loops and has every
+// thread of `threads` (named; the task threads start after the log line); its pid.
+pid_t start_and_wait_until_running(const std::vector<std::string>& args, const std::string& log,
+                                   const std::vector<std::string>& threads) {
   const pid_t pid = vil::test::spawn(args, log);
   if (pid <= 0) return pid;
-  for (int i = 0; i < 300 && vil::test::read_file(log).find("running in realtime mode") == std::string::npos; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the task threads start after the log line
+  const auto running = [&] {
+    if (vil::test::read_file(log).find("running in realtime mode") == std::string::npos) return false;
+    return std::all_of(threads.begin(), threads.end(),
+                       [&](const std::string& t) { return !thread_ids(pid, t).empty(); });
+  };
+  EXPECT_TRUE(vil::test::wait_until(running, 15.0)) << vil::test::read_file(log);
   return pid;
 }
 
 // Starts `args`, waits until the process runs its loops, and returns the scheduling of its threads.
 std::multimap<std::string, ThreadScheduling> scheduling_while_running(const std::vector<std::string>& args,
-                                                                      const std::string& log) {
-  const pid_t pid = start_and_wait_until_running(args, log);
+                                                                      const std::string& log,
+                                                                      const std::vector<std::string>& threads) {
+  const pid_t pid = start_and_wait_until_running(args, log, threads);
   EXPECT_GT(pid, 0);
   if (pid <= 0) return {};
   auto scheduling = thread_scheduling(pid);
@@ -79,7 +84,7 @@ TEST(RealtimeThreads, SchedFifoReachesTheDdsThreadsAndSparesThePlanWorker) {
   const auto log = vil::test::temp_file("rt_threads", ".log");
   const auto threads = scheduling_while_running(
       {vil::test::bin("vil-planner"), "--mode", "realtime", "--domain", "91", "--duration-s", "6", "--sched-fifo", "5"},
-      log);
+      log, {"plan-worker"});
   const std::string output = vil::test::read_file(log);
   ASSERT_EQ(threads.count("plan-worker"), 1U) << output;
   ASSERT_GE(threads.size(), 4U) << "the node's thread, the worker and Fast DDS's threads";
@@ -101,7 +106,7 @@ TEST(RealtimeThreads, TheTwinsSumoStepAloneRunsOnePriorityBelow) {
   const pid_t pid = start_and_wait_until_running(
       {vil::test::bin("vil-twin"), "--mode", "realtime", "--domain", "90", "--peers", "vil-twin", "--scenario",
        std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml", "--duration-s", "20", "--sched-fifo", "5"},
-      log);
+      log, {"world", "vehicle"});
   ASSERT_GT(pid, 0);
   const auto threads = thread_scheduling(pid);
   const auto world = thread_ids(pid, "world");

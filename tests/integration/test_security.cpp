@@ -43,7 +43,7 @@ long commands_received(int domain, const std::function<void(int domain)>& publis
       vil::test::spawn({vil::test::bin("vil-actuator"), "--domain", std::to_string(domain), "--secure", pki(),
                         "--can-bus", "none", "--peers", "vil-actuator", "--duration-s", "12", "--metrics", metrics},
                        log);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_TRUE(vil::test::wait_for_text(log, "running in realtime mode", 20.0)) << vil::test::read_file(log);
   publisher(domain);
   EXPECT_EQ(vil::test::wait_exit(actuator, 20), 0) << vil::test::read_file(log);
   const auto figures = vil::artifacts::read_node_metrics(metrics);

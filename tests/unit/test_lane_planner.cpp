@@ -83,7 +83,7 @@ TEST(LanePlanner, ALaneBlockedByAStandingBusAwayFromAQueueIsLeft) {
   auto crawling = world;
   crawling.ego.speed_mps = 3.0;
   PlannerCore slow(params);
-  EXPECT_FALSE(slow.plan(crawling).decision.lane_change) << "below lane_change_min_speed_mps it plans no change now";
+  EXPECT_FALSE(slow.plan(crawling).decision.lane_change) << "below lane_change.min_speed_mps it plans no change now";
   const auto out = core.plan(world);
   EXPECT_EQ(out.decision.rule, TargetRule::kLanePlanner);
   EXPECT_EQ(out.decision.target_lane, 1);

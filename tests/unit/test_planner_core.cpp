@@ -187,7 +187,7 @@ TEST(PlannerCore, NoNewLaneChangeStartsBelowTheMinimumSpeed) {
 
 TEST(PlannerCore, BlockedTargetLaneFallsBackToLaneKeepingAndReportsIt) {
   auto paper = params(Strategy::kProposed);
-  paper.gap_approach_lookahead_s = 0.0;  // no approach to the gap behind the platoon: the paper's lane change
+  paper.lane_change.gap_approach_lookahead_s = 0.0;  // no approach to the gap behind the platoon: the paper's lane change
   PlannerCore core(paper);
   auto in = approaching_red(95.0);
   for (int k = -8; k <= 14; ++k) {
@@ -310,7 +310,7 @@ TEST(PlannerCore, OnlyALeftIndicatorAheadBeforeTheLineMarksTheLaneAsWaitingBehin
 
 TEST(PlannerCore, ALaneChangeStartsOnlyOnceConsecutivePlansAskForIt) {
   auto p = params(Strategy::kProposed);
-  p.lane_change_confirm_plans = 2;
+  p.lane_change.confirm_plans = 2;
   PlannerCore core(p);
   auto in = approaching_red(95.0);
   const auto first = core.plan(in);
@@ -336,7 +336,7 @@ namespace {
 // any more (the queue in lane 0 is gone), with the ego `e_y_m` off its lane's centre.
 PlannerOutput called_off_at(double e_y_m, bool abandon) {
   auto p = params(Strategy::kProposed);
-  p.abandon_called_off_lane_change = abandon;
+  p.lane_change.abandon_called_off = abandon;
   PlannerCore core(p);
   const auto started = core.plan(approaching_red(95.0));
   EXPECT_EQ(started.planner, PlannerUsed::kLaneChange) << started.solver_status;
@@ -403,11 +403,11 @@ TEST(PlannerCore, NoLaneChangeStartsWhosePlanCrawlsBetweenTheLanes) {
   ASSERT_EQ(out.decision.target_lane, 1);
   EXPECT_TRUE(out.lane_change_failed);
   EXPECT_EQ(out.planner, PlannerUsed::kLaneKeepingBackup) << out.solver_status;
-  EXPECT_NE(out.solver_status.find("lane_change_min_speed_mps"), std::string::npos) << out.solver_status;
+  EXPECT_NE(out.solver_status.find("lane_change.min_speed_mps"), std::string::npos) << out.solver_status;
   EXPECT_FALSE(core.lane_change_active());
   // Without the floor the same plan is taken.
   auto no_floor = params(Strategy::kProposed);
-  no_floor.lane_change_min_speed_mps = 0.0;
+  no_floor.lane_change.min_speed_mps = 0.0;
   PlannerCore paper(no_floor);
   EXPECT_EQ(paper.plan(in).planner, PlannerUsed::kLaneChange);
 }
@@ -500,7 +500,7 @@ void advance(PlannerInputs& in, const PlannerOutput& plan, double lane_width_m) 
 
 TEST(PlannerCore, WithNoGapInTheHorizonTheEgoSlowsTowardOneAndChangesLaneBehindTheMovingCars) {
   auto paper = params(Strategy::kProposed);
-  paper.gap_approach_lookahead_s = 0.0;
+  paper.lane_change.gap_approach_lookahead_s = 0.0;
   PlannerCore gives_up(paper);
   const auto failed = gives_up.plan(behind_a_truck_beside_a_platoon());
   ASSERT_TRUE(failed.decision.lane_change);

@@ -73,6 +73,48 @@ void ConfigReader::fail(const std::string& message) {
   shared_->errors.push_back(message);
 }
 
+namespace {
+
+// "a.list[3].key" -> "a.list[].key": the items of a list of mappings share their keys.
+std::string item_path(const std::string& path) {
+  std::string out;
+  bool in_index = false;
+  for (const char c : path) {
+    if (c == '[') in_index = true;
+    if (!in_index || c == '[' || c == ']') out += c;
+    if (c == ']') in_index = false;
+  }
+  return out;
+}
+
+}  // namespace
+
+void ConfigReader::set_range(const std::string& key, const std::string& range) {
+  const std::string path = item_path(key_path(key));
+  for (auto& p : shared_->parameters) {
+    if (p.key == path) p.range = range;
+  }
+}
+
+void ConfigReader::note(const std::string& key, std::string range, std::string value) {
+  const std::string path = item_path(key_path(key));
+  for (const auto& p : shared_->parameters) {
+    if (p.key == path) return;  // another item of the same list
+  }
+  shared_->parameters.push_back(Parameter{path, std::move(range), std::move(value)});
+}
+
+namespace {
+
+template <class T>
+std::string range_text(T min, T max) {
+  std::ostringstream os;
+  os << "[" << min << ", " << max << "]";
+  return os.str();
+}
+
+}  // namespace
+
 bool ConfigReader::has(const std::string& key) const {
   return state_->node.IsMap() && state_->node[key];
 }
@@ -122,6 +164,7 @@ double ConfigReader::number(const std::string& key, double min, double max) {
     fail(os.str());
     return min;
   }
+  note(key, range_text(min, max), node->Scalar());
   return value;
 }
 
@@ -140,6 +183,7 @@ std::int64_t ConfigReader::integer(const std::string& key, std::int64_t min, std
          std::to_string(max) + "]");
     return min;
   }
+  note(key, range_text(min, max), node->Scalar());
   return value;
 }
 
@@ -148,6 +192,8 @@ bool ConfigReader::flag(const std::string& key) {
   bool value = false;
   if (node && (!node->IsScalar() || !YAML::convert<bool>::decode(*node, value))) {
     fail("key '" + key_path(key) + "': expected true or false, got '" + scalar_text(*node) + "'");
+  } else if (node) {
+    note(key, "true | false", node->Scalar());
   }
   return value;
 }
@@ -161,6 +207,7 @@ std::string ConfigReader::text(const std::string& key) {
     fail("key '" + key_path(key) + "': expected a string, got " + scalar_text(*node));
     return {};
   }
+  note(key, "", node->Scalar());
   return node->Scalar();
 }
 
@@ -181,13 +228,17 @@ std::string ConfigReader::choice(const std::string& key, const std::set<std::str
   std::string value = text(key);
   if (present && allowed.count(value) == 0) {
     fail("key '" + key_path(key) + "': value '" + value + "' is not one of " + brace_list(allowed));
+  } else if (present) {
+    set_range(key, brace_list(allowed));
   }
   return value;
 }
 
 std::vector<std::string> ConfigReader::choice_list(const std::string& key, const std::set<std::string>& allowed) {
   std::vector<std::string> out;
+  const bool present = has(key);
   const auto items = text_list(key);
+  if (present) set_range(key, "each of " + brace_list(allowed));
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (allowed.count(items[i]) == 0) {
       fail("key '" + key_path(key) + "[" + std::to_string(i) + "]': value '" + items[i] + "' is not one of " +
@@ -199,8 +250,21 @@ std::vector<std::string> ConfigReader::choice_list(const std::string& key, const
   return out;
 }
 
+namespace {
+
+std::string list_text(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return "[" + out + "]";
+}
+
+}  // namespace
+
 std::vector<std::string> ConfigReader::text_list(const std::string& key) {
-  return list_items(key, "a list of strings");
+  const bool present = has(key);
+  auto items = list_items(key, "a list of strings");
+  if (present) note(key, "", list_text(items));
+  return items;
 }
 
 std::vector<std::string> ConfigReader::list_items(const std::string& key, const char* expected) {
@@ -228,7 +292,9 @@ template <class T>
 std::vector<T> ConfigReader::scalar_list(const std::string& key, T min, T max, const char* expected,
                                          const char* expected_list) {
   std::vector<T> out;
+  const bool present = has(key);
   const auto items = list_items(key, expected_list);
+  if (present) note(key, "each in " + range_text(min, max), list_text(items));
   for (std::size_t i = 0; i < items.size(); ++i) {
     T value{};
     const std::string where = "key '" + key_path(key) + "[" + std::to_string(i) + "]': ";

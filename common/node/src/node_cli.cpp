@@ -1,7 +1,11 @@
 #include "vil/node/node_cli.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 
+#include "vil/config/parameter_table.hpp"
 #include "vil/dds/topics.hpp"
 #include "vil/log/log.hpp"
 
@@ -64,6 +68,8 @@ void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& defa
   app.add_flag("--check-config", cli.check_config,
                "validate the configuration (and whatever it names: scenario, QoS profiles, DDS Security files) "
                "and exit without starting: 0 valid, 2 refused");
+  app.add_flag("--print-parameters", cli.print_parameters,
+               "print the configuration's parameters (key, unit, range, value, meaning) as a Markdown table and exit");
 }
 
 std::string resolve_can_uri(const std::string& configured, int domain_id, bool vehicle_side) {
@@ -102,6 +108,13 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
   read_section(own);
   if (auto ok = file.value().finish(); !ok) {
     return ok.error();
+  }
+  if (cli.print_parameters) {
+    std::ifstream in(cli.config_path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::fputs(config::parameter_table_markdown(file.value().parameters(), config::yaml_key_comments(text)).c_str(),
+               stdout);
+    options.print_parameters_only = true;
   }
   return options;
 }

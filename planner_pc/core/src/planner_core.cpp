@@ -346,7 +346,7 @@ LaneDecision PlannerCore::lane_planner_decision(const PlannerInputs& in, const L
   input.previous_target_lane = previous_planned_lane_;
   if (active_lc_) {
     input.next_light_lane = active_lc_->target_lane;
-  } else if (in.ego.speed_mps < params_.lane_change_min_speed_mps) {
+  } else if (in.ego.speed_mps < params_.lane_change.min_speed_mps) {
     input.next_light_lane = in.ego.lane_index;
   }
   const auto plan = plan_lanes(input, params_.lane_planner, params_.vehicle, params_.energy);
@@ -373,7 +373,7 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   p.d_safe_m = params_.d_safe_m;
   p.t_gap_s = params_.t_gap_s;
   p.energy_term = uses_energy(params_.strategy);
-  p.weights = params_.lk_weights;
+  p.weights = params_.lane_keeping;
   p.vehicle = params_.vehicle;
   p.energy = params_.energy;
   p.front = own_lane_front(in);
@@ -411,11 +411,11 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
 
 std::optional<GapApproach> PlannerCore::approach_gap(const LaneChangeProblem& problem,
                                                      const std::optional<ObservedSignal>& signal) const {
-  if (params_.gap_approach_lookahead_s <= N * kDt) return std::nullopt;
+  if (params_.lane_change.gap_approach_lookahead_s <= N * kDt) return std::nullopt;
   GapApproachLimits limits;
-  limits.lookahead_s = params_.gap_approach_lookahead_s;
+  limits.lookahead_s = params_.lane_change.gap_approach_lookahead_s;
   // Above the lane change's own minimum: the OBCA plan that follows the approach slows further to fit the gap.
-  limits.min_speed_mps = params_.lane_change_min_speed_mps + kGapApproachSpeedMarginMps;
+  limits.min_speed_mps = params_.lane_change.min_speed_mps + kGapApproachSpeedMarginMps;
   // The lane change must end before the light's stop line, held at d_safe as a standing vehicle there would be.
   if (signal && signal->stop_line_s_m > problem.s0_m) limits.last_s_m = signal->stop_line_s_m - params_.d_safe_m;
   return reach_gap(problem, 0.5 * params_.road.lane_width_m, limits);
@@ -442,7 +442,7 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
     return LaneChangeAttempt::kNoFreeSpace;
   }
   if (!active_lc_) {
-    if (const auto gap_m = rear_gap_short_m(problem, *fs, params_.lane_change_rear_gap)) {
+    if (const auto gap_m = rear_gap_short_m(problem, *fs, params_.lane_change.rear_gap)) {
       char why[160];
       std::snprintf(why, sizeof why, "the vehicle behind in lane %d is %.1f m back, nearer than it could brake for",
                     target_lane, *gap_m);
@@ -452,8 +452,8 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
     }
   }
   problem.free_space = *fs;
-  if (params_.lc_vehicles_per_lane_side > 0) {
-    keep_nearest_obstacles(problem, params_.road.lane_width_m, params_.lc_vehicles_per_lane_side);
+  if (params_.lane_change.vehicles_per_lane_side > 0) {
+    keep_nearest_obstacles(problem, params_.road.lane_width_m, params_.lane_change.vehicles_per_lane_side);
   }
   auto sol = solve_lane_change(problem, params_.nlp);
   out.solver_status = sol.nlp.solver_status;
@@ -463,11 +463,11 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
   }
   if (!active_lc_ &&
       straddling_min_speed_mps(sol, problem.y_target_m, 0.5 * (params_.road.lane_width_m - problem.ego_width_m)) <
-          params_.lane_change_min_speed_mps) {
-    if (approach("the plan into it slows below lane_change_min_speed_mps between the lanes")) {
+          params_.lane_change.min_speed_mps) {
+    if (approach("the plan into it slows below lane_change.min_speed_mps between the lanes")) {
       return LaneChangeAttempt::kApproachingGap;
     }
-    out.solver_status += "; rejected: slows below lane_change_min_speed_mps between the lanes";
+    out.solver_status += "; rejected: slows below lane_change.min_speed_mps between the lanes";
     return LaneChangeAttempt::kSafetyRejected;
   }
   out.planner = PlannerUsed::kLaneChange;
@@ -481,7 +481,7 @@ LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int tar
 
 bool PlannerCore::past_the_line(const PlannerInputs& in, const ActiveLaneChange& lc) const {
   const double w = params_.road.lane_width_m;
-  const double heading_drift_m = in.ego.speed_mps * std::sin(in.ego.e_psi_rad) * params_.lane_change_commit_lookahead_s;
+  const double heading_drift_m = in.ego.speed_mps * std::sin(in.ego.e_psi_rad) * params_.lane_change.commit_lookahead_s;
   const double from_centre_m = (in.ego.lane_index - lc.from_lane) * w + in.ego.e_y_m + heading_drift_m;
   const double toward_target_m = lc.target_lane > lc.from_lane ? from_centre_m : -from_centre_m;
   return toward_target_m > 0.5 * (w - LaneChangeProblem{}.ego_width_m);
@@ -528,12 +528,12 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
   p.e_y_min_m = std::min((lo - current - 0.5) * w, in.ego.e_y_m - 0.05);
   p.e_y_max_m = std::max((hi - current + 0.5) * w, in.ego.e_y_m + 0.05);
   p.v_max_mps = params_.road.speed_limit_mps;
-  p.e_psi_bound_rad = std::max(params_.lane_change_heading_max_rad, std::fabs(in.ego.e_psi_rad) + 0.01);
-  p.d_min_m = params_.lc_d_min_m;
+  p.e_psi_bound_rad = std::max(params_.lane_change.heading_max_rad, std::fabs(in.ego.e_psi_rad) + 0.01);
+  p.d_min_m = params_.lane_change.d_min_m;
   p.vehicle = params_.vehicle;
   // Every lane's vehicles: the lane the ego leaves stays beside it until the change ends.
   for (const auto& v : in.vehicles) {
-    if (std::fabs(v.s_m - in.ego.s_m) <= params_.lc_vehicle_range_m) {
+    if (std::fabs(v.s_m - in.ego.s_m) <= params_.lane_change.vehicle_range_m) {
       // A vehicle behind is predicted at no less than its present speed, and
       // one accelerating goes on up to its leader's speed: that it brakes now
       // is no licence to merge in front of it (it may stop braking).
@@ -645,10 +645,10 @@ PlannerOutput PlannerCore::plan_cycle(const PlannerInputs& in, std::vector<LaneC
 
   if (active_lc_) {
     const bool arrived =
-        in.ego.lane_index == active_lc_->target_lane && std::fabs(in.ego.e_y_m) < params_.lane_change_done_tol_m;
+        in.ego.lane_index == active_lc_->target_lane && std::fabs(in.ego.e_y_m) < params_.lane_change.done_tol_m;
     const bool overdue = in.time_s - active_lc_->start_time_s >= 2.0 * N * kDt;
-    const bool called_off = params_.abandon_called_off_lane_change && in.ego.lane_index == active_lc_->from_lane &&
-                            std::fabs(in.ego.e_y_m) < params_.abandon_lane_change_within_m &&
+    const bool called_off = params_.lane_change.abandon_called_off && in.ego.lane_index == active_lc_->from_lane &&
+                            std::fabs(in.ego.e_y_m) < params_.lane_change.abandon_within_m &&
                             out.decision.target_lane == active_lc_->from_lane;
     if (!arrived && !overdue && !called_off) {
       // Re-planned every cycle from the present state and traffic: a stored
@@ -671,8 +671,8 @@ PlannerOutput PlannerCore::plan_cycle(const PlannerInputs& in, std::vector<LaneC
   }
 
   const bool deferred =
-      out.decision.lane_change && (in.ego.speed_mps < params_.lane_change_min_speed_mps || !confirmed);
-  if (out.decision.lane_change && in.ego.speed_mps < params_.lane_change_min_speed_mps) {
+      out.decision.lane_change && (in.ego.speed_mps < params_.lane_change.min_speed_mps || !confirmed);
+  if (out.decision.lane_change && in.ego.speed_mps < params_.lane_change.min_speed_mps) {
     attempts.push_back(LaneChangeAttempt::kSafetyRejected);
   }
   std::vector<double> approach_reference_mps;
@@ -727,7 +727,7 @@ bool PlannerCore::lane_change_confirmed(const LaneDecision& d) {
     lc_request_ = {d.target_lane, 0};
   }
   ++lc_request_.plans;
-  return lc_request_.plans >= params_.lane_change_confirm_plans;
+  return lc_request_.plans >= params_.lane_change.confirm_plans;
 }
 
 void PlannerCore::fill_emergency_stop(const PlannerInputs& in, PlannerOutput& out) const {

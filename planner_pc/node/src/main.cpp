@@ -281,7 +281,7 @@ class PlannerNode {
     command_.trajectory_sequence(trajectory_writer_->last_sequence());
     command_.vehicle_sensor_ns(vehicle_sensor_ns_);
     const auto stop_lane =
-        vp::stop_lane_place(inputs_.ego, config_.core.road, config_.core.lane_change_commit_lookahead_s);
+        vp::stop_lane_place(inputs_.ego, config_.core.road, config_.core.lane_change.commit_lookahead_s);
     command_.stop_lane_offset_m(stop_lane.offset_m);
     command_.stop_lane_heading_rad(stop_lane.heading_rad);
     command_.road_curvature_1pm(0.0);  // the corridors are straight (route_frame.hpp)

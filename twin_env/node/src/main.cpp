@@ -169,6 +169,9 @@ class TwinNode {
     vil::twin::SumoWorldOptions options;
     options.vehicle_range_m = config_.vehicle_range_m;
     options.stop_requested = [] { return vil::node::stop_requested(); };
+    options.on_warm_up = [this] {
+      spdlog::info("SUMO warm-up: {:.0f} s of traffic before the ego enters", scenario_.warmup_s);
+    };
     auto world = vil::twin::SumoWorld::start(scenario_, std::move(sumo.value()), options);
     if (!world) {
       return world.error();

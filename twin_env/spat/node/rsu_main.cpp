@@ -3,11 +3,15 @@
 // stamped with UTC as a real unit does. No DDS: it is not part of the vehicle.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <thread>
 
 #include "udp_socket.hpp"
+#include "vil/config/parameter_table.hpp"
 #include "vil/core/clock.hpp"
 #include "vil/j2735/ieee1609.hpp"
 #include "vil/j2735/j2735.hpp"
@@ -30,7 +34,8 @@ std::string deploy_path(const std::string& p) {
   return p.empty() || p.front() == '/' ? p : std::string(VIL_DEPLOY_DIR) + "/" + p;
 }
 
-vil::core::Result<RsuConfig> load_config(const std::string& path) {
+// print_parameters: prints the file's parameter table (--print-parameters).
+vil::core::Result<RsuConfig> load_config(const std::string& path, bool print_parameters) {
   auto file = vil::config::ConfigReader::from_file(path);
   if (!file) {
     return file.error();
@@ -45,6 +50,13 @@ vil::core::Result<RsuConfig> load_config(const std::string& path) {
   c.ieee1609_wrap = rsu.flag("ieee1609_wrap");
   if (auto ok = file.value().finish(); !ok) {
     return ok.error();
+  }
+  if (print_parameters) {
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::fputs(
+        vil::config::parameter_table_markdown(file.value().parameters(), vil::config::yaml_key_comments(text)).c_str(),
+        stdout);
   }
   return c;
 }
@@ -72,7 +84,7 @@ struct RsuCli {
   std::string destination, plan_path, log_level = "info";
   std::vector<std::string> lights;
   double duration_s = 0.0, shift_s = 0.0;
-  bool wrap = false, check_config = false;
+  bool wrap = false, check_config = false, print_parameters = false;
 };
 
 // What the unit broadcasts, validated: the configuration with the command
@@ -85,7 +97,7 @@ struct Rsu {
 };
 
 vil::core::Result<std::unique_ptr<Rsu>> load_rsu(const RsuCli& cli) {
-  auto config = load_config(cli.config_path);
+  auto config = load_config(cli.config_path, cli.print_parameters);
   if (!config) {
     return config.error();
   }
@@ -178,12 +190,15 @@ int main(int argc, char** argv) {
   app.add_flag("--check-config", cli.check_config,
                "validate the configuration, the signal plan, the lights and the destination, and exit without "
                "sending: 0 valid, 2 refused");
+  app.add_flag("--print-parameters", cli.print_parameters,
+               "print the configuration's parameters (key, unit, range, value, meaning) as a Markdown table and exit");
   CLI11_PARSE(app, argc, argv);
   vil::log::init("vil-rsu", cli.log_level);
   auto rsu = load_rsu(cli);
   if (!rsu) {
     return vil::node::refuse_to_start(rsu.error());
   }
+  if (cli.print_parameters) return 0;
   if (cli.check_config) {
     spdlog::info("configuration valid (--check-config): nothing sent");
     return 0;

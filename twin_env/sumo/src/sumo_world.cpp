@@ -215,6 +215,7 @@ core::Status SumoWorld::resolve_signals() {
 }
 
 core::Status SumoWorld::warm_up_and_insert_ego() {
+  if (options_.on_warm_up) options_.on_warm_up();
   while (sumo_->time_s() + 0.5 * step_s_ < scenario_.warmup_s) {
     if (auto ok = sumo_->step(); !ok) {
       return ok;

@@ -18,6 +18,13 @@ namespace vil::config {
 // code), have the right type and lie in its range; keys nobody read are
 // reported as unknown. Problems are collected, not thrown, so a user sees
 // every bad key at once; each message names the key path and the value.
+// One key as a reader read and checked it: what the parameter tables are made of.
+struct Parameter {
+  std::string key;    // its path, "section.key" ("section.list[].key" for the items of a list)
+  std::string range;  // "[min, max]", "{a, b}", "true | false", "" (any text)
+  std::string value;  // as written in the file (a list's first item)
+};
+
 class ConfigReader {
  public:
   static core::Result<ConfigReader> from_file(const std::string& path);
@@ -53,6 +60,8 @@ class ConfigReader {
   core::Status finish();
 
   const std::string& path() const { return state_->path; }
+  // Every key read so far that was valid, in the order read.
+  const std::vector<Parameter>& parameters() const { return shared_->parameters; }
   // The file (or the origin given to from_string) the messages name.
   const std::string& origin() const { return shared_->origin; }
 
@@ -60,6 +69,7 @@ class ConfigReader {
   struct Shared {
     std::string origin;
     std::vector<std::string> errors;
+    std::vector<Parameter> parameters;
   };
   // Copies of a reader share this state, so a section returned by value still
   // records which keys were read.
@@ -78,6 +88,8 @@ class ConfigReader {
   template <class T>
   std::vector<T> scalar_list(const std::string& key, T min, T max, const char* expected, const char* expected_list);
   void fail(const std::string& message);
+  void note(const std::string& key, std::string range, std::string value);
+  void set_range(const std::string& key, const std::string& range);
 
   std::shared_ptr<State> state_;
   std::shared_ptr<Shared> shared_;

@@ -27,12 +27,13 @@ struct ProcessCli {
   int dds_drop_percent = 0;
   std::string metrics_path;
   std::string security_dir;
-  int sched_fifo_priority = 0;  // 1..99: overrides runtime.realtime's scheduler and priority
-  bool check_config = false;    // validate the configuration and exit (check_config_exit)
+  int sched_fifo_priority = 0;    // 1..99: overrides runtime.realtime's scheduler and priority
+  bool check_config = false;      // validate the configuration and exit (check_config_exit)
+  bool print_parameters = false;  // print the configuration's parameter table (Markdown) and exit
 };
 
 // Adds the options every process takes: --config, --domain, --mode, --peers, --duration-s, --transport,
-// --dds-drop-percent, --metrics, --secure, --sched-fifo, --log-level and --check-config.
+// --dds-drop-percent, --metrics, --secure, --sched-fifo, --log-level, --check-config and --print-parameters.
 // default_config is relative to deploy/.
 void add_process_options(CLI::App& app, ProcessCli& cli, const std::string& default_config);
 
@@ -42,7 +43,9 @@ RuntimeOptions runtime_options_from_cli(const ProcessCli& cli, const std::string
 
 // Loads the process's YAML file: the `runtime` section into the returned
 // options, the process's own section through read_section; unknown keys and
-// bad values make it fail with every problem named.
+// bad values make it fail with every problem named. With --print-parameters
+// it prints the file's parameter table to stdout (config::parameter_table_markdown),
+// and run_node then exits 0.
 core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const std::string& process,
                                                  const std::string& section,
                                                  const std::function<void(config::ConfigReader&)>& read_section);
@@ -60,6 +63,9 @@ int check_config_exit(const RuntimeOptions& options);
 // node (constructed from the runtime and `args`), run until stopped.
 template <class Node, class... Args>
 int run_node(const RuntimeOptions& options, Args&&... args) {
+  if (options.print_parameters_only) {
+    return 0;
+  }
   if (options.check_config_only) {
     return check_config_exit(options);
   }

@@ -81,6 +81,8 @@ struct RuntimeOptions {
   // --check-config: the process validates its configuration and exits
   // before it creates its runtime (check_config_exit).
   bool check_config_only = false;
+  // --print-parameters: the process printed its parameter table; it starts nothing.
+  bool print_parameters_only = false;
 };
 
 // Reads the `runtime` section (heartbeat rate, timeouts, QoS file).

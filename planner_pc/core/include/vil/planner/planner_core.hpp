@@ -93,11 +93,53 @@ struct PlannerOutput {
   std::vector<PlanPoint2> trajectory;  // 50 points, t from the plan's start
 };
 
+// The lane change: when one may start, how it is planned, when it is
+// followed on or abandoned.
+struct LaneChangeParams {
+  double vehicle_range_m = 80.0;
+  // The lane change avoids this many nearest ahead and behind per lane (and
+  // the free space's bounds); 0: every vehicle within vehicle_range_m.
+  int vehicles_per_lane_side = 0;
+  double d_min_m = 1.0;
+  double done_tol_m = 0.3;
+  // No new lane change below this speed, nor one whose plan slows below it
+  // before the car is wholly in the target lane: squeezing into a crawling
+  // queue is where cut-ins and merges of the surrounding traffic leave no
+  // margin, and a car left straddling the lanes at a crawl is hit from behind.
+  double min_speed_mps = 5.0;
+  // A new lane change whose target lane has no gap within the lane change's
+  // horizon slows or speeds up toward one it can be beside within this time
+  // (reach_gap), and starts once the gap is within the horizon; 0: it fails
+  // at once, as the paper's.
+  double gap_approach_lookahead_s = 15.0;
+  // Heading bound of the lane-change OCP. The paper's pi/2 lets a slow lane
+  // change swing the car 25 degrees across the lane; a bound near what a
+  // driver uses keeps the manoeuvre recoverable if it is abandoned.
+  double heading_max_rad = 0.25;
+  // No lane change starts that the vehicle behind in the target lane could
+  // only follow by braking harder than the rule allows.
+  RearGapRule rear_gap;
+  // A lane change whose re-plan fails is followed on along its last plan once
+  // the ego's body would be over the line this much later on its present heading.
+  double commit_lookahead_s = 1.0;
+  // A lane change starts once this many consecutive plans ask for the same
+  // target lane (1: at the first, as the paper). The queue estimates behind
+  // C_pass can flip from one plan to the next.
+  int confirm_plans = 1;
+  // A lane change the selector calls off while the ego is still in its own
+  // lane, within abandon_within_m of its centre, is abandoned for lane
+  // keeping, which steers back to the centre; false: every lane change is
+  // followed to its end, as the paper. Further out, swerving back in front
+  // of the target lane's traffic is the greater risk.
+  bool abandon_called_off = false;
+  double abandon_within_m = 0.5;
+};
+
 struct PlannerCoreParams {
   Strategy strategy = Strategy::kProposed;
   RoadGeometry road;
   LaneSelectorParams selector;
-  LaneKeepingWeights lk_weights;
+  LaneKeepingWeights lane_keeping;
   double t_gap_s = 1.5;
   double d_safe_m = 10.0;
   double follow_range_m = 150.0;
@@ -109,43 +151,7 @@ struct PlannerCoreParams {
   bool timed_approach = false;
   TimedApproachParams timed;
   LanePlannerParams lane_planner;
-  double lc_vehicle_range_m = 80.0;
-  // The lane change avoids this many nearest ahead and behind per lane (and
-  // the free space's bounds); 0: every vehicle within lc_vehicle_range_m.
-  int lc_vehicles_per_lane_side = 0;
-  double lc_d_min_m = 1.0;
-  double lane_change_done_tol_m = 0.3;
-  // No new lane change below this speed, nor one whose plan slows below it
-  // before the car is wholly in the target lane: squeezing into a crawling
-  // queue is where cut-ins and merges of the surrounding traffic leave no
-  // margin, and a car left straddling the lanes at a crawl is hit from behind.
-  double lane_change_min_speed_mps = 5.0;
-  // A new lane change whose target lane has no gap within the lane change's
-  // horizon slows or speeds up toward one it can be beside within this time
-  // (reach_gap), and starts once the gap is within the horizon; 0: it fails
-  // at once, as the paper's.
-  double gap_approach_lookahead_s = 15.0;
-  // Heading bound of the lane-change OCP. The paper's pi/2 lets a slow lane
-  // change swing the car 25 degrees across the lane; a bound near what a
-  // driver uses keeps the manoeuvre recoverable if it is abandoned.
-  double lane_change_heading_max_rad = 0.25;
-  // No lane change starts that the vehicle behind in the target lane could
-  // only follow by braking harder than the rule allows.
-  RearGapRule lane_change_rear_gap;
-  // A lane change whose re-plan fails is followed on along its last plan once
-  // the ego's body would be over the line this much later on its present heading.
-  double lane_change_commit_lookahead_s = 1.0;
-  // A lane change starts once this many consecutive plans ask for the same
-  // target lane (1: at the first, as the paper). The queue estimates behind
-  // C_pass can flip from one plan to the next.
-  int lane_change_confirm_plans = 1;
-  // A lane change the selector calls off while the ego is still in its own
-  // lane, within abandon_lane_change_within_m of its centre, is abandoned for
-  // lane keeping, which steers back to the centre; false: every lane change
-  // is followed to its end, as the paper. Further out, swerving back in front
-  // of the target lane's traffic is the greater risk.
-  bool abandon_called_off_lane_change = false;
-  double abandon_lane_change_within_m = 0.5;
+  LaneChangeParams lane_change;
   double emergency_decel_mps2 = 4.0;
   PointMassParams vehicle;
   EnergyModel energy;

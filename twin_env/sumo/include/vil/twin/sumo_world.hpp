@@ -83,6 +83,8 @@ struct SumoWorldOptions {
   double entry_wait_max_s = 300.0;
   // Polled during the warm-up, which can take seconds of wall time: true stops it.
   std::function<bool()> stop_requested;
+  // Called once SUMO has loaded the scenario, as the warm-up's first step begins.
+  std::function<void()> on_warm_up;
 };
 
 // The SUMO digital twin of the corridor: runs the warm-up, inserts the ego
