@@ -322,8 +322,8 @@ TEST(LockstepRun, TheLanePlannerReplaysASnapshotToTheSameDecision) {
 }
 
 TEST(LockstepRun, ASnapshotIsPlannedAsTheOneThatConfirmsALaneChange) {
-  const auto config = vil::test::write_config("planner_confirm", "planner.yaml", "confirm_plans: 1",
-                                              "confirm_plans: 3");
+  const auto config =
+      vil::test::write_config("planner_confirm", "planner.yaml", "confirm_plans: 1", "confirm_plans: 3");
   const auto r =
       run_command(bin("vil") + " plan --config " + config + " " + VIL_DEPLOY_DIR + "/scenarios/snapshot_example.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
