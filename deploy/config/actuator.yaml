@@ -6,8 +6,8 @@ runtime:
   heartbeat_phase_s: 0.0075
   lockstep_timeout_s: 10  # lockstep: a tick's samples or acks missing this long end the run (exit 3)
   discovery_timeout_s: 20  # start-up: peers not matched within this end the run (exit 4)
-  # Optional: start every period on a multiple of this on the steady clock (0 / absent: from the start).
-  # period_grid_s: 0.01
+  transport: default        # default (shared memory and UDPv4) | shm | udp; --transport overrides it
+  period_grid_s: 0           # real time: > 0 starts every period on a multiple of this on the steady clock; 0: from the start
   # Optional, for vehicle computers: the loop thread's scheduling, CPUs and
   # memory locking. Without the privilege the process warns and goes on.
   # realtime: {scheduler: fifo, priority: 80, cpus: [1], lock_memory: true}

@@ -6,6 +6,8 @@ runtime:
   heartbeat_phase_s: 0.0075
   lockstep_timeout_s: 10  # lockstep: a tick's samples or acks missing this long end the run (exit 3)
   discovery_timeout_s: 20  # start-up: peers not matched within this end the run (exit 4)
+  transport: default        # default (shared memory and UDPv4) | shm | udp; --transport overrides it
+  period_grid_s: 0           # real time: > 0 starts every period on a multiple of this on the steady clock; 0: from the start
 planner:
   planner_rate_hz: 1        # paper: trajectory planner at 1 Hz
   control_rate_hz: 20       # tracking MPC

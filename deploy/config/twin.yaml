@@ -6,8 +6,8 @@ runtime:
   heartbeat_phase_s: 0.0075
   lockstep_timeout_s: 10  # lockstep: a tick's samples or acks missing this long end the run (exit 3)
   discovery_timeout_s: 20  # start-up: peers not matched within this end the run (exit 4)
-  # Optional: start every period on a multiple of this on the steady clock (0 / absent: from the start).
-  # period_grid_s: 0.01
+  transport: default        # default (shared memory and UDPv4) | shm | udp; --transport overrides it
+  period_grid_s: 0           # real time: > 0 starts every period on a multiple of this on the steady clock; 0: from the start
 twin:
   scenario: scenarios/default.yaml  # the scenario YAML (network, demand, route, intersections)
   seed: 1  # SUMO's random seed (with demand_scale: the traffic of a run)

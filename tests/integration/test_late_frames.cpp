@@ -39,9 +39,9 @@ LateFrameCounts parse_exit_line(const std::string& log) {
 }  // namespace
 
 TEST(LateFrames, InPhaseWithTheVehicleTheUnitMovesItsPeriodsOnceAndThenHasItsFramesOnTime) {
-  const std::string on_grid = "discovery_timeout_s: 20\n  period_grid_s: 0.01";
-  const auto twin_cfg = write_config("late_twin", "twin.yaml", "discovery_timeout_s: 20", on_grid);
-  const auto actuator_cfg = write_config("late_actuator", "actuator.yaml", "discovery_timeout_s: 20", on_grid);
+  const std::string on_grid = "period_grid_s: 0.01";
+  const auto twin_cfg = write_config("late_twin", "twin.yaml", "period_grid_s: 0 ", on_grid);
+  const auto actuator_cfg = write_config("late_actuator", "actuator.yaml", "period_grid_s: 0 ", on_grid);
   const std::vector<std::string> common = {"--domain",     "87", "--mode",  "realtime",
                                            "--duration-s", "8",  "--peers", "vil-twin,vil-planner,vil-actuator"};
   const auto with = [&](const std::string& process, std::vector<std::string> extra) {

@@ -55,20 +55,14 @@ std::string join_names(const std::vector<std::string>& names) {
 
 void read_runtime_section(config::ConfigReader& runtime, RuntimeOptions& options) {
   options.heartbeat_rate_hz = runtime.number("heartbeat_rate_hz", 0.1, 100.0);
-  if (runtime.has("heartbeat_phase_s")) {
-    options.heartbeat_phase_s = runtime.number("heartbeat_phase_s", 0.0, 0.999 / options.heartbeat_rate_hz);
-  }
+  options.heartbeat_phase_s = runtime.number("heartbeat_phase_s", 0.0, 0.999 / options.heartbeat_rate_hz);
   options.lockstep_timeout_s = runtime.number("lockstep_timeout_s", 0.1, 600.0);
   options.discovery_timeout_s = runtime.number("discovery_timeout_s", 0.1, 600.0);
   const std::string qos = runtime.text("qos_file");
   options.qos_file = qos.empty() || qos.front() == '/' ? qos : std::string(VIL_DEPLOY_DIR) + "/" + qos;
   options.realtime = read_realtime_section(runtime);
-  if (runtime.has("transport")) {
-    options.transport = runtime.choice("transport", {"default", "shm", "udp"});
-  }
-  if (runtime.has("period_grid_s")) {
-    options.period_grid_s = runtime.number("period_grid_s", 0.0, 10.0);
-  }
+  options.transport = runtime.choice("transport", {"default", "shm", "udp"});
+  options.period_grid_s = runtime.number("period_grid_s", 0.0, 10.0);
 }
 
 }  // namespace vil::node
