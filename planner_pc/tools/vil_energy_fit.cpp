@@ -1,4 +1,4 @@
-// vil-energy-fit: identifies c1, c2 of the energy stage cost (paper eq. 3) from
+// vil-energy-fit: identifies c1, c2 of the energy stage cost (paper eq. 2, by eq. 3) from
 // logged (T_whl, v, P_tot), and validates the fit on a second file.
 #include <CLI/CLI.hpp>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // Calibration checks of the twin's truth powertrain (issue 4, checks a-c) on
 // generated drive cycles, with nothing tuned to the experiment's outcome:
-// (a) the NNLS fit of the paper's eq. 10 on a mixed urban drive lands near
+// (a) the NNLS fit of the paper's eq. 3 on a mixed urban drive lands near
 //     the paper's c1 = 4.47 and c2 = 1522.23. c2 holds within the issue's
 //     +-25 %; c1 comes out about 27 % high and is held to +-30 % here: with
 //     an engine of marginal efficiency 0.40 the fit's slope can only come

@@ -10,7 +10,7 @@
 
 namespace vil::planner {
 
-// The lane-change OCP of the paper (eq. 10-16): nonlinear point-mass model
+// The lane-change OCP of the paper (eq. 11-18): nonlinear point-mass model
 // x = [s, v, e_y, e_psi], u = [T_whl, kappa], forward Euler at 0.1 s, N = 50;
 // smoothness of v and kappa plus a terminal cost to the target lane; bounds on
 // v, T, e_y (road), e_psi, kappa and v^2 kappa; OBCA collision avoidance of the

@@ -10,7 +10,7 @@
 
 namespace vil::planner {
 
-// The lane-keeping OCP of the paper (eq. 5-9): states s, v; input T_whl;
+// The lane-keeping OCP of the paper (eq. 5-10): states s, v; input T_whl;
 // forward Euler at 0.1 s over N = 50 steps; cost = energy + smoothness +
 // tracking of the flow speed; 0 <= v <= v_max, T_brake <= T <= T_motor and
 // the front-vehicle gap constraint with a constant-speed front vehicle.
@@ -84,7 +84,7 @@ struct FlowSpeedParams {
   double restart_gap_m = 5.0;
 };
 
-// Flow-speed reference (paper eq. 7): the legal speed, or, behind a slower
+// Flow-speed reference (paper eq. 8): the legal speed, or, behind a slower
 // vehicle within the follow range, the speed from which a comfortable
 // deceleration reaches the front vehicle's speed at the following gap, rolled
 // out over the horizon against the front's constant-speed prediction. Far

@@ -5,7 +5,7 @@
 // Urban Traffic", 2025): over the next lights, every sequence of lanes, and
 // at each light the ways of reaching it (passing in a green at the lane's
 // speed, slowing to roll up as a green opens, stopping to wait), costed by
-// predicted energy (the paper's eq. 3 model, with the engine restart that a
+// predicted energy (the paper's eq. 2 model, with the engine restart that a
 // slow-down and a re-acceleration cost) and travel time. The least-cost plan
 // gives the lane to be in at the next light and when to arrive there. Pure and
 // deterministic.

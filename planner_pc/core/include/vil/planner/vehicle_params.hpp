@@ -2,7 +2,7 @@
 
 namespace vil::planner {
 
-// Planner-side point-mass model parameters (paper eq. 1 and 8).
+// Planner-side point-mass model parameters (paper eq. 1 and 5).
 struct PointMassParams {
   double mass_kg = 1600.0;               // Ioniq PHEV curb mass ~1500 kg plus occupants
   double wheel_radius_m = 0.317;         // 225/45 R17 tyre

@@ -3,7 +3,7 @@
 namespace vil::twin {
 
 // The "truth" powertrain of the virtual Hyundai Ioniq Plug-In Hybrid, richer
-// than the planner's two-parameter model (paper eq. 10): a parallel hybrid
+// than the planner's two-parameter model (paper eq. 2): a parallel hybrid
 // whose engine follows a Willans-line fuel model with friction and pumping
 // losses tied to engine speed (engine speed follows road speed through the
 // transmission), an on/off rule with electric launch and fuel cut-off, a
