@@ -318,7 +318,8 @@ TEST(ExperimentConfig, TheExperimentsYamlSetsTheRunsAndItsPlannerYamlReachesEver
   const auto bad = vil::test::run_command(bin("vil") + " experiment --config " + dir + "/experiment.yaml --record " +
                                           dir + "/bad_runs --no-report --planner-config " + dir + "/bad_planner.yaml");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("'planner.road.speed_limit_mps': value -1 is out of range"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("'planner.road.speed_limit_mps': value -1 is out of range"), std::string::npos)
+      << bad.output;
   EXPECT_NE(bad.output.find("vil-planner refused its configuration"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("no run started"), std::string::npos) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad_runs/baseline-seed2.log")) << "no run was started";
