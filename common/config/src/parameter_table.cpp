@@ -1,5 +1,8 @@
 #include "vil/config/parameter_table.hpp"
 
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <utility>
 
@@ -105,6 +108,12 @@ std::string parameter_table_markdown(const std::vector<Parameter>& parameters,
         << cell(it == comments.end() ? "" : it->second) << " |\n";
   }
   return out.str();
+}
+
+void print_parameter_table(const ConfigReader& reader, const std::string& path) {
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::fputs(parameter_table_markdown(reader.parameters(), yaml_key_comments(text)).c_str(), stdout);
 }
 
 }  // namespace vil::config

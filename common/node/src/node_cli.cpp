@@ -1,9 +1,6 @@
 #include "vil/node/node_cli.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <fstream>
-#include <iterator>
 
 #include "vil/config/parameter_table.hpp"
 #include "vil/dds/topics.hpp"
@@ -110,10 +107,7 @@ core::Result<RuntimeOptions> load_process_config(const ProcessCli& cli, const st
     return ok.error();
   }
   if (cli.print_parameters) {
-    std::ifstream in(cli.config_path);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::fputs(config::parameter_table_markdown(file.value().parameters(), config::yaml_key_comments(text)).c_str(),
-               stdout);
+    config::print_parameter_table(file.value(), cli.config_path);
     options.print_parameters_only = true;
   }
   return options;

@@ -3,9 +3,6 @@
 // stamped with UTC as a real unit does. No DDS: it is not part of the vehicle.
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -52,11 +49,7 @@ vil::core::Result<RsuConfig> load_config(const std::string& path, bool print_par
     return ok.error();
   }
   if (print_parameters) {
-    std::ifstream in(path);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::fputs(
-        vil::config::parameter_table_markdown(file.value().parameters(), vil::config::yaml_key_comments(text)).c_str(),
-        stdout);
+    vil::config::print_parameter_table(file.value(), path);
   }
   return c;
 }

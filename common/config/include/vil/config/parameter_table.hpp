@@ -25,4 +25,8 @@ std::string unit_of(const std::string& key);
 std::string parameter_table_markdown(const std::vector<Parameter>& parameters,
                                      const std::map<std::string, std::string>& comments);
 
+// --print-parameters: the table of what `reader` read from the YAML file at
+// `path`, with that file's comments, on stdout.
+void print_parameter_table(const ConfigReader& reader, const std::string& path);
+
 }  // namespace vil::config
