@@ -34,7 +34,7 @@ struct Args {
   double duration_s = 10.0;
   double rate_hz = 100.0;
   double heartbeat_rate_hz = 1.0;
-  double heartbeat_phase_s = vil::node::RuntimeOptions{}.heartbeat_phase_s;
+  double heartbeat_phase_s = vil::node::kHeartbeatPhaseS;
   int heartbeat_readers = 1;
   std::string metrics;
   int sched_fifo_priority = 0;

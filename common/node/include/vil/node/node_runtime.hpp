@@ -36,6 +36,10 @@ std::string join_names(const std::vector<std::string>& names);
 std::optional<TimeMode> parse_time_mode(const std::string& text);
 const char* to_string(TimeMode mode);
 
+// The stack's heartbeat phase as the shipped YAMLs set it, for a baseline
+// that must publish in the same phase (vil-dds-pingpong).
+constexpr double kHeartbeatPhaseS = 0.0075;
+
 // Settings every process shares: the `runtime` section of its YAML file plus
 // the command line (domain, mode, peers, duration).
 struct RuntimeOptions {
@@ -50,7 +54,7 @@ struct RuntimeOptions {
   // off the instants at which the control chain publishes (a period's start,
   // the actuation 3.5 ms into it), where it waited behind vehicle/state
   // (docs/deployment.md, "The control chain's timing").
-  double heartbeat_phase_s = 0.0075;
+  double heartbeat_phase_s = kHeartbeatPhaseS;
   // true: the heartbeat reader reads the other processes' heartbeats, not
   // this process's own (dds::Participant::peer_reader); false: every
   // process's, this one's included (the recorder, which records them all).
