@@ -28,7 +28,7 @@ target_include_directories(vil_dds PUBLIC dds/include)
 target_link_libraries(vil_dds PUBLIC vil_core vil_lockstep vil_msgs fastrtps nlohmann_json::nlohmann_json)
 vil_target_defaults(vil_dds)
 
-add_library(vil_node STATIC node/src/node_runtime.cpp node/src/runtime_options.cpp node/src/heartbeat.cpp
+add_library(vil_node STATIC node/src/node_runtime.cpp node/src/inbound_topic.cpp node/src/runtime_options.cpp node/src/heartbeat.cpp
   node/src/realtime_loop.cpp node/src/lockstep_loop.cpp node/src/node_metrics.cpp node/src/node_cli.cpp node/src/realtime.cpp)
 target_include_directories(vil_node PUBLIC node/include)
 target_link_libraries(vil_node PUBLIC vil_dds vil_config vil_log vil_artifacts CLI11::CLI11)

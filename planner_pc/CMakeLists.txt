@@ -15,10 +15,17 @@ target_link_libraries(vil_planner_core PUBLIC PkgConfig::IPOPT Eigen3::Eigen)
 target_include_directories(vil_planner_core SYSTEM PUBLIC ${IPOPT_INCLUDE_DIRS})
 vil_target_defaults(vil_planner_core)
 
+# The planner's inputs from its topics and the planner snapshot (without the
+# solvers: vil dump exports snapshots; Eigen for the core's headers).
+add_library(vil_planner_io STATIC node/src/planner_inputs.cpp node/src/planner_snapshot.cpp)
+target_include_directories(vil_planner_io PUBLIC node/include)
+target_link_libraries(vil_planner_io PUBLIC vil_planner_strategy vil_config vil_msgs yaml-cpp fmt::fmt Eigen3::Eigen)
+vil_target_defaults(vil_planner_io)
+
 # Configuration shared by the node and the offline tools.
 add_library(vil_planner_config STATIC node/src/planner_config.cpp)
 target_include_directories(vil_planner_config PUBLIC node/include)
-target_link_libraries(vil_planner_config PUBLIC vil_planner_core vil_config)
+target_link_libraries(vil_planner_config PUBLIC vil_planner_core vil_planner_io vil_config)
 vil_target_defaults(vil_planner_config)
 
 add_executable(vil-planner node/src/main.cpp)

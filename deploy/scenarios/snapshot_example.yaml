@@ -1,5 +1,6 @@
 # A planner snapshot for `vil plan` (or `build/bin/vil-plan`). Every key is
-# required but a signal's green_elapsed_s and next_phases, a vehicle's accel_mps2 (0 when
+# required but the road (the planner configuration's when absent), a
+# signal's green_elapsed_s and next_phases, a vehicle's accel_mps2 (0 when
 # absent) and its turn_signal (none | left | right | hazard; none when
 # absent). Coordinates are along the route: s in metres from the route start,
 # lanes counted from the right (0), lateral offsets from the lane centre.
@@ -22,4 +23,4 @@ signals:                      # SPaT per signal ahead; a GREEN may carry green_e
                               # onset (the blocked-queue rule: a head standing at the line after lost time + headway);
                               # any may carry next_phases, the colours after the current one
                               # ([{phase: GREEN, duration_s: 27}, ...]; the next_green_window rule)
-  - {stop_line_s_m: 1120.0, lanes: ["0", "1"], phase: RED, remaining_s: 12.0}
+  - {stop_line_s_m: 1120.0, lanes: [0, 1], phase: RED, remaining_s: 12.0}

@@ -41,13 +41,15 @@ struct Args {
   std::string qos = std::string(VIL_DEPLOY_DIR) + "/qos/vil_qos.xml";
 };
 
-void write_metrics(const Args& a, vil::dds::Participant& p, const vil::metrics::LatencyHistogram* rtt) {
+using InboundTopics = std::vector<std::unique_ptr<vil::node::InboundTopic>>;
+
+void write_metrics(const Args& a, const InboundTopics& inbound, const vil::metrics::LatencyHistogram* rtt) {
   if (a.metrics.empty()) return;
   vil::artifacts::NodeMetrics m;
   m.process = "vil-dds-" + a.role;
   m.mode = "realtime";
   m.transport = a.transport;
-  for (const auto& r : p.readers()) m.topics.push_back(vil::node::topic_metrics_of(*r));
+  for (const auto& r : inbound) m.topics.push_back(vil::node::topic_metrics_of(*r));
   if (rtt != nullptr) m.round_trip = vil::artifacts::record_of(*rtt);
   if (auto ok = vil::artifacts::write_node_metrics(a.metrics, m); !ok) {
     std::fprintf(stderr, "vil-dds-pingpong: %s\n", ok.error().message.c_str());
@@ -92,6 +94,8 @@ int run(const Args& a) {
       command_w.value()->publish(answer);
     });
   }
+  InboundTopics inbound;
+  for (const auto& r : p.readers()) inbound.push_back(std::make_unique<vil::node::InboundTopic>(*r));
   const auto start_ns = clock.now_ns();
   const auto end_ns = start_ns + vil::core::s_to_ns(a.duration_s);
   // The stack's schedules: a period missed in a stall is skipped, not caught
@@ -127,7 +131,7 @@ int run(const Args& a) {
     p.wait(std::max<std::int64_t>(0, wake_ns - clock.now_ns()));
     p.drain_readers();
   }
-  write_metrics(a, p, ping ? &rtt : nullptr);
+  write_metrics(a, inbound, ping ? &rtt : nullptr);
   const auto s = rtt.summary();
   if (ping)
     spdlog::info("round trip: {} samples, p50 {:.1f} us, p99 {:.1f} us", s.count, static_cast<double>(s.p50_ns) / 1e3,

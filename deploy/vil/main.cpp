@@ -24,6 +24,8 @@
 #include "localization.h"
 #include "msg_names.hpp"
 #include "operator.h"
+#include "planner_inputs.hpp"
+#include "planner_snapshot.hpp"
 #include "recording_decoder.hpp"
 #include "spat.h"
 #include "supervisor.hpp"
@@ -328,46 +330,23 @@ int cmd_snapshot(const std::string& file, double t_s, const std::string& strateg
     spdlog::error("{}: no localization at or before t = {} s", file, t_s);
     return 2;
   }
-  std::printf("# snapshot of %s at t = %.3f s\n", file.c_str(), t_s);
-  std::printf("time_s: %.6f\nstrategy: %s\n", t_s, strategy.c_str());
-  // The recording carries no road geometry yet: the planner defaults are written.
-  std::printf("road: {lane_count: 2, lane_width_m: 3.5, speed_limit_mps: 13.9}  # planner defaults\n");
-  std::printf(
-      "ego: {s_m: %.6f, speed_mps: %.6f, e_y_m: %.6f, e_psi_rad: %.6f, lane_index: %d, torque_nm: %.6f, "
-      "curvature_1pm: 0.0}\n",
-      loc.s_m(), loc.speed_mps(), loc.e_y_m(), loc.e_psi_rad(), loc.lane_index(), status.wheel_torque_request_nm());
-  std::printf("vehicles:%s\n", world.vehicles().empty() ? " []" : "");
-  for (const auto& v : world.vehicles()) {
-    const char* turn = v.turn_signal() == vil::msg::TURN_SIGNAL_LEFT     ? "left"
-                       : v.turn_signal() == vil::msg::TURN_SIGNAL_RIGHT  ? "right"
-                       : v.turn_signal() == vil::msg::TURN_SIGNAL_HAZARD ? "hazard"
-                                                                         : "none";
-    std::printf(
-        "  - {lane_index: %d, s_m: %.6f, lateral_offset_m: %.6f, speed_mps: %.6f, length_m: %.3f, "
-        "width_m: %.3f, accel_mps2: %.6f, turn_signal: %s}\n",
-        v.lane_index(), v.s_m(), v.lateral_offset_m(), v.speed_mps(), v.length_m(), v.width_m(), v.accel_mps2(), turn);
-  }
-  std::printf("signals:%s\n", spat.signals().empty() ? " []" : "");
-  for (const auto& s : spat.signals()) {
-    std::string lanes;
-    for (const auto l : s.lane_indices()) lanes += (lanes.empty() ? "\"" : ", \"") + std::to_string(l) + "\"";
+  vil::planner_node::PlannerSnapshot snapshot;
+  snapshot.strategy = vil::planner::parse_strategy(strategy).value_or(vil::planner::Strategy::kProposed);
+  auto& in = snapshot.inputs;
+  in.time_s = t_s;
+  vil::planner_node::take_localization(loc, in.ego);
+  in.ego.torque_nm = status.wheel_torque_request_nm();
+  vil::planner_node::take_world(world, in.vehicles);
+  vil::planner_node::take_spat(spat, in.signals);
+  for (std::size_t i = 0; i < in.signals.size(); ++i) {
     // A green whose onset the recording holds carries its age (the planner's blocked-queue rule needs it).
+    const auto& s = spat.signals()[i];
     const auto since = green_since_ns.find(std::make_pair(s.intersection_id(), static_cast<int>(s.signal_group())));
-    const std::string elapsed =
-        s.phase() == vil::msg::PHASE_GREEN && since != green_since_ns.end() && since->second >= 0
-            ? fmt::format(", green_elapsed_s: {:.6f}", 1e-9 * static_cast<double>(t_ns - since->second))
-            : "";
-    // An available signal carries its predicted next colours (the next-green-window rule needs them).
-    std::string next;
-    for (std::size_t k = 0; s.available() && k < s.next_phases().size(); ++k) {
-      const auto& n = s.next_phases()[k];
-      next += fmt::format("{}{{phase: {}, duration_s: {:.6f}}}", k == 0 ? ", next_phases: [" : ", ",
-                          vil::front::phase_name(n.phase()), n.duration_s());
-    }
-    if (!next.empty()) next += "]";
-    std::printf("  - {stop_line_s_m: %.6f, lanes: [%s], phase: %s, remaining_s: %.6f%s%s}\n", s.stop_line_s_m(),
-                lanes.c_str(), vil::front::phase_name(s), s.remaining_s(), elapsed.c_str(), next.c_str());
+    if (in.signals[i].phase == vil::planner::LightPhase::kGreen && since != green_since_ns.end() && since->second >= 0)
+      in.signals[i].green_elapsed_s = 1e-9 * static_cast<double>(t_ns - since->second);
   }
+  std::cout << vil::planner_node::planner_snapshot_yaml(
+      snapshot, fmt::format("snapshot of {} at t = {:.3f} s; its road: the planner configuration's", file, t_s));
   return 0;
 }
 

@@ -1,7 +1,6 @@
 // vil-plan: plans one snapshot offline, exactly as vil-planner would, and
 // prints the lane decision with its explanation, the planner used, the solver
-// status and time, and the trajectory as JSON. Snapshot format: docs in
-// deploy/scenarios/snapshot_example.yaml.
+// status and time, and the trajectory as JSON. Snapshot: planner_snapshot.hpp.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -9,72 +8,26 @@
 #include <nlohmann/json.hpp>
 
 #include "planner_config.hpp"
+#include "planner_snapshot.hpp"
 
 namespace {
 
 namespace vp = vil::planner;
 using vil::config::ConfigReader;
 
-vp::LightPhase read_phase(ConfigReader& r) {
-  const auto text = r.choice("phase", {"RED", "YELLOW", "GREEN", "UNKNOWN"});
-  return text == "RED"      ? vp::LightPhase::kRed
-         : text == "YELLOW" ? vp::LightPhase::kYellow
-         : text == "GREEN"  ? vp::LightPhase::kGreen
-                            : vp::LightPhase::kUnknown;
-}
-
-vp::PlannerInputs read_snapshot(ConfigReader& r, vp::PlannerCoreParams& params) {
-  vp::PlannerInputs in;
-  in.time_s = r.number("time_s", 0.0, 1e7);
-  const auto strategy = r.choice("strategy", vp::strategy_name_set());
-  params.strategy = vp::parse_strategy(strategy).value_or(vp::Strategy::kProposed);
-  auto road = r.section("road");
-  params.road.lane_count = static_cast<int>(road.integer("lane_count", 1, 6));
-  params.road.lane_width_m = road.number("lane_width_m", 2.5, 5.0);
-  params.road.speed_limit_mps = road.number("speed_limit_mps", 1.0, 40.0);
-  auto ego = r.section("ego");
-  in.ego.s_m = ego.number("s_m", -1e6, 1e6);
-  in.ego.speed_mps = ego.number("speed_mps", 0.0, 60.0);
-  in.ego.e_y_m = ego.number("e_y_m", -10.0, 10.0);
-  in.ego.e_psi_rad = ego.number("e_psi_rad", -1.6, 1.6);
-  in.ego.lane_index = static_cast<int>(ego.integer("lane_index", 0, params.road.lane_count - 1));
-  in.ego.torque_nm = ego.number("torque_nm", -1e4, 1e4);
-  in.ego.curvature_1pm = ego.number("curvature_1pm", -1.0, 1.0);
-  for (auto& v : r.section_list("vehicles")) {
-    in.vehicles.push_back({static_cast<int>(v.integer("lane_index", 0, params.road.lane_count - 1)),
-                           v.number("s_m", -1e6, 1e6), v.number("lateral_offset_m", -5.0, 5.0),
-                           v.number("speed_mps", 0.0, 60.0), v.number("length_m", 1.0, 30.0),
-                           v.number("width_m", 0.5, 4.0)});
-    if (v.has("accel_mps2")) {
-      in.vehicles.back().accel_mps2 = v.number("accel_mps2", -15.0, 15.0);
-    }
-    if (v.has("turn_signal")) {
-      const auto signal = v.choice("turn_signal", {"none", "left", "right", "hazard"});
-      in.vehicles.back().turn_signal = signal == "left"     ? vp::TurnSignal::kLeft
-                                       : signal == "right"  ? vp::TurnSignal::kRight
-                                       : signal == "hazard" ? vp::TurnSignal::kHazard
-                                                            : vp::TurnSignal::kNone;
-    }
+// The lane indices of the snapshot at or beyond lane_count, named ("ego.lane_index 2, vehicles[3].lane_index 2").
+std::string lanes_beyond(const vp::PlannerInputs& in, int lane_count) {
+  std::string out;
+  const auto add = [&](const std::string& key, int lane) {
+    if (lane >= lane_count) out += (out.empty() ? "" : ", ") + key + " " + std::to_string(lane);
+  };
+  add("ego.lane_index", in.ego.lane_index);
+  for (std::size_t i = 0; i < in.vehicles.size(); ++i)
+    add("vehicles[" + std::to_string(i) + "].lane_index", in.vehicles[i].lane_index);
+  for (std::size_t i = 0; i < in.signals.size(); ++i) {
+    for (const int lane : in.signals[i].lane_indices) add("signals[" + std::to_string(i) + "].lanes", lane);
   }
-  for (auto& s : r.section_list("signals")) {
-    vp::ObservedSignal sig;
-    sig.stop_line_s_m = s.number("stop_line_s_m", -1e6, 1e6);
-    for (const auto& lane : s.text_list("lanes")) {
-      sig.lane_indices.push_back(std::atoi(lane.c_str()));
-    }
-    sig.phase = read_phase(s);
-    sig.remaining_s = s.number("remaining_s", 0.0, 600.0);
-    if (s.has("green_elapsed_s")) {
-      sig.green_elapsed_s = s.number("green_elapsed_s", 0.0, 600.0);
-    }
-    if (s.has("next_phases")) {
-      for (auto& n : s.section_list("next_phases")) {
-        sig.next_phases.push_back({read_phase(n), n.number("duration_s", 0.0, 600.0)});
-      }
-    }
-    in.signals.push_back(sig);
-  }
-  return in;
+  return out;
 }
 
 void write_output(const vp::PlannerOutput& out, double solve_ms, vp::Strategy strategy) {
@@ -142,14 +95,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vil-plan: %s\n", ok.error().message.c_str());
     return 2;
   }
-  auto snapshot = ConfigReader::from_file(snapshot_path);
+  const auto snapshot = vil::planner_node::read_planner_snapshot(snapshot_path);
   if (!snapshot) {
     std::fprintf(stderr, "vil-plan: %s\n", snapshot.error().message.c_str());
     return 2;
   }
-  const auto inputs = read_snapshot(snapshot.value(), config.core);
-  if (auto ok = snapshot.value().finish(); !ok) {
-    std::fprintf(stderr, "vil-plan: %s\n", ok.error().message.c_str());
+  config.core.strategy = snapshot.value().strategy;
+  if (snapshot.value().road) config.core.road = *snapshot.value().road;
+  const vp::PlannerInputs& inputs = snapshot.value().inputs;
+  if (const auto lanes = lanes_beyond(inputs, config.core.road.lane_count); !lanes.empty()) {
+    std::fprintf(stderr, "vil-plan: %s: %s beyond the road's %d lanes (%s)\n", snapshot_path.c_str(), lanes.c_str(),
+                 config.core.road.lane_count, snapshot.value().road ? "its road" : "the planner configuration's road");
     return 2;
   }
   if (config.core.lane_change.confirm_plans > 1) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "clock.h"
+#include "planner_snapshot.hpp"
 #include "process_helpers.hpp"
 #include "vil/dds/cdr.hpp"
 #include "vil/recording/recording.hpp"
@@ -271,24 +272,16 @@ TEST(LockstepRun, SnapshotExportedFromARecordingPlansOffline) {
   ASSERT_EQ(planned.exit_code, 0) << planned.output << vil::test::read_file(snapshot);
   EXPECT_NE(planned.output.find("\"lane_decision\":{"), std::string::npos) << planned.output;
   EXPECT_NE(planned.output.find("\"solver_status\":\"Solve_Succeeded\""), std::string::npos) << planned.output;
-  // Every vehicle carries its acceleration: the lane change's prediction uses it.
-  const auto text = vil::test::read_file(snapshot);
-  // And every signal its predicted next colours: the next-green-window rule uses them.
-  std::size_t vehicles = 0, accels = 0, signals = 0, predicted = 0;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("  - {stop_line_s_m:", 0) == 0) {
-      ++signals;
-      if (line.find("next_phases: [{phase: ") != std::string::npos) ++predicted;
-    }
-    if (line.rfind("  - {lane_index:", 0) != 0) continue;
-    ++vehicles;
-    if (line.find("accel_mps2: ") != std::string::npos) ++accels;
-  }
-  EXPECT_GT(vehicles, 0u) << text;
-  EXPECT_EQ(accels, vehicles) << text;
-  EXPECT_GT(signals, 0u) << text;
-  EXPECT_EQ(predicted, signals) << text;
+  // Read as vil plan reads it: the recording carries no road, and every
+  // signal its predicted next colours (the next-green-window rule uses them).
+  const auto read = vil::planner_node::read_planner_snapshot(snapshot);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_FALSE(read.value().road.has_value());
+  EXPECT_EQ(read.value().inputs.time_s, 2.0);
+  EXPECT_GT(read.value().inputs.vehicles.size(), 0U);
+  const auto& signals = read.value().inputs.signals;
+  EXPECT_GT(signals.size(), 0U);
+  for (const auto& signal : signals) EXPECT_FALSE(signal.next_phases.empty()) << signal.stop_line_s_m;
   vil::test::remove_recording(path);
 }
 

@@ -12,6 +12,7 @@
 #include "health.h"
 #include "vil/core/clock.hpp"
 #include "vil/dds/participant.hpp"
+#include "vil/node/inbound_topic.hpp"
 
 namespace {
 
@@ -43,7 +44,7 @@ TEST(ReaderLatency, ItsHistogramLeavesOutItsOwnParticipantsSamplesAndThoseStampe
   constexpr int kOwn = 5;
   constexpr int kOther = 3;
   for (int i = 0; i < kBeforeRun; ++i) other_writer.value()->publish(heartbeat);
-  auto& base = reader.value().base();
+  vil::node::InboundTopic base(reader.value().base());
   base.measure_latency_from(clock.now_ns());
   for (int i = 0; i < kOwn; ++i) own_writer.value()->publish(heartbeat);
   for (int i = 0; i < kOther; ++i) other_writer.value()->publish(heartbeat);
@@ -71,6 +72,8 @@ TEST(ReaderLatency, APeerReaderMatchesThePeersWritersButNotItsOwnProcesssNorOthe
   auto peers_only = self->peer_reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat, run);
   auto every_writer = observer->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
   ASSERT_TRUE(peers_only.ok() && every_writer.ok());
+  vil::node::InboundTopic peers_only_in(peers_only.value().base());
+  vil::node::InboundTopic every_writer_in(every_writer.value().base());
   std::vector<vil::dds::Writer<vil::msg::Heartbeat>*> writers;
   for (auto* p : {self.get(), peer.get(), outsider.get()}) {
     auto w = p->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
@@ -97,15 +100,15 @@ TEST(ReaderLatency, APeerReaderMatchesThePeersWritersButNotItsOwnProcesssNorOthe
   EXPECT_TRUE(self->readers_matched(run, nullptr));
   vil::msg::Heartbeat heartbeat;
   for (auto* w : writers) w->publish(heartbeat);
-  for (int i = 0; i < 250 && every_writer.value().base().samples_received() < 3; ++i) {
+  for (int i = 0; i < 250 && every_writer_in.samples_received() < 3; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     self->drain_readers();
     observer->drain_readers();
   }
   self->drain_readers();
-  EXPECT_EQ(every_writer.value().base().samples_received(), 3U);
-  EXPECT_EQ(peers_only.value().base().samples_received(), 1U);
-  EXPECT_EQ(peers_only.value().base().last_sequence_from("vil-twin"), 1U);
+  EXPECT_EQ(every_writer_in.samples_received(), 3U);
+  EXPECT_EQ(peers_only_in.samples_received(), 1U);
+  EXPECT_EQ(peers_only_in.last_sequence_from("vil-twin"), 1U);
 }
 
 // A sample left in the reader's history shows that time in its wait for the
@@ -131,8 +134,8 @@ TEST(ReaderLatency, ItsLatencySplitsAtFastDdsReceptionIntoTransportAndTheWaitFor
   vil::msg::Heartbeat heartbeat;
   for (int i = 0; i < kSamples; ++i) writer.value()->publish(heartbeat);
   std::this_thread::sleep_for(std::chrono::nanoseconds(kLeftInHistoryNs));
-  auto& base = reader.value().base();
-  auto& lockstep_base = lockstep_reader.value().base();
+  vil::node::InboundTopic base(reader.value().base());
+  vil::node::InboundTopic lockstep_base(lockstep_reader.value().base());
   for (int i = 0; i < 250 && (base.samples_received() < kSamples || lockstep_base.samples_received() < kSamples); ++i) {
     self->drain_readers();
     lockstep->drain_readers();
@@ -151,6 +154,61 @@ TEST(ReaderLatency, ItsLatencySplitsAtFastDdsReceptionIntoTransportAndTheWaitFor
   ASSERT_EQ(lockstep_base.latency().count(), static_cast<std::uint64_t>(kSamples));
   EXPECT_EQ(lockstep_base.reception_to_take().count(), 0U);
   EXPECT_EQ(lockstep_base.source_to_reception().count(), 0U);
+}
+
+}  // namespace
+
+namespace {
+
+// A gated reader delivers nothing until a manifest lists a sample, then
+// every held sample of that writer up to the listed sequence number, in
+// arrival order, stamped with the release time; another writer's wait.
+TEST(ReaderLatency, AGatedReaderHoldsSamplesUntilAManifestListsThem) {
+  const vil::core::SteadyClock clock;
+  auto self = participant("vil-planner", clock, 82);
+  auto twin = participant("vil-twin", clock, 82);
+  auto ingest = participant("vil-spat-ingest", clock, 82);
+  ASSERT_TRUE(self && twin && ingest);
+  auto twin_writer = twin->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  auto ingest_writer = ingest->writer<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  auto reader = self->reader<vil::msg::Heartbeat>(vil::dds::topic::kHeartbeat);
+  ASSERT_TRUE(twin_writer.ok() && ingest_writer.ok() && reader.ok());
+  // Both sides must have matched: a writer sends nothing to a reader it has not matched yet.
+  const auto matched = [&] {
+    return reader.value().base().matched_writers() == 2 && twin_writer.value()->matched_readers() == 1 &&
+           ingest_writer.value()->matched_readers() == 1;
+  };
+  for (int i = 0; i < 250 && !matched(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(matched());
+  std::vector<std::pair<std::string, std::uint64_t>> delivered;
+  std::vector<std::int64_t> stamps;
+  reader.value().on_message([&](const vil::msg::Heartbeat& hb, const vil::dds::SampleMeta& meta) {
+    delivered.emplace_back(hb.header().source(), hb.header().sequence_number());
+    stamps.push_back(meta.receive_ns);
+  });
+  vil::node::InboundTopic inbound(reader.value().base());
+  inbound.set_gated(true);
+  vil::msg::Heartbeat heartbeat;
+  for (int i = 0; i < 3; ++i) twin_writer.value()->publish(heartbeat);
+  ingest_writer.value()->publish(heartbeat);
+  for (int i = 0; i < 250 && inbound.samples_received() < 4; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    self->drain_readers();
+  }
+  ASSERT_EQ(inbound.held(), 4U);
+  EXPECT_TRUE(delivered.empty());
+  const std::string topic(vil::dds::topic::kHeartbeat);
+  inbound.release({{topic, "vil-twin", 2}, {"vehicle/state", "vil-spat-ingest", 1}}, 1234);
+  const std::vector<std::pair<std::string, std::uint64_t>> first = {{"vil-twin", 1}, {"vil-twin", 2}};
+  EXPECT_EQ(delivered, first);
+  EXPECT_EQ(stamps, (std::vector<std::int64_t>{1234, 1234}));
+  EXPECT_EQ(inbound.held(), 2U);
+  inbound.release({{topic, "vil-spat-ingest", 1}, {topic, "vil-twin", 3}}, 5678);
+  EXPECT_EQ(delivered.size(), 4U);
+  EXPECT_EQ(inbound.held(), 0U);
+  EXPECT_EQ(inbound.last_sequence_from("vil-twin"), 3U);
 }
 
 }  // namespace

@@ -66,9 +66,7 @@ void PublicationLog::clear() {
 
 ReaderBase::ReaderBase(const TopicSpec& spec, const MessageTypeInfo& info, fdds::TopicDataType* type,
                        fdds::DataReader* reader, const core::Clock& clock)
-    : spec_(spec), info_(info), type_(type), reader_(reader), clock_(clock), sample_(type->createData()) {
-  last_sequence_by_source_.reserve(8);
-}
+    : spec_(spec), info_(info), type_(type), reader_(reader), clock_(clock), sample_(type->createData()) {}
 
 ReaderBase::~ReaderBase() {
   type_->deleteData(sample_);
@@ -81,42 +79,26 @@ std::size_t ReaderBase::drain() {
     if (!sample_info.valid_data) {
       continue;
     }
-    SampleMeta meta;
-    meta.receive_ns = clock_.now_ns();
-    const msg::Header& header = info_.header_of(sample_);
-    // A writer's GUID starts with its participant's prefix, as this reader's does.
-    if (sample_info.sample_identity.writer_guid().guidPrefix == reader_->guid().guidPrefix) {
-      ++own_received_;
-    } else if (header.source_stamp_ns() < latency_from_ns_) {
-      ++before_measurement_;
-    } else {
-      record_latency(meta.receive_ns - header.source_stamp_ns(), sample_info);
-    }
-    note_sequence(header);
-    ++received_;
     ++taken;
-    if (gated_) {
-      HeldSample held{header.source(), header.sequence_number(), meta, {}};
-      serialize_current(held.bytes);
-      held_.push_back(std::move(held));
-    } else {
-      deliver(meta);
+    const Reception reception = reception_of(sample_info);
+    if (hook_ == nullptr || hook_->on_take(info_.header_of(sample_), reception)) {
+      deliver(SampleMeta{reception.receive_ns});
     }
   }
   return taken;
 }
 
-void ReaderBase::record_latency(std::int64_t latency_ns, const fdds::SampleInfo& sample_info) {
-  latency_.record(latency_ns);
-  if (clock_.is_simulated()) {
-    return;
+Reception ReaderBase::reception_of(const fdds::SampleInfo& sample_info) const {
+  Reception r;
+  r.receive_ns = clock_.now_ns();
+  // A writer's GUID starts with its participant's prefix, as this reader's does.
+  r.from_own_participant = sample_info.sample_identity.writer_guid().guidPrefix == reader_->guid().guidPrefix;
+  if (!clock_.is_simulated()) {
+    eprosima::fastrtps::rtps::Time_t dds_now;
+    eprosima::fastrtps::rtps::Time_t::now(dds_now);
+    r.reception_to_take_ns = dds_now.to_ns() - sample_info.reception_timestamp.to_ns();
   }
-  // Fast DDS stamps the reception on its own clock: the take is read on it too.
-  eprosima::fastrtps::rtps::Time_t dds_now;
-  eprosima::fastrtps::rtps::Time_t::now(dds_now);
-  const std::int64_t take_wait_ns = dds_now.to_ns() - sample_info.reception_timestamp.to_ns();
-  reception_to_take_.record(take_wait_ns);
-  source_to_reception_.record(latency_ns - take_wait_ns);
+  return r;
 }
 
 void ReaderBase::deliver(const SampleMeta& meta) {
@@ -128,60 +110,12 @@ void ReaderBase::deliver(const SampleMeta& meta) {
   }
 }
 
-void ReaderBase::raise_release_mark(const std::string& source, std::uint64_t sequence_number) {
-  for (auto& [name, mark] : release_mark_by_source_) {
-    if (name == source) {
-      mark = std::max(mark, sequence_number);
-      return;
-    }
-  }
-  release_mark_by_source_.emplace_back(source, sequence_number);
-}
-
-void ReaderBase::deliver_released() {
-  const auto releasable = [this](const HeldSample& s) {
-    for (const auto& [name, mark] : release_mark_by_source_) {
-      if (name == s.source) {
-        return s.sequence_number <= mark;
-      }
-    }
+bool ReaderBase::deliver_serialized(const std::vector<std::uint8_t>& bytes, const SampleMeta& meta) {
+  if (!from_cdr(*type_, bytes, sample_)) {
     return false;
-  };
-  for (auto it = held_.begin(); it != held_.end();) {
-    if (!releasable(*it)) {
-      ++it;
-      continue;
-    }
-    // Delivery time, not arrival time, is the receive stamp: in lockstep that is the tick's time.
-    it->meta.receive_ns = clock_.now_ns();
-    if (from_cdr(*type_, it->bytes, sample_)) {
-      deliver(it->meta);
-    }
-    it = held_.erase(it);
   }
-}
-
-void ReaderBase::note_sequence(const msg::Header& header) {
-  for (auto& [source, last] : last_sequence_by_source_) {
-    if (source == header.source()) {
-      if (!filtered_ && header.sequence_number() > last + 1) {
-        gaps_ += header.sequence_number() - last - 1;
-      }
-      last = std::max(last, header.sequence_number());
-      return;
-    }
-  }
-  // First sample from this writer: the only allocation, at start-up.
-  last_sequence_by_source_.emplace_back(header.source(), header.sequence_number());
-}
-
-std::uint64_t ReaderBase::last_sequence_from(std::string_view source) const {
-  for (const auto& [name, last] : last_sequence_by_source_) {
-    if (name == source) {
-      return last;
-    }
-  }
-  return 0;
+  deliver(meta);
+  return true;
 }
 
 int ReaderBase::matched_writers() const {

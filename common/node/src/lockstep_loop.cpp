@@ -59,9 +59,9 @@ class NodeRuntime::Holdings final : public lockstep::Holdings {
       if (ref.topic == link->manifest_topic() && link->received() < ref.sequence_number) return false;
     }
     // Every reader of the topic must hold the sample (the recorder has two on some topics).
-    for (const auto& reader : node_.participant_->readers()) {
-      if (reader->spec().name == ref.topic && !reader->filtered() &&
-          reader->last_sequence_from(ref.source) < ref.sequence_number) {
+    for (const auto& inbound : node_.inbound_) {
+      if (inbound->topic() == ref.topic && !inbound->reader().filtered() &&
+          inbound->last_sequence_from(ref.source) < ref.sequence_number) {
         return false;
       }
     }
@@ -133,9 +133,9 @@ bool NodeRuntime::wait_until(const std::function<bool()>& done, double timeout_s
 }
 
 void NodeRuntime::release(const lockstep::Manifest& manifest) {
-  for (const auto& reader : participant_->readers()) {
-    if (reader->gated()) {
-      reader->release(manifest);
+  for (const auto& inbound : inbound_) {
+    if (inbound->gated()) {
+      inbound->release(manifest, clock_->now_ns());
     }
   }
   for (LockstepLink* link : links_) {

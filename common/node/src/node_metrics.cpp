@@ -12,10 +12,10 @@ double us(std::int64_t ns) {
 }  // namespace
 
 void NodeRuntime::print_summary() const {
-  for (const auto& reader : participant_->readers()) {
-    const auto s = reader->latency().summary();
+  for (const auto& inbound : inbound_) {
+    const auto s = inbound->latency().summary();
     spdlog::info("topic {:<20} received {:>7}  gaps {:>4}  latency p50 {:.1f} us p99 {:.1f} us max {:.1f} us",
-                 reader->spec().name, reader->samples_received(), reader->sequence_gaps(), us(s.p50_ns), us(s.p99_ns),
+                 inbound->topic(), inbound->samples_received(), inbound->sequence_gaps(), us(s.p50_ns), us(s.p99_ns),
                  us(s.max_ns));
   }
   for (const auto& task : tasks_) {
@@ -30,8 +30,8 @@ void NodeRuntime::print_summary() const {
   }
 }
 
-artifacts::TopicMetrics topic_metrics_of(const dds::ReaderBase& reader) {
-  return artifacts::TopicMetrics{std::string(reader.spec().name),
+artifacts::TopicMetrics topic_metrics_of(const InboundTopic& reader) {
+  return artifacts::TopicMetrics{std::string(reader.topic()),
                                  reader.samples_received(),
                                  reader.own_samples_received(),
                                  reader.samples_before_measurement(),
@@ -47,7 +47,7 @@ void NodeRuntime::write_metrics() const {
   m.process = options_.process;
   m.mode = to_string(options_.mode);
   m.transport = options_.transport;
-  for (const auto& reader : participant_->readers()) m.topics.push_back(topic_metrics_of(*reader));
+  for (const auto& inbound : inbound_) m.topics.push_back(topic_metrics_of(*inbound));
   for (const auto& task : tasks_) {
     m.loops.push_back(artifacts::LoopMetrics{
         task.name, task.schedule.period_ns(), task.timing.iterations(), task.timing.deadline_misses(),

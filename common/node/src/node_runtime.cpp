@@ -131,17 +131,15 @@ void NodeRuntime::delay_main_thread_tasks(std::int64_t delay_ns) {
 
 int NodeRuntime::run() {
   spdlog::info("running in {} mode on domain {}", to_string(options_.mode), options_.domain_id);
-  if (options_.mode == TimeMode::kLockstep) {
-    for (const auto& reader : participant_->readers()) {
-      reader->set_gated(reader.get() != protocol_reader_);
-    }
-    for (LockstepLink* link : links_) {
-      link->set_gated(true);
-    }
-  }
   const std::int64_t run_start_ns = clock_->now_ns();
+  const bool lockstep = options_.mode == TimeMode::kLockstep;
   for (const auto& reader : participant_->readers()) {
-    reader->measure_latency_from(run_start_ns);
+    inbound_.push_back(std::make_unique<InboundTopic>(*reader));
+    inbound_.back()->measure_latency_from(run_start_ns);
+    inbound_.back()->set_gated(lockstep && reader.get() != protocol_reader_);
+  }
+  for (LockstepLink* link : links_) {
+    link->set_gated(lockstep);
   }
   int code = 0;
   if (options_.mode == TimeMode::kRealtime) {

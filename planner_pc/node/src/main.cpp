@@ -5,6 +5,7 @@
 #include "plan.h"
 #include "plan_worker.hpp"
 #include "planner_config.hpp"
+#include "planner_inputs.hpp"
 #include "spat.h"
 #include "vehicle.h"
 #include "vil/core/event_pacer.hpp"
@@ -20,29 +21,6 @@ using vil::node::NodeRuntime;
 namespace vp = vil::planner;
 using vil::planner_node::PlannerConfig;
 using vil::planner_node::read_planner_config;
-
-vp::TurnSignal to_turn_signal(vil::msg::TurnSignal s) {
-  switch (s) {
-    case vil::msg::TURN_SIGNAL_LEFT: return vp::TurnSignal::kLeft;
-    case vil::msg::TURN_SIGNAL_RIGHT: return vp::TurnSignal::kRight;
-    case vil::msg::TURN_SIGNAL_HAZARD: return vp::TurnSignal::kHazard;
-    case vil::msg::TURN_SIGNAL_NONE: break;
-  }
-  return vp::TurnSignal::kNone;
-}
-
-vp::LightPhase to_phase(vil::msg::SignalPhase phase) {
-  switch (phase) {
-    case vil::msg::PHASE_RED: return vp::LightPhase::kRed;
-    case vil::msg::PHASE_YELLOW: return vp::LightPhase::kYellow;
-    case vil::msg::PHASE_GREEN: return vp::LightPhase::kGreen;
-    default: return vp::LightPhase::kUnknown;
-  }
-}
-
-vp::LightPhase to_phase(const vil::msg::SignalState& s) {
-  return s.available() ? to_phase(s.phase()) : vp::LightPhase::kUnknown;
-}
 
 vil::msg::PlannerKind to_msg(vp::PlannerUsed p) {
   switch (p) {
@@ -122,38 +100,14 @@ class PlannerNode {
       }
     }
     loc.value().on_message([this](const vil::msg::Localization& m, const vil::dds::SampleMeta&) {
-      inputs_.ego.s_m = m.s_m();
-      inputs_.ego.speed_mps = m.speed_mps();
-      inputs_.ego.e_y_m = m.e_y_m();
-      inputs_.ego.e_psi_rad = m.e_psi_rad();
-      inputs_.ego.lane_index = m.lane_index();
+      vil::planner_node::take_localization(m, inputs_.ego);
       have_ego_ = true;
     });
     world.value().on_message([this](const vil::msg::WorldVehicles& m, const vil::dds::SampleMeta&) {
-      inputs_.vehicles.resize(m.vehicles().size());
-      for (std::size_t i = 0; i < m.vehicles().size(); ++i) {
-        const auto& v = m.vehicles()[i];
-        inputs_.vehicles[i] = {v.lane_index(), v.s_m(),     v.lateral_offset_m(), v.speed_mps(),
-                               v.length_m(),   v.width_m(), v.accel_mps2(),       to_turn_signal(v.turn_signal())};
-      }
+      vil::planner_node::take_world(m, inputs_.vehicles);
     });
     spat.value().on_message([this](const vil::msg::Spat& m, const vil::dds::SampleMeta&) {
-      inputs_.signals.resize(m.signals().size());
-      for (std::size_t i = 0; i < m.signals().size(); ++i) {
-        const auto& s = m.signals()[i];
-        // Field by field: the vectors keep their storage from one SPaT to the next.
-        auto& signal = inputs_.signals[i];
-        signal.stop_line_s_m = s.stop_line_s_m();
-        signal.lane_indices.assign(s.lane_indices().begin(), s.lane_indices().end());
-        signal.phase = to_phase(s);
-        signal.remaining_s = s.remaining_s();
-        signal.green_elapsed_s.reset();
-        signal.next_phases.clear();
-        if (!s.available()) continue;
-        for (const auto& next : s.next_phases()) {
-          signal.next_phases.push_back({to_phase(next.phase()), next.duration_s()});
-        }
-      }
+      vil::planner_node::take_spat(m, inputs_.signals);
     });
     // u_k, the input being applied, in the point-mass model's terms: while
     // engaged, the commanded acceleration (control()); the wheel torque the

@@ -1,14 +1,10 @@
 #include "planner_config.hpp"
 
+#include "planner_snapshot.hpp"
+
 namespace vil::planner_node {
 
 namespace {
-
-void read_road(vil::config::ConfigReader r, vp::RoadGeometry& road) {
-  road.lane_count = static_cast<int>(r.integer("lane_count", 1, 6));
-  road.lane_width_m = r.number("lane_width_m", 2.5, 5.0);
-  road.speed_limit_mps = r.number("speed_limit_mps", 1.0, 40.0);
-}
 
 void read_selector(vil::config::ConfigReader r, vp::LaneSelectorParams& s) {
   s.left_turner_blocks = r.flag("left_turner_blocks");

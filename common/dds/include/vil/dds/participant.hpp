@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -14,8 +13,6 @@
 #include "vil/core/result.hpp"
 #include "vil/dds/message_registry.hpp"
 #include "vil/dds/topics.hpp"
-#include "vil/lockstep/protocol.hpp"
-#include "vil/metrics/latency_histogram.hpp"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -57,6 +54,29 @@ struct SampleMeta {
   std::int64_t receive_ns = 0;
 };
 
+// What the transport knows of one sample it took.
+struct Reception {
+  // This process's clock at the take.
+  std::int64_t receive_ns = 0;
+  // Written by this reader's own participant: it arrived without the network.
+  bool from_own_participant = false;
+  // Real time only: the wait from Fast DDS's reception stamp (taken when its
+  // receive thread added the sample to the reader's history) to the take, on
+  // Fast DDS's clock. A simulated clock's stamps do not compare with it.
+  std::optional<std::int64_t> reception_to_take_ns;
+};
+
+// The node layer's view of every sample a reader takes (node::InboundTopic):
+// it counts, measures and, in lockstep, holds samples back.
+class ReceiveHook {
+ public:
+  virtual ~ReceiveHook() = default;
+  // Called for each sample taken, in arrival order, before its delivery.
+  // true: deliver it now; false: the hook keeps it (serialize_current) and
+  // delivers it later (deliver_serialized).
+  virtual bool on_take(const msg::Header& header, const Reception& reception) = 0;
+};
+
 // One DataReader of any registered message type. Samples are taken into one
 // preallocated buffer; on_sample sees each of them in arrival order.
 class ReaderBase {
@@ -71,53 +91,19 @@ class ReaderBase {
   std::size_t drain();
   const TopicSpec& spec() const { return spec_; }
   const MessageTypeInfo& info() const { return info_; }
-  std::uint64_t samples_received() const { return received_; }
-  // Of samples_received, those this process wrote itself: they reach it
-  // without the network, so latency() leaves them out.
-  std::uint64_t own_samples_received() const { return own_received_; }
-  // Highest sequence number received from the writer in process `source` (0: none yet).
-  std::uint64_t last_sequence_from(std::string_view source) const;
-  // Receive minus source time of the samples other processes wrote from
-  // measure_latency_from on.
-  const metrics::LatencyHistogram& latency() const { return latency_; }
-  // The same samples' latency in two parts, at Fast DDS's reception stamp
-  // (taken when its receive thread adds the sample to this reader's
-  // history): the transport's part before it, the wait for this process's
-  // take after it. Real time only: a simulated clock's stamps do not
-  // compare with Fast DDS's.
-  const metrics::LatencyHistogram& source_to_reception() const { return source_to_reception_; }
-  const metrics::LatencyHistogram& reception_to_take() const { return reception_to_take_; }
-  // Samples stamped before source_stamp_ns (a process's run start) waited
-  // for its start-up, not for the transport: latency() leaves them out.
-  void measure_latency_from(std::int64_t source_stamp_ns) { latency_from_ns_ = source_stamp_ns; }
-  std::uint64_t samples_before_measurement() const { return before_measurement_; }
   // A filtered reader holds only what its filter passes: no manifest waits for it.
   bool filtered() const { return filtered_; }
   // A peer reader (Participant::peer_reader) never matches its own process's writer.
   bool peers_only() const { return peers_only_; }
-  // Samples missing between two received from one writer; 0 for a filtered reader, which misses them by design.
-  std::uint64_t sequence_gaps() const { return gaps_; }
   int matched_writers() const;
   // The deadline this reader requests of its writers; nullopt: none.
   std::optional<std::int64_t> requested_deadline_ns() const;
-  // Serializes the sample currently in the buffer (valid inside on_sample).
+  // Serializes the sample currently in the buffer (valid inside on_sample and on_take).
   bool serialize_current(std::vector<std::uint8_t>& out) const;
-
-  // Lockstep: a gated reader holds samples back until a tick manifest lists
-  // them, so a process sees exactly the samples published before the tick,
-  // whatever order the network delivered them in.
-  void set_gated(bool gated) { gated_ = gated; }
-  bool gated() const { return gated_; }
-  // Delivers held samples up to the sequence numbers the manifest lists for this topic.
-  void release(const lockstep::Manifest& manifest) {
-    for (const auto& ref : manifest) {
-      if (ref.topic == spec_.name) {
-        raise_release_mark(ref.source, ref.sequence_number);
-      }
-    }
-    deliver_released();
-  }
-  std::size_t held() const { return held_.size(); }
+  // Delivers a sample serialize_current made, as if just taken; false when it does not deserialize.
+  bool deliver_serialized(const std::vector<std::uint8_t>& bytes, const SampleMeta& meta);
+  // nullptr: every sample is delivered as it is taken.
+  void set_hook(ReceiveHook* hook) { hook_ = hook; }
 
   std::function<void(const void* sample, const SampleMeta& meta)> on_sample;
   // A second consumer of every delivered sample (the recorder), so that a
@@ -128,16 +114,7 @@ class ReaderBase {
  private:
   friend class Participant;
   void deliver(const SampleMeta& meta);
-  void record_latency(std::int64_t latency_ns, const eprosima::fastdds::dds::SampleInfo& sample_info);
-  struct HeldSample {
-    std::string source;
-    std::uint64_t sequence_number;
-    SampleMeta meta;
-    std::vector<std::uint8_t> bytes;
-  };
-  void note_sequence(const msg::Header& header);
-  void raise_release_mark(const std::string& source, std::uint64_t sequence_number);
-  void deliver_released();
+  Reception reception_of(const eprosima::fastdds::dds::SampleInfo& sample_info) const;
 
   const TopicSpec& spec_;
   const MessageTypeInfo& info_;
@@ -145,20 +122,9 @@ class ReaderBase {
   eprosima::fastdds::dds::DataReader* reader_;
   const core::Clock& clock_;
   void* sample_;
-  std::uint64_t received_ = 0;
-  std::uint64_t own_received_ = 0;
-  std::uint64_t before_measurement_ = 0;
-  std::int64_t latency_from_ns_ = 0;
-  std::uint64_t gaps_ = 0;
-  std::vector<std::pair<std::string, std::uint64_t>> last_sequence_by_source_;
-  metrics::LatencyHistogram latency_;
-  metrics::LatencyHistogram source_to_reception_;
-  metrics::LatencyHistogram reception_to_take_;
-  bool gated_ = false;
+  ReceiveHook* hook_ = nullptr;
   bool filtered_ = false;
   bool peers_only_ = false;
-  std::deque<HeldSample> held_;
-  std::vector<std::pair<std::string, std::uint64_t>> release_mark_by_source_;
 };
 
 // Typed handle on a ReaderBase owned by the Participant.

@@ -18,6 +18,7 @@
 #include "vil/lockstep/follower.hpp"
 #include "vil/lockstep/master.hpp"
 #include "vil/metrics/loop_timing.hpp"
+#include "vil/node/inbound_topic.hpp"
 #include "vil/node/lockstep_link.hpp"
 #include "vil/node/realtime.hpp"
 
@@ -206,6 +207,8 @@ class NodeRuntime {
   dds::Writer<msg::ClockAck>* ack_writer_ = nullptr;
   // The master's clock/ack reader (never gated), or a follower's clock/tick reader.
   const dds::ReaderBase* protocol_reader_ = nullptr;
+  // One per reader of the participant, from run() on.
+  std::vector<std::unique_ptr<InboundTopic>> inbound_;
   std::unique_ptr<lockstep::Master> master_;
   std::unique_ptr<lockstep::Follower> follower_;
   std::uint64_t ticks_completed_ = 0;

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <vector>
+
+#include "localization.h"
+#include "spat.h"
+#include "vil/planner/planner_core.hpp"
+#include "world.h"
+
+namespace vil::planner_node {
+
+namespace vp = vil::planner;
+
+// The planner's view of its input topics: what vil-planner plans on and
+// what a snapshot exported from a recording holds. Field by field, so that
+// the vectors keep their storage from one sample to the next.
+void take_localization(const msg::Localization& m, vp::EgoObservation& ego);
+void take_world(const msg::WorldVehicles& m, std::vector<vp::ObservedVehicle>& vehicles);
+// An unavailable signal is UNKNOWN with no predicted colours; green_elapsed_s is left unset.
+void take_spat(const msg::Spat& m, std::vector<vp::ObservedSignal>& signals);
+
+}  // namespace vil::planner_node
