@@ -146,6 +146,8 @@ UNREACHED = {
 
 SOURCES = [FS, E2E, VF]
 TESTS = ["test_fail_safe.cpp", "test_e2e_check.cpp"]
+# The tests read their limits from the shipped actuator.yaml through the node's reader.
+LIBS = ["-lgtest", "-lgtest_main", "-lyaml-cpp", "-pthread"]
 
 
 def compile_object(cxx, flags, source, obj):
@@ -155,8 +157,8 @@ def compile_object(cxx, flags, source, obj):
 def build_and_run(cxx, objects, work):
     for test in TESTS:
         exe = work / test.replace(".cpp", "")
-        link = subprocess.run([cxx, *objects, str(work / (test + ".o")), "-lgtest", "-lgtest_main", "-pthread",
-                               "-o", str(exe)], capture_output=True, text=True)
+        link = subprocess.run([cxx, *objects, str(work / (test + ".o")), *LIBS, "-o", str(exe)],
+                              capture_output=True, text=True)
         if link.returncode != 0:
             return "does not build"
         run = subprocess.run([str(exe), "--gtest_brief=1"], capture_output=True, text=True, timeout=120)
@@ -175,8 +177,8 @@ def coverage(cxx, flags, src, fixed, work):
         compile_object(cxx, flags + ["--coverage"], src / s, objects[-1])
     for test in TESTS:
         exe = cov / test.replace(".cpp", "")
-        subprocess.run([cxx, "--coverage", *objects, *fixed, str(work / (test + ".o")), "-lgtest", "-lgtest_main",
-                        "-pthread", "-o", str(exe)], check=True)
+        subprocess.run([cxx, "--coverage", *objects, *fixed, str(work / (test + ".o")), *LIBS, "-o", str(exe)],
+                       check=True)
         subprocess.run([str(exe), "--gtest_brief=1"], check=True, capture_output=True)
     report = subprocess.run(["gcov", "-b", *objects], cwd=cov, capture_output=True, text=True, check=True).stdout
     unexplained = []
@@ -214,10 +216,14 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
     flags = ["-std=c++17", "-O0", "-w", f"-I{root}/actuator_unit/safety/include", f"-I{root}/common/can/include",
-             f"-I{root}/common/core/include", f"-I{args.dbc_gen_dir}"]
+             f"-I{root}/common/core/include", f"-I{args.dbc_gen_dir}", f"-I{root}/actuator_unit/node/include",
+             f"-I{root}/actuator_unit/control/include", f"-I{root}/common/config/include",
+             f'-DVIL_DEPLOY_DIR="{root}/deploy"']
     fixed = []
     for name, source in [("vil_dbc", args.dbc_gen_dir / "vil_dbc.cpp"),
-                         ("signal_codec", root / "common/can/src/signal_codec.cpp")]:
+                         ("signal_codec", root / "common/can/src/signal_codec.cpp"),
+                         ("actuator_config", root / "actuator_unit/node/src/actuator_config.cpp"),
+                         ("config_reader", root / "common/config/src/config_reader.cpp")]:
         fixed.append(str(work / (name + ".o")))
         compile_object(args.cxx, flags, source, fixed[-1])
     for test in TESTS:

@@ -9,6 +9,7 @@
 #include <tuple>
 #include <vector>
 
+#include "actuator_config.hpp"
 #include "vil/safety/fail_safe.hpp"
 
 using namespace vil::safety;
@@ -16,12 +17,28 @@ using namespace vil::safety;
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
+
+// The shipped deploy/config/actuator.yaml, read as vil-actuator reads it:
+// its limits have no value anywhere else.
+const vil::actuator_node::ActuatorConfig& shipped() {
+  static const vil::actuator_node::ActuatorConfig config = [] {
+    auto file = vil::config::ConfigReader::from_file(std::string(VIL_DEPLOY_DIR) + "/config/actuator.yaml");
+    EXPECT_TRUE(file.ok()) << (file.ok() ? "" : file.error().message);
+    auto section = file.value().section("actuator");
+    auto read = vil::actuator_node::read_actuator_config(section);
+    file.value().skip("runtime");
+    const auto ok = file.value().finish();
+    EXPECT_TRUE(ok.ok()) << (ok.ok() ? "" : ok.error().message);
+    return read;
+  }();
+  return config;
+}
 constexpr auto kDynamics = static_cast<std::size_t>(CanMessage::kVehicleDynamics);
 
 // Drives a FailSafe with healthy streams and lets a test inject one trigger.
 class Harness {
  public:
-  explicit Harness(AutoEngage auto_engage = AutoEngage::kNever, const SafetyLimits& limits = {})
+  explicit Harness(AutoEngage auto_engage = AutoEngage::kNever, const SafetyLimits& limits = shipped().limits)
       : fs_(limits, auto_engage) {}
 
   SafetyInputs healthy() {
@@ -123,7 +140,7 @@ void apply(Trigger t, SafetyInputs& in, std::int64_t previous_stamp) {
     case Trigger::kFuture: in.command->source_stamp_ns = in.now_ns + 200 * kMs; break;
     case Trigger::kNonMonotonic: in.command->source_stamp_ns = previous_stamp; break;
     case Trigger::kUnexpectedSource: in.command->from_planner_source = false; break;
-    case Trigger::kBadSequence: in.command->sequence += SafetyLimits{}.command_max_delta_sequence; break;
+    case Trigger::kBadSequence: in.command->sequence += shipped().limits.command_max_delta_sequence; break;
     case Trigger::kNonFinite: in.command->accel_mps2 = std::numeric_limits<double>::quiet_NaN(); break;
     case Trigger::kOutOfEnvelope: in.command->accel_mps2 = 10.0; break;
     case Trigger::kCanTimeout: drop_dynamics(in); break;
@@ -299,7 +316,7 @@ TEST(FailSafe, EveryPairOfSimultaneousFaultsEndsAsTheHigherRankedOneSays) {
 // missing) against what the limits allow: authority only while every check is
 // VALID and no message is past its timeout, and lost at once otherwise.
 TEST(FailSafe, OnRandomFrameStreamsAuthorityIsHeldOnlyWhileEveryCheckIsValid) {
-  const SafetyLimits limits;
+  const SafetyLimits limits = shipped().limits;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int failsafes = 0, degraded_steps = 0;
@@ -355,7 +372,7 @@ TEST(FailSafe, FaultsLatchUntilAResetAtStandstill) {
 }
 
 TEST(FailSafe, SecondCorruptFrameWithinTheWindowIsAFailsafeAndQuietWindowRecovers) {
-  const int window = SafetyLimits{}.can_e2e.window;
+  const int window = shipped().limits.can_e2e.window;
   Harness h;
   h.reach(SafetyState::kDegraded);
   EXPECT_TRUE(h.machine().has_authority());
@@ -382,7 +399,7 @@ SafetyState corrupt_every(Harness& h, int spacing, int steps) {
 }
 
 TEST(FailSafe, SpacedCorruptionWithdrawsAuthorityWhenTwoErrorsShareTheWindow) {
-  const int window = SafetyLimits{}.can_e2e.window;
+  const int window = shipped().limits.can_e2e.window;
   Harness every_1_5_s;
   every_1_5_s.reach(SafetyState::kEngaged);
   EXPECT_EQ(corrupt_every(every_1_5_s, 150, 400), SafetyState::kFailsafe) << "a corrupt frame every 1.5 s";
@@ -448,7 +465,7 @@ TEST(FailSafe, AutoEngageIsTheFirstEngagementOnlyAfterThatOnlyTheOperatorEngages
 }
 
 TEST(FailSafe, EveryBoundOfTheEnvelopeIsAFaultAndTheBoundsThemselvesAreNot) {
-  const SafetyLimits lim;
+  const SafetyLimits lim = shipped().limits;
   for (const auto& [accel, curvature, fault] :
        {std::tuple{lim.accel_min_mps2 - 0.1, 0.0, true}, std::tuple{lim.accel_max_mps2 + 0.1, 0.0, true},
         std::tuple{0.0, lim.curvature_abs_max_1pm + 0.01, true},
@@ -462,7 +479,7 @@ TEST(FailSafe, EveryBoundOfTheEnvelopeIsAFaultAndTheBoundsThemselvesAreNot) {
 }
 
 TEST(FailSafe, TheCommandSequenceAdvancesByOneUpToTheLargestStep) {
-  const SafetyLimits lim;
+  const SafetyLimits lim = shipped().limits;
   const CommandHistory last{1'000 * kMs, 10};
   const auto check = [&](std::uint64_t sequence, const CommandHistory& history) {
     const CommandSample c{0.0, 0.0, 1'010 * kMs, 1'010 * kMs, {}, sequence, true};
@@ -501,7 +518,7 @@ TEST(FailSafe, AResetStartsANewCommandStreamForARestartedPlanner) {
 }
 
 TEST(FailSafe, WithAToleranceAWrongCommandIsDegradedAndTheLastGoodOneHeld) {
-  SafetyLimits limits;
+  SafetyLimits limits = shipped().limits;
   limits.command_e2e = E2eLimits{300, 1, 0, 0, 1, 1, 0};
   Harness h(AutoEngage::kNever, limits);
   h.reach(SafetyState::kEngaged);
@@ -528,7 +545,7 @@ TEST(FailSafe, BeforeTheFirstCommandItsCheckHasNoDataAndTheTimeoutKeepsTheUnitIn
 }
 
 TEST(FailSafe, WithThreeGoodCommandsToStartTheFirstTwoKeepTheUnitOutOfReady) {
-  SafetyLimits limits;
+  SafetyLimits limits = shipped().limits;
   limits.command_e2e = E2eLimits{300, 3, 0, 0, 0, 1, 0};
   Harness h(AutoEngage::kNever, limits);
   EXPECT_EQ(h.step(h.healthy()), SafetyState::kInit);
@@ -618,7 +635,7 @@ TEST(FailSafe, ABriefSpeedDisagreementResetsItsWindow) {
 }
 
 TEST(MinimalRiskManeuver, StopsWithinTheDecelerationAndJerkBoundsThenHolds) {
-  const StopProfileLimits lim;
+  const StopProfileLimits lim = shipped().stop;
   for (double a0 : {1.5, 0.0, -2.0}) {
     for (double v0 : {2.0, 8.0, 13.9}) {
       MinimalRiskManeuver mrm(lim);
@@ -650,7 +667,7 @@ MinimalRiskManeuver open_loop_stop(const StopProfileLimits& lim, double last_tru
 }
 
 TEST(MinimalRiskManeuver, WithoutTrustedSensorsStopsOnItsOwnSpeedEstimate) {
-  const StopProfileLimits lim;
+  const StopProfileLimits lim = shipped().stop;
   MinimalRiskManeuver mrm = open_loop_stop(lim, 12.0);
   const double dt = 0.01;
   double a_prev = 0.0, t = 0.0;
@@ -670,7 +687,7 @@ TEST(MinimalRiskManeuver, WithoutTrustedSensorsStopsOnItsOwnSpeedEstimate) {
 
 // The drill can_stuck_vehicle_speed: the speed stuck at 10 m/s while the drive took the car to 14 m/s.
 TEST(MinimalRiskManeuver, WithoutTrustedSensorsALowLastSpeedStillStopsTheVehicleAtTheStopsDeceleration) {
-  const StopProfileLimits lim;
+  const StopProfileLimits lim = shipped().stop;
   MinimalRiskManeuver mrm = open_loop_stop(lim, 10.0);
   const double dt = 0.01;
   double true_speed_mps = 14.0, t = 0.0;
@@ -695,8 +712,8 @@ struct StopEnd {
 // command at the steering's rate limit (0.5 rad/s of road-wheel angle over a
 // 2.7 m wheelbase).
 StopEnd stop_from(const LanePlace& place, double v0_mps) {
-  MinimalRiskManeuver brake{StopProfileLimits{}};
-  MinimalRiskSteering steer{LaneHoldLimits{}};
+  MinimalRiskManeuver brake{shipped().stop};
+  MinimalRiskSteering steer{shipped().lane_hold};
   brake.start(0.0);
   steer.start(place);
   const double dt = 0.01, kappa_rate = 0.5 / 2.7;
@@ -706,7 +723,7 @@ StopEnd stop_from(const LanePlace& place, double v0_mps) {
     const double wanted = steer.step(dt, v, yaw_rate);
     kappa += std::clamp(wanted - kappa, -kappa_rate * dt, kappa_rate * dt);
     const double a = brake.step(dt, v, steer.place().offset_m);
-    EXPECT_LE(std::fabs(a - a_prev) / dt, StopProfileLimits{}.jerk_mps3 + 1e-6) << "t " << t;
+    EXPECT_LE(std::fabs(a - a_prev) / dt, shipped().stop.jerk_mps3 + 1e-6) << "t " << t;
     a_prev = a;
     v = std::max(0.0, v + a * dt);
     yaw_rate = v * kappa;
@@ -729,7 +746,7 @@ TEST(MinimalRiskSteering, TheStopEndsWithinHalfAMetreOfItsLanesCentre) {
         if (std::fabs(offset_m + v0 * std::sin(heading_rad)) > 1.75) continue;
         const auto end = stop_from({offset_m, heading_rad, 0.0}, v0);
         EXPECT_LE(std::fabs(end.offset_m), 0.5) << v0 << " m/s from " << offset_m << " m, " << heading_rad << " rad";
-        EXPECT_LE(end.max_lateral_accel_mps2, LaneHoldLimits{}.lateral_accel_max_mps2 + 0.05);
+        EXPECT_LE(end.max_lateral_accel_mps2, shipped().lane_hold.lateral_accel_max_mps2 + 0.05);
         ++cases;
       }
     }
@@ -738,13 +755,13 @@ TEST(MinimalRiskSteering, TheStopEndsWithinHalfAMetreOfItsLanesCentre) {
 }
 
 TEST(MinimalRiskSteering, ItDeadReckonsItsPlaceFromSpeedAndYawRate) {
-  MinimalRiskSteering steer{LaneHoldLimits{}};
+  MinimalRiskSteering steer{shipped().lane_hold};
   steer.start({0.0, 0.0, 0.0});
   for (int k = 0; k < 100; ++k) steer.step(0.01, 10.0, 0.1);  // 1 s turning left at 0.1 rad/s
   EXPECT_NEAR(steer.place().heading_error_rad, 0.1, 1e-9);
   EXPECT_NEAR(steer.place().offset_m, 10.0 * (1.0 - std::cos(0.1)) / 0.1, 0.01);
   EXPECT_LT(steer.step(0.01, 10.0, 0.0), 0.0) << "left of the centre, heading left: it steers right";
-  MinimalRiskSteering curve{LaneHoldLimits{}};
+  MinimalRiskSteering curve{shipped().lane_hold};
   curve.start({0.0, 0.0, 0.01});
   for (int k = 0; k < 100; ++k)
     EXPECT_NEAR(curve.step(0.01, 10.0, 0.1), 0.01, 1e-9) << "on a curve it follows the road";

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "actuator.h"
+#include "actuator_config.hpp"
 #include "control.h"
 #include "health.h"
 #include "operator.h"
@@ -23,92 +24,11 @@
 
 namespace {
 
+using vil::actuator_node::ActuatorConfig;
+using vil::actuator_node::read_actuator_config;
 using vil::node::NodeRuntime;
 namespace dbc = vil::can::dbc;
 namespace safety = vil::safety;
-
-struct ActuatorConfig {
-  double loop_rate_hz = 100.0;
-  // The loop reads the vehicle's CAN frames and publishes vehicle/state at
-  // the start of each period and actuates this much later, so that a
-  // command the planner computes from that vehicle/state is applied in the
-  // same period (the end-to-end chain) rather than one period later.
-  double actuation_offset_s = 0.0;
-  // Real time: when the vehicle's dynamics frame has not arrived by the start
-  // of the period (the vehicle's clock is not the unit's), the unit reads
-  // again every kLateFrameRetryStep_s for up to this long and publishes
-  // vehicle/state when the frame is in, rather than sending the last
-  // period's frame into the chain. 0: off.
-  double late_frame_retry_s = 0.0;
-  std::string can_bus;
-  bool auto_engage = true;
-  safety::SafetyLimits limits;
-  safety::StopProfileLimits stop;
-  safety::LaneHoldLimits lane_hold;
-  vil::control::LongitudinalParams longitudinal;
-};
-
-// The window in seconds, the counts in checks (one per loop step).
-safety::E2eLimits read_e2e_limits(vil::config::ConfigReader& r, double loop_rate_hz) {
-  safety::E2eLimits e;
-  const double window_s = r.number("window_s", 0.01, 60.0);
-  e.window = static_cast<int>(std::lround(window_s * loop_rate_hz));
-  const auto count = [&](const char* key) { return static_cast<int>(r.integer(key, 0, safety::kE2eMaxWindow)); };
-  e.min_ok_init = count("min_ok_init");
-  e.max_error_init = count("max_error_init");
-  e.min_ok_valid = count("min_ok_valid");
-  e.max_error_valid = count("max_error_valid");
-  e.min_ok_invalid = count("min_ok_invalid");
-  e.max_error_invalid = count("max_error_invalid");
-  if (const auto error = safety::e2e_limits_error(e)) {
-    r.refuse("window_s", "at loop_rate_hz " + std::to_string(loop_rate_hz) + ": " + *error);
-  }
-  return e;
-}
-
-void read_can_e2e(vil::config::ConfigReader r, double loop_rate_hz, safety::SafetyLimits& limits) {
-  limits.can_e2e = read_e2e_limits(r, loop_rate_hz);
-  limits.can_max_delta_counter = static_cast<int>(r.integer("max_delta_counter", 1, 15));
-}
-
-void read_command_e2e(vil::config::ConfigReader r, double loop_rate_hz, safety::SafetyLimits& limits) {
-  limits.command_e2e = read_e2e_limits(r, loop_rate_hz);
-  limits.command_max_delta_sequence = static_cast<std::uint64_t>(r.integer("max_delta_sequence", 1, 1000));
-}
-
-ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
-  ActuatorConfig c;
-  c.loop_rate_hz = r.number("loop_rate_hz", 10.0, 2000.0);
-  c.actuation_offset_s = r.number("actuation_offset_s", 0.0, 0.9 / c.loop_rate_hz);
-  c.late_frame_retry_s = r.number("late_frame_retry_s", 0.0, c.actuation_offset_s);
-  c.can_bus = r.text("can_bus");
-  c.auto_engage = r.flag("auto_engage");
-  c.limits.command_timeout_ns = vil::core::s_to_ns(r.number("command_timeout_s", 0.01, 5.0));
-  c.limits.stale_stamp_ns = vil::core::s_to_ns(r.number("stale_stamp_s", 0.01, 5.0));
-  c.limits.future_stamp_ns = vil::core::s_to_ns(r.number("future_stamp_s", 0.0, 5.0));
-  c.limits.heartbeat_timeout_ns = vil::core::s_to_ns(r.number("heartbeat_timeout_s", 0.1, 30.0));
-  c.limits.can_rx_timeout_cycles = static_cast<int>(r.integer("can_rx_timeout_cycles", 1, 100));
-  read_can_e2e(r.section("can_e2e"), c.loop_rate_hz, c.limits);
-  read_command_e2e(r.section("command_e2e"), c.loop_rate_hz, c.limits);
-  c.limits.accel_min_mps2 = r.number("accel_min_mps2", -15.0, 0.0);
-  c.limits.accel_max_mps2 = r.number("accel_max_mps2", 0.0, 10.0);
-  c.limits.curvature_abs_max_1pm = r.number("curvature_abs_max_1pm", 0.0, 1.0);
-  c.stop.decel_mps2 = r.number("failsafe_decel_mps2", 0.5, 8.0);
-  c.stop.jerk_mps3 = r.number("failsafe_jerk_mps3", 0.5, 20.0);
-  c.stop.hold_decel_mps2 = r.number("failsafe_hold_decel_mps2", 0.1, 8.0);
-  c.stop.off_centre_decel_mps2 = r.number("failsafe_off_centre_decel_mps2", 0.5, c.stop.decel_mps2);
-  c.stop.off_centre_m = r.number("failsafe_off_centre_m", 0.0, 2.0);
-  c.lane_hold.correction_time_s = r.number("failsafe_lane_correction_time_s", 0.1, 5.0);
-  c.lane_hold.correction_min_length_m = r.number("failsafe_lane_correction_min_length_m", 0.1, 20.0);
-  c.lane_hold.lateral_accel_max_mps2 = r.number("failsafe_lateral_accel_max_mps2", 0.5, 8.0);
-  c.lane_hold.curvature_abs_max_1pm = c.limits.curvature_abs_max_1pm;
-  c.limits.standstill_speed_mps = r.number("standstill_speed_mps", 0.01, 1.0);
-  c.limits.speed_disagreement_mps = r.number("speed_disagreement_mps", 0.1, 10.0);
-  c.limits.speed_disagreement_ratio = r.number("speed_disagreement_ratio", 0.01, 1.0);
-  c.limits.speed_disagreement_window_ns = vil::core::s_to_ns(r.number("speed_disagreement_window_s", 0.01, 5.0));
-  c.longitudinal.drive_engage_nm = r.number("drive_engage_torque_nm", 0.0, 500.0);
-  return c;
-}
 
 vil::msg::ActuatorState to_msg(safety::SafetyState s) {
   switch (s) {

@@ -26,10 +26,10 @@ enum class E2eStatus : std::uint8_t {
 };
 
 struct E2eLimits {
-  int window = 1;  // checks kept
-  int min_ok_init = 1, max_error_init = 0;
-  int min_ok_valid = 1, max_error_valid = 0;
-  int min_ok_invalid = 1, max_error_invalid = 0;
+  int window{};  // checks kept
+  int min_ok_init{}, max_error_init{};
+  int min_ok_valid{}, max_error_valid{};
+  int min_ok_invalid{}, max_error_invalid{};
 };
 
 constexpr int kE2eMaxWindow = 1024;

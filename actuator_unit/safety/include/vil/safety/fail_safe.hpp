@@ -47,34 +47,33 @@ constexpr int kReasonCount = static_cast<int>(Reason::kCommandErrorTolerated) + 
 bool is_fault(Reason r);
 
 // Limits are constant data, loaded once from deploy/config/actuator.yaml
-// (these initial values are that file's); every check below is a small pure
+// (actuator_node::read_actuator_config), where each has its one default and
+// its reason; none has a value here. Every check below is a small pure
 // predicate.
 struct SafetyLimits {
-  std::int64_t command_timeout_ns = 200'000'000;
-  std::int64_t heartbeat_timeout_ns = 1'500'000'000;
-  std::int64_t stale_stamp_ns = 300'000'000;  // command older than this on arrival
+  std::int64_t command_timeout_ns{};
+  std::int64_t heartbeat_timeout_ns{};
+  std::int64_t stale_stamp_ns{};  // command older than this on arrival
   // Stamped further ahead of the unit's clock than the vehicle computers'
   // clocks can disagree: its sender's clock is wrong, and a command accepted
   // from it would make every later, correctly stamped one look out of order.
-  std::int64_t future_stamp_ns = 100'000'000;
+  std::int64_t future_stamp_ns{};
   // A CAN message is missing after this many of its cycle times (the DBC's).
-  int can_rx_timeout_cycles = 5;
-  // Each CAN message's end-to-end check, in steps of the loop: the values
-  // are deploy/config/actuator.yaml's at 100 Hz, with their reasons there.
-  E2eLimits can_e2e{300, 2, 0, 1, 1, 2, 0};
-  int can_max_delta_counter = 2;
-  // The control command's end-to-end check, one check per loop step: the
-  // values are deploy/config/actuator.yaml's, with their reasons there.
-  E2eLimits command_e2e{1, 1, 0, 0, 0, 1, 0};
-  std::uint64_t command_max_delta_sequence = 4;
-  double accel_min_mps2 = -8.0, accel_max_mps2 = 4.0;
-  double curvature_abs_max_1pm = 0.2;
-  double standstill_speed_mps = 0.1;
+  int can_rx_timeout_cycles{};
+  // Each CAN message's end-to-end check, in steps of the loop.
+  E2eLimits can_e2e{};
+  int can_max_delta_counter{};
+  // The control command's end-to-end check, one check per loop step.
+  E2eLimits command_e2e{};
+  std::uint64_t command_max_delta_sequence{};
+  double accel_min_mps2{}, accel_max_mps2{};
+  double curvature_abs_max_1pm{};
+  double standstill_speed_mps{};
   // Vehicle speed against the mean wheel speed: apart by more than the larger
   // of these for the window, one of them is wrong (a stuck sensor, say).
-  double speed_disagreement_mps = 1.0;
-  double speed_disagreement_ratio = 0.15;
-  std::int64_t speed_disagreement_window_ns = 100'000'000;
+  double speed_disagreement_mps{};
+  double speed_disagreement_ratio{};
+  std::int64_t speed_disagreement_window_ns{};
 };
 
 // Where the car is in the lane a minimal-risk stop keeps it in, as the
@@ -205,15 +204,16 @@ class FailSafe {
 
 // Minimal-risk manoeuvre: a controlled stop with bounded deceleration and
 // jerk, then standstill hold.
+// No value here: deploy/config/actuator.yaml has them.
 struct StopProfileLimits {
-  double decel_mps2 = 3.0;       // deceleration reached and held
-  double jerk_mps3 = 5.0;        // |da/dt| bound
-  double hold_decel_mps2 = 1.0;  // standstill hold of the closed-loop stop
+  double decel_mps2{};       // deceleration reached and held
+  double jerk_mps3{};        // |da/dt| bound
+  double hold_decel_mps2{};  // standstill hold of the closed-loop stop
   // While the car is farther than off_centre_m from its lane's centre, the
   // stop brakes at no more than this, leaving the steering the distance it
   // needs (from 5 m/s at 3 m/s^2 the stop is 6 m long).
-  double off_centre_decel_mps2 = 1.5;
-  double off_centre_m = 0.5;
+  double off_centre_decel_mps2{};
+  double off_centre_m{};
 };
 
 // Without trusted sensor frames (CAN silent, corrupt or stuck) the stop runs
@@ -240,13 +240,14 @@ class MinimalRiskManeuver {
   double speed_estimate_mps_ = 0.0;
 };
 
+// No value here: deploy/config/actuator.yaml has them.
 struct LaneHoldLimits {
   // An offset is corrected critically damped with this time constant (the
   // stop is short: 2.3 s from 5 m/s), over no less than the distance below.
-  double correction_time_s = 0.6;
-  double correction_min_length_m = 1.0;
-  double lateral_accel_max_mps2 = 3.0;  // the paper's lateral bound of the lane change
-  double curvature_abs_max_1pm = 0.2;
+  double correction_time_s{};
+  double correction_min_length_m{};
+  double lateral_accel_max_mps2{};  // the paper's lateral bound of the lane change
+  double curvature_abs_max_1pm{};
 };
 
 // The steering of the minimal-risk stop: it dead-reckons the car's place in
