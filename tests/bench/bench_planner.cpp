@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "../unit/planner_test_params.hpp"
 #include "vil/planner/lane_change.hpp"
 #include "vil/planner/lane_keeping.hpp"
 #include "vil/planner/lane_planner.hpp"
@@ -44,7 +45,7 @@ const FlowSpeedParams kFlow{};
 constexpr int kPlanPeriodSteps = 10;  // 1 Hz planner, 0.1 s steps
 
 LaneKeepingProblem lk_problem(double s0, double v0, double front_s) {
-  LaneKeepingProblem p;
+  LaneKeepingProblem p = test::lane_keeping_problem();
   p.s0_m = s0;
   p.v0_mps = v0;
   p.front = FrontVehiclePrediction{front_s, 8.0};
@@ -83,7 +84,7 @@ void BM_LaneKeepingWarm(benchmark::State& state) {
 // covers their spread in iterations.
 struct WarmStep {
   LaneKeepingPlanner planner;  // as it stood before this solve
-  LaneKeepingProblem problem;
+  LaneKeepingProblem problem = test::lane_keeping_problem();
 };
 
 struct Start {
@@ -95,7 +96,7 @@ std::vector<WarmStep> warm_sequence(const std::vector<Start>& starts) {
   std::vector<WarmStep> steps;
   for (const auto& start : starts) {
     LaneKeepingPlanner planner;
-    LaneKeepingProblem p;
+    LaneKeepingProblem p = test::lane_keeping_problem();
     p.v0_mps = start.v0_mps;
     p.front = start.front;
     p.v_ref_mps = flow_speed_reference(kLegalSpeedMps, p.front, 0.0, p.v0_mps, kFlow);
@@ -219,7 +220,7 @@ void BM_LaneChangeDense(benchmark::State& state) {
 }
 
 void BM_TrackingMpcStep(benchmark::State& state) {
-  TrackingMpcParams params;
+  TrackingMpcParams params = test::tracking_mpc();
   TrackingMpc mpc(params);
   TrackingReference ref;
   for (int k = 0; k <= params.horizon; ++k) {
@@ -254,10 +255,10 @@ void BM_LanePlannerDecision(benchmark::State& state) {
     l.blocked_by_lane.assign(static_cast<std::size_t>(lanes), false);
     in.lights.push_back(l);
   }
-  LanePlannerParams params;
+  LanePlannerParams params = test::lane_planner();
   params.lights = lights;
   for (auto _ : state) {
-    auto plan = plan_lanes(in, params, PointMassParams{}, EnergyModel{});
+    auto plan = plan_lanes(in, params, PointMassParams{}, test::paper_energy());
     if (!plan.found) solve_failed(state, "lane planner");
     benchmark::DoNotOptimize(plan);
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "planner_test_params.hpp"
 #include "vil/planner/lane_change.hpp"
 
 using namespace vil::planner;
@@ -335,7 +336,7 @@ TEST(GapApproach, WithACarCloseBehindInItsOwnLaneTheEgoSpeedsUpPastThePlatoonIns
 }
 
 TEST(LaneChange, TheRearGapRuleIsUnRegulation157s) {
-  const RearGapRule rule;  // 0.4 s, 3 m/s^2, 1 s
+  const RearGapRule rule = test::un_r157_rear_gap();
   EXPECT_NEAR(rear_gap_needed_m(7.8, 10.5, rule), 2.7 * 0.4 + 2.7 * 2.7 / 6.0 + 7.8, 1e-9);
   EXPECT_NEAR(rear_gap_needed_m(12.0, 9.0, rule), 12.0, 1e-9) << "a slower car behind: the time gap alone";
   LaneChangeProblem p;

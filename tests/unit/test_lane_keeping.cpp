@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "planner_test_params.hpp"
 #include "vil/planner/lane_keeping.hpp"
 
 using namespace vil::planner;
@@ -47,7 +48,7 @@ std::vector<Scenario> scenarios() {
 }
 
 LaneKeepingProblem make_problem(const Scenario& sc, bool energy) {
-  LaneKeepingProblem p;
+  LaneKeepingProblem p = test::lane_keeping_problem();
   p.s0_m = 0.0;
   p.v0_mps = sc.v0_mps;
   p.torque0_nm = sc.torque0_nm;
@@ -154,7 +155,7 @@ TEST(LaneKeeping, CheckerCatchesAViolatedPlan) {
 }
 
 TEST(LaneKeeping, BrakeTorqueHeldAtStandstillStaysFeasible) {
-  LaneKeepingProblem p;
+  LaneKeepingProblem p = test::lane_keeping_problem();
   p.v0_mps = 0.0;
   p.torque0_nm = -3000.0;  // the actuator unit still holds the brake
   p.v_ref_mps = flow_speed_reference(13.9, std::nullopt, 0.0, 0.0, FlowSpeedParams{});
@@ -257,7 +258,7 @@ TEST(FlowSpeedReference, AStandingEgoDoesNotCreepUpAQueueThatClosesUp) {
 }
 
 TEST(TimedApproach, SlowsAtItsRateToTheCrawlThatReachesTheHeldPointAsItClears) {
-  TimedApproachParams timed;
+  TimedApproachParams timed = test::timed_approach();
   timed.decel_mps2 = 1.0;
   // 100 m in 20 s from 8 m/s: 8 -> v at 1 m/s^2, then v, where
   // v * 20 + (8 - v)^2 / 2 = 100: v = -12 + sqrt(280) = 4.73 m/s.
@@ -273,7 +274,7 @@ TEST(TimedApproach, SlowsAtItsRateToTheCrawlThatReachesTheHeldPointAsItClears) {
 }
 
 TEST(TimedApproach, FromBelowTheCrawlSpeedsUpToItAndHoldsIt) {
-  TimedApproachParams timed;
+  TimedApproachParams timed = test::timed_approach();
   timed.decel_mps2 = 1.0;
   // 100 m in 20 s from 3 m/s: v * 20 - (v - 3)^2 / 2 = 100, v = 23 - sqrt(320) = 5.11 m/s.
   const auto ref = timed_approach_reference(13.9, 3.0, HeldPoint{100.0, 20.0}, timed);
@@ -282,7 +283,7 @@ TEST(TimedApproach, FromBelowTheCrawlSpeedsUpToItAndHoldsIt) {
 }
 
 TEST(TimedApproach, NoneWhereTheLegalSpeedArrivesNoSoonerOrNoArrivalCanBeRolling) {
-  const TimedApproachParams timed;
+  const TimedApproachParams timed = test::timed_approach();
   EXPECT_FALSE(timed_approach_reference(13.9, 10.0, HeldPoint{300.0, 10.0}, timed));  // needs 30 m/s
   EXPECT_FALSE(timed_approach_reference(13.9, 12.0, HeldPoint{50.0, 30.0}, timed));   // would stop on the way
   EXPECT_FALSE(timed_approach_reference(13.9, 8.0, HeldPoint{30.0, 20.0}, timed));    // a crawl would stop too
@@ -293,7 +294,7 @@ TEST(TimedApproach, NoneWhereTheLegalSpeedArrivesNoSoonerOrNoArrivalCanBeRolling
 TEST(LaneKeeping, AStandingEgoMovesUpToAQueueAheadButNotIntoAGapThatOpenedALittle) {
   const FlowSpeedParams flow;
   const auto plan = [&](double gap_m) {
-    LaneKeepingProblem p;
+    LaneKeepingProblem p = test::lane_keeping_problem();
     p.v0_mps = 0.0;
     p.front = FrontVehiclePrediction{gap_m, 0.0};
     p.v_ref_mps = flow_speed_reference(13.9, p.front, 0.0, 0.0, flow);

@@ -2,6 +2,7 @@
 // lights, costed by predicted energy and travel time.
 #include <gtest/gtest.h>
 
+#include "planner_test_params.hpp"
 #include "vil/planner/lane_planner.hpp"
 #include "vil/planner/planner_core.hpp"
 
@@ -26,8 +27,8 @@ LanePlanInput two_lanes(double ego_speed_mps) {
   return in;
 }
 
-LanePlan plan(const LanePlanInput& in, const LanePlannerParams& params = {}) {
-  return plan_lanes(in, params, PointMassParams{}, EnergyModel{});
+LanePlan plan(const LanePlanInput& in, const LanePlannerParams& params = test::lane_planner()) {
+  return plan_lanes(in, params, PointMassParams{}, test::paper_energy());
 }
 
 }  // namespace
@@ -44,7 +45,7 @@ TEST(LanePlanner, AGreenReachedAtTheLanesSpeedIsPassedInTheCurrentLane) {
 }
 
 TEST(LanePlanner, EqualLanesKeepRightAndALaneChosenIsKeptUnlessTheOtherIsBetterByALaneChange) {
-  LanePlannerParams params;
+  LanePlannerParams params = test::lane_planner();
   params.lane_change_cost_j = 20000.0;  // less than keeping right saves over two lights
   auto in = two_lanes(12.0);
   in.current_lane = 1;
@@ -73,8 +74,7 @@ TEST(LanePlanner, ALaneBlockedByAStandingBusAwayFromAQueueIsLeft) {
   EXPECT_EQ(p.lanes.front(), 1);
   EXPECT_EQ(p.lane_changes, 1);
   // Through the planner core: a bus standing 60 m ahead, 240 m before a green line, with nobody between.
-  PlannerCoreParams params;
-  params.strategy = Strategy::kLanePlanner;
+  PlannerCoreParams params = test::planner_core(Strategy::kLanePlanner);
   PlannerCore core(params);
   PlannerInputs world;
   world.ego = EgoObservation{0.0, 10.0, 0.0, 0.0, 0, 0.0, 0.0};
@@ -126,7 +126,7 @@ TEST(LanePlanner, TiesAreBrokenTowardTheCurrentLaneAndTheSameInputGivesTheSamePl
     auto in = two_lanes(10.0);
     in.current_lane = current;
     in.lights = {light(200.0, {{5.0, 35.0}}), light(500.0, {{30.0, 60.0}}), light(800.0, {{50.0, 90.0}})};
-    LanePlannerParams no_keep_right;
+    LanePlannerParams no_keep_right = test::lane_planner();
     no_keep_right.keep_right_cost_j = 0.0;
     const auto a = plan(in, no_keep_right), b = plan(in, no_keep_right);
     EXPECT_EQ(a.lanes, (std::vector<int>{current, current, current}));

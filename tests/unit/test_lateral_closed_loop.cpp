@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "planner_test_params.hpp"
 #include "vil/control/actuator_controller.hpp"
 #include "vil/planner/tracking_mpc.hpp"
 #include "vil/twin/virtual_vehicle.hpp"
@@ -21,7 +22,7 @@ struct LateralRun {
 };
 
 LateralRun pull_away(double e_y0_m, double heading0_rad, double v0_mps, double v_target_mps, double settle_s) {
-  vil::planner::TrackingMpcParams mp;
+  vil::planner::TrackingMpcParams mp = vil::planner::test::tracking_mpc();
   vil::planner::TrackingMpc mpc(mp);
   vil::control::LateralController lateral(vil::control::LateralParams{});
   vil::twin::VehicleParams vp;

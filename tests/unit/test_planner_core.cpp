@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "planner_test_params.hpp"
 #include "vil/planner/planner_core.hpp"
 
 using namespace vil::planner;
@@ -18,9 +19,7 @@ PlannerInputs approaching_red(double queue_gap_m) {
 }
 
 PlannerCoreParams params(Strategy s) {
-  PlannerCoreParams p;
-  p.strategy = s;
-  return p;
+  return test::planner_core(s);
 }
 
 PlannerCoreParams shared_lane_params(Strategy s) {
@@ -187,7 +186,8 @@ TEST(PlannerCore, NoNewLaneChangeStartsBelowTheMinimumSpeed) {
 
 TEST(PlannerCore, BlockedTargetLaneFallsBackToLaneKeepingAndReportsIt) {
   auto paper = params(Strategy::kProposed);
-  paper.lane_change.gap_approach_lookahead_s = 0.0;  // no approach to the gap behind the platoon: the paper's lane change
+  paper.lane_change.gap_approach_lookahead_s =
+      0.0;  // no approach to the gap behind the platoon: the paper's lane change
   PlannerCore core(paper);
   auto in = approaching_red(95.0);
   for (int k = -8; k <= 14; ++k) {
@@ -218,7 +218,7 @@ TEST(PlannerCore, MpcReferenceIsSampledFromThePlan) {
   for (int i = 0; i < 50; ++i) {
     plan.push_back({0.1 * i, 10.0 * 0.1 * i, 0.0, 0.0, 0.01, 10.0, 0.0});
   }
-  TrackingMpcParams mp;
+  TrackingMpcParams mp = test::tracking_mpc();
   const auto r = sample_for_mpc(plan, 1.0, mp);
   ASSERT_EQ(r.s_m.size(), static_cast<std::size_t>(mp.horizon + 1));
   EXPECT_NEAR(r.s_m[0], 10.0, 1e-9);
@@ -605,7 +605,7 @@ TEST(PlannerCore, NoLaneChangeStartsThatTheCarBehindInTheTargetLaneCouldFollowOn
 }
 
 TEST(PlannerCore, AStopKeepsTheCarInTheLaneItsCentreWillBeInASecondOn) {
-  const RoadGeometry road;  // two lanes of 3.5 m
+  const RoadGeometry road = test::two_lane_road();
   const auto own = stop_lane_place({0.0, 10.0, 1.0, 0.05, 0}, road, 1.0);
   EXPECT_EQ(own.lane_index, 0);
   EXPECT_DOUBLE_EQ(own.offset_m, 1.0);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "planner_test_params.hpp"
 #include "vil/planner/tracking_mpc.hpp"
 
 using namespace vil::planner;
@@ -23,7 +24,7 @@ TrackingReference straight(double s0, double v_ref, const TrackingMpcParams& p) 
 }  // namespace
 
 TEST(TrackingMpc, ClosedLoopConvergesToTheReferenceWithinBounds) {
-  TrackingMpcParams p;
+  TrackingMpcParams p = test::tracking_mpc();
   TrackingMpc mpc(p);
   TrackingState x{0.0, 6.0, 1.0, 0.0};  // 4 m/s slow and 1 m to the side
   double s_ref = 0.0;
@@ -48,14 +49,14 @@ TEST(TrackingMpc, ClosedLoopConvergesToTheReferenceWithinBounds) {
 }
 
 TEST(TrackingMpc, LargeSpeedErrorSaturatesAtTheAccelerationBound) {
-  TrackingMpcParams p;
+  TrackingMpcParams p = test::tracking_mpc();
   TrackingMpc mpc(p);
   const auto cmd = mpc.step(TrackingState{0.0, 0.0, 0.0, 0.0}, straight(0.0, 13.0, p));
   EXPECT_NEAR(cmd.accel_mps2, p.accel_max_mps2, 1e-6);
 }
 
 TEST(TrackingMpc, FeedforwardIsKeptWhenTrackingIsPerfect) {
-  TrackingMpcParams p;
+  TrackingMpcParams p = test::tracking_mpc();
   TrackingMpc mpc(p);
   TrackingReference r = straight(0.0, 10.0, p);
   for (int k = 0; k <= p.horizon; ++k) {

@@ -35,46 +35,55 @@ vil::msg::TurnSignal to_msg(vil::twin::TurnSignal s) {
   return vil::msg::TURN_SIGNAL_NONE;
 }
 
+// The ego's fix (the `localization` section).
+struct LocalizationConfig {
+  double rate_hz{};
+  double position_noise_m{};   // standard deviation on s and the lateral position
+  double heading_noise_rad{};  // standard deviation on the heading
+};
+
+// The `twin` section, key for field; each value's one default is twin.yaml's.
 struct TwinConfig {
-  std::string scenario_path;
-  vil::twin::TrafficDraw traffic;
-  double lockstep_step_s = 0.01;
-  double spat_rate_hz = 10.0;
-  double localization_rate_hz = 100.0;
-  double localization_noise_m = 0.0;
-  double localization_heading_noise_rad = 0.0;
-  double vehicle_range_m = 150.0;
+  std::string scenario;  // its path, resolved against deploy/
+  std::uint64_t seed{};
+  double demand_scale{};
+  double lockstep_step_s{};
+  double spat_rate_hz{};
+  LocalizationConfig localization;
+  double vehicle_range_m{};
   std::string vehicle_link;  // "none": the twin drives the ego at constant speed; "can": virtual vehicle on CAN
   std::string can_bus;
-  double vehicle_rate_hz = 100.0;
+  bool end_run_at_route_end{};
+  double vehicle_rate_hz{};
   // Real time: the SUMO step (and its world/vehicles and spat) starts this far
   // into the vehicle's period, so that localization, sent right after the
   // vehicle step on its own thread, never competes with it for a core.
-  double world_phase_s = 0.0;
+  double world_phase_s{};
   vil::twin::SumoLaunch sumo;
+  // From the command line (--summary), not the YAML.
   std::string summary_path;
-  bool end_run_at_route_end = true;
+
+  vil::twin::TrafficDraw traffic() const { return {seed, demand_scale}; }
 };
 
 TwinConfig read_twin_config(vil::config::ConfigReader& twin) {
   TwinConfig c;
   const std::string scenario = twin.text("scenario");
-  c.scenario_path =
-      scenario.empty() || scenario.front() == '/' ? scenario : std::string(VIL_DEPLOY_DIR) + "/" + scenario;
-  c.traffic.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
-  c.traffic.demand_scale = twin.number("demand_scale", kMinDemandScale, kMaxDemandScale);
+  c.scenario = scenario.empty() || scenario.front() == '/' ? scenario : std::string(VIL_DEPLOY_DIR) + "/" + scenario;
+  c.seed = static_cast<std::uint64_t>(twin.integer("seed", 0, INT32_MAX));
+  c.demand_scale = twin.number("demand_scale", kMinDemandScale, kMaxDemandScale);
   c.lockstep_step_s = twin.number("lockstep_step_s", 0.001, 0.1);
   c.spat_rate_hz = twin.number("spat_rate_hz", 0.5, 100.0);
   auto loc = twin.section("localization");
-  c.localization_rate_hz = loc.number("rate_hz", 1.0, 1000.0);
-  c.localization_noise_m = loc.number("position_noise_m", 0.0, 5.0);
-  c.localization_heading_noise_rad = loc.number("heading_noise_rad", 0.0, 0.5);
+  c.localization.rate_hz = loc.number("rate_hz", 1.0, 1000.0);
+  c.localization.position_noise_m = loc.number("position_noise_m", 0.0, 5.0);
+  c.localization.heading_noise_rad = loc.number("heading_noise_rad", 0.0, 0.5);
   c.vehicle_range_m = twin.number("vehicle_range_m", 10.0, 2000.0);
   c.vehicle_link = twin.choice("vehicle_link", {"none", "can"});
   c.can_bus = twin.text("can_bus");
+  c.end_run_at_route_end = twin.flag("end_run_at_route_end");
   c.vehicle_rate_hz = twin.number("vehicle_rate_hz", 10.0, 1000.0);
   c.world_phase_s = twin.number("world_phase_s", 0.0, 0.9 / c.vehicle_rate_hz);
-  c.end_run_at_route_end = twin.flag("end_run_at_route_end");
   auto sumo = twin.section("sumo");
   c.sumo.backend = sumo.choice("backend", {"libsumo", "libtraci"});
   c.sumo.binary = sumo.text("binary");
@@ -149,7 +158,7 @@ class TwinNode {
     // Localization reads the ego's truth: it runs where the vehicle is stepped
     // (without a CAN link, in the world step).
     runtime_.add_periodic(
-        "localization", config_.localization_rate_hz, [this](std::int64_t /*now*/) { publish_localization(); }, 0,
+        "localization", config_.localization.rate_hz, [this](std::int64_t /*now*/) { publish_localization(); }, 0,
         channel_ ? kVehicleThread : kWorldThread);
     return vil::core::Ok{};
   }
@@ -161,7 +170,7 @@ class TwinNode {
 
   vil::core::Status open_world() {
     auto launch = config_.sumo;
-    launch.args = vil::twin::sumo_options(scenario_, config_.traffic, kScenarioDir, VIL_SCENARIO_BUILD_DIR);
+    launch.args = vil::twin::sumo_options(scenario_, config_.traffic(), kScenarioDir, VIL_SCENARIO_BUILD_DIR);
     auto sumo = vil::twin::open_sumo(launch);
     if (!sumo) {
       return sumo.error();
@@ -350,9 +359,9 @@ class TwinNode {
   // dGPS-like fix of the ego: its true pose plus white noise of the configured size.
   void publish_localization() {
     const auto& frame = world_->frame();
-    const double s = ego_.s_m + config_.localization_noise_m * gauss_(noise_rng_);
-    const double y = ego_.y_route_m + config_.localization_noise_m * gauss_(noise_rng_);
-    const double heading = ego_.heading_rad + config_.localization_heading_noise_rad * gauss_(noise_rng_);
+    const double s = ego_.s_m + config_.localization.position_noise_m * gauss_(noise_rng_);
+    const double y = ego_.y_route_m + config_.localization.position_noise_m * gauss_(noise_rng_);
+    const double heading = ego_.heading_rad + config_.localization.heading_noise_rad * gauss_(noise_rng_);
     const auto pose = vil::twin::route_pose(frame, s, y, heading);
     const auto map = vil::twin::to_sumo(frame, s, y, heading);
     localization_.x_m(map.x_m);
@@ -432,10 +441,9 @@ class TwinNode {
     if (config_.summary_path.empty()) {
       return;
     }
-    const vil::artifacts::TwinSummary summary{
-        scenario_.name,        config_.traffic.seed, config_.traffic.demand_scale, c.steps,
-        c.collisions,          c.ego_collisions,     c.emergency_braking,          ego_.s_m,
-        world_->ego_finished()};
+    const vil::artifacts::TwinSummary summary{scenario_.name,        config_.seed,     config_.demand_scale, c.steps,
+                                              c.collisions,          c.ego_collisions, c.emergency_braking,  ego_.s_m,
+                                              world_->ego_finished()};
     if (auto ok = vil::artifacts::write_twin_summary(config_.summary_path, summary); !ok) {
       spdlog::error("summary: {}", ok.error().message);
     }
@@ -463,7 +471,7 @@ class TwinNode {
   EgoPose ego_{};
   EgoPose world_ego_{};
   vil::core::LatestValue<EgoPose> ego_to_world_;
-  std::mt19937_64 noise_rng_{config_.traffic.seed ^ 0x9e3779b97f4a7c15ULL};
+  std::mt19937_64 noise_rng_{config_.seed ^ 0x9e3779b97f4a7c15ULL};
   std::normal_distribution<double> gauss_{0.0, 1.0};
   vil::twin::VehicleCanLink link_{vil::twin::VehicleParams{}, vil::twin::VehicleLinkParams{}};
   std::unique_ptr<vil::node::CanChannel> channel_;
@@ -519,7 +527,7 @@ int main(int argc, char** argv) {
     return vil::node::refuse_to_start(options.error());
   }
   if (!scenario_override.empty()) {
-    config.scenario_path = vil::config::resolve_config_path(scenario_override, VIL_DEPLOY_DIR);
+    config.scenario = vil::config::resolve_config_path(scenario_override, VIL_DEPLOY_DIR);
   }
   if (!vehicle_link_override.empty()) {
     config.vehicle_link = vehicle_link_override;
@@ -535,12 +543,12 @@ int main(int argc, char** argv) {
   }
   config.summary_path = summary_path;
   if (seed_override >= 0) {
-    config.traffic.seed = static_cast<std::uint64_t>(seed_override);
+    config.seed = static_cast<std::uint64_t>(seed_override);
   }
   if (demand_scale_override >= 0.0) {
-    config.traffic.demand_scale = demand_scale_override;
+    config.demand_scale = demand_scale_override;
   }
-  auto scenario_file = vil::config::ConfigReader::from_file(config.scenario_path);
+  auto scenario_file = vil::config::ConfigReader::from_file(config.scenario);
   if (!scenario_file) {
     return vil::node::refuse_to_start(scenario_file.error());
   }
@@ -549,12 +557,11 @@ int main(int argc, char** argv) {
     return vil::node::refuse_to_start(ok.error());
   }
   if (auto ok = vil::twin::check_sumo_inputs(scenario, kScenarioDir, VIL_SCENARIO_BUILD_DIR); !ok) {
-    return vil::node::refuse_to_start({config.scenario_path + ": " + ok.error().message});
+    return vil::node::refuse_to_start({config.scenario + ": " + ok.error().message});
   }
   options.value().time_master = true;
   options.value().step_s = config.lockstep_step_s;
 
-  spdlog::info("scenario '{}' seed {} demand scale {}", config.scenario_path, config.traffic.seed,
-               config.traffic.demand_scale);
+  spdlog::info("scenario '{}' seed {} demand scale {}", config.scenario, config.seed, config.demand_scale);
   return vil::node::run_node<TwinNode>(options.value(), config, std::move(scenario));
 }

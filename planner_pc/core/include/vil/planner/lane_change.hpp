@@ -106,10 +106,11 @@ std::optional<FreeSpace> select_free_space(const LaneChangeProblem& p, double ta
 // caught up with only as UN Regulation 157 (ALKS, lane change, 5.2.6.5)
 // allows: reacting after reaction_s and braking at no more than decel_mps2,
 // it keeps at least the distance the ego covers in time_gap_s.
+// planner.yaml's `lane_change.rear_gap`: no value here.
 struct RearGapRule {
-  double reaction_s = 0.4;
-  double decel_mps2 = 3.0;
-  double time_gap_s = 1.0;
+  double reaction_s{};
+  double decel_mps2{};
+  double time_gap_s{};
 };
 // Bumper to bumper, between the ego now and a vehicle behind it in the target lane.
 double rear_gap_needed_m(double ego_speed_mps, double rear_speed_mps, const RearGapRule& rule);

@@ -21,10 +21,11 @@ namespace vil::planner {
 // linear in e, the only nonlinear constraint is the bilinear epigraph, so
 // exact Hessians are a handful of constant entries (AutoDiff would add cost
 // and nothing in accuracy).
+// planner.yaml's `lane_keeping`: no value here.
 struct LaneKeepingWeights {
-  double energy_per_kj = 1.0;  // weight on each kJ of clipped energy
-  double smooth = 10.0;        // first and second differences of v
-  double track = 1.0;          // (v - v_ref)^2
+  double energy_per_kj{};  // weight on each kJ of clipped energy
+  double smooth{};         // first and second differences of v
+  double track{};          // (v - v_ref)^2
 };
 
 struct FrontVehiclePrediction {
@@ -101,19 +102,20 @@ struct HeldPoint {
   double distance_m = 0.0;   // from the ego to where it would stand
   double clears_in_s = 0.0;  // until the way ahead of that point starts to move
 };
+// planner.yaml's `timed`: no value here.
 struct TimedApproachParams {
   // An approach that would arrive slower than this ends in a stop anyway:
   // none is made, and the flow speed stops the ego as before.
-  double min_arrival_speed_mps = 3.0;
+  double min_arrival_speed_mps{};
   // The slow-down's rate: c2 / (c1 m r_eff), the steepest the paper's clipped
-  // energy stage cost prices above zero (with the defaults of EnergyModel and
+  // energy stage cost prices above zero (with planner.yaml's energy model and
   // PointMassParams). A gentler one is planned as a coast and a late
   // slow-down, and re-planned as the coast again.
-  double decel_mps2 = 0.67;
+  double decel_mps2{};
   // When a queued vehicle starts after the green, per metre from the stop
   // line, and how long after that its slot is clear to roll into.
-  double start_wave_s_per_m = 0.09;
-  double restart_margin_s = 2.0;
+  double start_wave_s_per_m{};
+  double restart_margin_s{};
 };
 // The reference: a slow-down at decel_mps2 from the ego's speed to the crawl
 // speed that, then held, covers d in T (from below it, that speed). nullopt

@@ -47,19 +47,20 @@ struct LanePlanInput {
   int previous_target_lane = -1;
 };
 
+// The fields planner.yaml's `lane_planner` sets have no value here.
 struct LanePlannerParams {
-  int lights = 3;
+  int lights{};
   // What a second of travel time is worth in joules of energy (the planner's
   // exchange rate between its two costs).
-  double time_weight_j_per_s = 4000.0;
-  double lane_change_cost_j = 60000.0;
+  double time_weight_j_per_s{};
+  double lane_change_cost_j{};
   // Keep right except to pass, as traffic law asks: each light passed in a
   // lane left of the rightmost costs this much. The left lane is also where
   // left-turners wait for their arrow.
-  double keep_right_cost_j = 30000.0;
+  double keep_right_cost_j{};
   // The twin's powertrain charges each engine start 1 g of fuel (42.6 kJ);
   // the engine starts to drive again after a coast or a stop.
-  double engine_restart_j = 42600.0;
+  double engine_restart_j{};
   double accel_mps2 = 1.5;             // re-acceleration, as the lane selector's start-up
   double min_rolling_speed_mps = 3.0;  // a timed arrival slower than this is a stop (TimedApproachParams)
   double start_up_lost_time_s = 2.0;   // queue discharge, as the lane selector's
@@ -70,10 +71,10 @@ struct LanePlannerParams {
   // The lane keeping's timed approach also aims at the plan's arrival at the
   // next line; false: at the queue model's held point only (the timed
   // approach of energy_only_timed).
-  bool times_arrival = true;
+  bool times_arrival{};
   // A vehicle ahead signalling a left turn waits at the line for its arrow:
   // its lane does not discharge in the through green.
-  bool left_turners_block = true;
+  bool left_turners_block{};
   // Vehicles ahead slower than this before a line are counted in its queue.
   double queue_speed_mps = 2.0;
 };

@@ -53,33 +53,35 @@ struct LaneSelectorParams {
   // standing ego arrives after the lost time, accelerating at start_up_accel.
   double min_ego_speed_mps = 0.5;
   double start_up_accel_mps2 = 1.5;
-  // The shared-lane rules, off by default: with them on, ten seeds had one
+  // The rules below and lane_change_margin_s are planner.yaml's (`selector`);
+  // they have no value here, and zero is the paper's selector: every rule off,
+  // no margin. The shared-lane rules: with them on, ten seeds had one
   // collision and less MPGe (docs/measurements.md, "Shared through/left lane").
   // A queue head standing within this of the stop line once the green is
   // older than the lost time and one headway waits for another movement (a
   // left turn in a shared lane, a blocked exit): the lane does not discharge.
-  bool blocked_queue_rule = false;
+  bool blocked_queue_rule{};
   double blocked_head_distance_m = 12.0;
   // A vehicle ahead signalling a left turn waits at the line for its own
   // phase or a gap in oncoming traffic (right-hand traffic): the through
   // queue behind it does not discharge with the through green.
-  bool left_turner_blocks = false;
+  bool left_turner_blocks{};
   // Among several passing lanes, another lane is chosen only if it arrives
   // this much earlier than the current one (0: the paper's least arrival).
   // Estimates a second apart flip between plans and change lanes back and forth.
-  double lane_change_margin_s = 0.0;
+  double lane_change_margin_s{};
   // Keep right except to pass, as traffic law asks (lane 0 is the
   // rightmost): among passing lanes that arrive equally soon (within
   // arrival_tie_s), the rightmost; a passing lane to the right needs no
   // lane_change_margin_s; and when no lane passes, the lane to the right
   // unless it is blocked. Off: ties and no lane passing keep the current
   // lane (the paper's keep; it leaves ties open).
-  bool keep_right = false;
+  bool keep_right{};
   double arrival_tie_s = 0.25;
   // In RED the paper passes "at the next GREEN" whenever the red ends before
   // the ego arrives. With this rule the ego must also arrive before that green
   // ends, where the SPaT says when: an arrival after it meets the next red.
-  bool next_green_window = false;
+  bool next_green_window{};
 };
 
 enum class ArrivalCase {

@@ -14,10 +14,11 @@
 
 namespace vil::planner {
 
+// planner.yaml's `road` (or a snapshot's): no value here.
 struct RoadGeometry {
-  int lane_count = 2;
-  double lane_width_m = 3.5;
-  double speed_limit_mps = 13.9;
+  int lane_count{};
+  double lane_width_m{};
+  double speed_limit_mps{};
 };
 
 constexpr double kEgoLengthM = 4.6;  // Hyundai Ioniq: 4470 mm, rounded up
@@ -95,60 +96,63 @@ struct PlannerOutput {
 
 // The lane change: when one may start, how it is planned, when it is
 // followed on or abandoned.
+// The fields planner.yaml's `lane_change` sets have no value here.
 struct LaneChangeParams {
   double vehicle_range_m = 80.0;
   // The lane change avoids this many nearest ahead and behind per lane (and
   // the free space's bounds); 0: every vehicle within vehicle_range_m.
-  int vehicles_per_lane_side = 0;
-  double d_min_m = 1.0;
+  int vehicles_per_lane_side{};
+  double d_min_m{};
   double done_tol_m = 0.3;
   // No new lane change below this speed, nor one whose plan slows below it
   // before the car is wholly in the target lane: squeezing into a crawling
   // queue is where cut-ins and merges of the surrounding traffic leave no
   // margin, and a car left straddling the lanes at a crawl is hit from behind.
-  double min_speed_mps = 5.0;
+  double min_speed_mps{};
   // A new lane change whose target lane has no gap within the lane change's
   // horizon slows or speeds up toward one it can be beside within this time
   // (reach_gap), and starts once the gap is within the horizon; 0: it fails
   // at once, as the paper's.
-  double gap_approach_lookahead_s = 15.0;
+  double gap_approach_lookahead_s{};
   // Heading bound of the lane-change OCP. The paper's pi/2 lets a slow lane
   // change swing the car 25 degrees across the lane; a bound near what a
   // driver uses keeps the manoeuvre recoverable if it is abandoned.
-  double heading_max_rad = 0.25;
+  double heading_max_rad{};
   // No lane change starts that the vehicle behind in the target lane could
   // only follow by braking harder than the rule allows.
   RearGapRule rear_gap;
   // A lane change whose re-plan fails is followed on along its last plan once
   // the ego's body would be over the line this much later on its present heading.
-  double commit_lookahead_s = 1.0;
+  double commit_lookahead_s{};
   // A lane change starts once this many consecutive plans ask for the same
   // target lane (1: at the first, as the paper). The queue estimates behind
   // C_pass can flip from one plan to the next.
-  int confirm_plans = 1;
+  int confirm_plans{};
   // A lane change the selector calls off while the ego is still in its own
   // lane, within abandon_within_m of its centre, is abandoned for lane
   // keeping, which steers back to the centre; false: every lane change is
   // followed to its end, as the paper. Further out, swerving back in front
   // of the target lane's traffic is the greater risk.
-  bool abandon_called_off = false;
+  bool abandon_called_off{};
   double abandon_within_m = 0.5;
 };
 
+// What planner.yaml sets (read_planner_config) has its one default there and
+// no value here; the rest are the model's constants.
 struct PlannerCoreParams {
-  Strategy strategy = Strategy::kProposed;
+  Strategy strategy{};
   RoadGeometry road;
   LaneSelectorParams selector;
   LaneKeepingWeights lane_keeping;
-  double t_gap_s = 1.5;
-  double d_safe_m = 10.0;
+  double t_gap_s{};
+  double d_safe_m{};
   double follow_range_m = 150.0;
   double approach_decel_mps2 = 1.5;  // to a slower vehicle's following gap, and to a NONPASS stop line
-  double queue_restart_gap_m = 5.0;  // FlowSpeedParams::restart_gap_m
+  double queue_restart_gap_m{};      // FlowSpeedParams::restart_gap_m
   // Energy-aware strategies time their approach to a red stop line or to
   // their slot behind the queue there (held_point, timed_approach_reference).
   // Off: the paper's flow speed.
-  bool timed_approach = false;
+  bool timed_approach{};
   TimedApproachParams timed;
   LanePlannerParams lane_planner;
   LaneChangeParams lane_change;

@@ -28,7 +28,7 @@ struct TrackingMpcParams {
   double dt_s = 0.05;
   double q_s = 1.0, q_v = 2.0, r_a = 0.5, r_da = 2.0;
   double q_ey = 2.0, q_epsi = 4.0, r_kappa = 2000.0, r_dkappa = 1000.0;
-  double accel_min_mps2 = -4.0, accel_max_mps2 = 2.0;
+  double accel_min_mps2{}, accel_max_mps2{};  // planner.yaml's `mpc`
   double curvature_abs_max_1pm = 0.1;
   int iterations = 60;
 };

@@ -16,9 +16,10 @@ struct PointMassParams {
 };
 
 // Energy stage cost l_e = c1 T_whl v + c2 v (paper eq. 2), identified by eq. 3.
+// planner.yaml's `energy` (identified by vil-energy-fit): no value here.
 struct EnergyModel {
-  double c1 = 4.47;
-  double c2 = 1522.23;
+  double c1{};
+  double c2{};
   double stage_power_w(double torque_nm, double speed_mps) const { return c1 * torque_nm * speed_mps + c2 * speed_mps; }
   // The clipped stage cost of eq. 4: regeneration is not credited.
   double clipped_power_w(double torque_nm, double speed_mps) const {
