@@ -216,7 +216,7 @@ set_tests_properties(mutation_safety_core PROPERTIES LABELS mutation RUN_SERIAL 
 
 # Drill tier: each drill of the catalogue (vil drill --list) starts the stack in
 # real time, injects its fault and judges the response from the recording.
-set(VIL_DRILLS planner_kill planner_stop reset_without_engage twin_kill can_silence_commands can_silence_sensors can_frozen_counter
+set(VIL_DRILLS planner_kill planner_kill_in_lane_change planner_stop reset_without_engage twin_kill can_silence_commands can_silence_sensors can_frozen_counter
                can_bad_checksum can_spaced_corruption can_counter_error_then_silence can_wrong_length can_delay_sensors_20ms can_delay_sensors_200ms
                can_stuck_vehicle_speed dds_loss_30 rogue_nan_command rogue_out_of_range_command
                rogue_stale_command rogue_future_command rogue_plausible_command j2735_malformed_burst stale_spat rsu_clock_jump planner_partition)

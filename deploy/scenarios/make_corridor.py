@@ -214,6 +214,21 @@ def gap_behind_case(sc):
     return out + ["</routes>"]
 
 
+def broken_down_case(sc):
+    """No random traffic; a car broken down in the right lane, 100 m before
+    the first light, from before the ego enters (scenarios/case_broken_down.yaml):
+    the ego must change lanes to pass it. The lane-change drill's scenario."""
+    out = header("routes")
+    out += [line for line in demand(sc)[len(out):] if "<vType" in line or "<route id" in line]
+    out += [
+        '    <vehicle id="broken_down" type="car" route="through" depart="150" departLane="0" departPos="318"'
+        ' departSpeed="0">',
+        '        <stop lane="m0_0" endPos="320" duration="100000"/>',
+        "    </vehicle>",
+    ]
+    return out + ["</routes>"]
+
+
 def signal_plan(sc):
     """The same programmes as tllogics(), for vil-rsu: the roadside unit that
     broadcasts the "actual" lights' SPaT (J2735 intersection id = i)."""
@@ -252,6 +267,7 @@ def main():
         if name == "corridor_1km":
             write(d / "slow_truck.rou.xml", slow_truck_case(sc))
             write(d / "gap_behind.rou.xml", gap_behind_case(sc))
+            write(d / "broken_down.rou.xml", broken_down_case(sc))
 
 
 if __name__ == "__main__":

@@ -53,6 +53,8 @@ constexpr int kIngestBasePort = 48100;
 constexpr double kSteadySpeedMps = 5.0;
 constexpr double kSteadyHoldS = 2.0;
 constexpr double kSteadyTimeoutS = 60.0;
+// Between the lanes: in lane keeping the ego stays within centimetres of its lane's centre.
+constexpr double kLaneChangeOffsetM = 0.8;
 constexpr double kHoldReadyS = 0.5;
 constexpr double kRogueMatchTimeoutS = 10.0;
 constexpr const char* kLibFaketime = "/usr/lib/x86_64-linux-gnu/faketime/libfaketimeMT.so.1";
@@ -158,6 +160,7 @@ class CanLinkInjector {
 struct LiveView {
   std::string actuator_state;
   double speed_mps = 0.0;
+  double lane_offset_m = 0.0;
   bool light_available = false;
 };
 
@@ -190,9 +193,11 @@ class DrillRun {
       sup_.stop_all(2.0);
       return failed;
     }
-    if (!wait_steady()) {
-      failed.failures.push_back("no steady state within " + std::to_string(kSteadyTimeoutS) + " s: actuator unit " +
-                                view_.actuator_state + ", speed " + std::to_string(view_.speed_mps) + " m/s");
+    if (!(spec_.during_lane_change ? wait_lane_change() : wait_steady())) {
+      failed.failures.push_back("no " + std::string(spec_.during_lane_change ? "lane change" : "steady state") +
+                                " within " + std::to_string(kSteadyTimeoutS) + " s: actuator unit " +
+                                view_.actuator_state + ", speed " + std::to_string(view_.speed_mps) +
+                                " m/s, lane offset " + std::to_string(view_.lane_offset_m) + " m");
       sup_.stop_all(2.0);
       return failed;
     }
@@ -253,7 +258,9 @@ class DrillRun {
       extra.insert(extra.begin(), common.begin(), common.end());
       return extra;
     };
-    const std::string scenario = spec_.spat_feed ? "scenarios/short_actual.yaml" : "scenarios/short.yaml";
+    const std::string scenario = !spec_.scenario.empty() ? spec_.scenario
+                                 : spec_.spat_feed       ? "scenarios/short_actual.yaml"
+                                                         : "scenarios/short.yaml";
     std::vector<std::string> planner = {};
     if (spec_.injection == Injection::kDdsLoss) planner = {"--dds-drop-percent", std::to_string(spec_.magnitude)};
     for (auto s :
@@ -306,8 +313,10 @@ class DrillRun {
     status.value().on_message([this](const msg::ActuatorStatus& s, const dds::SampleMeta&) {
       view_.actuator_state = actuator_state_name(s.state());
     });
-    loc.value().on_message(
-        [this](const msg::Localization& l, const dds::SampleMeta&) { view_.speed_mps = l.speed_mps(); });
+    loc.value().on_message([this](const msg::Localization& l, const dds::SampleMeta&) {
+      view_.speed_mps = l.speed_mps();
+      view_.lane_offset_m = l.e_y_m();
+    });
     spat.value().on_message([this](const msg::Spat& s, const dds::SampleMeta&) {
       for (const auto& g : s.signals()) {
         if (g.intersection_id() == "I1" && g.signal_group() == 1) view_.light_available = g.available();
@@ -343,6 +352,15 @@ class DrillRun {
       return steady;
     });
     return steady;
+  }
+
+  bool wait_lane_change() {
+    bool underway = false;
+    spin(kSteadyTimeoutS, [&] {
+      underway = view_.actuator_state == "ENGAGED" && std::fabs(view_.lane_offset_m) >= kLaneChangeOffsetM;
+      return underway;
+    });
+    return underway;
   }
 
   pid_t pid_of(const std::string& name) const {

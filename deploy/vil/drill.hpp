@@ -38,6 +38,12 @@ struct DrillSpec {
   double observe_s = 9.0;  // after the fault
   DrillExpectation expect;
   double stamp_age_s = 0.0;  // kRogueCommand: the commands are stamped this long ago (< 0: ahead)
+  // The scenario the twin drives (relative to deploy/); empty: scenarios/short.yaml, or
+  // scenarios/short_actual.yaml with spat_feed.
+  std::string scenario = {};
+  // The fault is injected while a lane change is underway (the ego at least
+  // kLaneChangeOffsetM from its lane's centre) instead of in steady driving.
+  bool during_lane_change = false;
 };
 
 const std::vector<DrillSpec>& drill_catalogue();

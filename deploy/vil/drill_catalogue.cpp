@@ -36,6 +36,27 @@ std::vector<DrillSpec> make_catalogue() {
   c.push_back({"planner_kill", "the planner PC dies (kill -9 vil-planner)",
                "FAILSAFE on the lost command stream; minimal-risk stop", Injection::kKill, "vil-planner", "", 0, 0,
                false, false, 9.0, failsafe(command_lost, 0.2 + 3 * kLoopS)});
+  // The planner dies with the ego between two lanes: the minimal-risk stop steers back into a lane
+  // (the lane change's target once committed to it) while it brakes. The car broken down in
+  // case_broken_down.yaml makes the planner change lanes in the first seconds.
+  auto in_lane = failsafe(command_lost, 0.2 + 3 * kLoopS);
+  in_lane.max_standstill_offset_m = 0.5;
+  DrillSpec lane_change_kill{"planner_kill_in_lane_change",
+                             "the planner PC dies (kill -9 vil-planner) while the ego changes lanes",
+                             "FAILSAFE on the lost command stream; a minimal-risk stop that ends within 0.5 m of a "
+                             "lane's centre",
+                             Injection::kKill,
+                             "vil-planner",
+                             "",
+                             0,
+                             0,
+                             false,
+                             false,
+                             9.0,
+                             in_lane};
+  lane_change_kill.scenario = "scenarios/case_broken_down.yaml";
+  lane_change_kill.during_lane_change = true;
+  c.push_back(lane_change_kill);
   auto stop = failsafe(command_lost, 0.2 + 3 * kLoopS);
   stop.recovery = true;
   stop.recovery_bound_s = 3.0;
