@@ -4,7 +4,7 @@ vil_target_defaults(vil-recorder)
 
 add_executable(vil vil/main.cpp vil/supervisor.cpp vil/experiment.cpp vil/experiment_config.cpp vil/experiment_table.cpp
                    vil/run_metrics.cpp vil/stop_causes.cpp vil/domain_pick.cpp vil/cpu_slots.cpp vil/drill.cpp
-                   vil/drill_catalogue.cpp vil/drill_verdict.cpp vil/latency.cpp vil/slurm_executor.cpp)
+                   vil/drill_catalogue.cpp vil/drill_verdict.cpp vil/latency.cpp vil/security_cost.cpp vil/slurm_executor.cpp)
 target_link_libraries(vil PRIVATE vil_node vil_recording vil_j2735 vil_spat_udp vil_artifacts vil_twin_core
                                   vil_planner_io)
 vil_target_defaults(vil)

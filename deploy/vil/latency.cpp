@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
 
+#include "security_cost.hpp"
 #include "supervisor.hpp"
 #include "three_computers.hpp"
 #include "vil/log/log.hpp"
@@ -128,11 +130,16 @@ class LatencyRun {
     };
     // The twin runs its SUMO step one priority below (vil-twin's world
     // thread), so that step never holds the planner off a core.
-    const std::vector<std::string> twin_args = {"--scenario", a_.scenario, "--can-bus", twin_can};
-    return {spec_of("vil-twin", with("vil-twin", with_sched_fifo(twin_args, "vil-twin")), "vil-twin"),
-            spec_of("vil-planner", with("vil-planner", with_sched_fifo({}, "vil-planner")), "vil-planner"),
-            spec_of("vil-actuator", with("vil-actuator", with_sched_fifo({"--can-bus", actuator_can}, "vil-actuator")),
-                    "vil-actuator")};
+    std::vector<std::string> twin_args = {"--scenario", a_.scenario, "--can-bus", twin_can};
+    std::vector<std::string> planner_args, actuator_args = {"--can-bus", actuator_can};
+    if (!a_.secure_dir.empty()) {
+      for (auto* args : {&twin_args, &planner_args, &actuator_args})
+        args->insert(args->end(), {"--secure", a_.secure_dir});
+    }
+    return {
+        spec_of("vil-twin", with("vil-twin", with_sched_fifo(twin_args, "vil-twin")), "vil-twin"),
+        spec_of("vil-planner", with("vil-planner", with_sched_fifo(planner_args, "vil-planner")), "vil-planner"),
+        spec_of("vil-actuator", with("vil-actuator", with_sched_fifo(actuator_args, "vil-actuator")), "vil-actuator")};
   }
 
   bool run_stack(const std::vector<ChildSpec>& specs) {
@@ -140,8 +147,9 @@ class LatencyRun {
     for (const auto& spec : specs) {
       if (!start(spec)) return false;
     }
-    spdlog::info("latency: the stack runs {} s in real time ({}{})", a_.duration_s, transport(),
-                 a_.three_computers ? ", three computers" : ", one host");
+    spdlog::info("latency: the stack runs {} s in real time ({}{}{})", a_.duration_s, transport(),
+                 a_.three_computers ? ", three computers" : ", one host",
+                 a_.secure_dir.empty() ? "" : ", DDS Security");
     // The baselines run beside the stack, once it is up, so that they see the same load.
     const double settle_s = std::min(5.0, 0.2 * a_.duration_s);
     const double rest_s = a_.duration_s - settle_s;
@@ -241,6 +249,51 @@ class LatencyRun {
   std::chrono::steady_clock::time_point stack_started_, stack_exit_at_;
 };
 
+int run_once(const LatencyArgs& a) {
+  std::filesystem::create_directories(a.dir);
+  LatencyRun run(a);
+  return run.run();
+}
+
+// The stack's processes' metrics of one pass, in `dir`.
+core::Result<std::vector<artifacts::NodeMetrics>> stack_metrics(const std::string& dir) {
+  std::vector<artifacts::NodeMetrics> out;
+  for (const char* process : {"vil-twin", "vil-planner", "vil-actuator"}) {
+    auto m = artifacts::read_node_metrics(dir + "/" + process + ".json");
+    if (!m) return m.error();
+    out.push_back(std::move(m.value()));
+  }
+  return out;
+}
+
+int measure_security_cost(const LatencyArgs& a) {
+  LatencyArgs plain = a;
+  plain.secure_dir.clear();
+  plain.dir = a.dir + "/plain";
+  LatencyArgs secure = a;
+  secure.dir = a.dir + "/secure";
+  spdlog::info("latency: the stack unsecured ({}), then with DDS Security ({})", plain.dir, secure.dir);
+  if (const int code = run_once(plain); code != 0) return code;
+  if (const int code = run_once(secure); code != 0) return code;
+  auto plain_metrics = stack_metrics(plain.dir);
+  auto secure_metrics = stack_metrics(secure.dir);
+  if (!plain_metrics || !secure_metrics) {
+    spdlog::error("latency: {}", (!plain_metrics ? plain_metrics : secure_metrics).error().message);
+    return 1;
+  }
+  SecurityCost cost = security_cost(plain_metrics.value(), secure_metrics.value());
+  cost.plain_dir = plain.dir;
+  cost.secure_dir = secure.dir;
+  const std::string path = a.dir + "/security_cost.json";
+  if (auto ok = write_security_cost(path, cost); !ok) {
+    spdlog::error("latency: {}", ok.error().message);
+    return 1;
+  }
+  std::printf("What DDS Security costs, per topic (the same stack, unsecured and secured; %s):\n%s", path.c_str(),
+              security_cost_table(cost).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int cmd_latency(const LatencyArgs& args) {
@@ -250,8 +303,7 @@ int cmd_latency(const LatencyArgs& args) {
     a.dir = mkdtemp(tmpl) != nullptr ? tmpl : "/tmp";
   }
   std::filesystem::create_directories(a.dir);
-  LatencyRun run(a);
-  return run.run();
+  return a.secure_dir.empty() ? run_once(a) : measure_security_cost(a);
 }
 
 }  // namespace vil::front

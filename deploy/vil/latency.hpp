@@ -18,13 +18,18 @@ struct LatencyArgs {
   // The twin's scenario, relative to deploy/. Its route must outlast the run:
   // the twin ends the run where the ego's route ends.
   std::string scenario = "scenarios/short.yaml";
+  // DDS Security's PKI (deploy/security/make_pki.sh): the stack is measured
+  // twice, unsecured into DIR/plain and secured into DIR/secure, and
+  // DIR/security_cost.json sets their figures side by side (security_cost.hpp).
+  std::string secure_dir;
 };
 
 // Runs the stack in real time and, beside it under the same load, the two
 // baselines (raw Fast DDS ping-pong with the closed loop's types, QoS and
 // transport; cyclictest at the actuator loop's period), and reports every figure with its ratio to
 // its baseline (deploy/tools/latency_report.py). A stack process that ends
-// before the run does fails the measurement: no report is written.
+// before the run does fails the measurement: no report is written. With
+// secure_dir, the stack is measured unsecured and secured, one after the other.
 int cmd_latency(const LatencyArgs& args);
 
 }  // namespace vil::front

@@ -715,8 +715,16 @@ void add_latency_command(CLI::App& app, Commands& c) {
   lat_cmd->add_flag("--three-computers", lat.three_computers,
                     "run on the three namespaces of deploy/netns/three_computers.sh (root; DDS over UDP)");
   lat_cmd->add_option("--dir", lat.dir, "metrics, logs and baselines (default: a new /tmp folder)");
-  lat_cmd->add_option("--json", lat.json, "the report as JSON (default DIR/latency.json)");
-  lat_cmd->add_option("--png", lat.png, "the histograms (default DIR/latency.png)");
+  auto* json = lat_cmd->add_option("--json", lat.json, "the report as JSON (default DIR/latency.json)");
+  auto* png = lat_cmd->add_option("--png", lat.png, "the histograms (default DIR/latency.png)");
+  lat_cmd
+      ->add_option("--secure", lat.secure_dir,
+                   "measure the stack unsecured (DIR/plain) and then with DDS Security from this PKI "
+                   "(deploy/security/make_pki.sh; DIR/secure), and set their figures side by side per topic "
+                   "(DIR/security_cost.json)")
+      ->check(CLI::ExistingDirectory)
+      ->excludes(json)
+      ->excludes(png);
   lat_cmd->add_option("--domain", lat.domain, "DDS domain of the stack (the ping-pong uses the next)")
       ->check(CLI::Range(0, 231))
       ->capture_default_str();

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "process_helpers.hpp"
+#include "security_cost.hpp"
 #include "vil/artifacts/node_metrics.hpp"
 
 namespace {
@@ -277,3 +278,43 @@ TEST(Latency, AStackProcessThatEndsBeforeTheRunFailsItAndWritesNoReport) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/latency.json"));
   EXPECT_LT(took_s, 60.0) << "it waited out the run (and cyclictest) after the twin had gone";
 }
+
+namespace {
+
+// --secure measures the same stack twice, unsecured and under DDS Security,
+// and sets each topic's figures side by side.
+TEST(Latency, WithSecureItMeasuresTheStackUnsecuredThenSecuredAndComparesEachTopic) {
+  const auto pki = vil::test::temp_file("latency_pki", "");
+  const auto made = vil::test::run_command(
+      std::string(VIL_DEPLOY_DIR) + "/security/make_pki.sh " + pki + " " + vil::test::bin("vil"), 60);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const auto dir = vil::test::temp_file("latency_secure", "");
+  const auto r = vil::test::run_command(
+      vil::test::bin("vil") + " latency --secure " + pki + " --duration-s 15 --domain 86 --dir " + dir, 200);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("What DDS Security costs, per topic"), std::string::npos) << r.output;
+  for (const char* pass : {"plain", "secure"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + pass + "/latency.json")) << pass;
+    const auto log = vil::test::read_file(dir + "/" + pass + "/vil-actuator.log");
+    EXPECT_EQ(log.find("DDS Security: authenticated as vil-actuator") != std::string::npos,
+              std::string(pass) == "secure")
+        << pass << ":\n"
+        << log.substr(0, 2000);
+  }
+  const auto cost = vil::front::read_security_cost(dir + "/security_cost.json");
+  ASSERT_TRUE(cost.ok()) << cost.error().message;
+  EXPECT_EQ(cost.value().secure_dir, dir + "/secure");
+  bool command_row = false;
+  for (const auto& row : cost.value().rows) {
+    EXPECT_GT(row.plain_samples + row.secure_samples, 0U) << row.process << " " << row.item;
+    if (row.process == "vil-actuator" && row.item == "control/command") {
+      command_row = true;
+      EXPECT_GT(row.plain_samples, 100U);
+      EXPECT_GT(row.secure_samples, 100U);
+      EXPECT_GT(row.secure_p50_us, 0.0);
+    }
+  }
+  EXPECT_TRUE(command_row) << "no control/command row";
+}
+
+}  // namespace

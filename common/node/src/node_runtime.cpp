@@ -62,6 +62,10 @@ core::Result<std::unique_ptr<NodeRuntime>> NodeRuntime::create(RuntimeOptions op
     self->clock_ = std::make_unique<core::SteadyClock>();
   }
   const dds::ParticipantOptions participant_options = participant_options_of(self->options_);
+  if (!participant_options.security_dir.empty()) {
+    spdlog::info("DDS Security: authenticated as {} with the PKI in {}", participant_options.process,
+                 participant_options.security_dir);
+  }
   if (participant_options.drop_data_percent > 0) {
     spdlog::warn("drill: {} % of this process's outgoing DDS data is dropped (test UDPv4 transport)",
                  participant_options.drop_data_percent);
