@@ -15,6 +15,8 @@ usage: mutate_safety.py SOURCE_ROOT DBC_GEN_DIR WORK_DIR [--cxx c++]
 """
 
 import argparse
+import gzip
+import json
 import pathlib
 import shutil
 import subprocess
@@ -144,6 +146,14 @@ UNREACHED = {
     "return 0;": "the fallback after a switch over every CanMessage (-Wswitch keeps it complete)",
 }
 
+# Branches the tests cannot take, keyed by the start of their line's text,
+# each with its reason. Branches only an exception takes (an allocation
+# failing) are counted apart, not listed.
+UNTAKEN = {
+    "switch (": "the edge past every case of a switch over an enum: every case is taken (SafetyNames, the "
+                "transition sweep), and -Wswitch keeps the cases complete",
+}
+
 SOURCES = [FS, E2E, VF]
 TESTS = ["test_fail_safe.cpp", "test_e2e_check.cpp"]
 # The tests read their limits from the shipped actuator.yaml through the node's reader.
@@ -201,6 +211,37 @@ def coverage(cxx, flags, src, fixed, work):
         unexplained += [f"{s}:{n}: {texts[n]}" for n in sorted(unrun - run) if texts[n] not in UNREACHED]
     for text, reason in UNREACHED.items():
         print(f"  never run, explained: {text} ({reason})")
+    return unexplained + untaken_branches(cov, src)
+
+
+def untaken_branches(cov, src):
+    """Names every branch of the safety core no test takes (gcov's JSON: a
+    branch of a template counts as taken if any instantiation takes it);
+    returns those UNTAKEN does not explain."""
+    subprocess.run(["gcov", "-j", "-b", *[s + ".gcno" for s in SOURCES]], cwd=cov, capture_output=True, check=True)
+    unexplained = []
+    for s in SOURCES:
+        report = json.load(gzip.open(cov / (s + ".gcov.json.gz")))
+        taken, exceptional, texts = {}, 0, (src / s).read_text().splitlines()
+        for f in report["files"]:
+            if not f["file"].endswith(s):
+                continue
+            for line in f["lines"]:
+                for k, b in enumerate(line.get("branches", [])):
+                    if b["throw"]:
+                        exceptional += b["count"] == 0
+                        continue
+                    key = (line["line_number"], k)
+                    taken[key] = taken.get(key, False) or b["count"] > 0
+        untaken = sorted(key for key, was in taken.items() if not was)
+        print(f"branches of {s}: {len(taken) - len(untaken)} of {len(taken)} taken; {exceptional} untaken only an "
+              "exception would take")
+        for number, k in untaken:
+            text = texts[number - 1].strip()
+            reason = next((r for start, r in UNTAKEN.items() if text.startswith(start)), None)
+            print(f"  untaken: {s}:{number} branch {k}: {text}" + (f" ({reason})" if reason else " (UNEXPLAINED)"))
+            if reason is None:
+                unexplained.append(f"{s}:{number}: branch {k} of {text}")
     return unexplained
 
 
@@ -264,7 +305,7 @@ def main():
     for name, reason in EQUIVALENT.items():
         print(f"  equivalent: {name}: {reason}")
     if unexplained:
-        print("lines no test runs (a test, or a reason in UNREACHED, is missing):")
+        print("lines no test runs, branches no test takes (a test, or a reason in UNREACHED or UNTAKEN, is missing):")
         for line in unexplained:
             print("  " + line)
     if survivors:

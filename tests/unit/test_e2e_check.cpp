@@ -3,6 +3,7 @@
 // into per-message receipts.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -189,4 +190,67 @@ TEST(SafetyNames, EveryEnumeratorHasItsOwnName) {
   EXPECT_EQ(messages, (std::set<std::string>{"WHEEL_SPEEDS", "VEHICLE_DYNAMICS", "STEER_DRIVER", "POWERTRAIN_ENERGY"}));
   for (const auto& n : names) EXPECT_NE(n, "?");
   for (const auto& n : states) EXPECT_NE(n, "?");
+}
+
+// Every message's frames go through the same decode and counter checks:
+// a corrupt frame and a repeated counter are counted for each of them.
+TEST(VehicleFrames, EachMessagesCorruptFramesAndRepeatedCountersAreCounted) {
+  vil::can::CanFrame frame[4];
+  ASSERT_TRUE(dbc::encode(dbc::WheelSpeeds{5.0, 5.0, 5.0, 5.0}, 0, frame[0]).ok());
+  ASSERT_TRUE(dbc::encode(dbc::VehicleDynamics{5.0, 0.0, 0.0}, 0, frame[1]).ok());
+  ASSERT_TRUE(dbc::encode(dbc::SteerDriver{0.0, 0.0, false, false, 0.0}, 0, frame[2]).ok());
+  ASSERT_TRUE(dbc::encode(dbc::PowertrainEnergy{1.5, 300.0, -20.0}, 0, frame[3]).ok());
+  for (const auto& good : frame) {
+    VehicleFrames frames(2);
+    auto corrupt = good;
+    corrupt.data[0] ^= 0xFF;
+    const auto bad = frames.receive(corrupt, 1);
+    ASSERT_TRUE(bad);
+    EXPECT_FALSE(bad->good) << to_string(bad->message);
+    EXPECT_TRUE(frames.receive(good, 2)->good) << to_string(bad->message);
+    EXPECT_FALSE(frames.receive(good, 3)->good) << to_string(bad->message) << ": a repeated counter";
+    const auto receipt = frames.take_receipts()[static_cast<std::size_t>(bad->message)];
+    EXPECT_EQ(receipt.bad_checksum, 1) << to_string(bad->message);
+    EXPECT_EQ(receipt.bad_counter, 1) << to_string(bad->message);
+    EXPECT_EQ(receipt.good, 1) << to_string(bad->message);
+  }
+}
+
+TEST(VehicleFrames, AnActuatorFaultAlreadyReportedStaysReportedUntilTaken) {
+  VehicleFrames frames(2);
+  vil::can::CanFrame first, second;
+  ASSERT_TRUE(dbc::encode(dbc::SteerDriver{0.0, 0.0, false, true, 0.0}, 0, first).ok());
+  ASSERT_TRUE(dbc::encode(dbc::SteerDriver{0.0, 0.0, false, false, 0.0}, 1, second).ok());
+  EXPECT_TRUE(frames.receive(first, 1)->good);
+  EXPECT_TRUE(frames.receive(second, 2)->good);
+  EXPECT_TRUE(frames.take_actuator_fault()) << "a later frame without the fault does not clear it";
+}
+
+TEST(E2eCheck, ANegativeCountAndAnInvalidStateThatNeedsNoGoodCheckAreNamed) {
+  EXPECT_NE(e2e_limits_error({10, 1, -1, 1, 0, 1, 0}).value_or("").find("max_error_init -1"), std::string::npos);
+  EXPECT_NE(e2e_limits_error({10, 1, 0, 1, 0, 0, 0}).value_or("").find("min_ok_invalid must be at least 1"),
+            std::string::npos);
+}
+
+// The pure predicates' operands each decide on their own.
+TEST(SafetyPredicates, EachOperandOfTheCommandAndPlannerChecksDecides) {
+  EXPECT_FALSE(is_fault(Reason::kNone));
+  EXPECT_FALSE(is_fault(Reason::kDriverBrake)) << "an override is a transition's reason, not a fault";
+  EXPECT_TRUE(is_fault(Reason::kVehicleActuatorFault));
+  SafetyLimits lim{};
+  lim.accel_min_mps2 = -8.0;
+  lim.accel_max_mps2 = 4.0;
+  lim.curvature_abs_max_1pm = 0.2;
+  lim.heartbeat_timeout_ns = 1'000'000'000;
+  CommandSample c;
+  c.curvature_1pm = std::nan("");
+  EXPECT_EQ(check_command(c, lim), Reason::kNonFiniteCommand) << "a finite acceleration, a NaN curvature";
+  SafetyInputs in;
+  in.now_ns = 5;
+  in.last_heartbeat_ns = -1;
+  EXPECT_EQ(check_planner(in, lim), Reason::kPlannerHeartbeatLost) << "no heartbeat yet";
+  in.last_heartbeat_ns = 0;
+  EXPECT_EQ(check_planner(in, lim), Reason::kNone);
+  in.now_ns = 2'000'000'000;
+  EXPECT_EQ(check_planner(in, lim), Reason::kPlannerHeartbeatLost) << "the last one 2 s ago";
 }

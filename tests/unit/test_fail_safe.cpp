@@ -564,6 +564,29 @@ TEST(FailSafe, TheSensorsAreTrustedOnlyWithinTheReceiveTimeout) {
   EXPECT_FALSE(h.machine().sensors_trusted(in.now_ns + 60 * kMs)) << "the newest frame is past 50 ms";
 }
 
+TEST(FailSafe, TheSensorsAreNotTrustedBeforeAGoodFrameNorWithFreshFramesAfterASensorFault) {
+  Harness h;
+  EXPECT_FALSE(h.machine().sensors_trusted(0)) << "no frame yet";
+  h.reach(SafetyState::kEngaged);
+  for (int i = 0; i < 2; ++i) h.step(with_trigger(h, Trigger::kCanBadChecksum));
+  ASSERT_EQ(h.state(), SafetyState::kFailsafe);
+  const auto in = h.healthy();
+  h.step(in);
+  EXPECT_FALSE(h.machine().sensors_trusted(in.now_ns)) << "fresh frames after a corrupt stream, before a reset";
+}
+
+TEST(FailSafe, TwoMessagesMissingAtOnceAreTheFirstOnesTimeout) {
+  Harness h;
+  h.reach(SafetyState::kEngaged);
+  h.skip(100 * kMs);
+  auto in = h.healthy();
+  for (const auto m : {CanMessage::kWheelSpeeds, CanMessage::kVehicleDynamics}) {
+    in.frames[static_cast<std::size_t>(m)] = FrameReceipt{0, 0, 0, -1};
+  }
+  EXPECT_EQ(h.step(in), SafetyState::kFailsafe);
+  EXPECT_EQ(h.machine().status().reason, Reason::kCanReceiveTimeout);
+}
+
 TEST(FailSafe, AResetFromManualIsRefusedWhileTheBrakeIsPressed) {
   Harness h;
   h.reach(SafetyState::kManual);

@@ -116,7 +116,8 @@ Reason FailSafe::check_command_message(const SafetyInputs& in) {
     case E2eState::kInvalid: return last_command_error_;
     case E2eState::kValid: break;
   }
-  if (tolerated_error_ == Reason::kNone && command_check_.error_count() > 0) {
+  // The command's is the first check of a step (first_fault): nothing is tolerated before it.
+  if (command_check_.error_count() > 0) {
     tolerated_error_ = last_command_error_;
     tolerated_as_ = Reason::kCommandErrorTolerated;
   }
