@@ -8,7 +8,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev coinor-libipopt-dev
   sumo
-  can-utils iproute2 qemu-system-x86 busybox-static cpio
+  can-utils iproute2 iptables libnetfilter-queue-dev qemu-system-x86 busybox-static cpio
   systemd rt-tests python3-matplotlib python3-numpy openssl faketime chromium
   asn1c
   clang libclang-rt-14-dev

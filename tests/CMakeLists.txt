@@ -191,6 +191,20 @@ vil_target_defaults(test_three_computers)
 gtest_discover_tests(test_three_computers PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 300
                                                      DISCOVERY_TIMEOUT 60)
 
+# The MITM test: a relay on the bridge between two namespaces changes RTPS
+# data (tests/mitm/); namespaces with fixed names, so never two at a time.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETFILTER_QUEUE REQUIRED IMPORTED_TARGET libnetfilter_queue)
+add_executable(vil-test-rtps-tamper mitm/rtps_tamper.cpp)
+target_link_libraries(vil-test-rtps-tamper PRIVATE PkgConfig::NETFILTER_QUEUE)
+vil_target_defaults(vil-test-rtps-tamper)
+add_executable(test_mitm integration/test_mitm.cpp)
+target_link_libraries(test_mitm PRIVATE GTest::gtest_main vil_test_process nlohmann_json::nlohmann_json)
+target_compile_definitions(test_mitm PRIVATE VIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_mitm vil vil-twin vil-planner vil-actuator vil-recorder vil-test-rtps-tamper)
+vil_target_defaults(test_mitm)
+gtest_discover_tests(test_mitm PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
 # Fuzz tier: a bounded libFuzzer run of each target built by deploy/build.sh's clang build.
 add_executable(make_fuzz_seeds fuzz/make_fuzz_seeds.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE vil_spat_core vil_j2735 vil_can)
