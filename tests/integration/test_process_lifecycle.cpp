@@ -251,17 +251,18 @@ TEST(ProcessLifecycle, StandaloneRecorderRecordsALiveRealtimeDomain) {
   const auto log = vil::test::temp_file("live", ".log");
   const auto db = vil::test::temp_file("live", ".db");
   vil::test::remove_recording(db);
-  const pid_t run = vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "8", "--domain", "50",
+  // The stack outlasts the recorder's 5 s, which under the sanitizers spend up to 3 s on start-up and discovery.
+  const pid_t run = vil::test::spawn({bin("vil"), "run", "--mode", "realtime", "--duration-s", "14", "--domain", "50",
                                       "--scenario", std::string(VIL_DEPLOY_DIR) + "/scenarios/short.yaml"},
                                      log);
   ASSERT_TRUE(vil::test::wait_for_text(log, "[vil-planner] [info] running in realtime mode", 20.0))
       << vil::test::read_file(log);
-  const auto r = run_command(bin("vil") + " record --domain 50 -o " + db + " --duration-s 3", 30);
+  const auto r = run_command(bin("vil") + " record --domain 50 -o " + db + " --duration-s 5", 30);
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(vil::test::wait_exit(run, 20.0), 0) << vil::test::read_file(log);
+  EXPECT_EQ(vil::test::wait_exit(run, 30.0), 0) << vil::test::read_file(log);
   const auto dump = run_command(bin("vil") + " dump " + db + " --topic control/command", 30);
   ASSERT_EQ(dump.exit_code, 0) << dump.output;
-  // Discovery takes a variable share of the 3 s on a loaded machine, so the
+  // Discovery takes a variable share of the 5 s on a loaded machine, so the
   // count is bounded loosely; what must hold is that nothing was lost.
   std::istringstream lines(dump.output);
   std::string line;
