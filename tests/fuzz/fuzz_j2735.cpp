@@ -42,6 +42,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static vil::spat::SpatIngest ingest([] {
     vil::spat::IngestConfig c;
     c.intersections = {{1, "I1", {1, 2}}, {2, "I2", {1, 2}}, {3416, "vector", {1, 2}}};
+    c.max_remaining_s = 300.0;
+    c.max_clock_offset_s = 2.0;
+    c.max_overdue_s = 0.5;
     return c;
   }());
   const vil::j2735::UtcTime now{1000, 30000};

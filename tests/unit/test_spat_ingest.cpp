@@ -26,9 +26,13 @@ s::PlannedIntersection light() {
   return x;
 }
 
+// The test's plausibility limits: the shipped spat_ingest.yaml's.
 s::IngestConfig config() {
   s::IngestConfig c;
   c.intersections = {{1001, "I1", {1, 2}}};
+  c.max_remaining_s = 300.0;
+  c.max_clock_offset_s = 2.0;
+  c.max_overdue_s = 0.5;
   return c;
 }
 

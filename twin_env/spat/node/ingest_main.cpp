@@ -17,7 +17,7 @@ using vil::node::NodeRuntime;
 
 struct IngestNodeConfig {
   std::string listen;
-  double poll_rate_hz = 100.0;
+  double poll_rate_hz{};
   vil::spat::IngestConfig ingest;
   std::string replay_path;
 };

@@ -22,9 +22,9 @@ struct RsuConfig {
   std::string signal_plan;
   std::vector<std::string> lights;
   std::string destination;
-  double spat_rate_hz = 10.0;
-  double map_rate_hz = 1.0;
-  bool ieee1609_wrap = false;
+  double spat_rate_hz{};
+  double map_rate_hz{};
+  bool ieee1609_wrap{};
 };
 
 std::string deploy_path(const std::string& p) {

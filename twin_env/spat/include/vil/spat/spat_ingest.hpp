@@ -23,11 +23,12 @@ struct IngestIntersection {
   std::vector<std::uint8_t> lane_ids;  // MAP laneID of route lane 0, 1, ...
 };
 
+// spat_ingest.yaml's `ingest` section: no value here.
 struct IngestConfig {
   std::vector<IngestIntersection> intersections;
-  double max_remaining_s = 300.0;   // a longer remaining time is implausible
-  double max_clock_offset_s = 2.0;  // message timestamp against the receiver's UTC
-  double max_overdue_s = 0.5;       // an end time this far in the past is implausible
+  double max_remaining_s{};     // a longer remaining time is implausible
+  double max_clock_offset_s{};  // message timestamp against the receiver's UTC
+  double max_overdue_s{};       // an end time this far in the past is implausible
 };
 
 enum class Rejection : std::uint8_t {
