@@ -65,6 +65,8 @@ MUTANTS = [
     (FS, "if (r.last_good_ns >= 0) last_good_ns_[i] = r.last_good_ns;", "", "drop: last good frame's time"),
     (FS, "now_ns - last_good_ns_[i] <= timeout_ns(CanMessage::kVehicleDynamics)",
      "now_ns - last_good_ns_[i] >= timeout_ns(CanMessage::kVehicleDynamics)", "flip: sensors trusted within timeout"),
+    (FS, "if (speed_mps < limits_.standstill_speed_mps) return 0.0;",
+     "if (speed_mps > limits_.standstill_speed_mps) return 0.0;", "flip: the wheel held straight at standstill"),
     (FS, "std::max(limits_.speed_disagreement_mps,", "std::min(limits_.speed_disagreement_mps,",
      "swap: speed disagreement bound"),
     (FS, "    speeds_apart_since_ns_ = -1;\n    return Reason::kNone;", "    return Reason::kNone;",

@@ -777,6 +777,15 @@ TEST(MinimalRiskSteering, TheStopEndsWithinHalfAMetreOfItsLanesCentre) {
   EXPECT_GT(cases, 40);
 }
 
+TEST(MinimalRiskSteering, AtStandstillTheWheelIsHeldStraight) {
+  const auto limits = shipped().lane_hold;
+  MinimalRiskSteering steer{limits};
+  steer.start({1.0, 0.1, 0.0});
+  EXPECT_NE(steer.step(0.01, 5.0, 0.0), 0.0) << "moving, it steers back toward the centre";
+  EXPECT_EQ(steer.step(0.01, 0.5 * limits.standstill_speed_mps, 0.0), 0.0) << "standing, it holds the wheel";
+  EXPECT_NE(steer.step(0.01, limits.standstill_speed_mps, 0.0), 0.0) << "at the threshold it still moves";
+}
+
 TEST(MinimalRiskSteering, ItDeadReckonsItsPlaceFromSpeedAndYawRate) {
   MinimalRiskSteering steer{shipped().lane_hold};
   steer.start({0.0, 0.0, 0.0});

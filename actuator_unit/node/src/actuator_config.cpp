@@ -65,12 +65,13 @@ safety::StopProfileLimits read_stop(vil::config::ConfigReader r) {
   return s;
 }
 
-safety::LaneHoldLimits read_lane_hold(vil::config::ConfigReader r, double curvature_abs_max_1pm) {
+safety::LaneHoldLimits read_lane_hold(vil::config::ConfigReader r, const safety::SafetyLimits& limits) {
   safety::LaneHoldLimits h{};
   h.correction_time_s = r.number("correction_time_s", 0.1, 5.0);
   h.correction_min_length_m = r.number("correction_min_length_m", 0.1, 20.0);
   h.lateral_accel_max_mps2 = r.number("lateral_accel_max_mps2", 0.5, 8.0);
-  h.curvature_abs_max_1pm = curvature_abs_max_1pm;
+  h.curvature_abs_max_1pm = limits.curvature_abs_max_1pm;
+  h.standstill_speed_mps = limits.standstill_speed_mps;
   return h;
 }
 
@@ -85,7 +86,7 @@ ActuatorConfig read_actuator_config(vil::config::ConfigReader& r) {
   c.auto_engage = r.flag("auto_engage");
   c.limits = read_limits(r.section("limits"), c.loop_rate_hz);
   c.stop = read_stop(r.section("stop"));
-  c.lane_hold = read_lane_hold(r.section("lane_hold"), c.limits.curvature_abs_max_1pm);
+  c.lane_hold = read_lane_hold(r.section("lane_hold"), c.limits);
   c.longitudinal.drive_engage_nm = r.section("longitudinal").number("drive_engage_nm", 0.0, 500.0);
   return c;
 }

@@ -248,6 +248,9 @@ struct LaneHoldLimits {
   double correction_min_length_m{};
   double lateral_accel_max_mps2{};  // the paper's lateral bound of the lane change
   double curvature_abs_max_1pm{};
+  // Slower than this the car is standing: turning the wheels moves it no
+  // nearer the centre, so the wheel is held straight.
+  double standstill_speed_mps{};
 };
 
 // The steering of the minimal-risk stop: it dead-reckons the car's place in
