@@ -786,6 +786,14 @@ TEST(MinimalRiskSteering, AtStandstillTheWheelIsHeldStraight) {
   EXPECT_NE(steer.step(0.01, limits.standstill_speed_mps, 0.0), 0.0) << "at the threshold it still moves";
 }
 
+TEST(MinimalRiskSteering, WithoutATrustedYawRateTheWheelIsHeldStraightAndThePlaceKept) {
+  MinimalRiskSteering steer{shipped().lane_hold};
+  steer.start({1.0, 0.1, 0.0});
+  EXPECT_EQ(steer.step(0.01, 10.0, std::nullopt), 0.0);
+  EXPECT_EQ(steer.place().offset_m, 1.0) << "no dead reckoning on untrusted frames";
+  EXPECT_EQ(steer.place().heading_error_rad, 0.1);
+}
+
 TEST(MinimalRiskSteering, ItDeadReckonsItsPlaceFromSpeedAndYawRate) {
   MinimalRiskSteering steer{shipped().lane_hold};
   steer.start({0.0, 0.0, 0.0});

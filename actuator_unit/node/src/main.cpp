@@ -245,6 +245,8 @@ class ActuatorNode {
       if (st.state == safety::SafetyState::kFailsafe) {
         stop_.start(vehicle_.accel_long_mps2());
         ++failsafe_entries_;
+        if (!fail_safe_.sensors_trusted(now_ns))
+          spdlog::warn("minimal-risk stop: the vehicle's frames are not trusted, the wheel is held straight");
       }
     }
     command_vehicle(now_ns, dt);
@@ -265,7 +267,8 @@ class ActuatorNode {
     const double v = sensors_trusted ? vehicle_.speed_mps() : stop_.speed_estimate_mps();
     const double yaw_rate = sensors_trusted ? vehicle_.yaw_rate_radps() : v * kappa_cmd_;
     // The car's place in its stop lane, dead-reckoned from the last accepted command's.
-    const double stop_kappa = steer_.step(dt, v, yaw_rate);
+    const double stop_kappa =
+        steer_.step(dt, v, sensors_trusted ? std::optional<double>(vehicle_.yaw_rate_radps()) : std::nullopt);
     double accel = 0.0;
     if (authority) {
       accel = command_.accel_mps2;

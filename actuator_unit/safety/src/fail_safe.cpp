@@ -219,8 +219,9 @@ double MinimalRiskManeuver::ramp_to(double target_mps2, double dt_s) {
   return accel_mps2_;
 }
 
-double MinimalRiskSteering::step(double dt_s, double speed_mps, double yaw_rate_radps) {
-  place_.heading_error_rad += (yaw_rate_radps - speed_mps * place_.road_curvature_1pm) * dt_s;
+double MinimalRiskSteering::step(double dt_s, double speed_mps, std::optional<double> yaw_rate_radps) {
+  if (!yaw_rate_radps) return 0.0;
+  place_.heading_error_rad += (*yaw_rate_radps - speed_mps * place_.road_curvature_1pm) * dt_s;
   place_.offset_m += speed_mps * std::sin(place_.heading_error_rad) * dt_s;
   if (speed_mps < limits_.standstill_speed_mps) return 0.0;
   const double length_m = std::max(limits_.correction_min_length_m, speed_mps * limits_.correction_time_s);

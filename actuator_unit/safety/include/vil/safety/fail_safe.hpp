@@ -261,8 +261,11 @@ class MinimalRiskSteering {
  public:
   explicit MinimalRiskSteering(const LaneHoldLimits& limits) : limits_(limits) {}
   void start(const LanePlace& place) { place_ = place; }
-  // The curvature to command for the next dt, after moving the place on by the last dt.
-  double step(double dt_s, double speed_mps, double yaw_rate_radps);
+  // The curvature to command for the next dt, after moving the place on by
+  // the last dt. Without a trusted yaw rate (nullopt: the vehicle's frames
+  // are not trusted) the place cannot be dead-reckoned: the wheel is held
+  // straight.
+  double step(double dt_s, double speed_mps, std::optional<double> yaw_rate_radps);
   const LanePlace& place() const { return place_; }
 
  private:
