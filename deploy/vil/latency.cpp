@@ -302,7 +302,6 @@ int cmd_latency(const LatencyArgs& args) {
     char tmpl[] = "/tmp/vil-latency-XXXXXX";
     a.dir = mkdtemp(tmpl) != nullptr ? tmpl : "/tmp";
   }
-  std::filesystem::create_directories(a.dir);
   return a.secure_dir.empty() ? run_once(a) : measure_security_cost(a);
 }
 

@@ -2,7 +2,6 @@
 
 // Names of message enums as operators read them.
 #include "actuator.h"
-#include "spat.h"
 
 namespace vil::front {
 
@@ -16,19 +15,6 @@ inline const char* actuator_state_name(vil::msg::ActuatorState s) {
     case vil::msg::ACTUATOR_MANUAL: return "MANUAL";
   }
   return "?";
-}
-
-inline const char* phase_name(vil::msg::SignalPhase phase) {
-  switch (phase) {
-    case vil::msg::PHASE_RED: return "RED";
-    case vil::msg::PHASE_YELLOW: return "YELLOW";
-    case vil::msg::PHASE_GREEN: return "GREEN";
-    default: return "UNKNOWN";
-  }
-}
-
-inline const char* phase_name(const vil::msg::SignalState& s) {
-  return s.available() ? phase_name(s.phase()) : "UNKNOWN";
 }
 
 }  // namespace vil::front

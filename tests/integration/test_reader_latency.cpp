@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "health.h"
+#include "process_helpers.hpp"
 #include "vil/core/clock.hpp"
 #include "vil/dds/participant.hpp"
 #include "vil/node/inbound_topic.hpp"
@@ -178,10 +179,7 @@ TEST(ReaderLatency, AGatedReaderHoldsSamplesUntilAManifestListsThem) {
     return reader.value().base().matched_writers() == 2 && twin_writer.value()->matched_readers() == 1 &&
            ingest_writer.value()->matched_readers() == 1;
   };
-  for (int i = 0; i < 250 && !matched(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_TRUE(matched());
+  ASSERT_TRUE(vil::test::wait_until(matched, 5.0));
   std::vector<std::pair<std::string, std::uint64_t>> delivered;
   std::vector<std::int64_t> stamps;
   reader.value().on_message([&](const vil::msg::Heartbeat& hb, const vil::dds::SampleMeta& meta) {
@@ -193,10 +191,12 @@ TEST(ReaderLatency, AGatedReaderHoldsSamplesUntilAManifestListsThem) {
   vil::msg::Heartbeat heartbeat;
   for (int i = 0; i < 3; ++i) twin_writer.value()->publish(heartbeat);
   ingest_writer.value()->publish(heartbeat);
-  for (int i = 0; i < 250 && inbound.samples_received() < 4; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    self->drain_readers();
-  }
+  (void)vil::test::wait_until(
+      [&] {
+        self->drain_readers();
+        return inbound.samples_received() >= 4;
+      },
+      5.0);
   ASSERT_EQ(inbound.held(), 4U);
   EXPECT_TRUE(delivered.empty());
   const std::string topic(vil::dds::topic::kHeartbeat);
