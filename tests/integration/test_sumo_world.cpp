@@ -72,7 +72,8 @@ TEST(SumoWorld, DefaultNetworkIsA4kmTwoLaneCorridorWithEightSignalizedIntersecti
   ASSERT_TRUE(edges.ok());
   auto last = world->sumo().lane_shape_xy(edges.value().back() + "_0");
   ASSERT_TRUE(last.ok());
-  const double corridor_m = last.value()[last.value().size() - 2] - world->frame().origin_x_m;
+  const double corridor_m =
+      world->frame().lane0_centre.project({last.value()[last.value().size() - 2], last.value().back()}).s_m;
   EXPECT_GE(corridor_m, 4000.0);
   EXPECT_LE(corridor_m, 4300.0);
   for (const auto& e : edges.value()) {

@@ -9,7 +9,25 @@ using vil::twin::RouteFrame;
 namespace {
 
 // The corridor networks: lane 0 centre at y = -5.25, lanes 3.5 m wide, route starting at x = 0.
-const RouteFrame kFrame{0.0, -5.25, 3.5, 2, 4000.0};
+RouteFrame corridor() {
+  auto line = vil::twin::ReferenceLine::from_points({{0.0, -5.25}, {1000.0, -5.25}, {4000.0, -5.25}}, 5.0);
+  EXPECT_TRUE(line.ok());
+  return {line.value(), 3.5, 2, 4000.0};
+}
+
+const RouteFrame kFrame = corridor();
+
+// Lane 0's centre on a quarter circle of radius 200 m turning left from heading +x.
+RouteFrame left_curve() {
+  std::vector<vil::twin::Point2> arc;
+  for (int k = 0; k <= 157; ++k) {
+    const double a = k * 0.01;
+    arc.push_back({200.0 * std::sin(a), 200.0 - 200.0 * std::cos(a)});
+  }
+  auto line = vil::twin::ReferenceLine::from_points(arc, 5.0);
+  EXPECT_TRUE(line.ok());
+  return {line.value(), 3.5, 2, 300.0};
+}
 
 }  // namespace
 
@@ -30,6 +48,33 @@ TEST(RouteFrame, RoundTripKeepsPoseAndNavigationalAngle) {
   EXPECT_NEAR(r.y_route_m, 1.0, 1e-9);
   EXPECT_NEAR(r.heading_rad, 0.1, 1e-9);
   EXPECT_EQ(r.lane_index, 0);
+}
+
+TEST(RouteFrame, OnAStraightCorridorTheMappingIsTheCoordinatesOwnDifference) {
+  const auto p = vil::twin::to_sumo(kFrame, 1234.567, 5.1, 0.0);
+  EXPECT_EQ(p.x_m, 0.0 + 1234.567);
+  EXPECT_EQ(p.y_m, (-5.25 + 5.1) - 1.75);
+  const auto r = vil::twin::to_route(kFrame, {2345.678, -1.3, 90.0});
+  EXPECT_EQ(r.s_m, 2345.678 - 0.0);
+  EXPECT_EQ(r.y_route_m, (-1.3 - -5.25) + 1.75);
+}
+
+TEST(RouteFrame, OnACurveTheLaneAndTheHeadingAreTheRoadsOwn) {
+  const RouteFrame curve = left_curve();
+  // A car in the middle of lane 1, 60 m into the curve, heading along the road there.
+  const double a = 60.0 / 200.0;
+  const double r_m = 200.0 - 3.5;
+  const vil::twin::SumoPose car{r_m * std::sin(a), 200.0 - r_m * std::cos(a), 90.0 - a * 180.0 / M_PI};
+  const auto on = vil::twin::corridor_pose(curve, car, 1.05);
+  ASSERT_TRUE(on.has_value());
+  EXPECT_EQ(on->lane_index, 1);
+  EXPECT_NEAR(on->s_m, 60.0, 0.01);
+  EXPECT_NEAR(on->lateral_offset_m, 0.0, 0.01);
+  EXPECT_NEAR(on->heading_rad, 0.0, 1e-3);
+  const auto back = vil::twin::to_sumo(curve, on->s_m, on->y_route_m, on->heading_rad);
+  EXPECT_NEAR(back.x_m, car.x_m, 1e-6);
+  EXPECT_NEAR(back.y_m, car.y_m, 1e-6);
+  EXPECT_NEAR(back.angle_deg, car.angle_deg, 1e-6);
 }
 
 TEST(RouteFrame, CrossTrafficAndSideStreetsAreNotOnTheCorridor) {

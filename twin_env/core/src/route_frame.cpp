@@ -27,15 +27,26 @@ RoutePose route_pose(const RouteFrame& frame, double s_m, double y_route_m, doub
 }
 
 RoutePose to_route(const RouteFrame& frame, const SumoPose& pose) {
-  return route_pose(frame, pose.x_m - frame.origin_x_m, pose.y_m - frame.lane0_centre_y_m + 0.5 * frame.lane_width_m,
-                    wrap_angle((90.0 - pose.angle_deg) * kPi / 180.0));
+  const auto on_line = frame.lane0_centre.project({pose.x_m, pose.y_m});
+  const double map_heading = (90.0 - pose.angle_deg) * kPi / 180.0;
+  return route_pose(frame, on_line.s_m, on_line.d_m + 0.5 * frame.lane_width_m,
+                    wrap_angle(map_heading - frame.lane0_centre.heading_rad(on_line.s_m)));
 }
 
+double map_heading_rad(const RouteFrame& frame, double s_m, double heading_rad) {
+  return heading_rad + frame.lane0_centre.heading_rad(s_m);
+}
+
+// The lane-0 centre's point at y_route, then half a lane back to the right:
+// on a straight line along +x this is (x0 + s, (y0 + y_route) − w/2) exactly.
 SumoPose to_sumo(const RouteFrame& frame, double s_m, double y_route_m, double heading_rad) {
+  const Point2 at = frame.lane0_centre.to_xy(s_m, y_route_m);
+  const double road = frame.lane0_centre.heading_rad(s_m);
+  const double half = 0.5 * frame.lane_width_m;
   SumoPose p;
-  p.x_m = frame.origin_x_m + s_m;
-  p.y_m = frame.lane0_centre_y_m + y_route_m - 0.5 * frame.lane_width_m;
-  p.angle_deg = std::fmod(90.0 - heading_rad * 180.0 / kPi + 360.0, 360.0);
+  p.x_m = at.x_m + half * std::sin(road);
+  p.y_m = at.y_m - half * std::cos(road);
+  p.angle_deg = std::fmod(90.0 - (heading_rad + road) * 180.0 / kPi + 360.0, 360.0);
   return p;
 }
 

@@ -366,7 +366,7 @@ class TwinNode {
     const auto map = vil::twin::to_sumo(frame, s, y, heading);
     localization_.x_m(map.x_m);
     localization_.y_m(map.y_m);
-    localization_.heading_rad(heading);
+    localization_.heading_rad(vil::twin::map_heading_rad(frame, s, heading));
     localization_.speed_mps(ego_.speed_mps);
     localization_.s_m(s);
     localization_.lane_index(pose.lane_index);

@@ -154,8 +154,8 @@ class Backend final : public SumoBridge {
     return guarded_status("vehicles on lane '" + lane_id + "'", [&] {
       out.clear();
       for (const auto& vid : api::Lane::getLastStepVehicleIDs(lane_id)) {
-        out.push_back({vid, api::Vehicle::getLanePosition(vid), api::Vehicle::getSpeed(vid),
-                       api::Vehicle::getLength(vid)});
+        out.push_back(
+            {vid, api::Vehicle::getLanePosition(vid), api::Vehicle::getSpeed(vid), api::Vehicle::getLength(vid)});
       }
     });
   }
@@ -179,6 +179,13 @@ class Backend final : public SumoBridge {
 
   core::Result<double> lane_width_m(const std::string& lane_id) override {
     return guarded("width of lane '" + lane_id + "'", [&] { return api::Lane::getWidth(lane_id); });
+  }
+  core::Result<std::vector<SumoLaneLink>> lane_links(const std::string& lane_id) override {
+    return guarded("links of lane '" + lane_id + "'", [&] {
+      std::vector<SumoLaneLink> links;
+      for (const auto& c : api::Lane::getLinks(lane_id)) links.push_back({c.approachedLane, c.approachedInternal});
+      return links;
+    });
   }
 
   core::Result<std::vector<std::string>> traffic_lights() override {

@@ -9,7 +9,11 @@ namespace vil::twin {
 namespace {
 
 constexpr double kMaxHeadingErrorRad = 1.05;  // 60 degrees: beyond this a vehicle is crossing or turning off
-constexpr double kStraightToleranceM = 0.05;
+constexpr double kLaneOffsetToleranceM = 0.3;
+// The Gaussian width that smooths the route's curvature over its shape points.
+constexpr double kCurvatureSmoothingM = 5.0;
+// A junction's path from one edge to the next: its internal lanes, and an internal junction between them.
+constexpr int kMaxInternalLanes = 4;
 
 struct LaneRef {
   std::string edge;
@@ -135,36 +139,94 @@ core::Status SumoWorld::resolve_route() {
   if (auto ok = take(sumo_->lane_count(route_edges_.front()), lanes); !ok) {
     return ok;
   }
-  std::vector<double> lane0;
-  if (auto ok = take(sumo_->lane_shape_xy(route_edges_.front() + "_0"), lane0); !ok) {
-    return ok;
-  }
   double width = 0.0;
   if (auto ok = take(sumo_->lane_width_m(route_edges_.front() + "_0"), width); !ok) {
     return ok;
   }
-  frame_ = RouteFrame{lane0[0], lane0[1], width, lanes, scenario_.route_length_m};
   if (scenario_.ego.lane >= lanes) {
     return core::make_error("ego.lane: " + std::to_string(scenario_.ego.lane) + " but the route has " +
                             std::to_string(lanes) + " lanes");
   }
-  // The route frame is a straight line along +x: check every lane of the route against it.
+  std::vector<Point2> centre;
+  if (auto ok = trace_lane0(centre); !ok) {
+    return ok;
+  }
+  auto line = ReferenceLine::from_points(centre, kCurvatureSmoothingM);
+  if (!line) {
+    return core::make_error("ego.route: route '" + scenario_.ego.route_id + "': " + line.error().message);
+  }
+  frame_ = RouteFrame{std::move(line.value()), width, lanes, scenario_.route_length_m};
+  return check_lane_offsets();
+}
+
+// Lane 0 of each edge of the route and, between two edges, the junction's
+// internal lanes from one lane 0 to the next.
+core::Status SumoWorld::trace_lane0(std::vector<Point2>& centre) {
+  for (std::size_t i = 0; i < route_edges_.size(); ++i) {
+    const std::string lane = route_edges_[i] + "_0";
+    if (auto ok = append_shape(lane, centre); !ok) {
+      return ok;
+    }
+    if (i + 1 == route_edges_.size()) {
+      break;
+    }
+    const std::string next = route_edges_[i + 1] + "_0";
+    std::vector<SumoLaneLink> links;
+    if (auto ok = take(sumo_->lane_links(lane), links); !ok) {
+      return ok;
+    }
+    const auto link = std::find_if(links.begin(), links.end(), [&](const auto& l) { return l.to_lane == next; });
+    if (link == links.end()) {
+      return core::make_error("ego.route: route '" + scenario_.ego.route_id + "': lane 0 of edge '" + route_edges_[i] +
+                              "' does not lead into lane 0 of edge '" + route_edges_[i + 1] +
+                              "' (the route frame follows the rightmost lane; lanes added or dropped on its "
+                              "right are not supported)");
+    }
+    std::string via = link->via_lane;
+    for (int hop = 0; !via.empty() && via.front() == ':' && hop < kMaxInternalLanes; ++hop) {
+      if (auto ok = append_shape(via, centre); !ok) {
+        return ok;
+      }
+      if (auto ok = take(sumo_->lane_links(via), links); !ok) {
+        return ok;
+      }
+      via = links.empty() ? std::string{}
+                          : (links.front().via_lane.empty() ? links.front().to_lane : links.front().via_lane);
+    }
+  }
+  return core::Ok{};
+}
+
+core::Status SumoWorld::append_shape(const std::string& lane_id, std::vector<Point2>& centre) {
+  std::vector<double> xy;
+  if (auto ok = take(sumo_->lane_shape_xy(lane_id), xy); !ok) {
+    return ok;
+  }
+  for (std::size_t k = 0; k + 1 < xy.size(); k += 2) centre.push_back({xy[k], xy[k + 1]});
+  return core::Ok{};
+}
+
+// The frame puts lane k at k lane widths left of lane 0: every lane of the
+// route must lie there.
+core::Status SumoWorld::check_lane_offsets() {
   for (const auto& edge : route_edges_) {
     int n = 0;
     if (auto ok = take(sumo_->lane_count(edge), n); !ok) {
       return ok;
     }
-    for (int lane = 0; lane < std::min(n, lanes); ++lane) {
+    for (int lane = 0; lane < std::min(n, frame_.lane_count); ++lane) {
       std::vector<double> xy;
-      if (auto ok = take(sumo_->lane_shape_xy(edge + "_" + std::to_string(lane)), xy); !ok) {
+      const std::string id = edge + "_" + std::to_string(lane);
+      if (auto ok = take(sumo_->lane_shape_xy(id), xy); !ok) {
         return ok;
       }
-      for (std::size_t k = 1; k < xy.size(); k += 2) {
-        const double expected_y = frame_.lane0_centre_y_m + lane * frame_.lane_width_m;
-        if (std::fabs(xy[k] - expected_y) > kStraightToleranceM) {
-          return core::make_error("network '" + scenario_.network + "': lane " + edge + "_" + std::to_string(lane) +
-                                  " leaves the straight corridor (y " + std::to_string(xy[k]) + ", expected " +
-                                  std::to_string(expected_y) + "); the route frame needs a straight route along +x");
+      const double expected_m = lane * frame_.lane_width_m;
+      for (std::size_t k = 0; k + 1 < xy.size(); k += 2) {
+        const double d_m = frame_.lane0_centre.project({xy[k], xy[k + 1]}).d_m;
+        if (std::fabs(d_m - expected_m) > kLaneOffsetToleranceM) {
+          return core::make_error("network '" + scenario_.network + "': lane " + id + " lies " + std::to_string(d_m) +
+                                  " m left of the route's lane 0, expected " + std::to_string(expected_m) +
+                                  " m (the route frame needs lanes of one width)");
         }
       }
     }
@@ -196,7 +258,7 @@ core::Status SumoWorld::resolve_signals() {
       if (auto ok = take(sumo_->lane_shape_xy(links[k].from_lane), shape); !ok) {
         return ok;
       }
-      stop_line_s = shape[shape.size() - 2] - frame_.origin_x_m;
+      stop_line_s = frame_.lane0_centre.project({shape[shape.size() - 2], shape.back()}).s_m;
     }
     if (through.empty()) {
       return core::make_error("intersections: " + x.id + ": traffic light '" + x.tls_id +
@@ -340,8 +402,8 @@ core::Status SumoWorld::refresh_vehicles() {
       continue;
     }
     const double half = 0.5 * v.length_m;
-    SumoPose centre{v.x_m - half * std::cos(front->heading_rad), v.y_m - half * std::sin(front->heading_rad),
-                    v.angle_deg};
+    const double heading = map_heading_rad(frame_, front->s_m, front->heading_rad);
+    SumoPose centre{v.x_m - half * std::cos(heading), v.y_m - half * std::sin(heading), v.angle_deg};
     const RoutePose r = to_route(frame_, centre);
     WorldVehicle w;
     w.id = v.id;

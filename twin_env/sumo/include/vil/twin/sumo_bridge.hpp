@@ -41,6 +41,13 @@ struct SumoLink {
   std::string to_lane;
 };
 
+// A lane's connection to a lane of the next edge, through the junction's
+// internal lane `via_lane` (empty in a network built without them).
+struct SumoLaneLink {
+  std::string to_lane;
+  std::string via_lane;
+};
+
 // The project's one door to SUMO: every call is a value-returning wrapper
 // around libsumo/libtraci, whose exceptions stop here.
 class SumoBridge {
@@ -66,6 +73,7 @@ class SumoBridge {
   virtual core::Result<std::vector<std::string>> route_edges(const std::string& route_id) = 0;
   virtual core::Result<int> lane_count(const std::string& edge_id) = 0;
   virtual core::Result<double> lane_width_m(const std::string& lane_id) = 0;
+  virtual core::Result<std::vector<SumoLaneLink>> lane_links(const std::string& lane_id) = 0;
 
   virtual core::Result<std::vector<std::string>> traffic_lights() = 0;
   virtual core::Result<std::vector<ProgrammePhase>> programme(const std::string& tls_id) = 0;

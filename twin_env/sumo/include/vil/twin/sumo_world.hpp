@@ -124,6 +124,9 @@ class SumoWorld {
  private:
   SumoWorld(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo, const SumoWorldOptions& options);
   core::Status resolve_route();
+  core::Status trace_lane0(std::vector<Point2>& centre);
+  core::Status append_shape(const std::string& lane_id, std::vector<Point2>& centre);
+  core::Status check_lane_offsets();
   core::Status resolve_signals();
   core::Status warm_up_and_insert_ego();
   core::Status wait_for_entry_gap();
