@@ -178,6 +178,44 @@ TEST(ProcessLifecycle, TwinStopsCleanlyWhenSigtermArrivesDuringTheSumoWarmUp) {
   EXPECT_EQ(vil::test::read_file(log).find("ego in after"), std::string::npos) << "the warm-up had already ended";
 }
 
+// A scenario on a real network (named by path) is checked against SUMO's
+// own reading of it at --check-config: a route that names an unknown edge or
+// leaves the network, or a file that is not there, is refused by name.
+TEST(ProcessLifecycle, ARealNetworkScenarioIsCheckedEdgeByEdgeAtCheckConfig) {
+  const std::string shipped = std::string(VIL_DEPLOY_DIR) + "/scenarios/bologna_acosta.yaml";
+  const auto ok = run_command(bin("vil-twin") + " --check-config --scenario " + shipped, 60);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("configuration valid"), std::string::npos) << ok.output;
+  // A copy elsewhere, its relative paths made absolute.
+  const auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    auto text = vil::test::read_file(shipped);
+    const auto replace = [&](const std::string& a, const std::string& b) {
+      const auto at = text.find(a);
+      EXPECT_NE(at, std::string::npos) << a;
+      if (at != std::string::npos) text.replace(at, a.size(), b);
+    };
+    const std::string scenarios = std::string(VIL_DEPLOY_DIR) + "/scenarios/";
+    const auto shared = std::filesystem::weakly_canonical(scenarios + "../../../shared").string();
+    while (text.find("../../../shared") != std::string::npos) replace("../../../shared", shared);
+    replace("- ego_vtype.add.xml", "- " + scenarios + "ego_vtype.add.xml");
+    replace(from, to);
+    const auto path = vil::test::temp_file("scenario_" + name, ".yaml");
+    std::ofstream(path) << text;
+    return run_command(bin("vil-twin") + " --check-config --scenario " + path, 60);
+  };
+  const auto unknown = variant("unknown_edge", "56b, 77bc", "56b, 77xx");
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.output.find("ego.edges[3]: no edge '77xx' in the network"), std::string::npos) << unknown.output;
+  const auto leaves = variant("leaves", "56b, 77bc", "56b, 53cd");
+  EXPECT_NE(leaves.exit_code, 0);
+  EXPECT_NE(leaves.output.find("ego.edges[3]: edge '56b' does not lead into edge '53cd'"), std::string::npos)
+      << leaves.output;
+  const auto missing = variant("missing", "acosta.rou.xml", "acosta_none.rou.xml");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find("demand: no file "), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("acosta_none.rou.xml"), std::string::npos) << missing.output;
+}
+
 TEST(ProcessLifecycle, EachProcessShutsDownCleanlyWithinOneSecondOfSigterm) {
   for (const char* p : {"vil-twin", "vil-planner", "vil-actuator"}) {
     const auto log = vil::test::temp_file(std::string("sigterm_") + p, ".log");

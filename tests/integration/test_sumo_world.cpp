@@ -294,3 +294,25 @@ TEST(SumoWorld, WaitingLeftTurnersShowTheirLeftIndicatorAndThroughCarsDoNot) {
   EXPECT_GT(turners_blinking, 0.9 * turners);
   EXPECT_LT(through_blinking, 0.1 * through);
 }
+
+// A real network (../shared/maps/bologna_acosta, named by path): the route
+// frame follows Via Andrea Costa's curves and the ego can drive all of it.
+TEST(SumoWorld, ARealNetworkNamedByPathGivesACurvedRouteTheEgoDrivesToItsEnd) {
+  auto world = open_world(load_scenario("bologna_acosta.yaml", 0.0), 1);
+  ASSERT_TRUE(world);
+  const auto& line = world->frame().lane0_centre;
+  double driven_m = 0.0;
+  for (const auto& piece : world->route_lanes().at(0)) driven_m += piece.length_m;
+  EXPECT_GT(driven_m, 1300.0);
+  EXPECT_NEAR(line.length_m(), driven_m, 0.02 * driven_m);
+  EXPECT_EQ(world->frame().lane_count, 3);
+  double most_curved = 0.0;
+  for (double s = 0.0; s < line.length_m(); s += 1.0)
+    most_curved = std::max(most_curved, std::fabs(line.curvature_1pm(s)));
+  EXPECT_GT(most_curved, 0.005);
+  ASSERT_EQ(world->signals().size(), 1u);
+  EXPECT_GT(world->signals().front().stop_line_s_m, 100.0);
+  EXPECT_LT(world->signals().front().stop_line_s_m, world->scenario().route_length_m);
+  drive(*world, 1300, 10.0);
+  EXPECT_TRUE(world->ego_finished());
+}

@@ -489,6 +489,17 @@ class TwinNode {
   vil::msg::Spat spat_;
 };
 
+// The scenario's route and lights in SUMO, loaded but never stepped.
+vil::core::Status check_route(const TwinConfig& config, const vil::twin::Scenario& scenario) {
+  vil::twin::SumoLaunch launch = config.sumo;
+  launch.args = vil::twin::sumo_options(scenario, config.traffic(), kScenarioDir, VIL_SCENARIO_BUILD_DIR);
+  auto sumo = vil::twin::open_sumo(launch);
+  if (!sumo) {
+    return sumo.error();
+  }
+  return vil::twin::SumoWorld::check(scenario, std::move(sumo.value()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -558,6 +569,11 @@ int main(int argc, char** argv) {
   }
   if (auto ok = vil::twin::check_sumo_inputs(scenario, kScenarioDir, VIL_SCENARIO_BUILD_DIR); !ok) {
     return vil::node::refuse_to_start({config.scenario + ": " + ok.error().message});
+  }
+  if (options.value().check_config_only) {
+    if (auto ok = check_route(config, scenario); !ok) {
+      return vil::node::refuse_to_start({config.scenario + ": " + ok.error().message});
+    }
   }
   options.value().time_master = true;
   options.value().step_s = config.lockstep_step_s;

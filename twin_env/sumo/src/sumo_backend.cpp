@@ -96,6 +96,16 @@ class Backend final : public SumoBridge {
     return guarded_status("move '" + id + "'",
                           [&] { api::Vehicle::moveToXY(id, "", lane_index, x_m, y_m, angle_deg, 1); });
   }
+  core::Status move_on_lane(const std::string& id, const std::string& lane_id, double position_m,
+                            double speed_mps) override {
+    return guarded_status("move '" + id + "' on lane '" + lane_id + "'", [&] {
+      api::Vehicle::moveTo(id, lane_id, position_m);
+      api::Vehicle::setSpeed(id, speed_mps);
+    });
+  }
+  core::Status release_speed(const std::string& id) override {
+    return guarded_status("release the speed of '" + id + "'", [&] { api::Vehicle::setSpeed(id, -1.0); });
+  }
   core::Status release_from_sumo(const std::string& id) override {
     return guarded_status("take control of '" + id + "'", [&] {
       api::Vehicle::setSpeedMode(id, 0);
@@ -173,12 +183,22 @@ class Backend final : public SumoBridge {
   core::Result<std::vector<std::string>> route_edges(const std::string& route_id) override {
     return guarded("edges of route '" + route_id + "'", [&] { return api::Route::getEdges(route_id); });
   }
+  core::Status add_route(const std::string& route_id, const std::vector<std::string>& edges) override {
+    return guarded_status("add route '" + route_id + "'", [&] { api::Route::add(route_id, edges); });
+  }
+  core::Result<std::vector<std::string>> find_route(const std::string& from_edge, const std::string& to_edge) override {
+    return guarded("route from '" + from_edge + "' to '" + to_edge + "'",
+                   [&] { return api::Simulation::findRoute(from_edge, to_edge).edges; });
+  }
   core::Result<int> lane_count(const std::string& edge_id) override {
     return guarded("lanes of edge '" + edge_id + "'", [&] { return api::Edge::getLaneNumber(edge_id); });
   }
 
   core::Result<double> lane_width_m(const std::string& lane_id) override {
     return guarded("width of lane '" + lane_id + "'", [&] { return api::Lane::getWidth(lane_id); });
+  }
+  core::Result<double> lane_length_m(const std::string& lane_id) override {
+    return guarded("length of lane '" + lane_id + "'", [&] { return api::Lane::getLength(lane_id); });
   }
   core::Result<std::vector<SumoLaneLink>> lane_links(const std::string& lane_id) override {
     return guarded("links of lane '" + lane_id + "'", [&] {

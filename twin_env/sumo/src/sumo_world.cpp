@@ -14,6 +14,7 @@ constexpr double kLaneOffsetToleranceM = 0.3;
 constexpr double kCurvatureSmoothingM = 5.0;
 // A junction's path from one edge to the next: its internal lanes, and an internal junction between them.
 constexpr int kMaxInternalLanes = 4;
+constexpr double kShortLaneMarginM = 1.0;
 
 struct LaneRef {
   std::string edge;
@@ -52,6 +53,15 @@ TurnSignal turn_signal_from_sumo_bits(int signals) {
 }
 
 SumoInputFiles sumo_input_files(const Scenario& sc, const std::string& scenario_dir, const std::string& network_dir) {
+  if (sc.network_is_file()) {
+    const auto at = [&](const std::string& f) {
+      const std::filesystem::path p(f);
+      return (p.is_absolute() ? p : std::filesystem::path(sc.dir) / p).lexically_normal().string();
+    };
+    SumoInputFiles files{at(sc.network), at(sc.demand_file), {}};
+    for (const auto& f : sc.additional_files) files.additional.push_back(at(f));
+    return files;
+  }
   const std::string inputs = scenario_dir + "/" + sc.network + "/";
   SumoInputFiles files{network_dir + "/" + sc.network + "/corridor.net.xml", inputs + sc.demand_file, {}};
   for (const auto& f : sc.additional_files) files.additional.push_back(inputs + f);
@@ -65,14 +75,19 @@ core::Status check_sumo_inputs(const Scenario& sc, const std::string& scenario_d
     return !std::filesystem::is_regular_file(path, ec);
   };
   if (missing(files.network)) {
-    return core::make_error("network: '" + sc.network + "' has no built network " + files.network +
-                            " (a folder of deploy/scenarios, built by netconvert at build time)");
+    return core::make_error(sc.network_is_file()
+                                ? "network: no file " + files.network
+                                : "network: '" + sc.network + "' has no built network " + files.network +
+                                      " (a folder of deploy/scenarios, built by netconvert at build time, or a "
+                                      "SUMO network file, .net.xml or .net.xml.gz)");
   }
   if (missing(files.demand)) {
     return core::make_error("demand: no file " + files.demand);
   }
-  for (const auto& f : files.additional) {
-    if (missing(f)) return core::make_error("additional: no file " + f);
+  for (std::size_t k = 0; k < files.additional.size(); ++k) {
+    if (missing(files.additional[k])) {
+      return core::make_error("additional[" + std::to_string(k) + "]: no file " + files.additional[k]);
+    }
   }
   return core::Ok{};
 }
@@ -128,7 +143,72 @@ core::Result<std::unique_ptr<SumoWorld>> SumoWorld::start(const Scenario& scenar
   return world;
 }
 
+core::Status SumoWorld::check(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo) {
+  SumoWorld world(scenario, std::move(sumo), {});
+  for (auto stage : {&SumoWorld::resolve_route, &SumoWorld::resolve_signals}) {
+    if (auto ok = (world.*stage)(); !ok) {
+      return ok;
+    }
+  }
+  return core::Ok{};
+}
+
+// A route the scenario names by its edges (or its ends) is added to SUMO:
+// every edge known, each leading into the next.
+core::Status SumoWorld::add_ego_route() {
+  const auto& ego = scenario_.ego;
+  std::vector<std::string> edges = ego.edges;
+  if (edges.empty()) {
+    for (const auto& [key, edge] : {std::pair{"ego.from", ego.from_edge}, std::pair{"ego.to", ego.to_edge}}) {
+      if (!sumo_->lane_count(edge)) {
+        return core::make_error(std::string(key) + ": no edge '" + edge + "' in the network");
+      }
+    }
+    if (auto ok = take(sumo_->find_route(ego.from_edge, ego.to_edge), edges); !ok) {
+      return ok;
+    }
+    if (edges.empty()) {
+      return core::make_error("ego.from, ego.to: SUMO finds no route from edge '" + ego.from_edge + "' to edge '" +
+                              ego.to_edge + "'");
+    }
+  }
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (!sumo_->lane_count(edges[i])) {
+      return core::make_error("ego.edges[" + std::to_string(i) + "]: no edge '" + edges[i] + "' in the network");
+    }
+    if (i > 0) {
+      if (auto ok = check_edges_connect(edges[i - 1], edges[i], i); !ok) {
+        return ok;
+      }
+    }
+  }
+  return sumo_->add_route(ego.route_id, edges);
+}
+
+core::Status SumoWorld::check_edges_connect(const std::string& from, const std::string& to, std::size_t index) {
+  int lanes = 0;
+  if (auto ok = take(sumo_->lane_count(from), lanes); !ok) {
+    return ok;
+  }
+  for (int lane = 0; lane < lanes; ++lane) {
+    std::vector<SumoLaneLink> links;
+    if (auto ok = take(sumo_->lane_links(from + "_" + std::to_string(lane)), links); !ok) {
+      return ok;
+    }
+    for (const auto& l : links) {
+      if (l.to_lane.compare(0, to.size() + 1, to + "_") == 0) return core::Ok{};
+    }
+  }
+  return core::make_error("ego.edges[" + std::to_string(index) + "]: edge '" + from + "' does not lead into edge '" +
+                          to + "' (no lane of it connects): the route leaves the network there");
+}
+
 core::Status SumoWorld::resolve_route() {
+  if (scenario_.ego.route_id == kEgoRouteId) {
+    if (auto ok = add_ego_route(); !ok) {
+      return ok;
+    }
+  }
   if (auto ok = take(sumo_->route_edges(scenario_.ego.route_id), route_edges_); !ok) {
     return ok;
   }
@@ -155,28 +235,47 @@ core::Status SumoWorld::resolve_route() {
   if (!line) {
     return core::make_error("ego.route: route '" + scenario_.ego.route_id + "': " + line.error().message);
   }
-  frame_ = RouteFrame{std::move(line.value()), width, lanes, scenario_.route_length_m};
-  return check_lane_offsets();
-}
-
-// Lane 0 of each edge of the route and, between two edges, the junction's
-// internal lanes from one lane 0 to the next.
-core::Status SumoWorld::trace_lane0(std::vector<Point2>& centre) {
-  for (std::size_t i = 0; i < route_edges_.size(); ++i) {
-    const std::string lane = route_edges_[i] + "_0";
-    if (auto ok = append_shape(lane, centre); !ok) {
+  int most_lanes = lanes;
+  for (const auto& edge : route_edges_) {
+    int n = 0;
+    if (auto ok = take(sumo_->lane_count(edge), n); !ok) {
       return ok;
     }
+    most_lanes = std::max(most_lanes, n);
+  }
+  frame_ = RouteFrame{std::move(line.value()), width, most_lanes, scenario_.route_length_m};
+  if (auto ok = check_lane_offsets(); !ok) {
+    return ok;
+  }
+  return place_route_lanes();
+}
+
+// Lane k of each edge of the route that has one and, between two edges,
+// the junction's internal lanes from one lane k to the next. Lane 0 must go
+// through: the frame is built on it.
+core::Status SumoWorld::lane_chain(int k, std::vector<std::string>& chain) {
+  chain.clear();
+  for (std::size_t i = 0; i < route_edges_.size(); ++i) {
+    int n = 0;
+    if (auto ok = take(sumo_->lane_count(route_edges_[i]), n); !ok) {
+      return ok;
+    }
+    if (k >= n) {
+      continue;
+    }
+    const std::string lane = route_edges_[i] + "_" + std::to_string(k);
+    chain.push_back(lane);
     if (i + 1 == route_edges_.size()) {
       break;
     }
-    const std::string next = route_edges_[i + 1] + "_0";
+    const std::string next = route_edges_[i + 1] + "_" + std::to_string(k);
     std::vector<SumoLaneLink> links;
     if (auto ok = take(sumo_->lane_links(lane), links); !ok) {
       return ok;
     }
     const auto link = std::find_if(links.begin(), links.end(), [&](const auto& l) { return l.to_lane == next; });
     if (link == links.end()) {
+      if (k > 0) continue;
       return core::make_error("ego.route: route '" + scenario_.ego.route_id + "': lane 0 of edge '" + route_edges_[i] +
                               "' does not lead into lane 0 of edge '" + route_edges_[i + 1] +
                               "' (the route frame follows the rightmost lane; lanes added or dropped on its "
@@ -184,9 +283,7 @@ core::Status SumoWorld::trace_lane0(std::vector<Point2>& centre) {
     }
     std::string via = link->via_lane;
     for (int hop = 0; !via.empty() && via.front() == ':' && hop < kMaxInternalLanes; ++hop) {
-      if (auto ok = append_shape(via, centre); !ok) {
-        return ok;
-      }
+      chain.push_back(via);
       if (auto ok = take(sumo_->lane_links(via), links); !ok) {
         return ok;
       }
@@ -197,12 +294,43 @@ core::Status SumoWorld::trace_lane0(std::vector<Point2>& centre) {
   return core::Ok{};
 }
 
-core::Status SumoWorld::append_shape(const std::string& lane_id, std::vector<Point2>& centre) {
-  std::vector<double> xy;
-  if (auto ok = take(sumo_->lane_shape_xy(lane_id), xy); !ok) {
+core::Status SumoWorld::trace_lane0(std::vector<Point2>& centre) {
+  std::vector<std::string> chain;
+  if (auto ok = lane_chain(0, chain); !ok) {
     return ok;
   }
-  for (std::size_t k = 0; k + 1 < xy.size(); k += 2) centre.push_back({xy[k], xy[k + 1]});
+  for (const auto& lane : chain) {
+    std::vector<double> xy;
+    if (auto ok = take(sumo_->lane_shape_xy(lane), xy); !ok) {
+      return ok;
+    }
+    for (std::size_t k = 0; k + 1 < xy.size(); k += 2) centre.push_back({xy[k], xy[k + 1]});
+  }
+  return core::Ok{};
+}
+
+// Each route lane's pieces placed on the frame: where its SUMO lanes begin and end.
+core::Status SumoWorld::place_route_lanes() {
+  route_lanes_.assign(static_cast<std::size_t>(frame_.lane_count), {});
+  for (int k = 0; k < frame_.lane_count; ++k) {
+    std::vector<std::string> chain;
+    if (auto ok = lane_chain(k, chain); !ok) {
+      return ok;
+    }
+    for (const auto& lane : chain) {
+      std::vector<double> xy;
+      double length_m = 0.0;
+      if (auto ok = take(sumo_->lane_shape_xy(lane), xy); !ok) {
+        return ok;
+      }
+      if (auto ok = take(sumo_->lane_length_m(lane), length_m); !ok) {
+        return ok;
+      }
+      const double begin_m = frame_.lane0_centre.project({xy[0], xy[1]}).s_m;
+      const double end_m = frame_.lane0_centre.project({xy[xy.size() - 2], xy.back()}).s_m;
+      route_lanes_[static_cast<std::size_t>(k)].push_back({lane, begin_m, end_m, length_m});
+    }
+  }
   return core::Ok{};
 }
 
@@ -338,6 +466,7 @@ void SumoWorld::set_ego_pose(double s_m, double y_route_m, double heading_rad) {
   const double half = 0.5 * options_.ego_length_m;
   ego_pose_ =
       to_sumo(frame_, s_m + half * std::cos(heading_rad), y_route_m + half * std::sin(heading_rad), heading_rad);
+  ego_front_s_m_ = s_m + half * std::cos(heading_rad);
   ego_lane_ = std::clamp(static_cast<int>(std::floor(y_route_m / frame_.lane_width_m)), 0, frame_.lane_count - 1);
   if (s_m >= scenario_.route_length_m && !ego_finished_) {
     ego_finished_ = true;
@@ -345,12 +474,53 @@ void SumoWorld::set_ego_pose(double s_m, double y_route_m, double heading_rad) {
   }
 }
 
+// The piece of route lane `lane` at s, or nothing where that lane is not.
+const RoutePiece* SumoWorld::piece_at(int lane, double s_m) const {
+  for (const auto& p : route_lanes_[static_cast<std::size_t>(lane)]) {
+    if (s_m >= p.begin_m && s_m <= p.end_m) return &p;
+  }
+  return nullptr;
+}
+
+// SUMO 1.15's moveToXY corrupts a vehicle's record of the lanes its back
+// still covers when it spans lanes shorter than itself (Via Andrea Costa:
+// 0.2 to 5 m edges and junction lanes in a row), and SUMO then fails an
+// assertion. There the ego is put on its lane with moveTo instead, and
+// driven through the step at the speed that brings it to its pose.
+bool SumoWorld::among_short_lanes(int lane, double front_s_m) const {
+  const double reach_m = options_.ego_length_m + kShortLaneMarginM;
+  for (const auto& p : route_lanes_[static_cast<std::size_t>(lane)]) {
+    const bool near = p.end_m >= front_s_m - reach_m && p.begin_m <= front_s_m + kShortLaneMarginM;
+    if (near && p.length_m < reach_m) return true;
+  }
+  return false;
+}
+
+core::Status SumoWorld::place_ego() {
+  const RoutePiece* piece = piece_at(ego_lane_, ego_front_s_m_);
+  const bool on_lane = piece != nullptr && among_short_lanes(ego_lane_, ego_front_s_m_);
+  if (!on_lane) {
+    if (ego_on_lane_) {
+      ego_on_lane_ = false;
+      if (auto ok = sumo_->release_speed(options_.ego_id); !ok) {
+        return ok;
+      }
+    }
+    return sumo_->move_to_xy(options_.ego_id, ego_lane_, ego_pose_.x_m, ego_pose_.y_m, ego_pose_.angle_deg);
+  }
+  ego_on_lane_ = true;
+  const double speed_mps = std::max(0.0, (ego_front_s_m_ - ego_placed_s_m_) / step_s_);
+  const double span_m = std::max(piece->end_m - piece->begin_m, 1e-6);
+  const double along_m = (ego_front_s_m_ - piece->begin_m) * piece->length_m / span_m;
+  return sumo_->move_on_lane(options_.ego_id, piece->lane_id, std::max(0.0, along_m - speed_mps * step_s_), speed_mps);
+}
+
 core::Status SumoWorld::step() {
   if (!ego_finished_) {
-    if (auto ok = sumo_->move_to_xy(options_.ego_id, ego_lane_, ego_pose_.x_m, ego_pose_.y_m, ego_pose_.angle_deg);
-        !ok) {
+    if (auto ok = place_ego(); !ok) {
       return ok;
     }
+    ego_placed_s_m_ = ego_front_s_m_;
   }
   if (auto ok = sumo_->step(); !ok) {
     return ok;

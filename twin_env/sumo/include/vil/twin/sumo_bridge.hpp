@@ -61,6 +61,12 @@ class SumoBridge {
                                    int lane_index, double position_m, double speed_mps) = 0;
   // Places a vehicle SUMO must not drive itself (the ego) at a pose; SUMO traffic reacts to it.
   virtual core::Status move_to_xy(const std::string& id, int lane_index, double x_m, double y_m, double angle_deg) = 0;
+  // Places a vehicle at a position along a lane of its route, from where it
+  // drives `speed_mps` through the next step (the pose is the lane's, centred).
+  virtual core::Status move_on_lane(const std::string& id, const std::string& lane_id, double position_m,
+                                    double speed_mps) = 0;
+  // Gives a vehicle's speed back to SUMO after move_on_lane.
+  virtual core::Status release_speed(const std::string& id) = 0;
   virtual core::Status release_from_sumo(const std::string& id) = 0;  // speed and lane changes by the caller only
   virtual core::Status remove_vehicle(const std::string& id) = 0;
   // Vehicles within range of `id` (not `id` itself), written into `out`.
@@ -71,8 +77,14 @@ class SumoBridge {
 
   virtual core::Result<std::vector<double>> lane_shape_xy(const std::string& lane_id) = 0;  // x0,y0,x1,y1,...
   virtual core::Result<std::vector<std::string>> route_edges(const std::string& route_id) = 0;
+  virtual core::Status add_route(const std::string& route_id, const std::vector<std::string>& edges) = 0;
+  // The edges of SUMO's fastest route from one edge to another (empty: none).
+  virtual core::Result<std::vector<std::string>> find_route(const std::string& from_edge,
+                                                            const std::string& to_edge) = 0;
   virtual core::Result<int> lane_count(const std::string& edge_id) = 0;
   virtual core::Result<double> lane_width_m(const std::string& lane_id) = 0;
+  // Its length as SUMO's vehicles drive it (a network may set it apart from its shape's).
+  virtual core::Result<double> lane_length_m(const std::string& lane_id) = 0;
   virtual core::Result<std::vector<SumoLaneLink>> lane_links(const std::string& lane_id) = 0;
 
   virtual core::Result<std::vector<std::string>> traffic_lights() = 0;

@@ -28,6 +28,13 @@ struct WorldVehicle {
   double x_m = 0.0, y_m = 0.0;  // SUMO map coordinates of the centre
 };
 
+// A SUMO lane of one of the route's lanes, where it lies on the route frame.
+struct RoutePiece {
+  std::string lane_id;
+  double begin_m = 0.0, end_m = 0.0;  // stations of its first and last shape points
+  double length_m = 0.0;              // as SUMO's vehicles drive it
+};
+
 // One signal group of an intersection on the route, with its timing now.
 struct RouteSignal {
   const ScenarioIntersection* intersection = nullptr;
@@ -45,9 +52,10 @@ struct WorldCounters {
   std::uint64_t emergency_braking = 0;  // vehicle-steps near the ego braking harder than its vType decel
 };
 
-// SUMO's options for a scenario: its network (built by netconvert into
-// `network_dir`/<network>/corridor.net.xml), demand and additional files
-// from `scenario_dir`/<network>/, the step, the seed, the demand scale
+// SUMO's options for a scenario: its network, demand and additional files
+// (a network file's by their paths; a network folder's built by netconvert
+// into `network_dir`/<network>/corridor.net.xml, its files read from
+// `scenario_dir`/<network>/), the step, the seed, the demand scale
 // (SUMO's --scale: each loaded vehicle of the demand kept or dropped with
 // the seed's random numbers; the ego, inserted over TraCI, is not scaled),
 // and the twin's fixed choices (no teleports, collisions reported and left
@@ -96,6 +104,11 @@ class SumoWorld {
   static core::Result<std::unique_ptr<SumoWorld>> start(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo,
                                                         const SumoWorldOptions& options);
 
+  // What --check-config can know of a scenario without running it: its
+  // route (edges known and connected, lanes where the frame puts them) and
+  // its intersections' lights on that route; nothing is stepped.
+  static core::Status check(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo);
+
   // The pose the ego takes in SUMO at the next step (route frame, centre of the car).
   void set_ego_pose(double s_m, double y_route_m, double heading_rad);
   // An actual light (scenario `actual: true`) as its roadside unit reports
@@ -112,6 +125,7 @@ class SumoWorld {
   double entry_wait_s() const { return entry_sumo_s_ - scenario_.warmup_s; }  // waited for a gap after the warm-up
   double step_s() const { return step_s_; }
   const RouteFrame& frame() const { return frame_; }
+  const std::vector<std::vector<RoutePiece>>& route_lanes() const { return route_lanes_; }
   const Scenario& scenario() const { return scenario_; }
   const std::vector<WorldVehicle>& vehicles() const { return vehicles_; }
   const std::vector<RouteSignal>& signals() const { return signals_; }
@@ -124,8 +138,14 @@ class SumoWorld {
  private:
   SumoWorld(const Scenario& scenario, std::unique_ptr<SumoBridge> sumo, const SumoWorldOptions& options);
   core::Status resolve_route();
+  core::Status add_ego_route();
+  core::Status check_edges_connect(const std::string& from, const std::string& to, std::size_t index);
+  core::Status lane_chain(int k, std::vector<std::string>& chain);
   core::Status trace_lane0(std::vector<Point2>& centre);
-  core::Status append_shape(const std::string& lane_id, std::vector<Point2>& centre);
+  core::Status place_route_lanes();
+  const RoutePiece* piece_at(int lane, double s_m) const;
+  bool among_short_lanes(int lane, double front_s_m) const;
+  core::Status place_ego();
   core::Status check_lane_offsets();
   core::Status resolve_signals();
   core::Status warm_up_and_insert_ego();
@@ -151,6 +171,10 @@ class SumoWorld {
   std::vector<LaneOccupant> entry_lane_;
   SumoPose ego_pose_;
   int ego_lane_ = 0;
+  double ego_front_s_m_ = 0.0;
+  double ego_placed_s_m_ = 0.0;                       // where the last step put its front
+  bool ego_on_lane_ = false;                          // placed with move_on_lane (among short lanes)
+  std::vector<std::vector<RoutePiece>> route_lanes_;  // per route lane, in route order
   bool ego_finished_ = false;
 };
 
