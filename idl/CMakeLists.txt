@@ -3,7 +3,7 @@
 # generated from the same IDL by common/dds/codegen/idl_reflect.py.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(VIL_IDL_FILES header clock localization world spat plan control vehicle actuator health fault operator)
+set(VIL_IDL_FILES header clock localization world spat route plan control vehicle actuator health fault operator)
 set(VIL_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${VIL_IDL_GEN_DIR})
 

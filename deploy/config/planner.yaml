@@ -21,6 +21,10 @@ planner:
     lane_count: 2  # lanes of the corridor, counted from the right
     lane_width_m: 3.5  # lane width
     speed_limit_mps: 13.9  # speed limit (v_max of the OCPs)
+  curves:                   # the route's curves (map/route): the OCPs' v_max is lowered ahead of them
+    lateral_accel_max_mps2: 2.5  # v^2 |kappa| in a curve (urban comfort)
+    approach_decel_mps2: 1.0     # slowing for a curve ahead at most this hard
+    preview_m: 150               # curves this far ahead are seen
   energy:                   # paper eq. 2/3, identified values (vil-energy-fit)
     c1: 4.47  # energy model eq. 2: c1 T v (wheel power), identified by vil-energy-fit
     c2: 1522.23  # energy model eq. 2: c2 v (power that rises with speed)

@@ -132,6 +132,23 @@
         </qos>
         <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
     </data_reader>
+    <!-- map/route: the route's geometry, once; kept for a reader that joins later -->
+    <data_writer profile_name="map/route">
+        <qos>
+          <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+        <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="map/route">
+        <qos>
+          <reliability><kind>RELIABLE</kind></reliability>
+          <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        </qos>
+        <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
     <!-- spat: SPaT at 10 Hz -->
     <data_writer profile_name="spat">
         <qos>

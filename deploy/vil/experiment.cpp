@@ -132,12 +132,14 @@ void read_run(RunResult& r) {
   std::map<std::string, int> vehicle_ids;
   const auto t_of = [](const recording::RecordedSample& s) { return seconds(s.source_stamp_ns); };
   using Sample = recording::RecordedSample;
+  bool keeping_lane = false;
   RecordingDecoder decoder;
   decoder
-      .on<msg::Localization>(dds::topic::kLocalization,
-                             [&](const msg::Localization& m, const Sample& s) {
-                               in.ego.push_back({t_of(s), m.s_m(), m.speed_mps(), m.lane_index()});
-                             })
+      .on<msg::Localization>(
+          dds::topic::kLocalization,
+          [&](const msg::Localization& m, const Sample& s) {
+            in.ego.push_back({t_of(s), m.s_m(), m.speed_mps(), m.lane_index(), m.e_y_m(), keeping_lane});
+          })
       .on<msg::EnergyMeasurement>(dds::topic::kEnergyMeasurement,
                                   [&](const msg::EnergyMeasurement& m, const Sample& s) {
                                     in.energy.push_back({t_of(s), m.fuel_power_w(), m.battery_power_w()});
@@ -151,6 +153,8 @@ void read_run(RunResult& r) {
                            [&](const msg::Trajectory& m, const Sample&) {
                              in.plans.push_back({m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP,
                                                  m.planner() == msg::PLANNER_EMERGENCY_STOP});
+                             keeping_lane = m.planner() == msg::PLANNER_LANE_KEEPING ||
+                                            m.planner() == msg::PLANNER_LANE_KEEPING_BACKUP;
                            })
       .on<msg::LaneDecision>(dds::topic::kLaneDecision,
                              [&](const msg::LaneDecision& m, const Sample&) {
@@ -260,7 +264,8 @@ void print_run_rows(const std::vector<RunResult>& runs, double scale) {
             << std::setw(8) << "MPGe" << std::setw(8) << "kWh" << std::setw(10) << "model kWh" << std::setw(7)
             << "stops" << std::setw(8) << "time s" << std::setw(8) << "starts" << std::setw(6) << "LCs" << std::setw(8)
             << "LC fail" << std::setw(8) << "e-stop" << std::setw(10) << "gap ahead" << std::setw(9) << "min gap"
-            << std::setw(7) << "coll." << std::setw(7) << "f-safe" << std::setw(9) << "complete"
+            << std::setw(7) << "coll." << std::setw(7) << "f-safe" << std::setw(9) << "e_y p99" << std::setw(9)
+            << "complete"
             << "\n";
   for (const auto& r : runs) {
     if (r.plan.demand_scale != scale) continue;
@@ -277,7 +282,9 @@ void print_run_rows(const std::vector<RunResult>& runs, double scale) {
               << std::setw(8) << m.lane_change_failures << std::setw(8) << m.emergency_stop_plans << std::setw(10)
               << (m.min_gap_ahead_m < 0 ? std::string("-") : fixed(m.min_gap_ahead_m, 1)) << std::setw(9)
               << (m.min_gap_m < 0 ? std::string("-") : fixed(m.min_gap_m, 1)) << std::setw(7) << r.ego_collisions
-              << std::setw(7) << m.failsafe_activations << std::setw(9) << (r.route_complete ? "yes" : "no") << "\n";
+              << std::setw(7) << m.failsafe_activations << std::setw(9)
+              << (m.lateral_error_p99_m < 0 ? std::string("-") : fixed(m.lateral_error_p99_m, 2)) << std::setw(9)
+              << (r.route_complete ? "yes" : "no") << "\n";
   }
 }
 
@@ -470,6 +477,7 @@ RunRecord run_record(const RunResult& r) {
   o.lane_changes = m.lane_changes;
   o.min_gap_m = m.min_gap_m;
   o.min_gap_ahead_m = m.min_gap_ahead_m;
+  o.lateral_error_p99_m = m.lateral_error_p99_m;
   o.ego_collisions = r.ego_collisions;
   o.failsafe_activations = m.failsafe_activations;
   o.lane_change_failures = m.lane_change_failures;

@@ -39,6 +39,7 @@ struct RunRecord {
   double travel_time_s = 0.0, distance_m = 0.0;
   int lane_changes = 0;
   double min_gap_m = -1.0, min_gap_ahead_m = -1.0;
+  double lateral_error_p99_m = -1.0;  // |e_y| while keeping a lane (RunMetrics)
   int ego_collisions = -1, failsafe_activations = 0, lane_change_failures = 0, emergency_stop_plans = 0;
   std::map<std::string, int> stops_by_cause;  // stop_cause_key -> stops
   int lane_change_requests = 0;

@@ -66,6 +66,17 @@ double measured_energy_j(const std::vector<EnergySample>& energy) {
   return j;
 }
 
+double lateral_error_p99_m(const std::vector<EgoSample>& ego) {
+  std::vector<double> e;
+  for (const auto& x : ego) {
+    if (x.keeping_lane) e.push_back(std::fabs(x.e_y_m));
+  }
+  if (e.empty()) return -1.0;
+  const auto at = e.begin() + static_cast<std::ptrdiff_t>(std::floor(0.99 * static_cast<double>(e.size() - 1)));
+  std::nth_element(e.begin(), at, e.end());
+  return *at;
+}
+
 int engine_starts(const std::vector<EnergySample>& energy) {
   int starts = 0;
   for (std::size_t i = 0; i < energy.size(); ++i) {
@@ -124,6 +135,7 @@ RunMetrics compute_run_metrics(const MetricsInputs& in) {
   m.lane_changes = static_cast<int>(m.lane_change_points.size());
   m.energy_kwh = measured_energy_j(in.energy) / kJoulesPerKwh;
   m.engine_starts = engine_starts(in.energy);
+  m.lateral_error_p99_m = lateral_error_p99_m(in.ego);
   m.model_energy_kwh = model_energy_j(in.torque, in.c1, in.c2) / kJoulesPerKwh;
   m.mpge = m.energy_kwh > 0.0 ? (m.distance_m / kMetersPerMile) / (m.energy_kwh / kGallonEquivalentKwh) : 0.0;
   std::tie(m.min_gap_m, m.min_gap_ahead_m) = min_gaps_m(in);

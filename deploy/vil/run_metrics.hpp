@@ -62,6 +62,9 @@ struct RunMetrics {
   double mpge = 0.0;
   double min_gap_m = -1.0;        // bumper to bumper, same lane, ahead or behind; -1: nobody in the ego's lane
   double min_gap_ahead_m = -1.0;  // ... to the vehicle ahead only: the gap the planner keeps
+  // The 99th percentile of |e_y| from the lane centre while a lane-keeping
+  // plan was in force (the tracking on curves); -1: no such sample.
+  double lateral_error_p99_m = -1.0;
   int failsafe_activations = 0;
   int lane_change_failures = 0;  // plans made by the lane-keeping backup
   int emergency_stop_plans = 0;

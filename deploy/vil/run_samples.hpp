@@ -14,6 +14,8 @@ constexpr double kStopMinS = 1.0;
 struct EgoSample {
   double t_s = 0.0, s_m = 0.0, speed_mps = 0.0;
   int lane_index = 0;
+  double e_y_m = 0.0;         // from the centre of lane_index
+  bool keeping_lane = false;  // the plan in force then was a lane-keeping one
 };
 
 struct NeighbourSample {  // a surrounding vehicle at time t_s, route frame

@@ -343,3 +343,25 @@ TEST(ExperimentConfig, AScenarioWithoutItsNetworkStopsTheExperimentBeforeAnyRun)
   EXPECT_NE(r.output.find("vil-twin refused its configuration"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/runs/baseline-seed1.log")) << "no run was started";
 }
+
+// A real network: `vil experiment` unchanged on Via Andrea Costa, its curves
+// known to the planner through map/route. The car completes the route in its
+// lane (the tracking's lateral error on the curves within 0.3 m at p99) with
+// no fail-safe activation.
+TEST(ExperimentRealNetwork, TheBaselineDrivesViaAndreaCostaInItsLane) {
+  const auto dir = vil::test::temp_file("experiment_bologna", "");
+  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/bologna_acosta.yaml --runs 1 " +
+                                        "--strategies baseline --first-domain 131 --record " + dir + " --json " + dir +
+                                        ".json --no-report");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("e_y p99"), std::string::npos) << r.output;
+  const auto t = table(dir + ".json");
+  ASSERT_EQ(t.runs.size(), 1U);
+  const auto& run = t.runs[0];
+  EXPECT_TRUE(run.route_complete) << r.output;
+  EXPECT_GT(run.distance_m, 1100.0);
+  EXPECT_EQ(run.failsafe_activations, 0);
+  EXPECT_EQ(run.emergency_stop_plans, 0);
+  EXPECT_GE(run.lateral_error_p99_m, 0.0);
+  EXPECT_LE(run.lateral_error_p99_m, 0.3);
+}

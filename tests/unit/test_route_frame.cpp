@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vil/twin/route_frame.hpp"
+#include "vil/twin/virtual_vehicle.hpp"
 
 using vil::twin::RouteFrame;
 
@@ -84,4 +85,27 @@ TEST(RouteFrame, CrossTrafficAndSideStreetsAreNotOnTheCorridor) {
   const auto on = vil::twin::corridor_pose(kFrame, {200.0, -5.25, 100.0}, 1.05);
   ASSERT_TRUE(on.has_value());
   EXPECT_EQ(on->lane_index, 0);
+}
+
+// The twin's car in a route frame on an arc: steered at the arc's own
+// curvature it keeps its lateral place and its heading along the road.
+TEST(RouteFrame, ACarSteeredAtTheRoadsCurvatureStaysInItsLane) {
+  vil::twin::VehicleParams p;
+  vil::twin::VirtualVehicle car(p);
+  vil::twin::VehicleTruth start;
+  start.y_m = 5.25;  // lane 1's centre; the frame's line (lane 0's centre) at y = 1.75
+  start.speed_mps = 10.0;
+  const double kappa = 1.0 / 100.0;
+  const double radius_m = 1.0 / kappa - (5.25 - 1.75);  // the car's own radius, inside the line
+  const double angle = std::atan(p.wheelbase_m / radius_m);
+  start.road_wheel_angle_rad = angle;
+  start.wheel_torque_nm = car.resistance_force_n(10.0) * p.wheel_radius_m;
+  car.reset(start);
+  for (int k = 0; k < 20000; ++k) {
+    car.step(0.001, car.resistance_force_n(car.state().speed_mps) * p.wheel_radius_m, angle, {kappa, 1.75});
+  }
+  EXPECT_NEAR(car.state().y_m, 5.25, 0.05);
+  EXPECT_NEAR(car.state().heading_rad, 0.0, 0.005);
+  // 200 m along its own radius is this far along the line's.
+  EXPECT_NEAR(car.state().x_m, car.state().speed_mps * 20.0 / (1.0 - kappa * 3.5), 5.0);
 }

@@ -22,7 +22,7 @@ const std::vector<std::string> kRun = {"vil-twin", "vil-planner", "vil-actuator"
 
 TEST(TopicTable, EachTopicOfARunHasItsOneWriter) {
   for (const char* topic :
-       {"clock/tick", "localization", "world/vehicles", "spat", "plan/trajectory", "plan/lane_decision",
+       {"clock/tick", "localization", "world/vehicles", "spat", "map/route", "plan/trajectory", "plan/lane_decision",
         "control/command", "vehicle/state", "energy/measurement", "actuator/status"}) {
     EXPECT_EQ(writers(topic, kRun), 1) << topic;
   }

@@ -369,7 +369,7 @@ LaneKeepingProblem PlannerCore::lane_keeping_problem(const PlannerInputs& in, co
   p.s0_m = in.ego.s_m;
   p.v0_mps = in.ego.speed_mps;
   p.torque0_nm = in.ego.torque_nm;
-  p.v_max_mps = params_.road.speed_limit_mps;
+  p.v_max_mps = std::min(params_.road.speed_limit_mps, in.curve_speed_cap_mps);
   p.d_safe_m = params_.d_safe_m;
   p.t_gap_s = params_.t_gap_s;
   p.energy_term = uses_energy(params_.strategy);
@@ -527,7 +527,7 @@ LaneChangeProblem PlannerCore::lane_change_problem(const PlannerInputs& in, int 
   const int lo = std::min(current, target_lane), hi = std::max(current, target_lane);
   p.e_y_min_m = std::min((lo - current - 0.5) * w, in.ego.e_y_m - 0.05);
   p.e_y_max_m = std::max((hi - current + 0.5) * w, in.ego.e_y_m + 0.05);
-  p.v_max_mps = params_.road.speed_limit_mps;
+  p.v_max_mps = std::min(params_.road.speed_limit_mps, in.curve_speed_cap_mps);
   p.e_psi_bound_rad = std::max(params_.lane_change.heading_max_rad, std::fabs(in.ego.e_psi_rad) + 0.01);
   p.d_min_m = params_.lane_change.d_min_m;
   p.vehicle = params_.vehicle;

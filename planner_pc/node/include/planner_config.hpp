@@ -2,6 +2,7 @@
 
 #include "vil/config/config_reader.hpp"
 #include "vil/planner/planner_core.hpp"
+#include "vil/planner/road_profile.hpp"
 
 namespace vil::planner_node {
 
@@ -16,6 +17,7 @@ struct PlannerConfig {
   bool mpc_on_vehicle_state{};
   vp::PlannerCoreParams core;
   vp::TrackingMpcParams mpc;
+  vp::CurveSpeedParams curves;
 };
 
 PlannerConfig read_planner_config(vil::config::ConfigReader& r);

@@ -76,9 +76,18 @@ class PlannerNode {
     auto spat = p.reader<vil::msg::Spat>(vil::dds::topic::kSpat);
     auto status = p.reader<vil::msg::ActuatorStatus>(vil::dds::topic::kActuatorStatus);
     auto vehicle = p.reader<vil::msg::VehicleState>(vil::dds::topic::kVehicleState);
-    if (!vehicle) {
-      return vehicle.error();
+    auto route = p.reader<vil::msg::RouteMap>(vil::dds::topic::kRouteMap);
+    if (!vehicle || !route) {
+      return !vehicle ? vehicle.error() : route.error();
     }
+    route.value().on_message([this](const vil::msg::RouteMap& m, const vil::dds::SampleMeta&) {
+      if (!vil::planner_node::take_route(m, road_)) {
+        spdlog::error("map/route: {} samples not evenly spaced from s = 0 by {} m; the road is taken as straight",
+                      m.samples().size(), m.sample_spacing_m());
+        return;
+      }
+      spdlog::info("map/route: '{}', {} samples every {} m", m.scenario(), m.samples().size(), m.sample_spacing_m());
+    });
     // The CAN speed sensor (via the actuator unit) is what the tracking MPC feeds back on.
     mpc_event_driven_ = config_.mpc_on_vehicle_state && runtime_.options().mode == vil::node::TimeMode::kRealtime;
     vehicle.value().on_message([this](const vil::msg::VehicleState& m, const vil::dds::SampleMeta&) {
@@ -141,6 +150,7 @@ class PlannerNode {
       return;
     }
     inputs_.time_s = vil::core::ns_to_s(now_ns);
+    inputs_.curve_speed_cap_mps = vp::curve_speed_cap_mps(road_, inputs_.ego.s_m, config_.curves);
     if (!worker_) {
       install(core_.plan(inputs_), now_ns, inputs_.ego.lane_index);
     } else if (worker_->idle()) {
@@ -214,7 +224,8 @@ class PlannerNode {
       return;
     }
     const double elapsed = vil::core::ns_to_s(now_ns - plan_start_ns_);
-    const auto ref = vp::sample_for_mpc(plan_, elapsed, config_.mpc);
+    auto ref = vp::sample_for_mpc(plan_, elapsed, config_.mpc);
+    vp::add_road_curvature(ref, road_);
     const double w = config_.core.road.lane_width_m;
     const double index = std::min(elapsed / vp::kHorizonDt_s, static_cast<double>(plan_.size() - 1));
     const auto& here = plan_[static_cast<std::size_t>(index)];
@@ -238,7 +249,7 @@ class PlannerNode {
         vp::stop_lane_place(inputs_.ego, config_.core.road, config_.core.lane_change.commit_lookahead_s);
     command_.stop_lane_offset_m(stop_lane.offset_m);
     command_.stop_lane_heading_rad(stop_lane.heading_rad);
-    command_.road_curvature_1pm(0.0);  // the corridors are straight (route_frame.hpp)
+    command_.road_curvature_1pm(road_.curvature_at(inputs_.ego.s_m));
     command_writer_->publish(command_);
   }
 
@@ -246,6 +257,7 @@ class PlannerNode {
   PlannerConfig config_;
   vp::PlannerCore core_;
   vp::TrackingMpc mpc_;
+  vp::RoadProfile road_;
   vil::core::EventPacer mpc_pacer_;
   bool mpc_event_driven_ = false;
   vp::CollisionGuardParams guard_;

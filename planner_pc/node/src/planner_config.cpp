@@ -60,6 +60,10 @@ PlannerConfig read_planner_config(vil::config::ConfigReader& r) {
   c.core.queue_restart_gap_m = r.number("queue_restart_gap_m", 0.0, 50.0);
   c.core.timed_approach = r.flag("timed_approach");
   read_road(r.section("road"), c.core.road);
+  auto curves = r.section("curves");
+  c.curves.lateral_accel_max_mps2 = curves.number("lateral_accel_max_mps2", 0.5, 10.0);
+  c.curves.approach_decel_mps2 = curves.number("approach_decel_mps2", 0.1, 5.0);
+  c.curves.preview_m = curves.number("preview_m", 0.0, 1000.0);
   auto energy = r.section("energy");
   c.core.energy.c1 = energy.number("c1", 0.0, 100.0);
   c.core.energy.c2 = energy.number("c2", 0.0, 1e5);

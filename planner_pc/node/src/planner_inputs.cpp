@@ -1,5 +1,7 @@
 #include "planner_inputs.hpp"
 
+#include <cmath>
+
 namespace vil::planner_node {
 
 namespace {
@@ -58,6 +60,18 @@ void take_spat(const msg::Spat& m, std::vector<vp::ObservedSignal>& signals) {
       signal.next_phases.push_back({to_phase(next.phase()), next.duration_s()});
     }
   }
+}
+
+bool take_route(const msg::RouteMap& m, vp::RoadProfile& road) {
+  const auto& samples = m.samples();
+  if (!(m.sample_spacing_m() > 0.0) || samples.empty()) return false;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (std::fabs(samples[k].s_m() - static_cast<double>(k) * m.sample_spacing_m()) > 1e-6) return false;
+  }
+  road.spacing_m = m.sample_spacing_m();
+  road.curvature_1pm.resize(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) road.curvature_1pm[k] = samples[k].curvature_1pm();
+  return true;
 }
 
 }  // namespace vil::planner_node

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <utility>
 
 namespace vil::planner_node {
@@ -146,6 +147,7 @@ core::Result<PlannerSnapshot> read_planner_snapshot(const std::string& path) {
   ConfigReader& r = file.value();
   PlannerSnapshot snap;
   snap.inputs.time_s = r.number("time_s", 0.0, 1e7);
+  if (r.has("curve_speed_cap_mps")) snap.inputs.curve_speed_cap_mps = r.number("curve_speed_cap_mps", 0.0, 100.0);
   snap.strategy = vp::parse_strategy(r.choice("strategy", vp::strategy_name_set())).value_or(vp::Strategy::kProposed);
   if (r.has("road")) {
     snap.road.emplace();
@@ -164,6 +166,9 @@ std::string planner_snapshot_yaml(const PlannerSnapshot& snapshot, const std::st
   e << YAML::Comment(origin) << YAML::BeginMap;
   e << YAML::Key << "time_s" << YAML::Value << exact(snapshot.inputs.time_s);
   e << YAML::Key << "strategy" << YAML::Value << vp::to_string(snapshot.strategy);
+  if (std::isfinite(snapshot.inputs.curve_speed_cap_mps)) {
+    e << YAML::Key << "curve_speed_cap_mps" << YAML::Value << exact(snapshot.inputs.curve_speed_cap_mps);
+  }
   if (snapshot.road) {
     e << YAML::Key << "road" << YAML::Value << YAML::Flow << YAML::BeginMap;
     e << YAML::Key << "lane_count" << YAML::Value << snapshot.road->lane_count;

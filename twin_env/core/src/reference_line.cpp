@@ -62,23 +62,28 @@ core::Result<ReferenceLine> ReferenceLine::from_points(const std::vector<Point2>
   return line;
 }
 
+// The first shape point (index into station_m_, 1 .. n-2) whose turn can still reach s.
+std::size_t ReferenceLine::first_turn_near(double s_m) const {
+  const auto it = std::lower_bound(station_m_.begin() + 1, station_m_.end() - 1, s_m - kKernelReach * smoothing_m_);
+  return static_cast<std::size_t>(it - station_m_.begin());
+}
+
 double ReferenceLine::heading_rad(double s_m) const {
-  double h = segment_rad_.front();
-  for (std::size_t i = 1; i < segment_rad_.size(); ++i) {
+  const std::size_t first = first_turn_near(s_m);
+  double h = segment_rad_[first - 1];
+  for (std::size_t i = first; i < segment_rad_.size(); ++i) {
     const double u = (s_m - station_m_[i]) / smoothing_m_;
     if (u < -kKernelReach) break;
-    const double share = u > kKernelReach ? 1.0 : 0.5 * std::erfc(-u / std::sqrt(2.0));
-    h += (segment_rad_[i] - segment_rad_[i - 1]) * share;
+    h += (segment_rad_[i] - segment_rad_[i - 1]) * 0.5 * std::erfc(-u / std::sqrt(2.0));
   }
   return h;
 }
 
 double ReferenceLine::curvature_1pm(double s_m) const {
   double k = 0.0;
-  for (std::size_t i = 1; i < segment_rad_.size(); ++i) {
+  for (std::size_t i = first_turn_near(s_m); i < segment_rad_.size(); ++i) {
     const double u = (s_m - station_m_[i]) / smoothing_m_;
     if (u < -kKernelReach) break;
-    if (u > kKernelReach) continue;
     k += (segment_rad_[i] - segment_rad_[i - 1]) * std::exp(-0.5 * u * u) / (smoothing_m_ * std::sqrt(2.0 * kPi));
   }
   return k;

@@ -49,7 +49,8 @@ void VehicleCanLink::step(std::int64_t now_ns, double dt_s, const std::vector<ca
   }
   const int substeps = std::max(1, static_cast<int>(std::lround(dt_s / link_.substep_s)));
   for (int i = 0; i < substeps; ++i) {
-    car_.step(dt_s / substeps, torque, starved ? 0.0 : angle_request_rad_);
+    const RoadHere road{road_ != nullptr ? road_->curvature_1pm(car_.state().x_m) : 0.0, road_line_y_m_};
+    car_.step(dt_s / substeps, torque, starved ? 0.0 : angle_request_rad_, road);
   }
   const auto& s = car_.state();
   // One alive counter per frame: each advances by one per frame of its own id.

@@ -13,7 +13,7 @@ double VirtualVehicle::resistance_force_n(double v) const {
          p_.rolling_resistance * p_.mass_kg * 9.81;
 }
 
-void VirtualVehicle::step(double dt, double torque_req, double angle_req) {
+void VirtualVehicle::step(double dt, double torque_req, double angle_req, RoadHere road) {
   torque_req = std::clamp(torque_req, p_.min_wheel_torque_nm, p_.max_wheel_torque_nm);
   angle_req = std::clamp(angle_req, -p_.max_road_wheel_angle_rad, p_.max_road_wheel_angle_rad);
   s_.wheel_torque_nm += (torque_req - s_.wheel_torque_nm) * dt / p_.torque_lag_s;
@@ -26,8 +26,11 @@ void VirtualVehicle::step(double dt, double torque_req, double angle_req) {
   s_.speed_mps = std::max(0.0, s_.speed_mps + s_.accel_mps2 * dt);
   s_.yaw_rate_radps = p_.steering_effectiveness * s_.speed_mps * std::tan(s_.road_wheel_angle_rad) / p_.wheelbase_m;
   s_.heading_rad += s_.yaw_rate_radps * dt;
-  s_.x_m += s_.speed_mps * std::cos(s_.heading_rad) * dt;
+  const double ds_m =
+      s_.speed_mps * std::cos(s_.heading_rad) * dt / (1.0 - road.curvature_1pm * (s_.y_m - road.line_y_m));
+  s_.x_m += ds_m;
   s_.y_m += s_.speed_mps * std::sin(s_.heading_rad) * dt;
+  s_.heading_rad -= road.curvature_1pm * ds_m;
 }
 
 }  // namespace vil::twin

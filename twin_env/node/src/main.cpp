@@ -5,6 +5,7 @@
 #include <random>
 
 #include "localization.h"
+#include "route.h"
 #include "spat.h"
 #include "vil/artifacts/twin_summary.hpp"
 #include "vil/core/latest_value.hpp"
@@ -22,6 +23,8 @@ using vil::node::NodeRuntime;
 
 // The scenarios' SUMO inputs (demand, additional files); their networks are built into VIL_SCENARIO_BUILD_DIR.
 constexpr const char* kScenarioDir = VIL_DEPLOY_DIR "/scenarios";
+// The planner's map of the route: a sample of its curvature and lanes every this many metres.
+constexpr double kRouteSampleSpacingM = 1.0;
 using vil::twin::kMaxDemandScale;
 using vil::twin::kMinDemandScale;
 
@@ -125,9 +128,14 @@ class TwinNode {
     auto loc = p.writer<vil::msg::Localization>(vil::dds::topic::kLocalization);
     auto world = p.writer<vil::msg::WorldVehicles>(vil::dds::topic::kWorldVehicles);
     auto spat = p.writer<vil::msg::Spat>(vil::dds::topic::kSpat);
-    if (!loc || !world || !spat) {
-      return vil::core::make_error(!loc ? loc.error().message : !world ? world.error().message : spat.error().message);
+    auto route = p.writer<vil::msg::RouteMap>(vil::dds::topic::kRouteMap);
+    if (!loc || !world || !spat || !route) {
+      return vil::core::make_error(!loc     ? loc.error().message
+                                   : !world ? world.error().message
+                                   : !spat  ? spat.error().message
+                                            : route.error().message);
     }
+    route_writer_ = route.value();
     localization_writer_ = loc.value();
     world_writer_ = world.value();
     spat_writer_ = spat.value();
@@ -300,6 +308,7 @@ class TwinNode {
     start.y_m = ego_.y_route_m;
     start.speed_mps = ego_.speed_mps;
     link_.reset(start);
+    link_.set_road(&world_->frame().lane0_centre, 0.5 * world_->frame().lane_width_m);
     received_.reserve(64);
     to_send_.reserve(8);
     // Its own thread in real time: a slow SUMO step must not hold back the
@@ -332,6 +341,7 @@ class TwinNode {
       if (started_) ego_.s_m += ego_.speed_mps * (vil::core::ns_to_s(now_ns) - last_step_s_);
       world_ego_ = ego_;
     }
+    if (!started_) publish_route();
     started_ = true;
     last_step_s_ = vil::core::ns_to_s(now_ns);
     follow_actual_lights(now_ns);
@@ -354,6 +364,23 @@ class TwinNode {
       }
     }
     publish_vehicles();
+  }
+
+  // Once, with the first step: the planner's map of the route.
+  void publish_route() {
+    vil::msg::RouteMap m;
+    m.scenario(scenario_.name);
+    m.lane_width_m(world_->frame().lane_width_m);
+    m.sample_spacing_m(kRouteSampleSpacingM);
+    for (const auto& st : world_->route_stations(kRouteSampleSpacingM)) {
+      vil::msg::RouteSample r;
+      r.s_m(st.s_m);
+      r.curvature_1pm(st.curvature_1pm);
+      r.heading_rad(st.heading_rad);
+      r.lane_count(st.lane_count);
+      m.samples().push_back(r);
+    }
+    route_writer_->publish(m);
   }
 
   // dGPS-like fix of the ego: its true pose plus white noise of the configured size.
@@ -484,6 +511,7 @@ class TwinNode {
   vil::dds::Writer<vil::msg::Localization>* localization_writer_ = nullptr;
   vil::dds::Writer<vil::msg::WorldVehicles>* world_writer_ = nullptr;
   vil::dds::Writer<vil::msg::Spat>* spat_writer_ = nullptr;
+  vil::dds::Writer<vil::msg::RouteMap>* route_writer_ = nullptr;
   vil::msg::Localization localization_;
   vil::msg::WorldVehicles world_msg_;
   vil::msg::Spat spat_;

@@ -329,6 +329,7 @@ core::Status SumoWorld::place_route_lanes() {
       const double begin_m = frame_.lane0_centre.project({xy[0], xy[1]}).s_m;
       const double end_m = frame_.lane0_centre.project({xy[xy.size() - 2], xy.back()}).s_m;
       route_lanes_[static_cast<std::size_t>(k)].push_back({lane, begin_m, end_m, length_m});
+      route_lane_ids_.insert(lane);
     }
   }
   return core::Ok{};
@@ -474,6 +475,21 @@ void SumoWorld::set_ego_pose(double s_m, double y_route_m, double heading_rad) {
   }
 }
 
+std::vector<RouteStation> SumoWorld::route_stations(double spacing_m) const {
+  std::vector<RouteStation> out;
+  const auto& line = frame_.lane0_centre;
+  const auto n = static_cast<std::size_t>(std::floor(line.length_m() / spacing_m)) + 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    RouteStation st;
+    st.s_m = static_cast<double>(k) * spacing_m;
+    st.curvature_1pm = line.curvature_1pm(st.s_m);
+    st.heading_rad = line.heading_rad(st.s_m);
+    while (st.lane_count < frame_.lane_count && piece_at(st.lane_count, st.s_m) != nullptr) ++st.lane_count;
+    out.push_back(st);
+  }
+  return out;
+}
+
 // The piece of route lane `lane` at s, or nothing where that lane is not.
 const RoutePiece* SumoWorld::piece_at(int lane, double s_m) const {
   for (const auto& p : route_lanes_[static_cast<std::size_t>(lane)]) {
@@ -567,7 +583,12 @@ core::Status SumoWorld::refresh_vehicles() {
     if (v.accel_mps2 < -(v.decel_mps2 + 0.1)) {
       ++counters_.emergency_braking;
     }
-    const auto front = corridor_pose(frame_, {v.x_m, v.y_m, v.angle_deg}, kMaxHeadingErrorRad);
+    auto front = corridor_pose(frame_, {v.x_m, v.y_m, v.angle_deg}, kMaxHeadingErrorRad);
+    // On a lane of the route it is on the corridor whatever its heading
+    // against the smoothed road's (in a tight junction turn they part).
+    if (!front && route_lane_ids_.count(v.lane_id) > 0) {
+      front = to_route(frame_, {v.x_m, v.y_m, v.angle_deg});
+    }
     if (!front) {
       continue;
     }

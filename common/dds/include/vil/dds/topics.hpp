@@ -25,6 +25,7 @@ constexpr std::string_view kLocalization = "localization";
 constexpr std::string_view kWorldVehicles = "world/vehicles";
 constexpr std::string_view kSpat = "spat";
 constexpr std::string_view kSpatActual = "spat/actual";
+constexpr std::string_view kRouteMap = "map/route";
 constexpr std::string_view kTrajectory = "plan/trajectory";
 constexpr std::string_view kLaneDecision = "plan/lane_decision";
 constexpr std::string_view kControlCommand = "control/command";
@@ -56,6 +57,7 @@ inline constexpr TopicSpec kTopics[] = {
   {topic::kWorldVehicles,     "vil::msg::WorldVehicles",     process::kTwin,       "vil-planner"},
   {topic::kSpat,              "vil::msg::Spat",              process::kTwin,       "vil-planner"},
   {topic::kSpatActual,        "vil::msg::Spat",              process::kSpatIngest, "vil-twin"},
+  {topic::kRouteMap,          "vil::msg::RouteMap",          process::kTwin,       "vil-planner"},
   {topic::kTrajectory,        "vil::msg::Trajectory",        process::kPlanner,    "vil-actuator"},
   {topic::kLaneDecision,      "vil::msg::LaneDecision",      process::kPlanner,    ""},
   {topic::kControlCommand,    "vil::msg::ControlCommand",    process::kPlanner,    "vil-actuator"},

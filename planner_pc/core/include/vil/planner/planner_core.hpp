@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,8 @@ struct PlannerInputs {
   EgoObservation ego;
   std::vector<ObservedVehicle> vehicles;
   std::vector<ObservedSignal> signals;
+  // The curves ahead allow at most this speed now (curve_speed_cap_mps); the plans keep below it.
+  double curve_speed_cap_mps = INFINITY;
 };
 
 // kEmergencyStop: lane keeping found no feasible plan (e.g. a vehicle cut in

@@ -44,6 +44,7 @@ class ReferenceLine {
 
  private:
   std::size_t segment_at(double s_m) const;
+  std::size_t first_turn_near(double s_m) const;
   Point2 centre_at(double s_m) const;
   double nearest_station_m(Point2 p) const;
 

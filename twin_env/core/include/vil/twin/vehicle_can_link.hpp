@@ -6,6 +6,7 @@
 #include "vil/can/frame.hpp"
 #include "vil/can/signal_codec.hpp"
 #include "vil/twin/phev_powertrain.hpp"
+#include "vil/twin/reference_line.hpp"
 #include "vil/twin/virtual_vehicle.hpp"
 
 namespace vil::twin {
@@ -37,6 +38,12 @@ class VehicleCanLink {
                  const PowertrainParams& powertrain = PowertrainParams{})
       : car_(vehicle), link_(link), powertrain_(powertrain) {}
   void reset(const VehicleTruth& start) { car_.reset(start); }
+  // The route frame the truth is kept in (x station, y lateral), and the y
+  // of its reference line; without one the road is straight.
+  void set_road(const ReferenceLine* line, double line_y_m) {
+    road_ = line;
+    road_line_y_m_ = line_y_m;
+  }
   // One period: frames received, then the vehicle integrated for dt, then the
   // sensor frames to send (appended to `out`, one set per call).
   void step(std::int64_t now_ns, double dt_s, const std::vector<can::CanFrame>& received,
@@ -47,6 +54,8 @@ class VehicleCanLink {
 
  private:
   VirtualVehicle car_;
+  const ReferenceLine* road_ = nullptr;
+  double road_line_y_m_ = 0.0;
   VehicleLinkParams link_;
   VehicleLinkCounters counters_;
   can::AliveCounterCheck command_counter_;
@@ -55,7 +64,7 @@ class VehicleCanLink {
   std::int64_t last_valid_ns_ = -1;
   bool released_ = false;  // the last valid command had no `enable`
   bool watchdog_active_ = false;
-  double watchdog_accel_mps2_ = 0.0;  // the watchdog's deceleration ramp
+  double watchdog_accel_mps2_ = 0.0;    // the watchdog's deceleration ramp
   std::uint8_t tx_counter_ = 0;         // shared by the three 100 Hz frames, sent together
   std::uint8_t energy_tx_counter_ = 0;  // the 10 Hz energy frame
   PhevPowertrain powertrain_;

@@ -29,11 +29,22 @@ struct VehicleTruth {
   double road_wheel_angle_rad = 0.0;  // actual
 };
 
+// The road the car drives along when its x and y are a route frame's (x the
+// station along a reference line, y the lateral position): the line's
+// curvature at the car's station and the y of the line itself. On a curve
+// the station advances by v cos(psi) / (1 - kappa (y - y_line)) and the
+// heading relative to the road turns by -kappa ds; on a straight road (the
+// default) the frame is the plane and the step is plain Cartesian.
+struct RoadHere {
+  double curvature_1pm = 0.0;
+  double line_y_m = 0.0;
+};
+
 class VirtualVehicle {
  public:
   explicit VirtualVehicle(const VehicleParams& p) : p_(p) {}
   void reset(const VehicleTruth& state) { s_ = state; }
-  void step(double dt_s, double torque_request_nm, double road_wheel_angle_request_rad);
+  void step(double dt_s, double torque_request_nm, double road_wheel_angle_request_rad, RoadHere road = {});
   const VehicleTruth& state() const { return s_; }
   const VehicleParams& params() const { return p_; }
   double resistance_force_n(double speed_mps) const;

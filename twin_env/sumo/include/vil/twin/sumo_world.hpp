@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "vil/core/result.hpp"
@@ -33,6 +34,12 @@ struct RoutePiece {
   std::string lane_id;
   double begin_m = 0.0, end_m = 0.0;  // stations of its first and last shape points
   double length_m = 0.0;              // as SUMO's vehicles drive it
+};
+
+// The route at one station: its curvature and heading, and how many lanes it has there.
+struct RouteStation {
+  double s_m = 0.0, curvature_1pm = 0.0, heading_rad = 0.0;
+  int lane_count = 0;  // lanes 0 .. lane_count - 1 exist here
 };
 
 // One signal group of an intersection on the route, with its timing now.
@@ -126,6 +133,8 @@ class SumoWorld {
   double step_s() const { return step_s_; }
   const RouteFrame& frame() const { return frame_; }
   const std::vector<std::vector<RoutePiece>>& route_lanes() const { return route_lanes_; }
+  // The route from s = 0 to the end of its centre line, every `spacing_m`.
+  std::vector<RouteStation> route_stations(double spacing_m) const;
   const Scenario& scenario() const { return scenario_; }
   const std::vector<WorldVehicle>& vehicles() const { return vehicles_; }
   const std::vector<RouteSignal>& signals() const { return signals_; }
@@ -175,6 +184,7 @@ class SumoWorld {
   double ego_placed_s_m_ = 0.0;                       // where the last step put its front
   bool ego_on_lane_ = false;                          // placed with move_on_lane (among short lanes)
   std::vector<std::vector<RoutePiece>> route_lanes_;  // per route lane, in route order
+  std::unordered_set<std::string> route_lane_ids_;    // every SUMO lane of route_lanes_
   bool ego_finished_ = false;
 };
 
