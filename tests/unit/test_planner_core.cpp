@@ -172,6 +172,22 @@ TEST(PlannerCore, ProposedChangesLaneAwayFromAQueueAtRed) {
   EXPECT_NEAR(later.trajectory.front().e_y_m, out.trajectory[10].e_y_m, 1e-6);
 }
 
+// map/route says lane 1 ends within the change's way (a two-lane stretch
+// narrowing to one): the change the selector asks for is not started.
+TEST(PlannerCore, NoLaneChangeStartsTowardALaneTheRoadDoesNotHaveAlongIt) {
+  PlannerCore core(params(Strategy::kProposed));
+  auto in = approaching_red(95.0);
+  in.lanes_ahead = 1;
+  const auto out = core.plan(in);
+  EXPECT_TRUE(out.decision.lane_change);
+  EXPECT_NE(out.planner, PlannerUsed::kLaneChange);
+  EXPECT_EQ(out.target_lane, 0);
+  EXPECT_NE(out.solver_status.find("no lane 1"), std::string::npos) << out.solver_status;
+  EXPECT_FALSE(core.lane_change_active());
+  in.lanes_ahead = 2;
+  EXPECT_EQ(PlannerCore(params(Strategy::kProposed)).plan(in).planner, PlannerUsed::kLaneChange);
+}
+
 TEST(PlannerCore, NoNewLaneChangeStartsBelowTheMinimumSpeed) {
   PlannerCore core(params(Strategy::kProposed));
   auto in = approaching_red(95.0);

@@ -53,3 +53,14 @@ TEST(RoadProfile, ACurveAheadCapsTheSpeedSoThatTheCarCanSlowToItsOwn) {
   EXPECT_TRUE(std::isinf(vil::planner::curve_speed_cap_mps(road, 140.0, kCurves))) << "past the curve";
   EXPECT_TRUE(std::isinf(vil::planner::curve_speed_cap_mps(RoadProfile{}, 0.0, kCurves)));
 }
+
+TEST(RoadProfile, TheFewestLanesAlongAStretchAreCountedAndNoMapMeansNoLimit) {
+  RoadProfile road;
+  road.spacing_m = 1.0;
+  road.lane_count = {1, 1, 2, 2, 2, 3, 3, 1};
+  EXPECT_EQ(road.min_lane_count(2.0, 4.5), 2);
+  EXPECT_EQ(road.min_lane_count(2.0, 7.0), 1);
+  EXPECT_EQ(road.min_lane_count(5.0, 6.9), 3);
+  EXPECT_EQ(road.min_lane_count(-10.0, 0.5), 1);
+  EXPECT_EQ(RoadProfile{}.min_lane_count(0.0, 100.0), std::numeric_limits<int>::max());
+}

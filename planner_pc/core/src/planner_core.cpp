@@ -424,6 +424,11 @@ std::optional<GapApproach> PlannerCore::approach_gap(const LaneChangeProblem& pr
 LaneChangeAttempt PlannerCore::plan_lane_change(const PlannerInputs& in, int target_lane, const LaneDecision& decision,
                                                 const std::optional<ObservedSignal>& signal, PlannerOutput& out,
                                                 std::vector<double>* approach_reference_mps) {
+  if (!active_lc_ && target_lane >= in.lanes_ahead) {
+    out.solver_status = "rejected: the road has " + std::to_string(in.lanes_ahead) +
+                        " lane(s) along the change, no lane " + std::to_string(target_lane);
+    return LaneChangeAttempt::kSafetyRejected;
+  }
   auto problem = lane_change_problem(in, target_lane, decision, signal);
   const auto fs = select_free_space(problem, 0.5 * params_.road.lane_width_m, kEgoLengthM);
   const auto approach = [&](const char* why) {

@@ -22,6 +22,12 @@ namespace vp = vil::planner;
 using vil::planner_node::PlannerConfig;
 using vil::planner_node::read_planner_config;
 
+// A lane change's way: the OCP's horizon and its overrun allowance (twice
+// it, as the planner core's `overdue`), at no less than the speed a lane
+// change starts at.
+constexpr double kLaneChangeReachS = 2.0 * vp::kHorizonSteps * vp::kHorizonDt_s;
+constexpr double kLaneChangeMinSpeedForReachMps = 5.0;
+
 vil::msg::PlannerKind to_msg(vp::PlannerUsed p) {
   switch (p) {
     case vp::PlannerUsed::kLaneKeeping: return vil::msg::PLANNER_LANE_KEEPING;
@@ -151,6 +157,8 @@ class PlannerNode {
     }
     inputs_.time_s = vil::core::ns_to_s(now_ns);
     inputs_.curve_speed_cap_mps = vp::curve_speed_cap_mps(road_, inputs_.ego.s_m, config_.curves);
+    const double change_m = std::max(inputs_.ego.speed_mps, kLaneChangeMinSpeedForReachMps) * kLaneChangeReachS;
+    inputs_.lanes_ahead = road_.min_lane_count(inputs_.ego.s_m - vp::kEgoLengthM, inputs_.ego.s_m + change_m);
     if (!worker_) {
       install(core_.plan(inputs_), now_ns, inputs_.ego.lane_index);
     } else if (worker_->idle()) {

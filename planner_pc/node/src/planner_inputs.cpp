@@ -70,7 +70,11 @@ bool take_route(const msg::RouteMap& m, vp::RoadProfile& road) {
   }
   road.spacing_m = m.sample_spacing_m();
   road.curvature_1pm.resize(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k) road.curvature_1pm[k] = samples[k].curvature_1pm();
+  road.lane_count.resize(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    road.curvature_1pm[k] = samples[k].curvature_1pm();
+    road.lane_count[k] = samples[k].lane_count();
+  }
   return true;
 }
 

@@ -148,6 +148,7 @@ core::Result<PlannerSnapshot> read_planner_snapshot(const std::string& path) {
   PlannerSnapshot snap;
   snap.inputs.time_s = r.number("time_s", 0.0, 1e7);
   if (r.has("curve_speed_cap_mps")) snap.inputs.curve_speed_cap_mps = r.number("curve_speed_cap_mps", 0.0, 100.0);
+  if (r.has("lanes_ahead")) snap.inputs.lanes_ahead = static_cast<int>(r.integer("lanes_ahead", 0, kMaxLaneCount));
   snap.strategy = vp::parse_strategy(r.choice("strategy", vp::strategy_name_set())).value_or(vp::Strategy::kProposed);
   if (r.has("road")) {
     snap.road.emplace();
@@ -168,6 +169,9 @@ std::string planner_snapshot_yaml(const PlannerSnapshot& snapshot, const std::st
   e << YAML::Key << "strategy" << YAML::Value << vp::to_string(snapshot.strategy);
   if (std::isfinite(snapshot.inputs.curve_speed_cap_mps)) {
     e << YAML::Key << "curve_speed_cap_mps" << YAML::Value << exact(snapshot.inputs.curve_speed_cap_mps);
+  }
+  if (snapshot.inputs.lanes_ahead <= kMaxLaneCount) {
+    e << YAML::Key << "lanes_ahead" << YAML::Value << snapshot.inputs.lanes_ahead;
   }
   if (snapshot.road) {
     e << YAML::Key << "road" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ struct PlannerInputs {
   std::vector<ObservedSignal> signals;
   // The curves ahead allow at most this speed now (curve_speed_cap_mps); the plans keep below it.
   double curve_speed_cap_mps = INFINITY;
+  // The lanes the road has all along the next lane change's way (map/route);
+  // no lane change starts toward a lane at or beyond it.
+  int lanes_ahead = std::numeric_limits<int>::max();
 };
 
 // kEmergencyStop: lane keeping found no feasible plan (e.g. a vehicle cut in

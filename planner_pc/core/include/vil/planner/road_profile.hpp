@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "vil/planner/tracking_mpc.hpp"
@@ -13,6 +14,19 @@ namespace vil::planner {
 struct RoadProfile {
   double spacing_m = 1.0;
   std::vector<double> curvature_1pm;
+  std::vector<int> lane_count;  // per sample: lanes 0 .. n-1 exist there
+
+  // The fewest lanes anywhere in [from, to]; without a map, no limit.
+  int min_lane_count(double from_m, double to_m) const {
+    if (lane_count.empty()) return std::numeric_limits<int>::max();
+    const auto index = [&](double s) {
+      return static_cast<std::size_t>(
+          std::clamp(std::floor(s / spacing_m), 0.0, static_cast<double>(lane_count.size() - 1)));
+    };
+    int fewest = std::numeric_limits<int>::max();
+    for (std::size_t i = index(from_m); i <= index(to_m); ++i) fewest = std::min(fewest, lane_count[i]);
+    return fewest;
+  }
 
   // Linear between samples, the end samples held beyond the ends.
   double curvature_at(double s_m) const {
