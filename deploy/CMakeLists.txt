@@ -12,17 +12,24 @@ vil_target_defaults(vil)
 # Scenario networks: netconvert builds each .net.xml from the plain XML kept
 # in deploy/scenarios/<network>/ (see make_corridor.py) into the build tree.
 find_program(NETCONVERT netconvert REQUIRED)
-set(vil_networks corridor_4km corridor_1km)
+set(vil_networks corridor_4km corridor_1km corridor_sbend)
 set(vil_network_outputs)
 foreach(network ${vil_networks})
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${network})
+  # Curved shapes written to netconvert's default 1 cm turn a 5 m chord's
+  # heading by up to 0.003 rad, 7 % of a 150 m arc's curvature there; the
+  # straight corridors' coordinates are exact at 1 cm.
+  set(precision "")
+  if(network STREQUAL "corridor_sbend")
+    set(precision --precision 4)
+  endif()
   set(out ${VIL_SCENARIO_BUILD_DIR}/${network}/corridor.net.xml)
   add_custom_command(
     OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${VIL_SCENARIO_BUILD_DIR}/${network}
     COMMAND ${NETCONVERT} --node-files ${src}/corridor.nod.xml --edge-files ${src}/corridor.edg.xml
             --connection-files ${src}/corridor.con.xml --tllogic-files ${src}/corridor.tll.xml
-            --offset.disable-normalization true --no-turnarounds true --xml-validation never
+            --offset.disable-normalization true --no-turnarounds true --xml-validation never ${precision}
             --output-file ${out} --log ${VIL_SCENARIO_BUILD_DIR}/${network}/netconvert.log
     DEPENDS ${src}/corridor.nod.xml ${src}/corridor.edg.xml ${src}/corridor.con.xml ${src}/corridor.tll.xml
     COMMENT "netconvert: scenario network ${network}"

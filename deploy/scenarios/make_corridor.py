@@ -9,10 +9,18 @@ waiting left-turner blocks the through lane behind it), right turns from the
 right lane, and right turns into the corridor from the south arm. A bus line
 with in-lane stops uses the right lane; slow trucks run in both lanes.
 
+corridor_sbend is the curved variant: an S-bend (two 60 degree arcs of
+150 m radius) before the first light, a third lane added on the left
+mid-block that becomes the second light's left-turn pocket, and a
+geo-reference (UTM zone 10, near Richmond, California) in the network's
+<location>, so that SUMO converts its coordinates to latitude and
+longitude.
+
 The generated files are committed; edit this script and run it again
 (`python3 deploy/scenarios/make_corridor.py`) rather than the XML by hand.
 netconvert turns them into the .net.xml at build time.
 """
+import math
 from pathlib import Path
 
 LANE_WIDTH_M = 3.5
@@ -25,6 +33,13 @@ ALL_RED_S = 2
 # Signal timing per intersection: x of the junction centre, main-street
 # green, cycle and offset (the time of the first main green onset). Cycles
 # and offsets vary so that no single speed catches every green.
+# The S-bend corridor's centre line: straight, arc left, arc right, straight.
+SBEND_START_M = 150.0
+SBEND_RADIUS_M = 150.0
+SBEND_ANGLE_RAD = math.pi / 3
+SBEND_POCKET_FROM_M = 800.0  # the mid-block node where the third lane begins
+SBEND_UTM = ("+proj=utm +zone=10 +ellps=WGS84 +datum=WGS84 +units=m +no_defs", 565000.0, 4190000.0)
+
 SCENARIOS = {
     "corridor_4km": {
         "end_x_m": 4100.0,
@@ -35,6 +50,14 @@ SCENARIOS = {
         "bus_stops_after": [1, 3, 5],  # in-lane stops on the edge leaving these junctions
         "through_vph": 640, "truck_share": 0.06, "bus_headway_s": 240,
         "left_vph": 40, "right_vph": 60, "cross_vph": 260, "right_in_vph": 50,
+    },
+    "corridor_sbend": {
+        "end_x_m": 1250.0,  # along the centre line
+        "intersections": [(650, 27, 80, 0), (1000, 30, 90, 17)],
+        "bus_stops_after": [],
+        "through_vph": 600, "truck_share": 0.06, "bus_headway_s": 0,
+        "left_vph": 60, "right_vph": 50, "cross_vph": 200, "right_in_vph": 50,
+        "curved": True,
     },
     "corridor_1km": {
         "end_x_m": 1100.0,
@@ -66,29 +89,94 @@ def header(root):
             f"<{root}>"]
 
 
+def centre(sc, s_m):
+    """The main street's geometry line (the left border of its two lanes)
+    at s: x, y and heading."""
+    if not sc.get("curved"):
+        return s_m, 0.0, 0.0
+    r, a = SBEND_RADIUS_M, SBEND_ANGLE_RAD
+    arc = r * a
+    if s_m <= SBEND_START_M:
+        return s_m, 0.0, 0.0
+    if s_m <= SBEND_START_M + arc:
+        t = (s_m - SBEND_START_M) / r
+        return SBEND_START_M + r * math.sin(t), r * (1 - math.cos(t)), t
+    x1, y1 = SBEND_START_M + r * math.sin(a), r * (1 - math.cos(a))
+    if s_m <= SBEND_START_M + 2 * arc:
+        # the second arc turns right about a centre to the right of its start
+        h = a - (s_m - SBEND_START_M - arc) / r
+        cx, cy = x1 + r * math.sin(a), y1 - r * math.cos(a)
+        return cx - r * math.sin(h), cy + r * math.cos(h), h
+    x2, y2, _ = centre(sc, SBEND_START_M + 2 * arc)
+    return x2 + (s_m - SBEND_START_M - 2 * arc), y2, 0.0
+
+
+def main_stations(sc):
+    """The main street's nodes from west to east: (id, s)."""
+    out = [("W", 0.0)] + [(f"J{i}", float(x)) for i, (x, *_r) in enumerate(sc["intersections"], start=1)]
+    if sc.get("curved"):
+        out.insert(2, ("P", SBEND_POCKET_FROM_M))
+    return out + [("E", sc["end_x_m"])]
+
+
+def main_edges(sc):
+    """(id, from, to, lanes, s from, s to) along the main street."""
+    st = main_stations(sc)
+    out, k = [], 0
+    for (a, sa), (b, sb) in zip(st, st[1:]):
+        if a == "P":
+            out.append(("m1p", a, b, 3, sa, sb))
+            continue
+        out.append((f"m{k}", a, b, 2, sa, sb))
+        k += 1
+    return out
+
+
+def location(sc):
+    proj, east, north = SBEND_UTM
+    x0, x1 = 0.0, sc["end_x_m"] + 300.0
+    return (f'    <location netOffset="{-east:.2f},{-north:.2f}" convBoundary="{x0:.2f},-300.00,{x1:.2f},500.00" '
+            f'origBoundary="{east + x0:.2f},{north - 300:.2f},{east + x1:.2f},{north + 500:.2f}" projParameter="{proj}"/>')
+
+
 def nodes(sc):
     out = header("nodes")
-    out.append('    <node id="W" x="0.00" y="0.00" type="priority"/>')
-    for i, (x, *_rest) in enumerate(sc["intersections"], start=1):
-        out.append(f'    <node id="J{i}" x="{x:.2f}" y="0.00" type="traffic_light" tl="J{i}"/>')
-        out.append(f'    <node id="N{i}" x="{x:.2f}" y="{SIDE_ARM_M:.2f}" type="priority"/>')
-        out.append(f'    <node id="S{i}" x="{x:.2f}" y="{-SIDE_ARM_M:.2f}" type="priority"/>')
-    out.append(f'    <node id="E" x="{sc["end_x_m"]:.2f}" y="0.00" type="priority"/>')
+    if sc.get("curved"):
+        out.append(location(sc))
+    for node, s_m in main_stations(sc):
+        x, y, h = centre(sc, s_m)
+        kind = "traffic_light" if node.startswith("J") else "priority"
+        tl = f' tl="{node}"' if node.startswith("J") else ""
+        out.append(f'    <node id="{node}" x="{x:.2f}" y="{y:.2f}" type="{kind}"{tl}/>')
+        if node.startswith("J"):
+            i = node[1:]
+            nx, ny = -math.sin(h), math.cos(h)
+            out.append(f'    <node id="N{i}" x="{x + SIDE_ARM_M * nx:.2f}" y="{y + SIDE_ARM_M * ny:.2f}" type="priority"/>')
+            out.append(f'    <node id="S{i}" x="{x - SIDE_ARM_M * nx:.2f}" y="{y - SIDE_ARM_M * ny:.2f}" type="priority"/>')
     return out + ["</nodes>"]
 
 
-def main_node(sc, k):
-    n = len(sc["intersections"])
-    return "W" if k == 0 else ("E" if k == n + 1 else f"J{k}")
+def edge_shape(sc, s_from, s_to, left_m):
+    """Shape points every 5 m of the main street between two stations, moved
+    left_m to the left (a chord 5 m long on the 150 m arcs is 2 cm inside them)."""
+    n = max(1, int(math.ceil((s_to - s_from) / 5.0)))
+    pts = []
+    for j in range(n + 1):
+        x, y, h = centre(sc, s_from + (s_to - s_from) * j / n)
+        pts.append(f"{x - left_m * math.sin(h):.4f},{y + left_m * math.cos(h):.4f}")
+    return " ".join(pts)
 
 
 def edges(sc):
     out = header("edges")
-    n = len(sc["intersections"])
-    for k in range(n + 1):
-        out.append(f'    <edge id="m{k}" from="{main_node(sc, k)}" to="{main_node(sc, k + 1)}" numLanes="2" '
-                   f'speed="{SPEED_LIMIT_MPS}" width="{LANE_WIDTH_M}" priority="3"/>')
-    for i in range(1, n + 1):
+    for eid, a, b, lanes, sa, sb in main_edges(sc):
+        shape = ""
+        if sc.get("curved"):
+            # The third lane is added on the left: the line the lanes spread right of moves left by a lane.
+            shape = f' shape="{edge_shape(sc, sa, sb, LANE_WIDTH_M if lanes == 3 else 0.0)}"'
+        out.append(f'    <edge id="{eid}" from="{a}" to="{b}" numLanes="{lanes}" '
+                   f'speed="{SPEED_LIMIT_MPS}" width="{LANE_WIDTH_M}" priority="3"{shape}/>')
+    for i in range(1, len(sc["intersections"]) + 1):
         for arm in ("N", "S"):
             a = arm.lower()
             out.append(f'    <edge id="{a}{i}in" from="{arm}{i}" to="J{i}" numLanes="1" speed="11.11" priority="1"/>')
@@ -96,21 +184,33 @@ def edges(sc):
     return out + ["</edges>"]
 
 
-def junction_links(i):
-    """(from, to, fromLane, toLane) in link-index order."""
+def into_and_out_of(sc, i):
+    """The main edges into and out of light i."""
+    ids = [e for e, a, b, *_ in main_edges(sc) if b == f"J{i}"] + [e for e, a, b, *_ in main_edges(sc) if a == f"J{i}"]
+    return ids[0], ids[1]
+
+
+def junction_links(sc, i):
+    """(from, to, fromLane, toLane) in link-index order. Into a light from
+    the three-lane edge, the left turn is its own pocket's (lane 2)."""
+    into, out_of = into_and_out_of(sc, i)
+    left_lane = 2 if into == "m1p" else 1
     return [
-        (f"m{i-1}", f"m{i}", 0, 0), (f"m{i-1}", f"s{i}out", 0, 0),
-        (f"m{i-1}", f"m{i}", 1, 1), (f"m{i-1}", f"n{i}out", 1, 0),
+        (into, out_of, 0, 0), (into, f"s{i}out", 0, 0),
+        (into, out_of, 1, 1), (into, f"n{i}out", left_lane, 0),
         (f"n{i}in", f"s{i}out", 0, 0), (f"s{i}in", f"n{i}out", 0, 0),
-        (f"s{i}in", f"m{i}", 0, 0),
+        (f"s{i}in", out_of, 0, 0),
     ]
 
 
 def connections(sc):
     out = header("connections")
     for i in range(1, len(sc["intersections"]) + 1):
-        for f, t, fl, tl in junction_links(i):
+        for f, t, fl, tl in junction_links(sc, i):
             out.append(f'    <connection from="{f}" to="{t}" fromLane="{fl}" toLane="{tl}"/>')
+    if sc.get("curved"):
+        for fl, tl in ((0, 0), (1, 1), (1, 2)):
+            out.append(f'    <connection from="m1" to="m1p" fromLane="{fl}" toLane="{tl}"/>')
     return out + ["</connections>"]
 
 
@@ -121,7 +221,7 @@ def tllogics(sc):
         for duration, state in junction_phases(green, cycle):
             out.append(f'        <phase duration="{duration}" state="{state}"/>')
         out.append("    </tlLogic>")
-        for index, (f, t, fl, tl) in enumerate(junction_links(i)):
+        for index, (f, t, fl, tl) in enumerate(junction_links(sc, i)):
             out.append(f'    <connection from="{f}" to="{t}" fromLane="{fl}" toLane="{tl}" tl="J{i}" linkIndex="{index}"/>')
     return out + ["</tlLogics>"]
 
@@ -139,7 +239,8 @@ def per_s(vph):
 
 def demand(sc):
     n = len(sc["intersections"])
-    main = " ".join(f"m{k}" for k in range(n + 1))
+    edges_along = [e for e, *_ in main_edges(sc)]
+    main = " ".join(edges_along)
     out = header("routes")
     out += [
         '    <vType id="car" vClass="passenger" length="4.6" width="1.8" accel="2.6" decel="4.5" emergencyDecel="9"'
@@ -161,7 +262,7 @@ def demand(sc):
     out.append(f'    <flow id="through_truck" type="truck" route="through" begin="0" end="7200" '
                f'probability="{per_s(sc["through_vph"] * sc["truck_share"])}" departLane="random" departSpeed="desired"/>')
     for i in range(1, n + 1):
-        prev = f"m{i-1}"
+        prev = into_and_out_of(sc, i)[0]
         out.append(f'    <flow id="left_{i}" type="car" begin="0" end="7200" probability="{per_s(sc["left_vph"])}" '
                    f'departLane="best" departSpeed="desired"><route edges="{prev} n{i}out"/></flow>')
         out.append(f'    <flow id="right_{i}" type="car" begin="0" end="7200" probability="{per_s(sc["right_vph"])}" '
@@ -169,7 +270,7 @@ def demand(sc):
         for a, b in (("n", "s"), ("s", "n")):
             out.append(f'    <flow id="cross_{a}{i}" type="car" begin="0" end="7200" probability="{per_s(sc["cross_vph"])}" '
                        f'departSpeed="desired"><route edges="{a}{i}in {b}{i}out"/></flow>')
-        rest = " ".join(f"m{k}" for k in range(i, n + 1))
+        rest = " ".join(edges_along[edges_along.index(into_and_out_of(sc, i)[1]):])
         out.append(f'    <flow id="right_in_{i}" type="car" begin="0" end="7200" probability="{per_s(sc["right_in_vph"])}" '
                    f'departSpeed="desired"><route edges="s{i}in {rest}"/></flow>')
     # SUMO reads a route file in departure order: the bus flow (begin 20 s) comes last.

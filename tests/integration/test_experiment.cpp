@@ -365,3 +365,19 @@ TEST(ExperimentRealNetwork, TheBaselineDrivesViaAndreaCostaInItsLane) {
   EXPECT_GE(run.lateral_error_p99_m, 0.0);
   EXPECT_LE(run.lateral_error_p99_m, 0.3);
 }
+
+// make_corridor.py's S-bend: the same measure on a synthetic curve.
+TEST(ExperimentRealNetwork, TheProposedStrategyDrivesTheSBendInItsLane) {
+  const auto dir = vil::test::temp_file("experiment_sbend", "");
+  const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/sbend.yaml --runs 1 " +
+                                        "--strategies proposed --first-domain 133 --record " + dir + " --json " + dir +
+                                        ".json --no-report");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto t = table(dir + ".json");
+  ASSERT_EQ(t.runs.size(), 1U);
+  EXPECT_TRUE(t.runs[0].route_complete) << r.output;
+  EXPECT_EQ(t.runs[0].failsafe_activations, 0);
+  EXPECT_EQ(t.runs[0].ego_collisions, 0);
+  EXPECT_GE(t.runs[0].lateral_error_p99_m, 0.0);
+  EXPECT_LE(t.runs[0].lateral_error_p99_m, 0.3);
+}

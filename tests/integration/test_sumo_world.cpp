@@ -316,3 +316,32 @@ TEST(SumoWorld, ARealNetworkNamedByPathGivesACurvedRouteTheEgoDrivesToItsEnd) {
   drive(*world, 1300, 10.0);
   EXPECT_TRUE(world->ego_finished());
 }
+
+// make_corridor.py's curved corridor: the route frame's curvature is each
+// arc's own for lane 0 (5.25 m right of the street's line: outside the
+// left arc, inside the right one) and the third lane is there only on the
+// pocket's edge.
+TEST(SumoWorld, TheSBendCorridorsFrameHasItsArcsCurvatureAndItsPocket) {
+  auto world = open_world(load_scenario("sbend.yaml", 0.0), 1);
+  ASSERT_TRUE(world);
+  const auto& line = world->frame().lane0_centre;
+  constexpr double kArcM = 150.0 * M_PI / 3.0, kAwayM = 25.0;
+  const double left = 1.0 / (150.0 + 5.25), right = -1.0 / (150.0 - 5.25);
+  const double start = line.project({150.0, -5.25}).s_m;  // where the first arc begins
+  for (double s = start + kAwayM; s < start + kArcM - kAwayM; s += 1.0) {
+    EXPECT_NEAR(line.curvature_1pm(s), left, 0.01 * left) << "s = " << s;
+  }
+  const double turnover = line.project({150.0 + 150.0 * std::sin(M_PI / 3.0) + 5.25 * std::sin(M_PI / 3.0),
+                                        150.0 * (1.0 - std::cos(M_PI / 3.0)) - 5.25 * std::cos(M_PI / 3.0)})
+                              .s_m;
+  for (double s = turnover + kAwayM; s < turnover + kArcM * (144.75 / 150.0) - kAwayM; s += 1.0) {
+    EXPECT_NEAR(line.curvature_1pm(s), right, 0.01 * std::fabs(right)) << "s = " << s;
+  }
+  int pocket_m = 0;
+  for (const auto& st : world->route_stations(1.0)) {
+    EXPECT_TRUE(st.lane_count == 2 || st.lane_count == 3) << st.s_m;
+    pocket_m += st.lane_count == 3 ? 1 : 0;
+  }
+  EXPECT_NEAR(pocket_m, 200, 25) << "the third lane from the mid-block node to the second light";
+  EXPECT_EQ(world->frame().lane_count, 3);
+}
