@@ -349,6 +349,12 @@ TEST(ExperimentConfig, AScenarioWithoutItsNetworkStopsTheExperimentBeforeAnyRun)
 // lane (the tracking's lateral error on the curves within 0.3 m at p99) with
 // no fail-safe activation.
 TEST(ExperimentRealNetwork, TheBaselineDrivesViaAndreaCostaInItsLane) {
+  // The real networks live beside the repository (../shared/maps), as the J2735 vectors do.
+  if (!std::filesystem::exists(std::string(VIL_DEPLOY_DIR) +
+                               "/../../shared/maps/bologna_acosta/acosta_buslanes.net.xml")) {
+    GTEST_SKIP() << "no ../shared/maps/bologna_acosta beside the repository";
+  }
+
   const auto dir = vil::test::temp_file("experiment_bologna", "");
   const auto r = vil::test::run_command(bin("vil") + " experiment --scenario scenarios/bologna_acosta.yaml --runs 1 " +
                                         "--strategies baseline --first-domain 131 --record " + dir + " --json " + dir +

@@ -182,6 +182,12 @@ TEST(ProcessLifecycle, TwinStopsCleanlyWhenSigtermArrivesDuringTheSumoWarmUp) {
 // own reading of it at --check-config: a route that names an unknown edge or
 // leaves the network, or a file that is not there, is refused by name.
 TEST(ProcessLifecycle, ARealNetworkScenarioIsCheckedEdgeByEdgeAtCheckConfig) {
+  // The real networks live beside the repository (../shared/maps), as the J2735 vectors do.
+  if (!std::filesystem::exists(std::string(VIL_DEPLOY_DIR) +
+                               "/../../shared/maps/bologna_acosta/acosta_buslanes.net.xml")) {
+    GTEST_SKIP() << "no ../shared/maps/bologna_acosta beside the repository";
+  }
+
   const std::string shipped = std::string(VIL_DEPLOY_DIR) + "/scenarios/bologna_acosta.yaml";
   const auto ok = run_command(bin("vil-twin") + " --check-config --scenario " + shipped, 60);
   EXPECT_EQ(ok.exit_code, 0) << ok.output;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -298,6 +299,12 @@ TEST(SumoWorld, WaitingLeftTurnersShowTheirLeftIndicatorAndThroughCarsDoNot) {
 // A real network (../shared/maps/bologna_acosta, named by path): the route
 // frame follows Via Andrea Costa's curves and the ego can drive all of it.
 TEST(SumoWorld, ARealNetworkNamedByPathGivesACurvedRouteTheEgoDrivesToItsEnd) {
+  // The real networks live beside the repository (../shared/maps), as the J2735 vectors do.
+  if (!std::filesystem::exists(std::string(VIL_DEPLOY_DIR) +
+                               "/../../shared/maps/bologna_acosta/acosta_buslanes.net.xml")) {
+    GTEST_SKIP() << "no ../shared/maps/bologna_acosta beside the repository";
+  }
+
   auto world = open_world(load_scenario("bologna_acosta.yaml", 0.0), 1);
   ASSERT_TRUE(world);
   const auto& line = world->frame().lane0_centre;
