@@ -1,4 +1,4 @@
-add_library(vil_twin_core STATIC core/src/signal_plan.cpp core/src/signal_programme.cpp core/src/route_frame.cpp core/src/reference_line.cpp core/src/phev_powertrain.cpp
+add_library(vil_twin_core STATIC core/src/signal_plan.cpp core/src/signal_programme.cpp core/src/route_frame.cpp core/src/reference_line.cpp core/src/geodesy.cpp core/src/phev_powertrain.cpp
                                  core/src/scenario.cpp core/src/virtual_vehicle.cpp core/src/vehicle_can_link.cpp
                                  core/src/ego_insertion.cpp)
 target_include_directories(vil_twin_core PUBLIC core/include)

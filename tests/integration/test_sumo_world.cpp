@@ -352,3 +352,32 @@ TEST(SumoWorld, TheSBendCorridorsFrameHasItsArcsCurvatureAndItsPocket) {
   EXPECT_NEAR(pocket_m, 200, 25) << "the third lane from the mid-block node to the second light";
   EXPECT_EQ(world->frame().lane_count, 3);
 }
+
+// The twin's fix in WGS84: by the S-bend network's UTM projection, as
+// libsumo converts it, within a tenth of a metre on and off the route, and
+// back; a network without a <location> projection gives no geodetic fix.
+TEST(SumoWorld, AGeoReferencedNetworksFixIsItsProjectionsAndConvertsBack) {
+  {
+    auto plain = open_world(load_scenario("short.yaml", 0.0), 1);
+    ASSERT_TRUE(plain);
+    EXPECT_FALSE(plain->geodesy().has_value());
+  }
+  auto world = open_world(load_scenario("sbend.yaml", 0.0), 1);
+  ASSERT_TRUE(world);
+  ASSERT_TRUE(world->geodesy().has_value());
+  const auto& line = world->frame().lane0_centre;
+  for (double s = 0.0; s < line.length_m(); s += 23.0) {
+    for (double d : {-3.0, 0.0, 5.25, 9.0}) {
+      const auto xy = line.to_xy(s, d);
+      const auto fix = world->geodesy()->to_geodetic(xy);
+      const auto sumo = world->sumo().plane_to_lon_lat(xy);
+      ASSERT_TRUE(sumo.ok());
+      const auto off = vil::twin::local_east_north_m({sumo.value().y_m, sumo.value().x_m}, fix);
+      EXPECT_LT(std::hypot(off.x_m, off.y_m), 0.1) << "s = " << s << ", d = " << d;
+      const auto back = line.project(world->geodesy()->to_plane(fix));
+      EXPECT_NEAR(back.s_m, s, 0.1);
+      EXPECT_NEAR(back.d_m, d, 0.1);
+    }
+  }
+  EXPECT_GT(world->geodesy()->to_geodetic(line.to_xy(0.0, 0.0)).lat_deg, 37.0);
+}

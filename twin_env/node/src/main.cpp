@@ -393,7 +393,15 @@ class TwinNode {
     const auto map = vil::twin::to_sumo(frame, s, y, heading);
     localization_.x_m(map.x_m);
     localization_.y_m(map.y_m);
-    localization_.heading_rad(vil::twin::map_heading_rad(frame, s, heading));
+    const double map_heading = vil::twin::map_heading_rad(frame, s, heading);
+    localization_.heading_rad(map_heading);
+    if (const auto& geo = world_->geodesy()) {
+      const auto fix = geo->to_geodetic({map.x_m, map.y_m});
+      localization_.geodetic(true);
+      localization_.latitude_deg(fix.lat_deg);
+      localization_.longitude_deg(fix.lon_deg);
+      localization_.course_rad(geo->course_from_north_rad({map.x_m, map.y_m}, map_heading));
+    }
     localization_.speed_mps(ego_.speed_mps);
     localization_.s_m(s);
     localization_.lane_index(pose.lane_index);

@@ -197,6 +197,12 @@ class Backend final : public SumoBridge {
   core::Result<double> lane_width_m(const std::string& lane_id) override {
     return guarded("width of lane '" + lane_id + "'", [&] { return api::Lane::getWidth(lane_id); });
   }
+  core::Result<Point2> plane_to_lon_lat(Point2 xy) override {
+    return guarded("geodetic place of a point", [&] {
+      const auto p = api::Simulation::convertGeo(xy.x_m, xy.y_m);
+      return Point2{p.x, p.y};
+    });
+  }
   core::Result<double> lane_length_m(const std::string& lane_id) override {
     return guarded("length of lane '" + lane_id + "'", [&] { return api::Lane::getLength(lane_id); });
   }

@@ -15,6 +15,7 @@ constexpr double kCurvatureSmoothingM = 5.0;
 // A junction's path from one edge to the next: its internal lanes, and an internal junction between them.
 constexpr int kMaxInternalLanes = 4;
 constexpr double kShortLaneMarginM = 1.0;
+constexpr double kGeoAnchorSpacingM = 10.0;
 
 struct LaneRef {
   std::string edge;
@@ -247,7 +248,10 @@ core::Status SumoWorld::resolve_route() {
   if (auto ok = check_lane_offsets(); !ok) {
     return ok;
   }
-  return place_route_lanes();
+  if (auto ok = place_route_lanes(); !ok) {
+    return ok;
+  }
+  return resolve_geodesy();
 }
 
 // Lane k of each edge of the route that has one and, between two edges,
@@ -488,6 +492,45 @@ std::vector<RouteStation> SumoWorld::route_stations(double spacing_m) const {
     out.push_back(st);
   }
   return out;
+}
+
+// Anchors along lane 0's centre, each with the projection's Jacobian from
+// the points a metre east and north of it in the plane. A network without
+// a projection hands back plane coordinates: 1 km apart in "longitude".
+core::Status SumoWorld::resolve_geodesy() {
+  Point2 far;
+  if (auto ok = take(sumo_->plane_to_lon_lat({1000.0, 0.0}), far); !ok) {
+    return ok;
+  }
+  Point2 origin;
+  if (auto ok = take(sumo_->plane_to_lon_lat({0.0, 0.0}), origin); !ok) {
+    return ok;
+  }
+  if (std::fabs(far.x_m - origin.x_m) > 1.0) {
+    return core::Ok{};
+  }
+  std::vector<GeoAnchor> anchors;
+  const auto& line = frame_.lane0_centre;
+  for (double s = 0.0; s <= line.length_m() + kGeoAnchorSpacingM; s += kGeoAnchorSpacingM) {
+    const Point2 xy = line.to_xy(std::min(s, line.length_m()), 0.0);
+    Point2 at, east, north;
+    for (auto [p, out] : {std::pair{xy, &at}, std::pair{Point2{xy.x_m + 1.0, xy.y_m}, &east},
+                          std::pair{Point2{xy.x_m, xy.y_m + 1.0}, &north}}) {
+      if (auto ok = take(sumo_->plane_to_lon_lat(p), *out); !ok) {
+        return ok;
+      }
+    }
+    const LatLon geo{at.y_m, at.x_m};
+    const Point2 de = local_east_north_m(geo, {east.y_m, east.x_m});
+    const Point2 dn = local_east_north_m(geo, {north.y_m, north.x_m});
+    anchors.push_back({xy, geo, de.x_m, dn.x_m, de.y_m, dn.y_m});
+  }
+  auto g = RouteGeodesy::from_anchors(std::move(anchors));
+  if (!g) {
+    return core::make_error("network '" + scenario_.network + "': " + g.error().message);
+  }
+  geodesy_ = std::move(g.value());
+  return core::Ok{};
 }
 
 // The piece of route lane `lane` at s, or nothing where that lane is not.

@@ -6,6 +6,7 @@
 
 #include "vil/core/result.hpp"
 #include "vil/twin/ego_insertion.hpp"
+#include "vil/twin/reference_line.hpp"
 #include "vil/twin/signal_programme.hpp"
 
 namespace vil::twin {
@@ -86,6 +87,9 @@ class SumoBridge {
   // Its length as SUMO's vehicles drive it (a network may set it apart from its shape's).
   virtual core::Result<double> lane_length_m(const std::string& lane_id) = 0;
   virtual core::Result<std::vector<SumoLaneLink>> lane_links(const std::string& lane_id) = 0;
+  // A point of the plane in longitude (x) and latitude (y), degrees, by the
+  // network's projection; a network without one returns the point itself.
+  virtual core::Result<Point2> plane_to_lon_lat(Point2 xy) = 0;
 
   virtual core::Result<std::vector<std::string>> traffic_lights() = 0;
   virtual core::Result<std::vector<ProgrammePhase>> programme(const std::string& tls_id) = 0;

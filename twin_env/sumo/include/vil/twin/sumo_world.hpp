@@ -3,11 +3,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_set>
 #include <vector>
 
 #include "vil/core/result.hpp"
+#include "vil/twin/geodesy.hpp"
 #include "vil/twin/route_frame.hpp"
 #include "vil/twin/scenario.hpp"
 #include "vil/twin/signal_programme.hpp"
@@ -133,6 +135,8 @@ class SumoWorld {
   double step_s() const { return step_s_; }
   const RouteFrame& frame() const { return frame_; }
   const std::vector<std::vector<RoutePiece>>& route_lanes() const { return route_lanes_; }
+  // The network's projection along the route; none for a network without a geo-reference.
+  const std::optional<RouteGeodesy>& geodesy() const { return geodesy_; }
   // The route from s = 0 to the end of its centre line, every `spacing_m`.
   std::vector<RouteStation> route_stations(double spacing_m) const;
   const Scenario& scenario() const { return scenario_; }
@@ -152,6 +156,7 @@ class SumoWorld {
   core::Status lane_chain(int k, std::vector<std::string>& chain);
   core::Status trace_lane0(std::vector<Point2>& centre);
   core::Status place_route_lanes();
+  core::Status resolve_geodesy();
   const RoutePiece* piece_at(int lane, double s_m) const;
   bool among_short_lanes(int lane, double front_s_m) const;
   core::Status place_ego();
@@ -185,6 +190,7 @@ class SumoWorld {
   bool ego_on_lane_ = false;                          // placed with move_on_lane (among short lanes)
   std::vector<std::vector<RoutePiece>> route_lanes_;  // per route lane, in route order
   std::unordered_set<std::string> route_lane_ids_;    // every SUMO lane of route_lanes_
+  std::optional<RouteGeodesy> geodesy_;
   bool ego_finished_ = false;
 };
 
