@@ -12,7 +12,7 @@ with in-lane stops uses the right lane; slow trucks run in both lanes.
 corridor_sbend is the curved variant: an S-bend (two 60 degree arcs of
 150 m radius) before the first light, a third lane added on the left
 mid-block that becomes the second light's left-turn pocket, and a
-geo-reference (UTM zone 10, near Richmond, California) in the network's
+geo-reference (UTM zone 10, in Berkeley, California) in the network's
 <location>, so that SUMO converts its coordinates to latitude and
 longitude.
 

@@ -381,3 +381,25 @@ TEST(SumoWorld, AGeoReferencedNetworksFixIsItsProjectionsAndConvertsBack) {
   }
   EXPECT_GT(world->geodesy()->to_geodetic(line.to_xy(0.0, 0.0)).lat_deg, 37.0);
 }
+
+// A scenario without a list of intersections: the twin finds the lights on
+// the route itself, the same signal groups at the same stop lines as the
+// list names, in route order, each named by its SUMO id.
+TEST(SumoWorld, WithoutAListTheLightsOnTheRouteAreFoundWhereTheListPutsThem) {
+  std::vector<std::pair<std::string, double>> listed, found;
+  {
+    auto world = open_world(load_scenario("short.yaml", 0.0), 1);
+    ASSERT_TRUE(world);
+    for (const auto& s : world->signals()) listed.emplace_back(s.intersection->tls_id, s.stop_line_s_m);
+  }
+  auto sc = load_scenario("short.yaml", 0.0);
+  sc.intersections.clear();
+  auto world = open_world(sc, 1);
+  ASSERT_TRUE(world);
+  for (const auto& s : world->signals()) {
+    found.emplace_back(s.intersection->tls_id, s.stop_line_s_m);
+    EXPECT_EQ(s.intersection->id, s.intersection->tls_id);
+  }
+  EXPECT_EQ(found, listed);
+  EXPECT_EQ(listed.size(), 2u);
+}

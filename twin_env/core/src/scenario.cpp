@@ -57,6 +57,7 @@ Scenario read_scenario(config::ConfigReader& reader) {
   sc.ego.start_s_m = ego.number("start_s_m", 0.0, 1e5);
   sc.ego.lane = static_cast<int>(ego.integer("lane", 0, 7));
   sc.ego.speed_mps = ego.number("speed_mps", 0.0, 40.0);
+  if (!reader.has("intersections")) return sc;
   for (auto& i : reader.section_list("intersections")) {
     ScenarioIntersection x;
     x.id = i.text("id");

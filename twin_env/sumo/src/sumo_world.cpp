@@ -367,8 +367,46 @@ core::Status SumoWorld::check_lane_offsets() {
   return core::Ok{};
 }
 
+// The links of a light that go from one edge of the route into the next.
+std::vector<std::size_t> SumoWorld::links_along_route(const std::vector<SumoLink>& links) const {
+  std::vector<std::size_t> along;
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    const LaneRef from = split_lane_id(links[k].from_lane);
+    const LaneRef to = split_lane_id(links[k].to_lane);
+    const auto at = std::find(route_edges_.begin(), route_edges_.end(), from.edge);
+    if (at != route_edges_.end() && std::next(at) != route_edges_.end() && *std::next(at) == to.edge) {
+      along.push_back(k);
+    }
+  }
+  return along;
+}
+
+// The scenario's intersections, then every other light that controls a
+// movement along the route, named by its SUMO id.
+core::Status SumoWorld::find_route_lights() {
+  intersections_ = scenario_.intersections;
+  std::vector<std::string> lights;
+  if (auto ok = take(sumo_->traffic_lights(), lights); !ok) {
+    return ok;
+  }
+  for (const auto& tls : lights) {
+    const bool listed = std::any_of(intersections_.begin(), intersections_.end(),
+                                    [&](const ScenarioIntersection& x) { return x.tls_id == tls; });
+    if (listed) continue;
+    std::vector<SumoLink> links;
+    if (auto ok = take(sumo_->controlled_links(tls), links); !ok) {
+      return ok;
+    }
+    if (!links_along_route(links).empty()) intersections_.push_back({tls, tls, false});
+  }
+  return core::Ok{};
+}
+
 core::Status SumoWorld::resolve_signals() {
-  for (const auto& x : scenario_.intersections) {
+  if (auto ok = find_route_lights(); !ok) {
+    return ok;
+  }
+  for (const auto& x : intersections_) {
     std::vector<SumoLink> links;
     std::vector<ProgrammePhase> phases;
     if (auto ok = take(sumo_->controlled_links(x.tls_id), links); !ok) {
@@ -379,14 +417,8 @@ core::Status SumoWorld::resolve_signals() {
     }
     std::vector<LaneLink> through;
     double stop_line_s = 0.0;
-    for (std::size_t k = 0; k < links.size(); ++k) {
-      const LaneRef from = split_lane_id(links[k].from_lane);
-      const LaneRef to = split_lane_id(links[k].to_lane);
-      const auto at = std::find(route_edges_.begin(), route_edges_.end(), from.edge);
-      if (at == route_edges_.end() || std::next(at) == route_edges_.end() || *std::next(at) != to.edge) {
-        continue;
-      }
-      through.push_back({from.index, static_cast<int>(k)});
+    for (const std::size_t k : links_along_route(links)) {
+      through.push_back({split_lane_id(links[k].from_lane).index, static_cast<int>(k)});
       std::vector<double> shape;
       if (auto ok = take(sumo_->lane_shape_xy(links[k].from_lane), shape); !ok) {
         return ok;
@@ -406,6 +438,8 @@ core::Status SumoWorld::resolve_signals() {
       signals_.push_back(std::move(s));
     }
   }
+  std::stable_sort(signals_.begin(), signals_.end(),
+                   [](const RouteSignal& a, const RouteSignal& b) { return a.stop_line_s_m < b.stop_line_s_m; });
   return core::Ok{};
 }
 

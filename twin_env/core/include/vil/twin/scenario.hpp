@@ -57,6 +57,8 @@ struct Scenario {
   double warmup_s = 0.0;
   double route_length_m = 1000.0;  // the ego's trip along the route from s = 0
   EgoStart ego;
+  // Optional: the lights given a SPaT name or marked "actual"; the twin
+  // finds every other light along the route itself (named by its SUMO id).
   std::vector<ScenarioIntersection> intersections;
 
   bool network_is_file() const;

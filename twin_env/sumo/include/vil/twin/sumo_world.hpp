@@ -142,6 +142,8 @@ class SumoWorld {
   const Scenario& scenario() const { return scenario_; }
   const std::vector<WorldVehicle>& vehicles() const { return vehicles_; }
   const std::vector<RouteSignal>& signals() const { return signals_; }
+  // The lights on the route: the scenario's intersections and, after them, any other light found there.
+  const std::vector<ScenarioIntersection>& intersections() const { return intersections_; }
   const WorldCounters& counters() const { return counters_; }
   // Every distinct collision of the run (the first report of each pair) with its twin time.
   const std::vector<std::pair<double, SumoCollision>>& collision_log() const { return collision_log_; }
@@ -162,6 +164,8 @@ class SumoWorld {
   core::Status place_ego();
   core::Status check_lane_offsets();
   core::Status resolve_signals();
+  core::Status find_route_lights();
+  std::vector<std::size_t> links_along_route(const std::vector<SumoLink>& links) const;
   core::Status warm_up_and_insert_ego();
   core::Status wait_for_entry_gap();
   core::Status refresh_vehicles();
@@ -191,6 +195,7 @@ class SumoWorld {
   std::vector<std::vector<RoutePiece>> route_lanes_;  // per route lane, in route order
   std::unordered_set<std::string> route_lane_ids_;    // every SUMO lane of route_lanes_
   std::optional<RouteGeodesy> geodesy_;
+  std::vector<ScenarioIntersection> intersections_;  // the scenario's, then the lights found on the route
   bool ego_finished_ = false;
 };
 
