@@ -466,6 +466,7 @@ core::Status SumoWorld::warm_up_and_insert_ego() {
     return ok;
   }
   set_ego_pose(ego.start_s_m, (ego.lane + 0.5) * frame_.lane_width_m, 0.0);
+  ego_placed_s_m_ = ego_front_s_m_;  // where add_vehicle put it: no distance to drive in the first step
   if (auto ok = step(); !ok) {
     return ok;
   }
