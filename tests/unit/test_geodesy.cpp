@@ -65,8 +65,8 @@ TEST(Geodesy, AFixConvertsToThePlaneAndBackWithinATenthOfAMetre) {
 TEST(Geodesy, ACourseIsFromTrueNorthThroughTheGridsConvergence) {
   const RouteGeodesy g = grid();
   // Due grid east is true east turned by the convergence.
-  EXPECT_NEAR(g.course_from_north_rad({100.0, 20.0}, 0.0), M_PI / 2.0 - kConvergenceRad, 1e-9);
-  EXPECT_NEAR(g.course_from_north_rad({100.0, 20.0}, M_PI / 2.0), 2.0 * M_PI - kConvergenceRad, 1e-9);
+  EXPECT_NEAR(g.fix({100.0, 20.0}, 0.0).course_rad, M_PI / 2.0 - kConvergenceRad, 1e-9);
+  EXPECT_NEAR(g.fix({100.0, 20.0}, M_PI / 2.0).course_rad, 2.0 * M_PI - kConvergenceRad, 1e-9);
 }
 
 TEST(Geodesy, NoAnchorOrASingularOneIsRefused) {

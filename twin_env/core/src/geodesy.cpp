@@ -78,10 +78,13 @@ const GeoAnchor& RouteGeodesy::nearest(LatLon geo) const {
   return *best;
 }
 
-LatLon RouteGeodesy::to_geodetic(Point2 xy) const {
-  const GeoAnchor& a = nearest(xy);
+LatLon RouteGeodesy::to_geodetic(const GeoAnchor& a, Point2 xy) {
   const double dx = xy.x_m - a.xy.x_m, dy = xy.y_m - a.xy.y_m;
   return offset_by_east_north_m(a.geo, {a.de_dx * dx + a.de_dy * dy, a.dn_dx * dx + a.dn_dy * dy});
+}
+
+LatLon RouteGeodesy::to_geodetic(Point2 xy) const {
+  return to_geodetic(nearest(xy), xy);
 }
 
 Point2 RouteGeodesy::to_plane(LatLon geo) const {
@@ -92,12 +95,12 @@ Point2 RouteGeodesy::to_plane(LatLon geo) const {
           a.xy.y_m + (-a.dn_dx * en.x_m + a.de_dx * en.y_m) / det};
 }
 
-double RouteGeodesy::course_from_north_rad(Point2 xy, double plane_heading_rad) const {
+RouteGeodesy::Fix RouteGeodesy::fix(Point2 xy, double plane_heading_rad) const {
   const GeoAnchor& a = nearest(xy);
   const double cx = std::cos(plane_heading_rad), cy = std::sin(plane_heading_rad);
   const double east = a.de_dx * cx + a.de_dy * cy, north = a.dn_dx * cx + a.dn_dy * cy;
   const double course = std::atan2(east, north);
-  return course < 0.0 ? course + 2.0 * kPi : course;
+  return {to_geodetic(a, xy), course < 0.0 ? course + 2.0 * kPi : course};
 }
 
 }  // namespace vil::twin

@@ -114,6 +114,14 @@ vil::twin::SignalPhase from_msg(vil::msg::SignalPhase p) {
 
 // Wires the SUMO world and the virtual vehicle to DDS and CAN: localization
 // and world/vehicles at every SUMO step, SPaT at its rate, CAN at the vehicle rate.
+// SUMO started (or reached) as twin.sumo says, on the scenario's inputs.
+vil::core::Result<std::unique_ptr<vil::twin::SumoBridge>> open_scenario_sumo(const TwinConfig& config,
+                                                                             const vil::twin::Scenario& scenario) {
+  vil::twin::SumoLaunch launch = config.sumo;
+  launch.args = vil::twin::sumo_options(scenario, config.traffic(), kScenarioDir, VIL_SCENARIO_BUILD_DIR);
+  return vil::twin::open_sumo(launch);
+}
+
 class TwinNode {
  public:
   TwinNode(NodeRuntime& runtime, const TwinConfig& config, vil::twin::Scenario scenario)
@@ -177,9 +185,7 @@ class TwinNode {
   };
 
   vil::core::Status open_world() {
-    auto launch = config_.sumo;
-    launch.args = vil::twin::sumo_options(scenario_, config_.traffic(), kScenarioDir, VIL_SCENARIO_BUILD_DIR);
-    auto sumo = vil::twin::open_sumo(launch);
+    auto sumo = open_scenario_sumo(config_, scenario_);
     if (!sumo) {
       return sumo.error();
     }
@@ -197,8 +203,8 @@ class TwinNode {
     spdlog::info(
         "SUMO ({}) network '{}': {} lanes, {} signal groups on the route, ego in after {:.0f} s warm-up and {:.1f} s "
         "waiting for a gap",
-        launch.backend, scenario_.network, world_->frame().lane_count, world_->signals().size(), scenario_.warmup_s,
-        world_->entry_wait_s());
+        config_.sumo.backend, scenario_.network, world_->frame().lane_count, world_->signals().size(),
+        scenario_.warmup_s, world_->entry_wait_s());
     return vil::core::Ok{};
   }
 
@@ -396,11 +402,11 @@ class TwinNode {
     const double map_heading = vil::twin::map_heading_rad(frame, s, heading);
     localization_.heading_rad(map_heading);
     if (const auto& geo = world_->geodesy()) {
-      const auto fix = geo->to_geodetic({map.x_m, map.y_m});
+      const auto fix = geo->fix({map.x_m, map.y_m}, map_heading);
       localization_.geodetic(true);
-      localization_.latitude_deg(fix.lat_deg);
-      localization_.longitude_deg(fix.lon_deg);
-      localization_.course_rad(geo->course_from_north_rad({map.x_m, map.y_m}, map_heading));
+      localization_.latitude_deg(fix.geo.lat_deg);
+      localization_.longitude_deg(fix.geo.lon_deg);
+      localization_.course_rad(fix.course_rad);
     }
     localization_.speed_mps(ego_.speed_mps);
     localization_.s_m(s);
@@ -527,9 +533,7 @@ class TwinNode {
 
 // The scenario's route and lights in SUMO, loaded but never stepped.
 vil::core::Status check_route(const TwinConfig& config, const vil::twin::Scenario& scenario) {
-  vil::twin::SumoLaunch launch = config.sumo;
-  launch.args = vil::twin::sumo_options(scenario, config.traffic(), kScenarioDir, VIL_SCENARIO_BUILD_DIR);
-  auto sumo = vil::twin::open_sumo(launch);
+  auto sumo = open_scenario_sumo(config, scenario);
   if (!sumo) {
     return sumo.error();
   }

@@ -36,12 +36,19 @@ class RouteGeodesy {
 
   LatLon to_geodetic(Point2 xy) const;
   Point2 to_plane(LatLon geo) const;
-  // A heading in the plane (mathematical radians) as a course from true
-  // north, clockwise (radians), at xy.
-  double course_from_north_rad(Point2 xy, double plane_heading_rad) const;
+
+  // A pose of the plane as a receiver gives it: its geodetic place and its
+  // heading (mathematical radians in the plane) as a course from true
+  // north, clockwise, in [0, 2 pi).
+  struct Fix {
+    LatLon geo;
+    double course_rad = 0.0;
+  };
+  Fix fix(Point2 xy, double plane_heading_rad) const;
 
  private:
   const GeoAnchor& nearest(Point2 xy) const;
+  static LatLon to_geodetic(const GeoAnchor& a, Point2 xy);
   const GeoAnchor& nearest(LatLon geo) const;
   std::vector<GeoAnchor> anchors_;
 };
